@@ -1,0 +1,57 @@
+cmake_minimum_required(VERSION 3.25)
+project(afterglow LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+find_package(Vulkan REQUIRED)
+find_package(glslang REQUIRED)
+find_package(SPIRV-Tools-opt REQUIRED)
+find_package(assimp REQUIRED)
+find_package(OpenEXR REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(glm REQUIRED)
+find_package(GTest REQUIRED)
+
+# shaderc: Debian's shared libshaderc expects glslang from the executable; link it and
+# glslang statically in one group (see DESIGN.md, toolchain facts).
+find_library(SHADERC_COMBINED libshaderc_combined.a REQUIRED)
+set(SHADERC_LIBS -Wl,--start-group ${SHADERC_COMBINED} glslang::glslang glslang::SPIRV
+  glslang::HLSL glslang::MachineIndependent glslang::OSDependent glslang::GenericCodeGen
+  glslang::OGLCompiler SPIRV-Tools-opt SPIRV-Tools-static -Wl,--end-group)
+
+# -Wno-missing-field-initializers: Vulkan structs are zero-filled with `T x{sType}` on purpose.
+set(WARNINGS -Wall -Wextra -Wno-missing-field-initializers)
+
+file(GLOB_RECURSE LIB_SOURCES CONFIGURE_DEPENDS src/*.cpp)
+list(FILTER LIB_SOURCES EXCLUDE REGEX "src/app/main.cpp$")
+add_library(afterglow_lib STATIC ${LIB_SOURCES})
+target_include_directories(afterglow_lib PUBLIC src)
+target_include_directories(afterglow_lib SYSTEM PUBLIC /usr/include/stb)
+target_compile_options(afterglow_lib PRIVATE ${WARNINGS})
+target_compile_definitions(afterglow_lib PUBLIC
+  GLM_FORCE_DEPTH_ZERO_TO_ONE GLM_FORCE_RADIANS GLM_ENABLE_EXPERIMENTAL
+  AFTERGLOW_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+target_link_libraries(afterglow_lib PUBLIC Vulkan::Vulkan assimp::assimp OpenEXR::OpenEXR
+  nlohmann_json::nlohmann_json spdlog::spdlog glm::glm ${SHADERC_LIBS})
+
+add_executable(afterglow src/app/main.cpp)
+target_compile_options(afterglow PRIVATE ${WARNINGS})
+target_link_libraries(afterglow PRIVATE afterglow_lib CLI11::CLI11)
+
+enable_testing()
+file(GLOB_RECURSE TEST_SOURCES CONFIGURE_DEPENDS tests/*.cpp)
+add_executable(afterglow_tests ${TEST_SOURCES})
+target_compile_options(afterglow_tests PRIVATE ${WARNINGS})
+target_compile_definitions(afterglow_tests PRIVATE
+  AFTERGLOW_EXE="$<TARGET_FILE:afterglow>")
+target_link_libraries(afterglow_tests PRIVATE afterglow_lib GTest::gtest GTest::gtest_main)
+add_dependencies(afterglow_tests afterglow)
+include(GoogleTest)
+gtest_discover_tests(afterglow_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)

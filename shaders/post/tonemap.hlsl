@@ -1,0 +1,34 @@
+// Exposure, tone mapping and display encoding: HDR (linear) in, 8-bit display values out.
+// Operators (OPERATOR define):
+//  0 clamp
+//  1 exponential        1 - exp(-k c)                       (the seed's curve, k = 0.6)
+//  2 reinhard           c / (1 + c)                          (Reinhard et al. 2002, eq. 3)
+//  3 reinhard_extended  c (1 + c / W²) / (1 + c)             (ibid., eq. 4; W = white point)
+//  4 aces_fitted        Hill's fit of the ACES RRT+ODT (BakingLab, ACES.hlsl)
+//  5 hable              Uncharted 2 filmic curve (Hable 2010), exposure bias 2, W = 11.2
+//  6 agx                AgX base (Sobotka), polynomial fit of its contrast curve
+//  7 pbr_neutral        Khronos PBR Neutral (2024)
+// Encoding: sRGB (IEC 61966-2-1) or a plain power 1/gamma (the seed used 1/1.8).
+#include "common/frame.hlsli"
+#include "post/tonemap_operators.hlsli"
+
+BIND(0) Texture2D<float4> hdr;
+BIND(1) RWTexture2D<float4> ldr;
+
+struct Push { uint2 size; float exposure; float k; float white; float gamma; uint srgb; };
+[[vk::push_constant]] ConstantBuffer<Push> pc;
+
+float3 encodeSrgb(float3 c) {
+    c = saturate(c);
+    float3 lo = c * 12.92, hi = 1.055 * pow(c, 1.0 / 2.4) - 0.055;
+    return float3(c.r <= 0.0031308 ? lo.r : hi.r, c.g <= 0.0031308 ? lo.g : hi.g, c.b <= 0.0031308 ? lo.b : hi.b);
+}
+
+[numthreads(8, 8, 1)]
+void main(uint3 id : SV_DispatchThreadID) {
+    if (any(id.xy >= pc.size)) return;
+    float3 c = max(hdr.Load(int3(id.xy, 0)).rgb, 0.0) * pc.exposure;
+    c = tonemap(c, pc.k, pc.white);
+    c = pc.srgb != 0 ? encodeSrgb(c) : pow(saturate(c), 1.0 / pc.gamma);
+    ldr[id.xy] = float4(c, 1.0);
+}

@@ -1,0 +1,85 @@
+// G-buffer pass (raster). The fragment shader only samples the material's textures (hardware
+// derivatives choose the mips), applies the normal map and writes the compact G-buffer:
+//   target 0  albedo    RGBA8 sRGB   rgb base colour, a ambient occlusion
+//   target 1  normal    RG16F        view-space normal, octahedral
+//   target 2  material  RGBA8        r roughness, g metallic (GGX) or Ks (Blinn-Phong),
+//                                    b reflectivity, a shading model (0 GGX, 1 Blinn-Phong)
+//   target 3  emissive  RGBA16F      rgb emitted radiance; a Blinn-Phong shininess / 1024
+//   depth     D32F, reversed Z
+#include "common/frame.hlsli"
+
+BIND(0) ConstantBuffer<FrameConstants> frame;
+BIND(1) StructuredBuffer<InstanceData> instances;
+BIND(2) StructuredBuffer<MaterialData> materials;
+BIND(3) Texture2D<float4> baseColorTex;
+BIND(4) Texture2D<float4> normalTex;
+BIND(5) Texture2D<float4> metalRoughTex;   // glTF: g roughness, b metallic
+BIND(6) Texture2D<float4> occlusionTex;    // r
+BIND(7) Texture2D<float4> emissiveTex;
+BIND(8) Texture2D<float4> specularTex;     // Blinn-Phong specular map (r)
+BIND(9) SamplerState materialSampler;
+
+struct Push { uint instance; uint material; };
+[[vk::push_constant]] ConstantBuffer<Push> pc;
+
+struct VSIn {
+    [[vk::location(0)]] float3 position : POSITION;
+    [[vk::location(1)]] float3 normal : NORMAL;
+    [[vk::location(2)]] float4 tangent : TANGENT;
+    [[vk::location(3)]] float2 uv : TEXCOORD0;
+};
+
+struct VSOut {
+    float4 clip : SV_Position;
+    float3 normal : NORMAL;
+    float4 tangent : TANGENT;
+    float2 uv : TEXCOORD0;
+};
+
+VSOut vsMain(VSIn i) {
+    InstanceData inst = instances[pc.instance];
+    VSOut o;
+    o.clip = mul(inst.modelViewProj, float4(i.position, 1.0));
+    o.normal = mul((float3x3)inst.normalView, i.normal);
+    o.tangent = float4(mul((float3x3)inst.modelView, i.tangent.xyz), i.tangent.w);
+    o.uv = i.uv;
+    return o;
+}
+
+struct PSOut {
+    float4 albedo : SV_Target0;
+    float2 normal : SV_Target1;
+    float4 material : SV_Target2;
+    float4 emissive : SV_Target3;
+};
+
+PSOut psMain(VSOut i, bool front : SV_IsFrontFace) {
+    MaterialData m = materials[pc.material];
+    uint flags = uint(m.params2.z);
+    float4 base = m.baseColor * baseColorTex.Sample(materialSampler, i.uv);
+    if ((flags & MAT_ALPHA_MASK) != 0 && base.a < m.params2.y) discard;
+
+    float3 n = normalize(i.normal);
+    float3 t = i.tangent.xyz - n * dot(n, i.tangent.xyz);
+    float tl = length(t);
+    float3 ts = normalTex.Sample(materialSampler, i.uv).xyz * 2.0 - 1.0;  // flat map = (0,0,1)
+    if (tl > 1e-6) {
+        t /= tl;
+        float3 b = cross(n, t) * i.tangent.w;
+        n = normalize(ts.x * t + ts.y * b + ts.z * n);
+    }
+    if (!front) n = -n;  // double-sided: the back face's normal faces the viewer
+
+    float4 mr = metalRoughTex.Sample(materialSampler, i.uv);
+    float ao = occlusionTex.Sample(materialSampler, i.uv).r;
+    bool phong = (flags & MAT_BLINN_PHONG) != 0;
+    float roughness = phong ? sqrt(2.0 / (m.params.w + 2.0)) : m.params.x * mr.g;
+    float second = phong ? m.params.z * specularTex.Sample(materialSampler, i.uv).r / 4.0 : m.params.y * mr.b;
+
+    PSOut o;
+    o.albedo = float4(base.rgb, ao);
+    o.normal = encodeNormal(n);
+    o.material = float4(saturate(roughness), saturate(second), m.params2.x, phong ? 1.0 : 0.0);
+    o.emissive = float4(m.emissive.rgb * emissiveTex.Sample(materialSampler, i.uv).rgb, m.params.w / 1024.0);
+    return o;
+}

@@ -1,0 +1,38 @@
+// SSAA, the seed's method: the scene was rendered at k× width and height; filter it down to the
+// output size. HDR colour is averaged with weights 1/(1+max(rgb)) (so one bright sample does not
+// dominate an edge) and un-weighted; depth / normal / material take the sample nearest the
+// output pixel's centre.
+#include "common/frame.hlsli"
+
+BIND(0) Texture2D<float4> hiColor;
+BIND(1) Texture2D<float> hiDepth;
+BIND(2) Texture2D<float2> hiNormal;
+BIND(3) Texture2D<float4> hiMaterial;
+BIND(4) RWTexture2D<float4> outColor;
+BIND(5) RWTexture2D<float4> outDepth;
+BIND(6) RWTexture2D<float4> outNormal;
+BIND(7) RWTexture2D<float4> outMaterial;
+
+struct Push { uint2 size; uint factor; };
+[[vk::push_constant]] ConstantBuffer<Push> pc;
+
+[numthreads(8, 8, 1)]
+void main(uint3 id : SV_DispatchThreadID) {
+    if (any(id.xy >= pc.size)) return;
+    int k = int(pc.factor);
+    int2 base = int2(id.xy) * k;
+    float3 sum = 0.0;
+    float wsum = 0.0;
+    for (int y = 0; y < k; ++y)
+        for (int x = 0; x < k; ++x) {
+            float3 c = hiColor.Load(int3(base + int2(x, y), 0)).rgb;
+            float w = 1.0 / (1.0 + max(c.r, max(c.g, c.b)));
+            sum += c * w;
+            wsum += w;
+        }
+    int2 centre = base + int2(k / 2, k / 2);
+    outColor[id.xy] = float4(sum / wsum, 1.0);
+    outDepth[id.xy] = float4(hiDepth.Load(int3(centre, 0)), 0, 0, 0);
+    outNormal[id.xy] = float4(hiNormal.Load(int3(centre, 0)), 0, 0);
+    outMaterial[id.xy] = hiMaterial.Load(int3(centre, 0));
+}

@@ -1,0 +1,23 @@
+#pragma once
+#include <string>
+#include <vector>
+
+#include "gpu/context.h"
+
+namespace afterglow {
+
+struct RenderOptions {
+    std::string scene;
+    std::string png, exr, timings, graphDot;
+    int width = 1280, height = 720;
+    int frames = 1;
+    bool printTimings = false;
+    std::vector<std::string> overrides;
+    gpu::ContextOptions gpu;
+    uint64_t maxGpuMemoryMiB = 0;
+};
+
+int runRender(const RenderOptions& o);
+int runDevices();
+
+}  // namespace afterglow

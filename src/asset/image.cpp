@@ -1,0 +1,155 @@
+#include "asset/image.h"
+
+#include <ImfArray.h>
+#include <ImfChannelList.h>
+#include <ImfFrameBuffer.h>
+#include <ImfHeader.h>
+#include <ImfIO.h>
+#include <ImfInputFile.h>
+#include <ImfOutputFile.h>
+#include <ImfRgbaFile.h>
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cstring>
+#include <sstream>
+
+#define STB_IMAGE_IMPLEMENTATION
+#define STBI_FAILURE_USERMSG
+#include <stb_image.h>
+#define STB_IMAGE_WRITE_IMPLEMENTATION
+#include <stb_image_write.h>
+
+#include "core/error.h"
+#include "core/file.h"
+
+namespace afterglow {
+
+namespace fs = std::filesystem;
+
+static void checkSize(int w, int h, const std::string& name) {
+    if (w <= 0 || h <= 0) throw Error(name, "image has no pixels");
+    if (w > kMaxImageSize || h > kMaxImageSize)
+        throw Error(name, fmt::format("image is {}x{}, larger than the limit of {}x{}", w, h, kMaxImageSize,
+                                      kMaxImageSize));
+}
+
+// OpenEXR reads through this stream so errors name our file and memory input works the same way.
+class MemoryIStream : public Imf::IStream {
+public:
+    MemoryIStream(std::span<const uint8_t> d, const std::string& name) : Imf::IStream(name.c_str()), d_(d) {}
+    bool isMemoryMapped() const override { return false; }
+    bool read(char c[], int n) override {
+        if (n < 0 || pos_ + uint64_t(n) > d_.size()) throw std::runtime_error("unexpected end of file");
+        std::memcpy(c, d_.data() + pos_, size_t(n));
+        pos_ += uint64_t(n);
+        return pos_ < d_.size();
+    }
+    uint64_t tellg() override { return pos_; }
+    void seekg(uint64_t p) override { pos_ = p; }
+
+private:
+    std::span<const uint8_t> d_;
+    uint64_t pos_ = 0;
+};
+
+static Image loadExr(std::span<const uint8_t> bytes, const std::string& name) {
+    try {
+        MemoryIStream stream(bytes, name);
+        Imf::RgbaInputFile file(stream);
+        Imath::Box2i dw = file.dataWindow();
+        int w = dw.max.x - dw.min.x + 1, h = dw.max.y - dw.min.y + 1;
+        checkSize(w, h, name);
+        Imf::Array2D<Imf::Rgba> px(h, w);
+        file.setFrameBuffer(&px[0][0] - dw.min.x - dw.min.y * w, 1, size_t(w));
+        file.readPixels(dw.min.y, dw.max.y);
+        Image img;
+        img.width = w;
+        img.height = h;
+        img.type = Image::Type::F32;
+        img.f32.resize(size_t(w) * h * 4);
+        for (int y = 0; y < h; ++y)
+            for (int x = 0; x < w; ++x) {
+                const Imf::Rgba& p = px[y][x];
+                float* o = &img.f32[(size_t(y) * w + x) * 4];
+                o[0] = p.r; o[1] = p.g; o[2] = p.b; o[3] = p.a;
+                for (int c = 0; c < 4; ++c) if (!std::isfinite(o[c])) o[c] = 0.0f;
+            }
+        return img;
+    } catch (const Error&) {
+        throw;
+    } catch (const std::exception& e) {
+        throw Error(name, fmt::format("cannot read EXR: {}", e.what()));
+    }
+}
+
+Image loadImageFromMemory(std::span<const uint8_t> bytes, const std::string& name) {
+    if (bytes.size() >= 4 && bytes[0] == 0x76 && bytes[1] == 0x2f && bytes[2] == 0x31 && bytes[3] == 0x01)
+        return loadExr(bytes, name);
+    if (bytes.empty()) throw Error(name, "image file is empty");
+    if (bytes.size() > size_t(INT32_MAX)) throw Error(name, "image file is too large");
+    int w = 0, h = 0, comp = 0;
+    auto* data = reinterpret_cast<const stbi_uc*>(bytes.data());
+    int len = int(bytes.size());
+    if (!stbi_info_from_memory(data, len, &w, &h, &comp))
+        throw Error(name, fmt::format("cannot decode image: {}", stbi_failure_reason()));
+    checkSize(w, h, name);
+    Image img;
+    if (stbi_is_hdr_from_memory(data, len)) {
+        float* f = stbi_loadf_from_memory(data, len, &w, &h, &comp, 4);
+        if (!f) throw Error(name, fmt::format("cannot decode image: {}", stbi_failure_reason()));
+        img.type = Image::Type::F32;
+        img.f32.assign(f, f + size_t(w) * h * 4);
+        stbi_image_free(f);
+    } else {
+        stbi_uc* p = stbi_load_from_memory(data, len, &w, &h, &comp, 4);
+        if (!p) throw Error(name, fmt::format("cannot decode image: {}", stbi_failure_reason()));
+        img.type = Image::Type::U8;
+        img.u8.assign(p, p + size_t(w) * h * 4);
+        stbi_image_free(p);
+    }
+    img.width = w;
+    img.height = h;
+    return img;
+}
+
+Image loadImage(const fs::path& path) {
+    std::vector<uint8_t> bytes = readBinaryFile(path);
+    return loadImageFromMemory(bytes, path.string());
+}
+
+void writePng(const fs::path& path, const Image& img) {
+    if (img.type != Image::Type::U8) throw Error(path.string(), "PNG output needs an 8-bit image");
+    int len = 0;
+    unsigned char* png = stbi_write_png_to_mem(img.u8.data(), img.width * 4, img.width, img.height, 4, &len);
+    if (!png) throw Error(path.string(), "PNG encoding failed");
+    std::vector<uint8_t> bytes(png, png + len);
+    STBIW_FREE(png);
+    writeFileAtomic(path, bytes);
+}
+
+void writeExr(const fs::path& path, const Image& img) {
+    if (img.type != Image::Type::F32) throw Error(path.string(), "EXR output needs a float image");
+    std::vector<Imf::Rgba> px(size_t(img.width) * img.height);
+    for (size_t i = 0; i < px.size(); ++i)
+        px[i] = Imf::Rgba(img.f32[i * 4], img.f32[i * 4 + 1], img.f32[i * 4 + 2], img.f32[i * 4 + 3]);
+    fs::path tmp = path;
+    tmp += ".tmp-exr";
+    std::error_code ec;
+    if (path.has_parent_path()) fs::create_directories(path.parent_path(), ec);
+    try {
+        Imf::RgbaOutputFile file(tmp.c_str(), img.width, img.height, Imf::WRITE_RGBA);
+        file.setFrameBuffer(px.data(), 1, size_t(img.width));
+        file.writePixels(img.height);
+    } catch (const std::exception& e) {
+        fs::remove(tmp, ec);
+        throw Error(path.string(), fmt::format("cannot write EXR: {}", e.what()));
+    }
+    fs::rename(tmp, path, ec);
+    if (ec) {
+        fs::remove(tmp, ec);
+        throw Error(path.string(), "cannot rename temporary file into place");
+    }
+}
+
+}  // namespace afterglow

@@ -1,0 +1,240 @@
+// Model import through assimp: OBJ/MTL, glTF 2.0 (.gltf/.glb), DAE, PLY and the rest assimp
+// reads. Meshes stay indexed; normals and tangents are generated when missing; node transforms
+// are honoured.
+#include <assimp/GltfMaterial.h>
+#include <assimp/postprocess.h>
+#include <assimp/scene.h>
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <assimp/DefaultLogger.hpp>
+#include <assimp/Importer.hpp>
+#include <cmath>
+
+#include "asset/scene.h"
+#include "core/error.h"
+#include "core/log.h"
+
+namespace afterglow {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+glm::mat4 toGlm(const aiMatrix4x4& m) {
+    // assimp is row-major, glm column-major
+    return glm::transpose(glm::mat4(m.a1, m.a2, m.a3, m.a4, m.b1, m.b2, m.b3, m.b4, m.c1, m.c2, m.c3, m.c4,
+                                    m.d1, m.d2, m.d3, m.d4));
+}
+
+// A bump map holds heights; a normal map holds mostly-blue vectors. OBJ exporters put either in
+// map_bump, so look at the pixels: heights become normals by central differences.
+bool looksLikeNormalMap(const Image& img) {
+    if (img.type != Image::Type::U8) return false;
+    double r = 0, g = 0, b = 0;
+    size_t n = size_t(img.width) * img.height;
+    for (size_t i = 0; i < n; ++i) { r += img.u8[i * 4]; g += img.u8[i * 4 + 1]; b += img.u8[i * 4 + 2]; }
+    r /= 255.0 * n; g /= 255.0 * n; b /= 255.0 * n;
+    return b > 0.7 && std::abs(r - 0.5) < 0.15 && std::abs(g - 0.5) < 0.15;
+}
+
+Image heightToNormal(const Image& h, float strength = 4.0f) {
+    Image n = h;
+    auto height = [&](int x, int y) {
+        x = (x + h.width) % h.width; y = (y + h.height) % h.height;
+        return h.u8[(size_t(y) * h.width + x) * 4] / 255.0f;
+    };
+    for (int y = 0; y < h.height; ++y)
+        for (int x = 0; x < h.width; ++x) {
+            float dx = (height(x + 1, y) - height(x - 1, y)) * strength;
+            float dy = (height(x, y + 1) - height(x, y - 1)) * strength;
+            glm::vec3 v = glm::normalize(glm::vec3(-dx, -dy, 1.0f)) * 0.5f + 0.5f;
+            uint8_t* o = &n.u8[(size_t(y) * h.width + x) * 4];
+            o[0] = uint8_t(v.x * 255 + 0.5f); o[1] = uint8_t(v.y * 255 + 0.5f); o[2] = uint8_t(v.z * 255 + 0.5f); o[3] = 255;
+        }
+    return n;
+}
+
+struct Importer {
+    Scene& scene;
+    fs::path path;
+    std::string nodeName;
+    bool nodeFound = false;
+    const aiScene* ai = nullptr;
+    std::vector<int> meshIndex;  // assimp mesh → scene mesh (-1 if skipped)
+
+    int texture(const aiMaterial* m, aiTextureType type, bool srgb, bool asNormal = false) {
+        aiString p;
+        if (m->GetTexture(type, 0, &p) != AI_SUCCESS) return -1;
+        std::string s = p.C_Str();
+        Texture t;
+        t.srgb = srgb;
+        if (const aiTexture* emb = ai->GetEmbeddedTexture(s.c_str())) {
+            t.key = fmt::format("{}#{}", path.string(), s);
+            for (size_t i = 0; i < scene.textures.size(); ++i)
+                if (scene.textures[i].key == t.key && scene.textures[i].srgb == srgb) return int(i);
+            if (emb->mHeight == 0) {
+                t.image = loadImageFromMemory({reinterpret_cast<const uint8_t*>(emb->pcData), emb->mWidth}, t.key);
+            } else {
+                t.image.width = int(emb->mWidth); t.image.height = int(emb->mHeight);
+                t.image.u8.resize(size_t(emb->mWidth) * emb->mHeight * 4);
+                for (size_t i = 0; i < size_t(emb->mWidth) * emb->mHeight; ++i) {
+                    const aiTexel& x = emb->pcData[i];
+                    t.image.u8[i * 4] = x.r; t.image.u8[i * 4 + 1] = x.g; t.image.u8[i * 4 + 2] = x.b; t.image.u8[i * 4 + 3] = x.a;
+                }
+            }
+        } else {
+            for (char& c : s) if (c == '\\') c = '/';  // OBJ files from Windows
+            fs::path file = path.parent_path() / s;
+            t.key = file.lexically_normal().string();
+            for (size_t i = 0; i < scene.textures.size(); ++i)
+                if (scene.textures[i].key == t.key && scene.textures[i].srgb == srgb) return int(i);
+            t.image = loadImage(file);
+        }
+        if (t.image.type != Image::Type::U8) throw Error(t.key, "HDR images are not supported as material textures");
+        if (asNormal && !looksLikeNormalMap(t.image)) t.image = heightToNormal(t.image);
+        return scene.addTexture(std::move(t));
+    }
+
+    Material material(const aiMaterial* m, bool gltf) {
+        Material out;
+        aiString name;
+        if (m->Get(AI_MATKEY_NAME, name) == AI_SUCCESS) out.name = name.C_Str();
+        aiColor4D c;
+        float f;
+        if (gltf) {
+            out.model = ShadingModel::MetallicRoughness;
+            if (m->Get(AI_MATKEY_BASE_COLOR, c) == AI_SUCCESS) out.baseColor = {c.r, c.g, c.b, c.a};
+            else if (m->Get(AI_MATKEY_COLOR_DIFFUSE, c) == AI_SUCCESS) out.baseColor = {c.r, c.g, c.b, c.a};
+            if (m->Get(AI_MATKEY_METALLIC_FACTOR, f) == AI_SUCCESS) out.metallic = f;
+            if (m->Get(AI_MATKEY_ROUGHNESS_FACTOR, f) == AI_SUCCESS) out.roughness = f;
+            out.baseColorTex = texture(m, aiTextureType_BASE_COLOR, true);
+            if (out.baseColorTex < 0) out.baseColorTex = texture(m, aiTextureType_DIFFUSE, true);
+            out.metalRoughTex = texture(m, aiTextureType_UNKNOWN, false);  // glTF metallicRoughness
+            out.occlusionTex = texture(m, aiTextureType_LIGHTMAP, false);
+            aiString mode;
+            if (m->Get(AI_MATKEY_GLTF_ALPHAMODE, mode) == AI_SUCCESS && std::string(mode.C_Str()) == "MASK") {
+                out.alphaMask = true;
+                m->Get(AI_MATKEY_GLTF_ALPHACUTOFF, out.alphaCutoff);
+            }
+        } else {
+            out.model = ShadingModel::BlinnPhong;
+            if (m->Get(AI_MATKEY_COLOR_DIFFUSE, c) == AI_SUCCESS) out.baseColor = {c.r, c.g, c.b, 1.0f};
+            if (m->Get(AI_MATKEY_OPACITY, f) == AI_SUCCESS) out.baseColor.a = f;
+            if (m->Get(AI_MATKEY_COLOR_SPECULAR, c) == AI_SUCCESS)
+                out.specular = 0.2126f * c.r + 0.7152f * c.g + 0.0722f * c.b;
+            if (m->Get(AI_MATKEY_SHININESS, f) == AI_SUCCESS && f >= 1.0f) out.shininess = f;
+            out.baseColorTex = texture(m, aiTextureType_DIFFUSE, true);
+            out.specularTex = texture(m, aiTextureType_SPECULAR, false);
+        }
+        out.normalTex = texture(m, aiTextureType_NORMALS, false, false);
+        if (out.normalTex < 0) out.normalTex = texture(m, aiTextureType_HEIGHT, false, true);
+        if (m->Get(AI_MATKEY_COLOR_EMISSIVE, c) == AI_SUCCESS) out.emissive = {c.r, c.g, c.b};
+        if (m->Get(AI_MATKEY_EMISSIVE_INTENSITY, f) == AI_SUCCESS) out.emissive *= f;
+        out.emissiveTex = texture(m, aiTextureType_EMISSIVE, true);
+        if (out.emissiveTex >= 0 && out.emissive == glm::vec3(0)) out.emissive = glm::vec3(1);
+        int twoSided = 0;
+        if (m->Get(AI_MATKEY_TWOSIDED, twoSided) == AI_SUCCESS) out.doubleSided = twoSided != 0;
+        return out;
+    }
+
+    void nodes(const aiNode* n, const glm::mat4& parent, ImportedModel& out, int depth, bool selected) {
+        if (depth > 256) throw Error(path.string(), "node hierarchy deeper than 256 levels");
+        glm::mat4 m = parent * toGlm(n->mTransformation);
+        if (!selected && !nodeFound && nodeName == n->mName.C_Str()) selected = nodeFound = true;  // first match only
+        if (selected)
+          for (unsigned i = 0; i < n->mNumMeshes; ++i)
+            if (n->mMeshes[i] < meshIndex.size() && meshIndex[n->mMeshes[i]] >= 0)
+                out.parts.push_back({meshIndex[n->mMeshes[i]], m});
+        for (unsigned i = 0; i < n->mNumChildren; ++i) nodes(n->mChildren[i], m, out, depth + 1, selected);
+    }
+
+    ImportedModel run() {
+        std::error_code ec;
+        if (!fs::exists(path, ec)) throw Error(path.string(), "file not found");
+        Assimp::Importer imp;
+        // Lines and points are dropped; what remains is triangulated.
+        imp.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
+        unsigned flags = aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_GenSmoothNormals |
+                         aiProcess_CalcTangentSpace | aiProcess_SortByPType | aiProcess_ValidateDataStructure |
+                         aiProcess_FlipUVs | aiProcess_FindInvalidData;
+        ai = imp.ReadFile(path.string(), flags);
+        if (!ai) {
+            std::string err = imp.GetErrorString();
+            std::replace(err.begin(), err.end(), '\n', ' ');
+            throw Error(path.string(), fmt::format("cannot import model: {}", err));
+        }
+        if (ai->mFlags & AI_SCENE_FLAGS_INCOMPLETE) throw Error(path.string(), "model file is incomplete");
+        std::string ext = path.extension().string();
+        std::transform(ext.begin(), ext.end(), ext.begin(), ::tolower);
+        bool gltf = ext == ".gltf" || ext == ".glb";
+
+        int materialBase = int(scene.materials.size());
+        for (unsigned i = 0; i < ai->mNumMaterials; ++i) scene.materials.push_back(material(ai->mMaterials[i], gltf));
+        if (ai->mNumMaterials == 0) scene.materials.push_back(Material{});
+
+        size_t total = 0;
+        for (unsigned i = 0; i < ai->mNumMeshes; ++i) {
+            const aiMesh* am = ai->mMeshes[i];
+            if (!(am->mPrimitiveTypes & aiPrimitiveType_TRIANGLE) || am->mNumFaces == 0) {
+                meshIndex.push_back(-1);
+                continue;
+            }
+            total += am->mNumVertices;
+            if (total > kMaxVerticesPerScene)
+                throw Error(path.string(), fmt::format("more than {} vertices", kMaxVerticesPerScene));
+            Mesh mesh;
+            mesh.name = am->mName.C_Str();
+            mesh.material = materialBase + int(std::min(am->mMaterialIndex, ai->mNumMaterials ? ai->mNumMaterials - 1 : 0));
+            mesh.vertices.resize(am->mNumVertices);
+            for (unsigned v = 0; v < am->mNumVertices; ++v) {
+                Vertex& o = mesh.vertices[v];
+                o.position = {am->mVertices[v].x, am->mVertices[v].y, am->mVertices[v].z};
+                o.normal = am->mNormals ? glm::vec3(am->mNormals[v].x, am->mNormals[v].y, am->mNormals[v].z) : glm::vec3(0, 1, 0);
+                if (!std::isfinite(o.normal.x + o.normal.y + o.normal.z) || glm::length(o.normal) < 1e-6f) o.normal = {0, 1, 0};
+                o.normal = glm::normalize(o.normal);
+                o.uv = am->mTextureCoords[0] ? glm::vec2(am->mTextureCoords[0][v].x, am->mTextureCoords[0][v].y) : glm::vec2(0);
+                if (!std::isfinite(o.position.x + o.position.y + o.position.z))
+                    throw Error(path.string(), fmt::format("mesh '{}' has a non-finite vertex position", mesh.name));
+            }
+            for (unsigned f = 0; f < am->mNumFaces; ++f) {
+                const aiFace& face = am->mFaces[f];
+                if (face.mNumIndices != 3) continue;
+                for (int k = 0; k < 3; ++k) {
+                    if (face.mIndices[k] >= am->mNumVertices) throw Error(path.string(), "index out of range");
+                    mesh.indices.push_back(face.mIndices[k]);
+                }
+            }
+            // Tangents from UVs, ours rather than assimp's so handedness is always set.
+            computeTangents(mesh);
+            scene.meshes.push_back(std::move(mesh));
+            meshIndex.push_back(int(scene.meshes.size() - 1));
+        }
+        ImportedModel out;
+        nodes(ai->mRootNode, glm::mat4(1.0f), out, 0, nodeName.empty());
+        if (out.parts.empty())
+            throw Error(path.string(), nodeName.empty() ? "model has no triangle meshes"
+                                                        : fmt::format("no node named '{}' with triangle meshes", nodeName));
+        glm::vec3 lo(1e30f), hi(-1e30f);
+        for (auto& [mi, m] : out.parts)
+            for (const Vertex& v : scene.meshes[size_t(mi)].vertices) {
+                glm::vec3 p = glm::vec3(m * glm::vec4(v.position, 1.0f));
+                lo = glm::min(lo, p);
+                hi = glm::max(hi, p);
+            }
+        out.boundsMin = lo;
+        out.boundsMax = hi;
+        log::debug("{}: {} meshes, {} instances, bounds ({:.3g}, {:.3g}, {:.3g}) .. ({:.3g}, {:.3g}, {:.3g})", path.string(),
+                  meshIndex.size(), out.parts.size(), lo.x, lo.y, lo.z, hi.x, hi.y, hi.z);
+        return out;
+    }
+};
+
+}  // namespace
+
+ImportedModel importModel(Scene& scene, const fs::path& path, const std::string& node) {
+    Importer imp{scene, path, node, false, nullptr, {}};
+    return imp.run();
+}
+
+}  // namespace afterglow

@@ -1,0 +1,162 @@
+#pragma once
+// The scene as the renderer consumes it: triangle meshes, materials, textures, instances,
+// lights, environment, camera and the settings of the frame. Loaded from a scene file
+// (docs/scene-format.md) or built in (`demo`).
+#include <filesystem>
+#include <glm/glm.hpp>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "asset/image.h"
+#include "core/settings.h"
+
+namespace afterglow {
+
+struct Vertex {
+    glm::vec3 position;
+    glm::vec3 normal;
+    glm::vec4 tangent;  // xyz tangent, w = handedness of the bitangent
+    glm::vec2 uv;
+};
+
+struct Mesh {
+    std::vector<Vertex> vertices;
+    std::vector<uint32_t> indices;  // triangles; every vertex stored once
+    int material = 0;
+    std::string name;
+};
+
+// A texture and the colour space its role implies (base colour and emissive are sRGB, data maps
+// such as normals or roughness are linear).
+struct Texture {
+    std::string key;  // file path or "<model>#embedded:N", used to share textures
+    Image image;
+    bool srgb = true;
+};
+
+enum class ShadingModel { BlinnPhong = 0, MetallicRoughness = 1 };
+
+struct Material {
+    ShadingModel model = ShadingModel::MetallicRoughness;
+    glm::vec4 baseColor{1.0f};
+    glm::vec3 emissive{0.0f};   // linear HDR radiance added on top of lighting
+    float roughness = 0.5f;     // GGX perceptual roughness
+    float metallic = 0.0f;
+    float specular = 1.0f;      // Blinn-Phong: strength of the specular term (Ks)
+    float shininess = 32.0f;    // Blinn-Phong exponent (Ns); the seed's 32
+    float reflectivity = 0.0f;  // how much screen-space reflection applies (0..1)
+    bool alphaMask = false;
+    float alphaCutoff = 0.5f;
+    bool doubleSided = false;
+    int baseColorTex = -1, normalTex = -1, metalRoughTex = -1, occlusionTex = -1, emissiveTex = -1,
+        specularTex = -1;
+    std::string name;
+};
+
+struct Instance {
+    int mesh = 0;
+    glm::mat4 transform{1.0f};
+};
+
+struct Light {
+    enum class Type { Directional, Point, Spot };
+    Type type = Type::Point;
+    glm::vec3 position{0.0f};
+    glm::vec3 direction{0.0f, -1.0f, 0.0f};  // where the light shines (directional, spot)
+    glm::vec3 color{1.0f};
+    float intensity = 1.0f;
+    float range = 0.0f;          // 0 = no cut-off; else a smooth window to zero at this distance
+    bool inverseSquare = true;   // physically based falloff; false = the seed's "no attenuation"
+    float innerAngle = 20.0f, outerAngle = 30.0f;  // spot cone half-angles, degrees
+    bool shadow = false;         // directional lights only: a shadow map
+};
+
+struct Environment {
+    std::string path;            // equirect HDR (EXR/HDR); empty = uniform colour
+    glm::vec3 color{0.0f};       // uniform sky radiance when no map
+    float intensity = 1.0f;
+    float rotation = 0.0f;       // degrees about +Y
+    bool background = true;      // draw the sky behind geometry
+    bool ibl = true;             // image-based ambient (irradiance + prefiltered specular)
+    Image image;                 // loaded map
+};
+
+struct Camera {
+    glm::vec3 position{0.0f, 0.0f, -10.0f};  // the seed's camera
+    glm::vec3 target{0.0f};
+    float fov = 45.0f;  // vertical, degrees
+    float zNear = 0.1f, zFar = 1000.0f;
+};
+
+// Settings of the scene passes (G-buffer, lighting, geometry anti-aliasing).
+struct RenderSettings {
+    std::string aa = "none";  // none | ssaa | msaa
+    int msaaSamples = 4;      // 2, 4, 8
+    int ssaaFactor = 2;       // render at k× width and height, filter down
+    float ambient = 0.2f;     // the seed's constant ambient (Blinn-Phong, and when IBL is off)
+    int shadowMapSize = 2048;
+    float shadowBias = 0.002f;
+    int shadowPcf = 2;        // PCF kernel radius in texels: (2r+1)² taps
+    float exposure = 0.0f;    // EV offset applied before output until tone mapping takes over
+
+    template <class V>
+    void visit(V& v) {
+        v.choice("aa", aa, {"none", "ssaa", "msaa"});
+        v.field("msaa_samples", msaaSamples, 1, 8);
+        v.field("ssaa_factor", ssaaFactor, 1, 4);
+        v.field("ambient", ambient, 0.0f, 10.0f);
+        v.field("shadow_map_size", shadowMapSize, 64, 8192);
+        v.field("shadow_bias", shadowBias, 0.0f, 1.0f);
+        v.field("shadow_pcf", shadowPcf, 0, 4);
+        v.field("exposure", exposure, -20.0f, 20.0f);
+    }
+};
+
+struct Scene {
+    std::string name;
+    std::filesystem::path file;  // empty for built-in scenes
+    std::vector<Mesh> meshes;
+    std::vector<Material> materials;
+    std::vector<Texture> textures;
+    std::vector<Instance> instances;
+    std::vector<Light> lights;
+    Environment environment;
+    Camera camera;
+    RenderSettings render;
+    Json post = Json::object();  // the post chain's settings, read by post/
+
+    int addTexture(Texture t);  // returns the index of an existing texture with the same key
+    glm::vec3 boundsMin() const, boundsMax() const;
+};
+
+// Limits that keep a hostile file from exhausting memory.
+constexpr size_t kMaxVerticesPerScene = 50'000'000;
+constexpr size_t kMaxInstances = 100'000;
+constexpr size_t kMaxLights = 256;
+
+// Scene file (JSON) or built-in name. Overrides are "--set path=value" strings.
+Scene loadScene(const std::string& fileOrBuiltin, const std::vector<std::string>& overrides = {});
+Scene parseScene(const Json& doc, const std::filesystem::path& file);
+// The JSON document of a scene file or built-in scene, before parsing.
+Json sceneDocument(const std::string& fileOrBuiltin);
+Json demoSceneDocument();
+
+// Models: appends meshes, materials and textures to `scene`, returns the mesh indices, with
+// the node transforms of the file applied through the returned local transforms.
+struct ImportedModel {
+    std::vector<std::pair<int, glm::mat4>> parts;  // mesh index, transform within the model
+    glm::vec3 boundsMin{0}, boundsMax{0};          // of the parts, in model space
+};
+// `node`: import only the node of that name and its children (empty = the whole file).
+ImportedModel importModel(Scene& scene, const std::filesystem::path& path, const std::string& node = {});
+
+// Procedural shapes (unit size, centred at the origin), with normals, tangents and UVs.
+Mesh makeSphere(int segments, int rings);
+Mesh makeBox();
+Mesh makePlane();  // 1×1 in XZ, facing +Y
+
+// Fills in tangents from positions, normals and UVs (per-triangle, averaged per vertex).
+void computeTangents(Mesh& mesh);
+
+}  // namespace afterglow

@@ -1,0 +1,286 @@
+// Scene files: JSON, strict (unknown fields and wrong types are errors naming the JSON path).
+// Every field is documented in docs/scene-format.md.
+#include <fmt/format.h>
+
+#include <cmath>
+
+#include "asset/scene.h"
+#include "core/file.h"
+#include "core/log.h"
+#include "core/math.h"
+
+namespace afterglow {
+
+namespace fs = std::filesystem;
+
+int Scene::addTexture(Texture t) {
+    for (size_t i = 0; i < textures.size(); ++i)
+        if (textures[i].key == t.key && textures[i].srgb == t.srgb) return int(i);
+    textures.push_back(std::move(t));
+    return int(textures.size() - 1);
+}
+
+glm::vec3 Scene::boundsMin() const {
+    glm::vec3 lo(1e30f);
+    for (const Instance& inst : instances)
+        for (const Vertex& v : meshes[inst.mesh].vertices) lo = glm::min(lo, glm::vec3(inst.transform * glm::vec4(v.position, 1)));
+    return instances.empty() ? glm::vec3(0) : lo;
+}
+
+glm::vec3 Scene::boundsMax() const {
+    glm::vec3 hi(-1e30f);
+    for (const Instance& inst : instances)
+        for (const Vertex& v : meshes[inst.mesh].vertices) hi = glm::max(hi, glm::vec3(inst.transform * glm::vec4(v.position, 1)));
+    return instances.empty() ? glm::vec3(0) : hi;
+}
+
+namespace {
+
+const std::vector<std::string> kTopLevel = {"name", "models", "lights", "environment", "camera", "render", "post"};
+
+fs::path resolvePath(const fs::path& base, const std::string& p) {
+    std::string s = p;
+    for (char& c : s) if (c == '\\') c = '/';
+    fs::path path(s);
+    return path.is_absolute() || base.empty() ? path : base / path;
+}
+
+struct Parser {
+    Scene& scene;
+    fs::path file;
+    fs::path dir;
+    std::string fname() const { return file.empty() ? std::string("(built-in scene)") : file.string(); }
+
+    int loadTexture(JsonObject& o, const char* key, bool srgb) {
+        std::string p;
+        if (!o.read(key, p)) return -1;
+        fs::path path = resolvePath(dir, p);
+        Texture t;
+        t.key = path.string();
+        t.srgb = srgb;
+        for (size_t i = 0; i < scene.textures.size(); ++i)
+            if (scene.textures[i].key == t.key && scene.textures[i].srgb == srgb) return int(i);
+        t.image = loadImage(path);
+        return scene.addTexture(std::move(t));
+    }
+
+    // Reads material fields into `m`; only the fields present change.
+    void readMaterial(JsonObject& o, Material& m) {
+        std::string model;
+        if (o.readChoice("model", model, {"blinn_phong", "metallic_roughness"}))
+            m.model = model == "blinn_phong" ? ShadingModel::BlinnPhong : ShadingModel::MetallicRoughness;
+        glm::vec3 c;
+        if (o.read("base_color", c)) m.baseColor = glm::vec4(c, m.baseColor.a);
+        float alpha;
+        if (o.read("alpha", alpha, 0.0f, 1.0f)) m.baseColor.a = alpha;
+        o.read("emissive", m.emissive);
+        for (int i = 0; i < 3; ++i) if (m.emissive[i] < 0) o.fail("emissive", "must not be negative");
+        float strength = 1.0f;
+        if (o.read("emissive_strength", strength, 0.0f, 1e6f)) m.emissive *= strength;
+        o.read("roughness", m.roughness, 0.0f, 1.0f);
+        o.read("metallic", m.metallic, 0.0f, 1.0f);
+        o.read("specular", m.specular, 0.0f, 10.0f);
+        o.read("shininess", m.shininess, 1.0f, 10000.0f);
+        o.read("reflectivity", m.reflectivity, 0.0f, 1.0f);
+        o.read("alpha_mask", m.alphaMask);
+        o.read("alpha_cutoff", m.alphaCutoff, 0.0f, 1.0f);
+        o.read("double_sided", m.doubleSided);
+        int t;
+        if ((t = loadTexture(o, "base_color_texture", true)) >= 0) m.baseColorTex = t;
+        if ((t = loadTexture(o, "normal_texture", false)) >= 0) m.normalTex = t;
+        if ((t = loadTexture(o, "metallic_roughness_texture", false)) >= 0) m.metalRoughTex = t;
+        if ((t = loadTexture(o, "occlusion_texture", false)) >= 0) m.occlusionTex = t;
+        if ((t = loadTexture(o, "emissive_texture", true)) >= 0) m.emissiveTex = t;
+        if ((t = loadTexture(o, "specular_texture", false)) >= 0) m.specularTex = t;
+    }
+
+    void readModel(const Json& j, const std::string& path) {
+        JsonObject o(j, path, fname());
+        std::string modelPath, shape;
+        bool hasPath = o.read("path", modelPath);
+        bool hasShape = o.readChoice("shape", shape, {"sphere", "box", "plane"});
+        if (hasPath == hasShape) o.fail("path", "a model needs exactly one of \"path\" or \"shape\"");
+        glm::vec3 pos(0), rot(0), scale(1);
+        o.read("position", pos);
+        o.read("rotation", rot);
+        if (const Json* s = o.find("scale")) {
+            if (s->is_number()) scale = glm::vec3(s->get<float>());
+            else o.read("scale", scale);
+            if (scale.x == 0 || scale.y == 0 || scale.z == 0 || !std::isfinite(scale.x * scale.y * scale.z))
+                o.fail("scale", "must be finite and non-zero");
+        }
+        int segments = 64;
+        o.read("segments", segments, 3, 1024);
+        glm::mat4 world = modelMatrix(pos, rot, scale);
+        const Json* mat = o.find("material");
+        if (hasShape) {
+            Mesh mesh = shape == "sphere" ? makeSphere(segments, segments / 2) : shape == "box" ? makeBox() : makePlane();
+            Material m;
+            if (mat) {
+                JsonObject mo(*mat, o.pathOf("material"), fname());
+                readMaterial(mo, m);
+                mo.finish();
+            }
+            m.name = fmt::format("{}#{}", path, shape);
+            scene.materials.push_back(m);
+            mesh.material = int(scene.materials.size() - 1);
+            mesh.name = shape;
+            scene.meshes.push_back(std::move(mesh));
+            scene.instances.push_back({int(scene.meshes.size() - 1), world});
+        } else {
+            size_t firstMaterial = scene.materials.size();
+            std::string node, origin = "file";
+            o.read("node", node);
+            o.readChoice("origin", origin, {"file", "bottom_center"});
+            ImportedModel im = importModel(scene, resolvePath(dir, modelPath), node);
+            if (origin == "bottom_center") {
+                // Move the model so the centre of its bounds' bottom face sits at its position.
+                glm::vec3 c = (im.boundsMin + im.boundsMax) * 0.5f;
+                world = world * glm::translate(glm::mat4(1.0f), -glm::vec3(c.x, im.boundsMin.y, c.z));
+            }
+            if (mat) {
+                for (size_t i = firstMaterial; i < scene.materials.size(); ++i) {
+                    JsonObject mo(*mat, o.pathOf("material"), fname());
+                    readMaterial(mo, scene.materials[i]);
+                    mo.finish();
+                }
+            }
+            for (auto& [mesh, local] : im.parts) scene.instances.push_back({mesh, world * local});
+        }
+        o.finish();
+    }
+
+    void readLight(const Json& j, const std::string& path) {
+        JsonObject o(j, path, fname());
+        Light l;
+        std::string type = "point";
+        o.readChoice("type", type, {"directional", "point", "spot"});
+        l.type = type == "directional" ? Light::Type::Directional : type == "spot" ? Light::Type::Spot : Light::Type::Point;
+        o.read("position", l.position);
+        if (o.read("direction", l.direction)) {
+            if (glm::length(l.direction) < 1e-6f) o.fail("direction", "must not be zero");
+            l.direction = glm::normalize(l.direction);
+        }
+        o.read("color", l.color);
+        o.read("intensity", l.intensity, 0.0f, 1e9f);
+        o.read("range", l.range, 0.0f, 1e9f);
+        std::string falloff = "inverse_square";
+        o.readChoice("falloff", falloff, {"inverse_square", "none"});
+        l.inverseSquare = falloff == "inverse_square";
+        o.read("inner_angle", l.innerAngle, 0.0f, 90.0f);
+        o.read("outer_angle", l.outerAngle, 0.0f, 90.0f);
+        if (l.outerAngle < l.innerAngle) o.fail("outer_angle", "must not be smaller than inner_angle");
+        o.read("shadow", l.shadow);
+        if (l.shadow && l.type != Light::Type::Directional) o.fail("shadow", "shadow maps are supported for directional lights only");
+        o.finish();
+        scene.lights.push_back(l);
+    }
+
+    void readEnvironment(const Json& j) {
+        JsonObject o(j, "environment", fname());
+        Environment& e = scene.environment;
+        std::string p;
+        if (o.read("path", p)) e.path = resolvePath(dir, p).string();
+        o.read("color", e.color);
+        o.read("intensity", e.intensity, 0.0f, 1e6f);
+        o.read("rotation", e.rotation, -360.0f, 360.0f);
+        o.read("background", e.background);
+        o.read("ibl", e.ibl);
+        o.finish();
+        if (!e.path.empty()) {
+            e.image = loadImage(e.path);
+            if (e.image.type != Image::Type::F32) {
+                // An 8-bit sky is sRGB-encoded: decode to linear floats.
+                Image f;
+                f.width = e.image.width; f.height = e.image.height; f.type = Image::Type::F32;
+                f.f32.resize(e.image.u8.size());
+                for (size_t i = 0; i < f.f32.size(); ++i) {
+                    float c = e.image.u8[i] / 255.0f;
+                    f.f32[i] = (i % 4 == 3) ? c : (c <= 0.04045f ? c / 12.92f : std::pow((c + 0.055f) / 1.055f, 2.4f));
+                }
+                e.image = std::move(f);
+            }
+        }
+    }
+
+    void readCamera(const Json& j) {
+        JsonObject o(j, "camera", fname());
+        Camera& c = scene.camera;
+        o.read("position", c.position);
+        bool hasTarget = o.read("target", c.target);
+        float yaw = 0, pitch = 0;
+        bool hasYaw = o.read("yaw", yaw, -3600.0f, 3600.0f);
+        bool hasPitch = o.read("pitch", pitch, -89.0f, 89.0f);
+        if (hasTarget && (hasYaw || hasPitch)) o.fail("target", "give either target or yaw/pitch, not both");
+        if (hasYaw || hasPitch) c.target = c.position + directionFromYawPitch(yaw, pitch);
+        o.read("fov", c.fov, 1.0f, 179.0f);
+        o.read("near", c.zNear, 1e-5f, 1e6f);
+        o.read("far", c.zFar, 1e-4f, 1e9f);
+        if (c.zFar <= c.zNear) o.fail("far", "must be greater than near");
+        if (glm::length(c.target - c.position) < 1e-6f) o.fail("target", "must differ from position");
+        o.finish();
+    }
+
+    void parse(const Json& doc) {
+        JsonObject root(doc, "", fname());
+        root.read("name", scene.name);
+        if (const Json* models = root.find("models")) {
+            if (!models->is_array()) root.fail("models", "expected an array");
+            for (size_t i = 0; i < models->size(); ++i) readModel((*models)[i], fmt::format("models[{}]", i));
+        }
+        if (const Json* lights = root.find("lights")) {
+            if (!lights->is_array()) root.fail("lights", "expected an array");
+            if (lights->size() > kMaxLights) root.fail("lights", fmt::format("more than {} lights", kMaxLights));
+            for (size_t i = 0; i < lights->size(); ++i) readLight((*lights)[i], fmt::format("lights[{}]", i));
+        }
+        if (const Json* env = root.find("environment")) readEnvironment(*env);
+        if (const Json* cam = root.find("camera")) readCamera(*cam);
+        if (const Json* r = root.find("render")) readSettings(*r, "render", fname(), scene.render);
+        if (const Json* p = root.find("post")) {
+            if (!p->is_object()) root.fail("post", "expected an object");
+            scene.post = *p;  // validated by the post chain, which owns those settings
+        }
+        root.finish();
+        size_t vertices = 0;
+        for (const Mesh& m : scene.meshes) vertices += m.vertices.size();
+        if (vertices > kMaxVerticesPerScene) throw Error(fname(), fmt::format("scene has {} vertices, more than the limit of {}", vertices, kMaxVerticesPerScene));
+        if (scene.instances.size() > kMaxInstances) throw Error(fname(), fmt::format("scene has more than {} model instances", kMaxInstances));
+        if (scene.materials.empty()) scene.materials.push_back(Material{});
+    }
+};
+
+}  // namespace
+
+Scene parseScene(const Json& doc, const fs::path& file) {
+    Scene scene;
+    scene.file = file;
+    Parser p{scene, file, file.empty() ? fs::path() : file.parent_path()};
+    p.parse(doc);
+    if (scene.name.empty()) scene.name = file.empty() ? "scene" : file.stem().string();
+    return scene;
+}
+
+Json sceneDocument(const std::string& fileOrBuiltin) {
+    if (fileOrBuiltin == "demo") return demoSceneDocument();
+    std::string text = readTextFile(fileOrBuiltin);
+    Json doc = Json::parse(text, nullptr, false);
+    if (doc.is_discarded()) {
+        // Re-parse with exceptions for the position of the first error.
+        try { Json unused = Json::parse(text); (void)unused; } catch (const Json::parse_error& e) {
+            throw Error(fileOrBuiltin, fmt::format("malformed JSON at byte {}", e.byte));
+        }
+        throw Error(fileOrBuiltin, "malformed JSON");
+    }
+    return doc;
+}
+
+Scene loadScene(const std::string& fileOrBuiltin, const std::vector<std::string>& overrides) {
+    Json doc = sceneDocument(fileOrBuiltin);
+    for (const std::string& o : overrides) applyOverride(doc, o, "post", kTopLevel);
+    bool builtin = fileOrBuiltin == "demo";
+    Scene s = parseScene(doc, builtin ? fs::path() : fs::path(fileOrBuiltin));
+    if (builtin) s.name = fileOrBuiltin;
+    return s;
+}
+
+}  // namespace afterglow

@@ -1,0 +1,21 @@
+#pragma once
+#include <cstdint>
+#include <filesystem>
+#include <span>
+#include <string>
+#include <vector>
+
+namespace afterglow {
+
+std::string readTextFile(const std::filesystem::path& path);
+std::vector<uint8_t> readBinaryFile(const std::filesystem::path& path);
+
+// Writes to a temporary name beside `path` and renames it into place when complete, so a failed
+// run never leaves a half-written output.
+void writeFileAtomic(const std::filesystem::path& path, std::span<const uint8_t> bytes);
+void writeFileAtomic(const std::filesystem::path& path, const std::string& text);
+
+// 64-bit FNV-1a: cache keys, not security.
+uint64_t hash64(std::string_view data, uint64_t seed = 0xcbf29ce484222325ull);
+
+}  // namespace afterglow

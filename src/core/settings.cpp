@@ -1,0 +1,141 @@
+#include "core/settings.h"
+
+#include <algorithm>
+#include <cmath>
+#include <fmt/format.h>
+
+namespace afterglow {
+
+JsonObject::JsonObject(const Json& j, std::string path, std::string file)
+    : j_(j), path_(std::move(path)), file_(std::move(file)) {
+    if (!j_.is_object()) throw Error(file_, fmt::format("{}: expected an object", path_.empty() ? "(root)" : path_));
+}
+
+std::string JsonObject::pathOf(const std::string& key) const {
+    return path_.empty() ? key : path_ + "." + key;
+}
+
+const Json* JsonObject::find(const std::string& key) {
+    used_.push_back(key);
+    auto it = j_.find(key);
+    return it == j_.end() ? nullptr : &*it;
+}
+
+void JsonObject::fail(const std::string& key, const std::string& what) const {
+    throw Error(file_, fmt::format("{}: {}", pathOf(key), what));
+}
+
+void JsonObject::finish() const {
+    for (auto it = j_.begin(); it != j_.end(); ++it)
+        if (std::find(used_.begin(), used_.end(), it.key()) == used_.end())
+            fail(it.key(), "unknown field");
+}
+
+bool JsonObject::read(const std::string& key, float& out, float lo, float hi) {
+    const Json* v = find(key);
+    if (!v) return false;
+    if (!v->is_number()) fail(key, "expected a number");
+    double d = v->get<double>();
+    if (!std::isfinite(d) || d < lo || d > hi) fail(key, fmt::format("{} is out of range [{}, {}]", d, lo, hi));
+    out = float(d);
+    return true;
+}
+
+bool JsonObject::read(const std::string& key, int& out, int lo, int hi) {
+    const Json* v = find(key);
+    if (!v) return false;
+    if (!v->is_number_integer()) fail(key, "expected an integer");
+    int64_t d = v->get<int64_t>();
+    if (d < lo || d > hi) fail(key, fmt::format("{} is out of range [{}, {}]", d, lo, hi));
+    out = int(d);
+    return true;
+}
+
+bool JsonObject::read(const std::string& key, bool& out) {
+    const Json* v = find(key);
+    if (!v) return false;
+    if (!v->is_boolean()) fail(key, "expected true or false");
+    out = v->get<bool>();
+    return true;
+}
+
+bool JsonObject::read(const std::string& key, std::string& out) {
+    const Json* v = find(key);
+    if (!v) return false;
+    if (!v->is_string()) fail(key, "expected a string");
+    out = v->get<std::string>();
+    return true;
+}
+
+bool JsonObject::read(const std::string& key, glm::vec3& out) {
+    const Json* v = find(key);
+    if (!v) return false;
+    if (!v->is_array() || v->size() != 3) fail(key, "expected an array of 3 numbers");
+    for (int i = 0; i < 3; ++i) {
+        if (!(*v)[i].is_number()) fail(key, "expected an array of 3 numbers");
+        double d = (*v)[i].get<double>();
+        if (!std::isfinite(d)) fail(key, "expected finite numbers");
+        out[i] = float(d);
+    }
+    return true;
+}
+
+bool JsonObject::readChoice(const std::string& key, std::string& out, const std::vector<std::string>& options) {
+    std::string s;
+    if (!read(key, s)) return false;
+    if (std::find(options.begin(), options.end(), s) == options.end())
+        fail(key, fmt::format("'{}' is not one of: {}", s, fmt::join(options, ", ")));
+    out = s;
+    return true;
+}
+
+void applyOverride(Json& doc, const std::string& assignment, const std::string& fallbackRoot,
+                   const std::vector<std::string>& topLevelKeys) {
+    auto eq = assignment.find('=');
+    if (eq == std::string::npos || eq == 0)
+        throw Error("--set", fmt::format("'{}': expected path=value", assignment));
+    std::string path = assignment.substr(0, eq), value = assignment.substr(eq + 1);
+    std::vector<std::string> parts;
+    for (size_t start = 0;;) {
+        size_t dot = path.find('.', start);
+        parts.push_back(path.substr(start, dot - start));
+        if (dot == std::string::npos) break;
+        start = dot + 1;
+    }
+    for (auto& p : parts)
+        if (p.empty()) throw Error("--set", fmt::format("'{}': empty path component", assignment));
+    if (std::find(topLevelKeys.begin(), topLevelKeys.end(), parts[0]) == topLevelKeys.end())
+        parts.insert(parts.begin(), fallbackRoot);
+
+    Json parsed = Json::parse(value, nullptr, false);
+    if (parsed.is_discarded()) parsed = value;
+
+    Json* node = &doc;
+    for (size_t i = 0; i + 1 < parts.size(); ++i) {
+        const std::string& p = parts[i];
+        if (node->is_array()) {
+            size_t idx = 0;
+            try { idx = std::stoul(p); } catch (...) {
+                throw Error("--set", fmt::format("'{}': '{}' is not an array index", assignment, p));
+            }
+            if (idx >= node->size()) throw Error("--set", fmt::format("'{}': index {} out of range", assignment, idx));
+            node = &(*node)[idx];
+        } else {
+            if (node->is_null()) *node = Json::object();
+            if (!node->is_object()) throw Error("--set", fmt::format("'{}': '{}' is not an object", assignment, p));
+            node = &(*node)[p];
+        }
+    }
+    if (node->is_null()) *node = Json::object();
+    if (node->is_array()) {
+        size_t idx = std::stoul(parts.back());
+        if (idx >= node->size()) throw Error("--set", fmt::format("'{}': index out of range", assignment));
+        (*node)[idx] = parsed;
+    } else if (node->is_object()) {
+        (*node)[parts.back()] = parsed;
+    } else {
+        throw Error("--set", fmt::format("'{}': parent is not an object", assignment));
+    }
+}
+
+}  // namespace afterglow

@@ -1,0 +1,84 @@
+#pragma once
+// Settings as plain structs with defaults; each struct lists its fields once in `visit`, and the
+// same list drives JSON reading (strict: unknown keys and wrong types are errors naming the JSON
+// path), JSON writing and, later, UI generation.
+#include <glm/glm.hpp>
+#include <initializer_list>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "core/error.h"
+
+namespace afterglow {
+
+using Json = nlohmann::json;
+
+// A strict view of one JSON object: every key must be consumed before finish().
+class JsonObject {
+public:
+    JsonObject(const Json& j, std::string path, std::string file);
+    const std::string& path() const { return path_; }
+    const std::string& file() const { return file_; }
+    std::string pathOf(const std::string& key) const;
+    // nullptr if absent; marks the key as known.
+    const Json* find(const std::string& key);
+    [[noreturn]] void fail(const std::string& key, const std::string& what) const;
+    void finish() const;  // throws on the first unknown key
+
+    bool read(const std::string& key, float& out, float lo = -1e30f, float hi = 1e30f);
+    bool read(const std::string& key, int& out, int lo = -(1 << 30), int hi = 1 << 30);
+    bool read(const std::string& key, bool& out);
+    bool read(const std::string& key, std::string& out);
+    bool read(const std::string& key, glm::vec3& out);
+    bool readChoice(const std::string& key, std::string& out, const std::vector<std::string>& options);
+
+private:
+    const Json& j_;
+    std::string path_;
+    std::string file_;
+    std::vector<std::string> used_;
+};
+
+// Visitors for Settings structs: `s.visit(v)` calls v.field / v.choice for each member.
+struct JsonReadVisitor {
+    JsonObject& obj;
+    void field(const char* k, float& x, float lo = -1e30f, float hi = 1e30f) { obj.read(k, x, lo, hi); }
+    void field(const char* k, int& x, int lo = -(1 << 30), int hi = 1 << 30) { obj.read(k, x, lo, hi); }
+    void field(const char* k, bool& x) { obj.read(k, x); }
+    void field(const char* k, glm::vec3& x) { obj.read(k, x); }
+    void choice(const char* k, std::string& x, const std::vector<std::string>& opts) { obj.readChoice(k, x, opts); }
+};
+
+struct JsonWriteVisitor {
+    Json& out;
+    void field(const char* k, float& x, float = 0, float = 0) { out[k] = x; }
+    void field(const char* k, int& x, int = 0, int = 0) { out[k] = x; }
+    void field(const char* k, bool& x) { out[k] = x; }
+    void field(const char* k, glm::vec3& x) { out[k] = {x.x, x.y, x.z}; }
+    void choice(const char* k, std::string& x, const std::vector<std::string>&) { out[k] = x; }
+};
+
+template <class S>
+void readSettings(const Json& j, const std::string& path, const std::string& file, S& s) {
+    JsonObject obj(j, path, file);
+    JsonReadVisitor v{obj};
+    s.visit(v);
+    obj.finish();
+}
+
+template <class S>
+Json writeSettings(S s) {
+    Json j = Json::object();
+    JsonWriteVisitor v{j};
+    s.visit(v);
+    return j;
+}
+
+// Applies "a.b.c=value" to a JSON document. The value is parsed as JSON when it can be (numbers,
+// booleans, arrays), else taken as a string. A first component that is not a top-level key
+// of `doc` is looked up under `fallbackRoot` (so "bloom.intensity" means "post.bloom.intensity").
+void applyOverride(Json& doc, const std::string& assignment, const std::string& fallbackRoot,
+                   const std::vector<std::string>& topLevelKeys);
+
+}  // namespace afterglow

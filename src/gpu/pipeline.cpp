@@ -1,0 +1,246 @@
+#include "gpu/pipeline.h"
+
+#include <fmt/format.h>
+
+#include <cstddef>
+
+#include "asset/scene.h"
+#include "core/error.h"
+
+namespace afterglow::gpu {
+
+Pipeline& Pipeline::operator=(Pipeline&& o) noexcept {
+    if (this != &o) {
+        this->~Pipeline();
+        ctx_ = o.ctx_; pipeline_ = o.pipeline_; layout_ = o.layout_; setLayout_ = o.setLayout_;
+        bindPoint_ = o.bindPoint_; bindings_ = std::move(o.bindings_);
+        o.pipeline_ = VK_NULL_HANDLE; o.layout_ = VK_NULL_HANDLE; o.setLayout_ = VK_NULL_HANDLE;
+    }
+    return *this;
+}
+
+Pipeline::~Pipeline() {
+    if (!ctx_) return;
+    VkDevice d = ctx_->device();
+    if (pipeline_) vkDestroyPipeline(d, pipeline_, nullptr);
+    if (layout_) vkDestroyPipelineLayout(d, layout_, nullptr);
+    if (setLayout_) vkDestroyDescriptorSetLayout(d, setLayout_, nullptr);
+    pipeline_ = VK_NULL_HANDLE; layout_ = VK_NULL_HANDLE; setLayout_ = VK_NULL_HANDLE;
+}
+
+void Pipeline::createLayout(const std::vector<VkDescriptorType>& bindings, VkShaderStageFlags stages) {
+    bindings_ = bindings;
+    std::vector<VkDescriptorSetLayoutBinding> b(bindings.size());
+    for (size_t i = 0; i < bindings.size(); ++i) b[i] = {uint32_t(i), bindings[i], 1, stages, nullptr};
+    VkDescriptorSetLayoutCreateInfo dci{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
+    dci.flags = VK_DESCRIPTOR_SET_LAYOUT_CREATE_PUSH_DESCRIPTOR_BIT_KHR;
+    dci.bindingCount = uint32_t(b.size());
+    dci.pBindings = b.data();
+    check(vkCreateDescriptorSetLayout(ctx_->device(), &dci, nullptr, &setLayout_), "vkCreateDescriptorSetLayout");
+    VkPushConstantRange pc{stages, 0, kPushConstantBytes};
+    VkPipelineLayoutCreateInfo lci{VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO};
+    lci.setLayoutCount = 1;
+    lci.pSetLayouts = &setLayout_;
+    lci.pushConstantRangeCount = 1;
+    lci.pPushConstantRanges = &pc;
+    check(vkCreatePipelineLayout(ctx_->device(), &lci, nullptr, &layout_), "vkCreatePipelineLayout");
+}
+
+static VkShaderModule makeModule(Context& ctx, const std::vector<uint32_t>& spv) {
+    VkShaderModuleCreateInfo ci{VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO};
+    ci.codeSize = spv.size() * 4;
+    ci.pCode = spv.data();
+    VkShaderModule m;
+    check(vkCreateShaderModule(ctx.device(), &ci, nullptr, &m), "vkCreateShaderModule");
+    return m;
+}
+
+Pipeline Pipeline::compute(Context& ctx, ShaderCompiler& sc, const ShaderSource& src, std::vector<VkDescriptorType> bindings) {
+    Pipeline p;
+    p.ctx_ = &ctx;
+    p.bindPoint_ = VK_PIPELINE_BIND_POINT_COMPUTE;
+    std::vector<uint32_t> spv = sc.compile(src);
+    p.createLayout(bindings, VK_SHADER_STAGE_COMPUTE_BIT);
+    VkShaderModule m = makeModule(ctx, spv);
+    VkComputePipelineCreateInfo ci{VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO};
+    ci.stage = {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO, nullptr, 0, VK_SHADER_STAGE_COMPUTE_BIT, m,
+                src.entry.c_str(), nullptr};
+    ci.layout = p.layout_;
+    VkResult r = vkCreateComputePipelines(ctx.device(), VK_NULL_HANDLE, 1, &ci, nullptr, &p.pipeline_);
+    vkDestroyShaderModule(ctx.device(), m, nullptr);
+    check(r, fmt::format("vkCreateComputePipelines({})", src.file).c_str());
+    return p;
+}
+
+Pipeline Pipeline::graphics(Context& ctx, ShaderCompiler& sc, const GraphicsDesc& d) {
+    Pipeline p;
+    p.ctx_ = &ctx;
+    p.bindPoint_ = VK_PIPELINE_BIND_POINT_GRAPHICS;
+    p.createLayout(d.bindings, VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT);
+    std::vector<VkShaderModule> modules;
+    std::vector<VkPipelineShaderStageCreateInfo> stages;
+    auto addStage = [&](const ShaderSource& s, VkShaderStageFlagBits stage) {
+        ShaderSource src = s;
+        src.stage = stage;
+        modules.push_back(makeModule(ctx, sc.compile(src)));
+        stages.push_back({VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO, nullptr, 0, stage, modules.back(),
+                          s.entry.c_str(), nullptr});
+    };
+    try {
+        addStage(d.vertex, VK_SHADER_STAGE_VERTEX_BIT);
+        if (!d.fragment.file.empty()) addStage(d.fragment, VK_SHADER_STAGE_FRAGMENT_BIT);
+    } catch (...) {
+        for (auto m : modules) vkDestroyShaderModule(ctx.device(), m, nullptr);
+        throw;
+    }
+
+    VkVertexInputBindingDescription vb{0, sizeof(Vertex), VK_VERTEX_INPUT_RATE_VERTEX};
+    VkVertexInputAttributeDescription va[4] = {
+        {0, 0, VK_FORMAT_R32G32B32_SFLOAT, offsetof(Vertex, position)},
+        {1, 0, VK_FORMAT_R32G32B32_SFLOAT, offsetof(Vertex, normal)},
+        {2, 0, VK_FORMAT_R32G32B32A32_SFLOAT, offsetof(Vertex, tangent)},
+        {3, 0, VK_FORMAT_R32G32_SFLOAT, offsetof(Vertex, uv)},
+    };
+    VkPipelineVertexInputStateCreateInfo vi{VK_STRUCTURE_TYPE_PIPELINE_VERTEX_INPUT_STATE_CREATE_INFO};
+    if (d.meshVertices) {
+        vi.vertexBindingDescriptionCount = 1;
+        vi.pVertexBindingDescriptions = &vb;
+        vi.vertexAttributeDescriptionCount = d.positionOnly ? 1 : 4;
+        vi.pVertexAttributeDescriptions = va;
+    }
+    VkPipelineInputAssemblyStateCreateInfo ia{VK_STRUCTURE_TYPE_PIPELINE_INPUT_ASSEMBLY_STATE_CREATE_INFO};
+    ia.topology = VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST;
+    VkPipelineViewportStateCreateInfo vp{VK_STRUCTURE_TYPE_PIPELINE_VIEWPORT_STATE_CREATE_INFO};
+    vp.viewportCount = 1;
+    vp.scissorCount = 1;
+    VkPipelineRasterizationStateCreateInfo rs{VK_STRUCTURE_TYPE_PIPELINE_RASTERIZATION_STATE_CREATE_INFO};
+    rs.polygonMode = VK_POLYGON_MODE_FILL;
+    rs.cullMode = d.cull;
+    rs.frontFace = VK_FRONT_FACE_COUNTER_CLOCKWISE;
+    rs.lineWidth = 1.0f;
+    rs.depthBiasEnable = d.depthBias;
+    VkPipelineMultisampleStateCreateInfo ms{VK_STRUCTURE_TYPE_PIPELINE_MULTISAMPLE_STATE_CREATE_INFO};
+    ms.rasterizationSamples = d.samples;
+    VkPipelineDepthStencilStateCreateInfo ds{VK_STRUCTURE_TYPE_PIPELINE_DEPTH_STENCIL_STATE_CREATE_INFO};
+    ds.depthTestEnable = d.depthFormat != VK_FORMAT_UNDEFINED;
+    ds.depthWriteEnable = d.depthWrite;
+    ds.depthCompareOp = d.depthCompare;
+    std::vector<VkPipelineColorBlendAttachmentState> blends(d.colorFormats.size());
+    for (auto& b : blends) b.colorWriteMask = 0xf;
+    VkPipelineColorBlendStateCreateInfo cb{VK_STRUCTURE_TYPE_PIPELINE_COLOR_BLEND_STATE_CREATE_INFO};
+    cb.attachmentCount = uint32_t(blends.size());
+    cb.pAttachments = blends.data();
+    std::vector<VkDynamicState> dyn = {VK_DYNAMIC_STATE_VIEWPORT, VK_DYNAMIC_STATE_SCISSOR};
+    if (d.depthBias) dyn.push_back(VK_DYNAMIC_STATE_DEPTH_BIAS);
+    VkPipelineDynamicStateCreateInfo dy{VK_STRUCTURE_TYPE_PIPELINE_DYNAMIC_STATE_CREATE_INFO};
+    dy.dynamicStateCount = uint32_t(dyn.size());
+    dy.pDynamicStates = dyn.data();
+    VkPipelineRenderingCreateInfo ri{VK_STRUCTURE_TYPE_PIPELINE_RENDERING_CREATE_INFO};
+    ri.colorAttachmentCount = uint32_t(d.colorFormats.size());
+    ri.pColorAttachmentFormats = d.colorFormats.data();
+    ri.depthAttachmentFormat = d.depthFormat;
+
+    VkGraphicsPipelineCreateInfo ci{VK_STRUCTURE_TYPE_GRAPHICS_PIPELINE_CREATE_INFO};
+    ci.pNext = &ri;
+    ci.stageCount = uint32_t(stages.size());
+    ci.pStages = stages.data();
+    ci.pVertexInputState = &vi;
+    ci.pInputAssemblyState = &ia;
+    ci.pViewportState = &vp;
+    ci.pRasterizationState = &rs;
+    ci.pMultisampleState = &ms;
+    ci.pDepthStencilState = &ds;
+    ci.pColorBlendState = &cb;
+    ci.pDynamicState = &dy;
+    ci.layout = p.layout_;
+    VkResult r = vkCreateGraphicsPipelines(ctx.device(), VK_NULL_HANDLE, 1, &ci, nullptr, &p.pipeline_);
+    for (auto m : modules) vkDestroyShaderModule(ctx.device(), m, nullptr);
+    check(r, fmt::format("vkCreateGraphicsPipelines({})", d.vertex.file).c_str());
+    return p;
+}
+
+Descriptors& Descriptors::sampled(uint32_t binding, VkImageView view, VkImageLayout layout) {
+    Entry e{binding, VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE};
+    e.image = {VK_NULL_HANDLE, view, layout};
+    entries_.push_back(e);
+    return *this;
+}
+Descriptors& Descriptors::storage(uint32_t binding, VkImageView view) {
+    Entry e{binding, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE};
+    e.image = {VK_NULL_HANDLE, view, VK_IMAGE_LAYOUT_GENERAL};
+    entries_.push_back(e);
+    return *this;
+}
+Descriptors& Descriptors::sampler(uint32_t binding, VkSampler s) {
+    Entry e{binding, VK_DESCRIPTOR_TYPE_SAMPLER};
+    e.image = {s, VK_NULL_HANDLE, VK_IMAGE_LAYOUT_UNDEFINED};
+    entries_.push_back(e);
+    return *this;
+}
+Descriptors& Descriptors::uniform(uint32_t binding, VkBuffer b, VkDeviceSize size) {
+    Entry e{binding, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER};
+    e.buf = {b, 0, size};
+    entries_.push_back(e);
+    return *this;
+}
+Descriptors& Descriptors::buffer(uint32_t binding, VkBuffer b, VkDeviceSize size) {
+    Entry e{binding, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER};
+    e.buf = {b, 0, size};
+    entries_.push_back(e);
+    return *this;
+}
+
+void Descriptors::push(Context& ctx, VkCommandBuffer cmd, const Pipeline& p) {
+    std::vector<VkWriteDescriptorSet> writes;
+    writes.reserve(entries_.size());
+    for (Entry& e : entries_) {
+        if (e.binding >= p.bindings().size() || p.bindings()[e.binding] != e.type)
+            throw Error("vulkan", fmt::format("descriptor binding {} does not match the pipeline layout", e.binding));
+        VkWriteDescriptorSet w{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
+        w.dstBinding = e.binding;
+        w.descriptorCount = 1;
+        w.descriptorType = e.type;
+        if (e.type == VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER || e.type == VK_DESCRIPTOR_TYPE_STORAGE_BUFFER) w.pBufferInfo = &e.buf;
+        else w.pImageInfo = &e.image;
+        writes.push_back(w);
+    }
+    ctx.cmdPushDescriptorSet(cmd, p.bindPoint(), p.layout(), 0, uint32_t(writes.size()), writes.data());
+}
+
+void bindPipeline(VkCommandBuffer cmd, const Pipeline& p) { vkCmdBindPipeline(cmd, p.bindPoint(), p.handle()); }
+
+void pushConstants(VkCommandBuffer cmd, const Pipeline& p, const void* data, uint32_t bytes) {
+    if (bytes > kPushConstantBytes) throw Error("vulkan", "push constants larger than 128 bytes");
+    VkShaderStageFlags stages = p.bindPoint() == VK_PIPELINE_BIND_POINT_COMPUTE
+                                    ? VK_SHADER_STAGE_COMPUTE_BIT
+                                    : VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT;
+    vkCmdPushConstants(cmd, p.layout(), stages, 0, bytes, data);
+}
+
+void dispatch2D(VkCommandBuffer cmd, uint32_t w, uint32_t h) { vkCmdDispatch(cmd, (w + 7) / 8, (h + 7) / 8, 1); }
+
+}  // namespace afterglow::gpu
+
+namespace afterglow::gpu {
+
+static std::string keyOf(const ShaderSource& s) {
+    std::string k = s.file + "|" + s.entry + "|" + std::to_string(int(s.stage));
+    for (auto& [a, b] : s.defines) k += "|" + a + "=" + b;
+    return k;
+}
+
+const Pipeline& PipelineCache::compute(const ShaderSource& src, const std::vector<VkDescriptorType>& bindings) {
+    std::string key = "compute:" + keyOf(src);
+    for (auto& [k, p] : pipelines_) if (k == key) return *p;
+    pipelines_.emplace_back(key, std::make_unique<Pipeline>(Pipeline::compute(ctx_, sc_, src, bindings)));
+    return *pipelines_.back().second;
+}
+
+const Pipeline& PipelineCache::graphics(const std::string& key, const Pipeline::GraphicsDesc& desc) {
+    std::string k = "graphics:" + key;
+    for (auto& [kk, p] : pipelines_) if (kk == k) return *p;
+    pipelines_.emplace_back(k, std::make_unique<Pipeline>(Pipeline::graphics(ctx_, sc_, desc)));
+    return *pipelines_.back().second;
+}
+
+}  // namespace afterglow::gpu

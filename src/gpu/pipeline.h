@@ -1,0 +1,101 @@
+#pragma once
+// Compute and graphics pipelines, each with one push-descriptor set (bindings pushed per dispatch
+// or draw; lavapipe has no bindless) and a push-constant block.
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "gpu/context.h"
+#include "gpu/shader.h"
+
+namespace afterglow::gpu {
+
+constexpr uint32_t kPushConstantBytes = 128;  // the minimum every device guarantees
+
+class Pipeline {
+public:
+    Pipeline() = default;
+    ~Pipeline();
+    Pipeline(Pipeline&& o) noexcept { *this = std::move(o); }
+    Pipeline& operator=(Pipeline&& o) noexcept;
+
+    VkPipeline handle() const { return pipeline_; }
+    VkPipelineLayout layout() const { return layout_; }
+    VkPipelineBindPoint bindPoint() const { return bindPoint_; }
+    const std::vector<VkDescriptorType>& bindings() const { return bindings_; }
+
+    static Pipeline compute(Context& ctx, ShaderCompiler& sc, const ShaderSource& src,
+                            std::vector<VkDescriptorType> bindings);
+
+    struct GraphicsDesc {
+        ShaderSource vertex, fragment;  // fragment.file empty = depth only
+        std::vector<VkFormat> colorFormats;
+        VkFormat depthFormat = VK_FORMAT_UNDEFINED;
+        VkSampleCountFlagBits samples = VK_SAMPLE_COUNT_1_BIT;
+        VkCullModeFlags cull = VK_CULL_MODE_BACK_BIT;
+        VkCompareOp depthCompare = VK_COMPARE_OP_GREATER;  // reversed Z
+        bool depthWrite = true;
+        bool depthBias = false;
+        bool meshVertices = true;  // the scene's Vertex layout; false = no vertex input
+        bool positionOnly = false;  // only the position attribute (depth-only passes)
+        std::vector<VkDescriptorType> bindings;
+    };
+    static Pipeline graphics(Context& ctx, ShaderCompiler& sc, const GraphicsDesc& desc);
+
+private:
+    void createLayout(const std::vector<VkDescriptorType>& bindings, VkShaderStageFlags stages);
+    Context* ctx_ = nullptr;
+    VkPipeline pipeline_ = VK_NULL_HANDLE;
+    VkPipelineLayout layout_ = VK_NULL_HANDLE;
+    VkDescriptorSetLayout setLayout_ = VK_NULL_HANDLE;
+    VkPipelineBindPoint bindPoint_ = VK_PIPELINE_BIND_POINT_COMPUTE;
+    std::vector<VkDescriptorType> bindings_;
+};
+
+// Collects descriptors for binding 0..n of a pipeline and pushes them.
+class Descriptors {
+public:
+    Descriptors& sampled(uint32_t binding, VkImageView view, VkImageLayout layout = VK_IMAGE_LAYOUT_READ_ONLY_OPTIMAL);
+    Descriptors& storage(uint32_t binding, VkImageView view);
+    Descriptors& sampler(uint32_t binding, VkSampler s);
+    Descriptors& uniform(uint32_t binding, VkBuffer b, VkDeviceSize size = VK_WHOLE_SIZE);
+    Descriptors& buffer(uint32_t binding, VkBuffer b, VkDeviceSize size = VK_WHOLE_SIZE);
+    void push(Context& ctx, VkCommandBuffer cmd, const Pipeline& p);
+
+private:
+    struct Entry {
+        uint32_t binding;
+        VkDescriptorType type;
+        VkDescriptorImageInfo image{};
+        VkDescriptorBufferInfo buf{};
+    };
+    std::vector<Entry> entries_;
+};
+
+// Binds the pipeline and sets push constants (at most kPushConstantBytes).
+void bindPipeline(VkCommandBuffer cmd, const Pipeline& p);
+void pushConstants(VkCommandBuffer cmd, const Pipeline& p, const void* data, uint32_t bytes);
+// Dispatches enough 8×8 groups to cover w×h.
+void dispatch2D(VkCommandBuffer cmd, uint32_t w, uint32_t h);
+
+}  // namespace afterglow::gpu
+
+namespace afterglow::gpu {
+
+// Pipelines by key, built on first use; effects fetch theirs from here each frame.
+class PipelineCache {
+public:
+    PipelineCache(Context& ctx, ShaderCompiler& sc) : ctx_(ctx), sc_(sc) {}
+    const Pipeline& compute(const ShaderSource& src, const std::vector<VkDescriptorType>& bindings);
+    const Pipeline& graphics(const std::string& key, const Pipeline::GraphicsDesc& desc);
+    void clear() { pipelines_.clear(); }
+    Context& context() { return ctx_; }
+    ShaderCompiler& compiler() { return sc_; }
+
+private:
+    Context& ctx_;
+    ShaderCompiler& sc_;
+    std::vector<std::pair<std::string, std::unique_ptr<Pipeline>>> pipelines_;
+};
+
+}  // namespace afterglow::gpu

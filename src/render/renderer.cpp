@@ -1,0 +1,574 @@
+#include "render/renderer.h"
+
+#include <fmt/format.h>
+
+#include <cstring>
+#include <glm/gtc/packing.hpp>
+
+#include "core/error.h"
+#include "core/log.h"
+#include "core/math.h"
+#include "render/ibl.h"
+
+namespace afterglow::render {
+
+using graph::PassKind;
+using graph::ResourceId;
+using graph::Usage;
+
+namespace {
+
+// CPU mirrors of the structs in shaders/common/frame.hlsli (16-byte aligned members only).
+struct FrameConstants {
+    glm::mat4 view, proj, viewProj, invView, invProj, shadowFromView;
+    glm::vec4 viewport, cameraPosWorld, ambient, envParams, envColor, shadowParams;
+    glm::uvec4 counts;
+    glm::vec4 sh[9];
+};
+static_assert(sizeof(FrameConstants) == 640);
+
+struct InstanceData {
+    glm::mat4 modelView, normalView, modelViewProj;
+};
+
+struct MaterialData {
+    glm::vec4 baseColor, emissive, params, params2;
+};
+
+struct LightData {
+    glm::vec4 positionView, directionView, color, cone;
+};
+
+constexpr uint32_t kMatBlinnPhong = 1, kMatAlphaMask = 2, kMatDoubleSided = 4;
+constexpr uint32_t kEnvBackground = 1, kEnvIbl = 2, kEnvHasMap = 4;
+
+constexpr VkFormat kAlbedoFormat = VK_FORMAT_R8G8B8A8_SRGB;
+constexpr VkFormat kNormalFormat = VK_FORMAT_R16G16_SFLOAT;
+constexpr VkFormat kMaterialFormat = VK_FORMAT_R8G8B8A8_UNORM;
+constexpr VkFormat kEmissiveFormat = VK_FORMAT_R16G16B16A16_SFLOAT;
+constexpr VkFormat kDepthFormat = VK_FORMAT_D32_SFLOAT;
+constexpr VkFormat kHdrFormat = VK_FORMAT_R16G16B16A16_SFLOAT;
+
+gpu::Image solidTexture(gpu::Context& ctx, uint8_t r, uint8_t g, uint8_t b, uint8_t a, VkFormat fmt) {
+    gpu::ImageDesc d;
+    d.format = fmt;
+    d.usage = VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT;
+    gpu::Image img(ctx, d);
+    uint8_t px[4] = {r, g, b, a};
+    gpu::uploadImage(ctx, img, px);
+    return img;
+}
+
+}  // namespace
+
+struct Renderer::SceneGpu {
+    gpu::Buffer vertices, indices, materials;
+    struct MeshRange {
+        uint32_t firstIndex, indexCount;
+        int32_t vertexOffset;
+    };
+    std::vector<MeshRange> meshes;
+    std::vector<gpu::Image> textures;
+    gpu::Image white, flatNormal, black, blackHdr;
+    gpu::Image env;
+    uint32_t envMips = 1;
+    std::array<glm::vec3, 9> sh{};
+    gpu::Image noShadow;  // 1×1 depth 0 (= far, reversed Z): everything lit
+    gpu::Buffer frameUbo, instances, lights;
+    bool hasShadow = false;
+    int shadowLight = -1;
+    glm::vec3 boundsMin{0}, boundsMax{0};
+};
+
+Renderer::Renderer(gpu::Context& ctx, gpu::ShaderCompiler& sc, const Scene& scene)
+    : ctx_(ctx), scene_(scene), pipelines_(ctx, sc), samplers_(ctx), gpu_(std::make_unique<SceneGpu>()) {
+    post_ = post::readChainSettings(scene.post, scene.file.empty() ? scene.name : scene.file.string());
+    SceneGpu& g = *gpu_;
+
+    // Geometry: one vertex and one index buffer for the whole scene.
+    std::vector<Vertex> vertices;
+    std::vector<uint32_t> indices;
+    for (const Mesh& m : scene.meshes) {
+        g.meshes.push_back({uint32_t(indices.size()), uint32_t(m.indices.size()), int32_t(vertices.size())});
+        vertices.insert(vertices.end(), m.vertices.begin(), m.vertices.end());
+        indices.insert(indices.end(), m.indices.begin(), m.indices.end());
+    }
+    if (vertices.empty()) vertices.push_back({});
+    if (indices.empty()) indices.push_back(0);
+    g.vertices = gpu::uploadBuffer(ctx, {reinterpret_cast<const uint8_t*>(vertices.data()), vertices.size() * sizeof(Vertex)},
+                                   VK_BUFFER_USAGE_VERTEX_BUFFER_BIT);
+    g.indices = gpu::uploadBuffer(ctx, {reinterpret_cast<const uint8_t*>(indices.data()), indices.size() * 4},
+                                  VK_BUFFER_USAGE_INDEX_BUFFER_BIT);
+
+    // Textures with full mip chains; colour-space per role.
+    for (const Texture& t : scene.textures) {
+        gpu::ImageDesc d;
+        d.format = t.srgb ? VK_FORMAT_R8G8B8A8_SRGB : VK_FORMAT_R8G8B8A8_UNORM;
+        d.width = uint32_t(t.image.width);
+        d.height = uint32_t(t.image.height);
+        d.mips = gpu::mipCount(d.width, d.height);
+        d.usage = VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT;
+        g.textures.emplace_back(ctx, d);
+        gpu::uploadImage(ctx, g.textures.back(), t.image.u8);
+    }
+    g.white = solidTexture(ctx, 255, 255, 255, 255, VK_FORMAT_R8G8B8A8_UNORM);
+    g.flatNormal = solidTexture(ctx, 128, 128, 255, 255, VK_FORMAT_R8G8B8A8_UNORM);
+    g.black = solidTexture(ctx, 0, 0, 0, 255, VK_FORMAT_R8G8B8A8_UNORM);
+
+    std::vector<MaterialData> mats;
+    for (const Material& m : scene.materials) {
+        uint32_t flags = (m.model == ShadingModel::BlinnPhong ? kMatBlinnPhong : 0) | (m.alphaMask ? kMatAlphaMask : 0) |
+                         (m.doubleSided ? kMatDoubleSided : 0);
+        mats.push_back({m.baseColor, glm::vec4(m.emissive, 0), {m.roughness, m.metallic, m.specular, m.shininess},
+                        {m.reflectivity, m.alphaCutoff, float(flags), 0}});
+    }
+    g.materials = gpu::uploadBuffer(ctx, {reinterpret_cast<const uint8_t*>(mats.data()), mats.size() * sizeof(MaterialData)},
+                                    VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
+
+    // Environment: equirect RGBA16F with mips (the prefiltered specular lookup picks a mip by
+    // roughness), and its irradiance as SH.
+    const Environment& env = scene.environment;
+    if (!env.image.empty()) {
+        gpu::ImageDesc d;
+        d.format = VK_FORMAT_R16G16B16A16_SFLOAT;
+        d.width = uint32_t(env.image.width);
+        d.height = uint32_t(env.image.height);
+        d.mips = gpu::mipCount(d.width, d.height);
+        d.usage = VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT;
+        std::vector<uint16_t> half(env.image.f32.size());
+        for (size_t i = 0; i < half.size(); ++i) half[i] = glm::packHalf1x16(std::min(env.image.f32[i], 65000.0f));
+        g.env = gpu::Image(ctx, d);
+        gpu::uploadImage(ctx, g.env, {reinterpret_cast<const uint8_t*>(half.data()), half.size() * 2});
+        g.envMips = d.mips;
+        g.sh = projectSH(env.image, glm::radians(env.rotation));
+    } else {
+        gpu::ImageDesc d;
+        d.format = VK_FORMAT_R16G16B16A16_SFLOAT;
+        d.usage = VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT;
+        g.env = gpu::Image(ctx, d);
+        uint16_t px[4] = {0, 0, 0, 0};
+        gpu::uploadImage(ctx, g.env, {reinterpret_cast<const uint8_t*>(px), 8});
+        // A uniform sky of radiance c has irradiance π c: L00 = c·√(4π)·0.282095·... = c·2√π·0.282095·√π/... :
+        // projecting the constant c gives L00 = c · 4π · 0.282095.
+        g.sh[0] = env.color * float(4.0 * 3.14159265358979 * 0.282095);
+    }
+
+    gpu::ImageDesc sd;
+    sd.format = kDepthFormat;
+    sd.usage = VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT;
+    g.noShadow = gpu::Image(ctx, sd);
+    ctx.submitAndWait([&](VkCommandBuffer cmd) {
+        gpu::imageBarrier(cmd, g.noShadow, VK_PIPELINE_STAGE_2_NONE, 0, VK_PIPELINE_STAGE_2_CLEAR_BIT,
+                          VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL);
+        VkClearDepthStencilValue zero{0.0f, 0};
+        VkImageSubresourceRange range{VK_IMAGE_ASPECT_DEPTH_BIT, 0, 1, 0, 1};
+        vkCmdClearDepthStencilImage(cmd, g.noShadow.handle(), VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, &zero, 1, &range);
+        gpu::imageBarrier(cmd, g.noShadow, VK_PIPELINE_STAGE_2_CLEAR_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
+                          VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, VK_ACCESS_2_SHADER_SAMPLED_READ_BIT,
+                          VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, VK_IMAGE_LAYOUT_READ_ONLY_OPTIMAL);
+    });
+
+    g.frameUbo = gpu::Buffer(ctx, sizeof(FrameConstants), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, true);
+    g.instances = gpu::Buffer(ctx, std::max<size_t>(1, scene.instances.size()) * sizeof(InstanceData),
+                              VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, true);
+    g.lights = gpu::Buffer(ctx, std::max<size_t>(1, scene.lights.size()) * sizeof(LightData), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, true);
+    for (size_t i = 0; i < scene.lights.size(); ++i)
+        if (scene.lights[i].type == Light::Type::Directional && scene.lights[i].shadow) {
+            g.hasShadow = !scene.instances.empty();
+            g.shadowLight = int(i);
+            break;
+        }
+    g.boundsMin = scene.boundsMin();
+    g.boundsMax = scene.boundsMax();
+}
+
+Renderer::~Renderer() { vkDeviceWaitIdle(ctx_.device()); }
+
+static glm::mat4 shadowViewProj(const Renderer::SceneGpu& g, const Light& l) {
+    glm::vec3 c = (g.boundsMin + g.boundsMax) * 0.5f;
+    float r = std::max(0.5f * glm::length(g.boundsMax - g.boundsMin), 1e-3f);
+    glm::vec3 eye = c - l.direction * (2.0f * r);
+    glm::mat4 view = viewMatrix(eye, c);
+    return orthoReversedZ(-r, r, -r, r, 0.5f * r, 3.5f * r) * view;
+}
+
+void Renderer::updateFrameData(const FrameRequest& req) {
+    SceneGpu& g = *gpu_;
+    const RenderSettings& rs = scene_.render;
+    const Camera& cam = req.camera ? *req.camera : scene_.camera;
+    uint32_t k = rs.aa == "ssaa" ? uint32_t(rs.ssaaFactor) : 1u;
+    uint32_t rw = req.width * k, rh = req.height * k;
+
+    FrameConstants f{};
+    f.view = viewMatrix(cam.position, cam.target);
+    f.proj = perspectiveReversedZ(glm::radians(cam.fov), float(req.width) / float(req.height), cam.zNear, cam.zFar);
+    f.viewProj = f.proj * f.view;
+    f.invView = glm::inverse(f.view);
+    f.invProj = glm::inverse(f.proj);
+    f.viewport = {float(rw), float(rh), 1.0f / float(rw), 1.0f / float(rh)};
+    f.cameraPosWorld = glm::vec4(cam.position, 1);
+    f.ambient = glm::vec4(glm::vec3(rs.ambient), std::exp2(rs.exposure));
+    const Environment& env = scene_.environment;
+    uint32_t envFlags = (env.background ? kEnvBackground : 0) | (env.ibl ? kEnvIbl : 0) | (!env.image.empty() ? kEnvHasMap : 0);
+    f.envParams = {env.intensity, glm::radians(env.rotation), float(g.envMips), float(envFlags)};
+    f.envColor = glm::vec4(env.color, 0);
+    f.shadowParams = {rs.shadowBias, float(rs.shadowPcf), 1.0f / float(rs.shadowMapSize), g.hasShadow ? float(g.shadowLight) : -1.0f};
+    if (g.hasShadow) f.shadowFromView = shadowViewProj(g, scene_.lights[size_t(g.shadowLight)]) * f.invView;
+    f.counts = {uint32_t(scene_.lights.size()), rs.aa == "msaa" ? uint32_t(rs.msaaSamples) : 1u, k, 0};
+    for (int i = 0; i < 9; ++i) f.sh[i] = glm::vec4(g.sh[size_t(i)], 0);
+    g.frameUbo.write(&f, sizeof(f));
+
+    std::vector<InstanceData> inst;
+    for (const Instance& i : scene_.instances) {
+        glm::mat4 mv = f.view * i.transform;
+        inst.push_back({mv, glm::mat4(normalMatrix(mv)), f.proj * mv});
+    }
+    if (!inst.empty()) g.instances.write(inst.data(), inst.size() * sizeof(InstanceData));
+
+    std::vector<LightData> lights;
+    for (const Light& l : scene_.lights) {
+        float type = l.type == Light::Type::Directional ? 0.0f : l.type == Light::Type::Point ? 1.0f : 2.0f;
+        glm::vec3 p = glm::vec3(f.view * glm::vec4(l.position, 1));
+        glm::vec3 d = glm::normalize(glm::vec3(f.view * glm::vec4(l.direction, 0)));
+        lights.push_back({glm::vec4(p, type), glm::vec4(d, l.range), glm::vec4(l.color * l.intensity, l.inverseSquare ? 1.0f : 0.0f),
+                          {std::cos(glm::radians(l.outerAngle)), std::cos(glm::radians(l.innerAngle)), 0, 0}});
+    }
+    if (!lights.empty()) g.lights.write(lights.data(), lights.size() * sizeof(LightData));
+
+    frameInputs_.width = req.width;
+    frameInputs_.height = req.height;
+    frameInputs_.view = f.view;
+    frameInputs_.proj = f.proj;
+    frameInputs_.invProj = f.invProj;
+}
+
+void Renderer::buildGraph(const FrameRequest& req) {
+    SceneGpu& g = *gpu_;
+    const RenderSettings& rs = scene_.render;
+    bool msaa = rs.aa == "msaa" && rs.msaaSamples > 1, ssaa = rs.aa == "ssaa" && rs.ssaaFactor > 1;
+    if (msaa && rs.msaaSamples != 2 && rs.msaaSamples != 4 && rs.msaaSamples != 8)
+        throw Error("render.msaa_samples", fmt::format("{} is not one of 2, 4, 8", rs.msaaSamples));
+    VkSampleCountFlagBits samples = msaa ? VkSampleCountFlagBits(rs.msaaSamples) : VK_SAMPLE_COUNT_1_BIT;
+    if (msaa) {
+        VkSampleCountFlags supported = ctx_.properties().limits.framebufferColorSampleCounts &
+                                       ctx_.properties().limits.framebufferDepthSampleCounts &
+                                       ctx_.properties().limits.sampledImageColorSampleCounts;
+        if (!(supported & samples))
+            throw Error("render.msaa_samples", fmt::format("{}× MSAA is not supported by {}", rs.msaaSamples, ctx_.info().name));
+    }
+    uint32_t k = ssaa ? uint32_t(rs.ssaaFactor) : 1u;
+    uint32_t w = req.width, h = req.height, rw = w * k, rh = h * k;
+    if (rw > 16384 || rh > 16384)
+        throw Error("render", fmt::format("render size {}x{} (with SSAA {}×) exceeds 16384", rw, rh, k));
+
+    graph_ = std::make_unique<graph::RenderGraph>(ctx_);
+    graph::RenderGraph& gr = *graph_;
+    gpu::Context* ctx = &ctx_;
+    SceneGpu* sg = gpu_.get();
+    const Scene* scene = &scene_;
+
+    // ---- shadow map
+    ResourceId shadow = -1;
+    if (g.hasShadow) {
+        uint32_t size = uint32_t(rs.shadowMapSize);
+        gpu::Pipeline::GraphicsDesc d;
+        d.vertex = {"render/shadow.hlsl", "vsMain", VK_SHADER_STAGE_VERTEX_BIT, {}};
+        d.depthFormat = kDepthFormat;
+        d.cull = VK_CULL_MODE_NONE;
+        d.positionOnly = true;
+        const gpu::Pipeline& pipe = pipelines_.graphics("shadow", d);
+        glm::mat4 lightVP = shadowViewProj(g, scene_.lights[size_t(g.shadowLight)]);
+        gr.addPass(
+            "shadow", PassKind::Graphics,
+            [&](graph::PassBuilder& b) { shadow = b.create("shadow.map", size, size, kDepthFormat, Usage::DepthAttachment); })
+            .execute([=, &pipe](graph::PassContext& p) {
+                VkRenderingAttachmentInfo da{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
+                da.imageView = p.image(shadow).view();
+                da.imageLayout = VK_IMAGE_LAYOUT_ATTACHMENT_OPTIMAL;
+                da.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
+                da.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
+                da.clearValue.depthStencil = {0.0f, 0};
+                VkRenderingInfo ri{VK_STRUCTURE_TYPE_RENDERING_INFO};
+                ri.renderArea = {{0, 0}, {size, size}};
+                ri.layerCount = 1;
+                ri.pDepthAttachment = &da;
+                vkCmdBeginRendering(p.cmd, &ri);
+                VkViewport vp{0, 0, float(size), float(size), 0, 1};
+                VkRect2D sc{{0, 0}, {size, size}};
+                vkCmdSetViewport(p.cmd, 0, 1, &vp);
+                vkCmdSetScissor(p.cmd, 0, 1, &sc);
+                gpu::bindPipeline(p.cmd, pipe);
+                VkDeviceSize off = 0;
+                VkBuffer vb = sg->vertices.handle();
+                vkCmdBindVertexBuffers(p.cmd, 0, 1, &vb, &off);
+                vkCmdBindIndexBuffer(p.cmd, sg->indices.handle(), 0, VK_INDEX_TYPE_UINT32);
+                for (const Instance& inst : scene->instances) {
+                    glm::mat4 m = lightVP * inst.transform;
+                    gpu::pushConstants(p.cmd, pipe, &m, sizeof(m));
+                    const auto& r = sg->meshes[size_t(inst.mesh)];
+                    vkCmdDrawIndexed(p.cmd, r.indexCount, 1, r.firstIndex, r.vertexOffset, 0);
+                }
+                vkCmdEndRendering(p.cmd);
+            });
+    } else {
+        shadow = gr.import("shadow.none", g.noShadow, VK_IMAGE_LAYOUT_READ_ONLY_OPTIMAL);
+    }
+
+    // ---- G-buffer
+    ResourceId gAlbedo, gNormal, gMaterial, gEmissive, gDepth;
+    std::vector<VkDescriptorType> gbufBindings = {
+        VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
+        VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE,  VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE,  VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE,
+        VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE,  VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE,  VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE,
+        VK_DESCRIPTOR_TYPE_SAMPLER};
+    const gpu::Pipeline* gbufPipes[2];
+    for (int twoSided = 0; twoSided < 2; ++twoSided) {
+        gpu::Pipeline::GraphicsDesc d;
+        d.vertex = {"render/gbuffer.hlsl", "vsMain", VK_SHADER_STAGE_VERTEX_BIT, {}};
+        d.fragment = {"render/gbuffer.hlsl", "psMain", VK_SHADER_STAGE_FRAGMENT_BIT, {}};
+        d.colorFormats = {kAlbedoFormat, kNormalFormat, kMaterialFormat, kEmissiveFormat};
+        d.depthFormat = kDepthFormat;
+        d.samples = samples;
+        d.cull = twoSided ? VK_CULL_MODE_NONE : VK_CULL_MODE_BACK_BIT;
+        d.bindings = gbufBindings;
+        gbufPipes[twoSided] = &pipelines_.graphics(fmt::format("gbuffer:{}:{}", int(samples), twoSided), d);
+    }
+    const gpu::Pipeline* gp0 = gbufPipes[0];
+    const gpu::Pipeline* gp1 = gbufPipes[1];
+    VkSampler matSampler = samplers_.linearRepeat.handle();
+    gr.addPass(
+        "gbuffer", PassKind::Graphics,
+        [&](graph::PassBuilder& b) {
+            gAlbedo = b.create("gbuffer.albedo", rw, rh, kAlbedoFormat, Usage::ColorAttachment, 1, samples);
+            gNormal = b.create("gbuffer.normal", rw, rh, kNormalFormat, Usage::ColorAttachment, 1, samples);
+            gMaterial = b.create("gbuffer.material", rw, rh, kMaterialFormat, Usage::ColorAttachment, 1, samples);
+            gEmissive = b.create("gbuffer.emissive", rw, rh, kEmissiveFormat, Usage::ColorAttachment, 1, samples);
+            gDepth = b.create("gbuffer.depth", rw, rh, kDepthFormat, Usage::DepthAttachment, 1, samples);
+        }).execute([=](graph::PassContext& p) {
+            VkRenderingAttachmentInfo ca[4];
+            ResourceId ids[4] = {gAlbedo, gNormal, gMaterial, gEmissive};
+            for (int i = 0; i < 4; ++i) {
+                ca[i] = {VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
+                ca[i].imageView = p.image(ids[i]).view();
+                ca[i].imageLayout = VK_IMAGE_LAYOUT_ATTACHMENT_OPTIMAL;
+                ca[i].loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
+                ca[i].storeOp = VK_ATTACHMENT_STORE_OP_STORE;
+                ca[i].clearValue.color = {{0, 0, 0, 0}};
+            }
+            VkRenderingAttachmentInfo da{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
+            da.imageView = p.image(gDepth).view();
+            da.imageLayout = VK_IMAGE_LAYOUT_ATTACHMENT_OPTIMAL;
+            da.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
+            da.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
+            da.clearValue.depthStencil = {0.0f, 0};
+            VkRenderingInfo ri{VK_STRUCTURE_TYPE_RENDERING_INFO};
+            ri.renderArea = {{0, 0}, {rw, rh}};
+            ri.layerCount = 1;
+            ri.colorAttachmentCount = 4;
+            ri.pColorAttachments = ca;
+            ri.pDepthAttachment = &da;
+            vkCmdBeginRendering(p.cmd, &ri);
+            VkViewport vp{0, 0, float(rw), float(rh), 0, 1};
+            VkRect2D sc{{0, 0}, {rw, rh}};
+            vkCmdSetViewport(p.cmd, 0, 1, &vp);
+            vkCmdSetScissor(p.cmd, 0, 1, &sc);
+            VkDeviceSize off = 0;
+            VkBuffer vb = sg->vertices.handle();
+            vkCmdBindVertexBuffers(p.cmd, 0, 1, &vb, &off);
+            vkCmdBindIndexBuffer(p.cmd, sg->indices.handle(), 0, VK_INDEX_TYPE_UINT32);
+            const gpu::Pipeline* bound = nullptr;
+            for (size_t i = 0; i < scene->instances.size(); ++i) {
+                const Instance& inst = scene->instances[i];
+                const Mesh& mesh = scene->meshes[size_t(inst.mesh)];
+                const Material& m = scene->materials[size_t(mesh.material)];
+                const gpu::Pipeline* pipe = m.doubleSided ? gp1 : gp0;
+                if (pipe != bound) {
+                    gpu::bindPipeline(p.cmd, *pipe);
+                    bound = pipe;
+                }
+                auto tex = [&](int t, const gpu::Image& fallback) {
+                    return t >= 0 ? sg->textures[size_t(t)].view() : fallback.view();
+                };
+                gpu::Descriptors()
+                    .uniform(0, sg->frameUbo.handle())
+                    .buffer(1, sg->instances.handle())
+                    .buffer(2, sg->materials.handle())
+                    .sampled(3, tex(m.baseColorTex, sg->white))
+                    .sampled(4, tex(m.normalTex, sg->flatNormal))
+                    .sampled(5, tex(m.metalRoughTex, sg->white))
+                    .sampled(6, tex(m.occlusionTex, sg->white))
+                    .sampled(7, tex(m.emissiveTex, sg->white))
+                    .sampled(8, tex(m.specularTex, sg->white))
+                    .sampler(9, matSampler)
+                    .push(*ctx, p.cmd, *pipe);
+                uint32_t pushData[2] = {uint32_t(i), uint32_t(mesh.material)};
+                gpu::pushConstants(p.cmd, *pipe, pushData, sizeof(pushData));
+                const auto& r = sg->meshes[size_t(inst.mesh)];
+                vkCmdDrawIndexed(p.cmd, r.indexCount, 1, r.firstIndex, r.vertexOffset, 0);
+            }
+            vkCmdEndRendering(p.cmd);
+        });
+
+    // ---- lighting
+    std::vector<VkDescriptorType> lightBindings = {
+        VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE,
+        VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE,  VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE,  VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE,
+        VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE,  VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE,  VK_DESCRIPTOR_TYPE_SAMPLER,
+        VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE,  VK_DESCRIPTOR_TYPE_SAMPLER,        VK_DESCRIPTOR_TYPE_STORAGE_IMAGE};
+    if (msaa) lightBindings.insert(lightBindings.end(), 3, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE);
+    const gpu::Pipeline& lightPipe = pipelines_.compute(
+        {"render/lighting.hlsl", "main", VK_SHADER_STAGE_COMPUTE_BIT, {{"MSAA_SAMPLES", std::to_string(int(samples))}}},
+        lightBindings);
+    ResourceId hdr = -1, rDepth = gDepth, rNormal = gNormal, rMaterial = gMaterial;
+    VkSampler shadowSampler = samplers_.shadowCompare.handle(), envSampler = samplers_.linearWrapU.handle();
+    gr.addPass(
+        "lighting", PassKind::Compute,
+        [&](graph::PassBuilder& b) {
+            for (ResourceId r : {gAlbedo, gNormal, gMaterial, gEmissive, gDepth, shadow}) b.read(r);
+            hdr = b.create(ssaa ? "lighting.hdr_hires" : "lighting.hdr", rw, rh, kHdrFormat, Usage::StorageWrite);
+            if (msaa) {
+                rDepth = b.create("lighting.depth", w, h, VK_FORMAT_R32_SFLOAT, Usage::StorageWrite);
+                rNormal = b.create("lighting.normal", w, h, kNormalFormat, Usage::StorageWrite);
+                rMaterial = b.create("lighting.material", w, h, kMaterialFormat, Usage::StorageWrite);
+            }
+        }).execute([=, &lightPipe](graph::PassContext& p) {
+            gpu::bindPipeline(p.cmd, lightPipe);
+            gpu::Descriptors d;
+            d.uniform(0, sg->frameUbo.handle())
+                .buffer(1, sg->lights.handle())
+                .sampled(2, p.image(gAlbedo).view())
+                .sampled(3, p.image(gNormal).view())
+                .sampled(4, p.image(gMaterial).view())
+                .sampled(5, p.image(gEmissive).view())
+                .sampled(6, p.image(gDepth).view())
+                .sampled(7, p.image(shadow).view())
+                .sampler(8, shadowSampler)
+                .sampled(9, sg->env.view())
+                .sampler(10, envSampler)
+                .storage(11, p.image(hdr).view());
+            if (msaa) d.storage(12, p.image(rDepth).view()).storage(13, p.image(rNormal).view()).storage(14, p.image(rMaterial).view());
+            d.push(*ctx, p.cmd, lightPipe);
+            gpu::dispatch2D(p.cmd, rw, rh);
+        });
+
+    // ---- SSAA: filter down to the output size
+    if (ssaa) {
+        const gpu::Pipeline& pipe = pipelines_.compute(
+            {"render/ssaa_resolve.hlsl", "main", VK_SHADER_STAGE_COMPUTE_BIT, {}},
+            {VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE, VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE, VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE,
+             VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE,
+             VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE});
+        ResourceId hiColor = hdr;
+        gr.addPass(
+            "ssaa.resolve", PassKind::Compute,
+            [&](graph::PassBuilder& b) {
+                for (ResourceId r : {hiColor, gDepth, gNormal, gMaterial}) b.read(r);
+                hdr = b.create("ssaa.hdr", w, h, kHdrFormat, Usage::StorageWrite);
+                rDepth = b.create("ssaa.depth", w, h, VK_FORMAT_R32_SFLOAT, Usage::StorageWrite);
+                rNormal = b.create("ssaa.normal", w, h, kNormalFormat, Usage::StorageWrite);
+                rMaterial = b.create("ssaa.material", w, h, kMaterialFormat, Usage::StorageWrite);
+            }).execute([=, &pipe](graph::PassContext& p) {
+                gpu::bindPipeline(p.cmd, pipe);
+                gpu::Descriptors()
+                    .sampled(0, p.image(hiColor).view())
+                    .sampled(1, p.image(gDepth).view())
+                    .sampled(2, p.image(gNormal).view())
+                    .sampled(3, p.image(gMaterial).view())
+                    .storage(4, p.image(hdr).view())
+                    .storage(5, p.image(rDepth).view())
+                    .storage(6, p.image(rNormal).view())
+                    .storage(7, p.image(rMaterial).view())
+                    .push(*ctx, p.cmd, pipe);
+                uint32_t push[3] = {w, h, k};
+                gpu::pushConstants(p.cmd, pipe, push, sizeof(push));
+                gpu::dispatch2D(p.cmd, w, h);
+            });
+    }
+
+    // ---- post chain
+    frameInputs_.hdr = hdr;
+    frameInputs_.depth = rDepth;
+    frameInputs_.normal = rNormal;
+    frameInputs_.material = rMaterial;
+    frameInputs_.width = w;
+    frameInputs_.height = h;
+    post::PostContext pc{ctx_, pipelines_, samplers_, gr, frameInputs_};
+    post::ChainOutputs out = post::addPostChain(pc, post_);
+    ldrOut_ = req.readLdr ? out.ldr : -1;
+    hdrOut_ = req.readHdr ? out.hdr : -1;
+
+    // ---- readback
+    if (req.readLdr) ldrReadback_ = std::make_unique<gpu::Buffer>(ctx_, size_t(w) * h * 4, VK_BUFFER_USAGE_TRANSFER_DST_BIT, true);
+    if (req.readHdr) hdrReadback_ = std::make_unique<gpu::Buffer>(ctx_, size_t(w) * h * 8, VK_BUFFER_USAGE_TRANSFER_DST_BIT, true);
+    ResourceId ldrId = ldrOut_, hdrId = hdrOut_;
+    gpu::Buffer* ldrBuf = ldrReadback_.get();
+    gpu::Buffer* hdrBuf = hdrReadback_.get();
+    gr.addPass(
+        "readback", PassKind::Transfer,
+        [&](graph::PassBuilder& b) {
+            if (ldrId >= 0) b.read(ldrId, Usage::TransferSrc);
+            if (hdrId >= 0) b.read(hdrId, Usage::TransferSrc);
+            b.sideEffect();
+        }).execute([=](graph::PassContext& p) {
+            auto copy = [&](ResourceId id, gpu::Buffer* buf) {
+                VkBufferImageCopy c{};
+                c.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+                c.imageExtent = {w, h, 1};
+                vkCmdCopyImageToBuffer(p.cmd, p.image(id).handle(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, buf->handle(), 1, &c);
+            };
+            if (ldrId >= 0) copy(ldrId, ldrBuf);
+            if (hdrId >= 0) copy(hdrId, hdrBuf);
+            VkMemoryBarrier2 mb{VK_STRUCTURE_TYPE_MEMORY_BARRIER_2};
+            mb.srcStageMask = VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT;
+            mb.srcAccessMask = VK_ACCESS_2_TRANSFER_WRITE_BIT;
+            mb.dstStageMask = VK_PIPELINE_STAGE_2_HOST_BIT;
+            mb.dstAccessMask = VK_ACCESS_2_HOST_READ_BIT;
+            VkDependencyInfo dep{VK_STRUCTURE_TYPE_DEPENDENCY_INFO};
+            dep.memoryBarrierCount = 1;
+            dep.pMemoryBarriers = &mb;
+            vkCmdPipelineBarrier2(p.cmd, &dep);
+        });
+    gr.compile();
+}
+
+FrameResult Renderer::render(const FrameRequest& req) {
+    if (req.width == 0 || req.height == 0 || req.width > 16384 || req.height > 16384)
+        throw Error("render", fmt::format("output size {}x{} is out of range (1..16384)", req.width, req.height));
+    const RenderSettings& rs = scene_.render;
+    std::string key = fmt::format("{}x{}|{}|{}|{}|{}|{}|{}", req.width, req.height, rs.aa, rs.msaaSamples, rs.ssaaFactor,
+                                  rs.shadowMapSize, req.readLdr, req.readHdr);
+    updateFrameData(req);
+    if (!graph_ || key != graphKey_) {
+        graph_.reset();
+        buildGraph(req);
+        graphKey_ = key;
+    }
+    log::debug("{}", graph_->text());
+    ctx_.submitAndWait([&](VkCommandBuffer cmd) { graph_->execute(cmd); });
+
+    FrameResult r;
+    r.timings = graph_->timings();
+    for (auto& t : r.timings) r.gpuMs += t.ms;
+    r.graphText = graph_->text();
+    r.graphDot = graph_->dot();
+    r.transientBytes = graph_->transientBytesAllocated();
+    r.transientBytesWithoutAliasing = graph_->transientBytesWithoutAliasing();
+    r.persistentBytes = ctx_.allocatedBytes() - r.transientBytes;
+    if (ldrOut_ >= 0) {
+        r.ldr.width = int(req.width);
+        r.ldr.height = int(req.height);
+        r.ldr.u8.resize(size_t(req.width) * req.height * 4);
+        std::memcpy(r.ldr.u8.data(), ldrReadback_->mapped(), r.ldr.u8.size());
+    }
+    if (hdrOut_ >= 0) {
+        r.hdr.width = int(req.width);
+        r.hdr.height = int(req.height);
+        r.hdr.type = Image::Type::F32;
+        r.hdr.f32.resize(size_t(req.width) * req.height * 4);
+        const uint16_t* h = static_cast<const uint16_t*>(hdrReadback_->mapped());
+        for (size_t i = 0; i < r.hdr.f32.size(); ++i) r.hdr.f32[i] = glm::unpackHalf1x16(h[i]);
+    }
+    return r;
+}
+
+}  // namespace afterglow::render

@@ -1,0 +1,65 @@
+#pragma once
+// The frame: the scene uploaded once, then per frame a render graph of
+//   shadow map (raster, depth only) → G-buffer (raster; MSAA or SSAA per settings)
+//   → lighting (compute) → [SSAA resolve] → post chain → readback.
+#include <array>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "asset/scene.h"
+#include "gpu/context.h"
+#include "gpu/pipeline.h"
+#include "gpu/resources.h"
+#include "graph/graph.h"
+#include "post/chain.h"
+
+namespace afterglow::render {
+
+struct FrameRequest {
+    uint32_t width = 1280, height = 720;
+    bool readLdr = true;   // display image (PNG)
+    bool readHdr = false;  // linear HDR after the post chain's HDR part (EXR)
+    std::optional<Camera> camera;  // else the scene's
+};
+
+struct FrameResult {
+    Image ldr, hdr;
+    std::vector<graph::PassTiming> timings;  // GPU ms per pass
+    double gpuMs = 0.0;                        // first pass start to last pass end
+    std::string graphText, graphDot;
+    uint64_t transientBytes = 0, transientBytesWithoutAliasing = 0, persistentBytes = 0;
+};
+
+class Renderer {
+public:
+    Renderer(gpu::Context& ctx, gpu::ShaderCompiler& sc, const Scene& scene);
+    ~Renderer();
+    // Validates and applies the scene's render and post settings; throws Error on bad settings.
+    FrameResult render(const FrameRequest& req);
+
+    const Scene& scene() const { return scene_; }
+    gpu::PipelineCache& pipelines() { return pipelines_; }
+    const post::ChainSettings& postSettings() const { return post_; }
+
+    struct SceneGpu;
+
+private:
+    void buildGraph(const FrameRequest& req);
+    void updateFrameData(const FrameRequest& req);
+
+    gpu::Context& ctx_;
+    const Scene& scene_;
+    gpu::PipelineCache pipelines_;
+    gpu::Samplers samplers_;
+    std::unique_ptr<SceneGpu> gpu_;
+    post::ChainSettings post_;
+    std::unique_ptr<graph::RenderGraph> graph_;
+    std::string graphKey_;
+    graph::ResourceId ldrOut_ = -1, hdrOut_ = -1;
+    std::unique_ptr<gpu::Buffer> ldrReadback_, hdrReadback_;
+    post::FrameInputs frameInputs_;
+};
+
+}  // namespace afterglow::render
