@@ -51,6 +51,7 @@ add_executable(afterglow_tests ${TEST_SOURCES})
 target_compile_options(afterglow_tests PRIVATE ${WARNINGS})
 target_compile_definitions(afterglow_tests PRIVATE
   AFTERGLOW_EXE="$<TARGET_FILE:afterglow>")
+target_include_directories(afterglow_tests PRIVATE tests)
 target_link_libraries(afterglow_tests PRIVATE afterglow_lib GTest::gtest GTest::gtest_main)
 add_dependencies(afterglow_tests afterglow)
 include(GoogleTest)

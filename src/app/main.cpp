@@ -37,8 +37,14 @@ int main(int argc, char** argv) {
 
     try {
         app.parse(argc, argv);
-    } catch (const CLI::ParseError& e) {
+    } catch (const CLI::CallForHelp& e) {
         return app.exit(e);
+    } catch (const CLI::CallForAllHelp& e) {
+        return app.exit(e);
+    } catch (const CLI::ParseError& e) {
+        // One line, like every other error.
+        std::fprintf(stderr, "error: %s\n", e.what());
+        return e.get_exit_code() ? e.get_exit_code() : 2;
     }
     log::setVerbose(verbose);
     try {

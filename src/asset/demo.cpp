@@ -12,11 +12,13 @@ static const char* kSkies = "/usr/share/blender/datafiles/studiolights/world";
 Json demoSceneDocument() {
     std::string models = kModels, skies = kSkies;
     Json spheres = Json::array();
+    // A row in front of the teapot, leaving it in view; roughness rises left to right on screen.
+    const double xs[5] = {4.3, 3.0, 0.0, -3.0, -4.3}, zs[5] = {-3.5, -3.5, -5.5, -3.5, -3.5}, ss[5] = {0.8, 0.8, 0.5, 0.8, 0.8};
     for (int i = 0; i < 5; ++i) {
         float rough = 0.05f + 0.2f * float(i);
         spheres.push_back({{"shape", "sphere"},
-                           {"position", {-3.0 + 1.5 * i, 0.45, 3.0}},
-                           {"scale", 0.9},
+                           {"position", {xs[i], ss[i] / 2, zs[i]}},
+                           {"scale", ss[i]},
                            {"material", {{"base_color", {0.95, 0.64, 0.54}}, {"metallic", 1.0}, {"roughness", rough},
                                          {"reflectivity", 1.0 - rough}}}});
     }
@@ -38,14 +40,14 @@ Json demoSceneDocument() {
         // The light marker: small emissive cube at the seed's light position.
         {{"shape", "box"},
          {"position", {1.5, 2.0, 0.0}},
-         {"scale", 0.15},
+         {"scale", 0.25},
          {"material", {{"base_color", {1.0, 0.9, 0.7}}, {"emissive", {1.0, 0.85, 0.6}}, {"emissive_strength", 40.0}}}},
         // glTF models.
         {{"path", models + "/glTF2/BoxTextured-glTF/BoxTextured.gltf"},
-         {"position", {3.2, 0.5, -0.5}},
+         {"position", {2.8, 0.5, 1.5}},
          {"rotation", {0.0, 30.0, 0.0}}},
         {{"path", models + "/glTF2/2CylinderEngine-glTF-Binary/2CylinderEngine.glb"},
-         {"position", {-3.4, 0.8, -0.2}},
+         {"position", {-3.2, 0.8, 1.5}},
          {"scale", 0.0035},
          {"rotation", {0.0, 40.0, 0.0}}},
         // Bright emissive panels behind the scene, for bloom and the flare.
@@ -54,7 +56,7 @@ Json demoSceneDocument() {
          {"scale", {2.5, 0.25, 0.05}},
          {"material", {{"base_color", {0.0, 0.0, 0.0}}, {"emissive", {0.5, 0.8, 1.0}}, {"emissive_strength", 25.0}}}},
         {{"shape", "box"},
-         {"position", {2.5, 2.8, 6.5}},
+         {"position", {4.5, 2.8, 6.5}},
          {"scale", {0.3, 2.5, 0.05}},
          {"material", {{"base_color", {0.0, 0.0, 0.0}}, {"emissive", {1.0, 0.4, 0.2}}, {"emissive_strength", 25.0}}}},
     });

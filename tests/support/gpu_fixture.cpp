@@ -1,0 +1,58 @@
+#include "support/gpu_fixture.h"
+
+#include <unistd.h>
+
+#include "core/math.h"
+
+namespace afterglow::test {
+
+gpu::Context& context() {
+    static std::unique_ptr<gpu::Context> ctx = [] {
+        gpu::ContextOptions o;
+        o.validate = true;
+        return std::make_unique<gpu::Context>(o);
+    }();
+    return *ctx;
+}
+
+gpu::ShaderCompiler& compiler() {
+    static gpu::ShaderCompiler sc(gpu::ShaderCompiler::defaultRoot(), std::filesystem::temp_directory_path() / "afterglow-test-shader-cache");
+    return sc;
+}
+
+Rendered renderDoc(const Json& doc, uint32_t width, uint32_t height, const std::filesystem::path& dir) {
+    Scene scene = parseScene(doc, dir.empty() ? std::filesystem::path() : dir / "scene.json");
+    render::Renderer r(context(), compiler(), scene);
+    render::FrameRequest req;
+    req.width = width;
+    req.height = height;
+    req.readHdr = true;
+    req.readLdr = true;
+    Rendered out;
+    out.frame = r.render(req);
+    out.view = viewMatrix(scene.camera.position, scene.camera.target);
+    out.proj = perspectiveReversedZ(glm::radians(scene.camera.fov), float(width) / float(height), scene.camera.zNear,
+                                    scene.camera.zFar);
+    return out;
+}
+
+glm::vec3 hdrAt(const Image& img, int x, int y) {
+    const float* p = &img.f32[(size_t(y) * img.width + x) * 4];
+    return {p[0], p[1], p[2]};
+}
+
+glm::vec3 ldrAt(const Image& img, int x, int y) {
+    const uint8_t* p = &img.u8[(size_t(y) * img.width + x) * 4];
+    return glm::vec3(p[0], p[1], p[2]) / 255.0f;
+}
+
+TempDir::TempDir() {
+    char tmpl[] = "/tmp/afterglow-test-XXXXXX";
+    path = mkdtemp(tmpl);
+}
+TempDir::~TempDir() {
+    std::error_code ec;
+    std::filesystem::remove_all(path, ec);
+}
+
+}  // namespace afterglow::test

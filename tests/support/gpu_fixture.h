@@ -1,0 +1,50 @@
+#pragma once
+// Shared GPU test set-up: one Vulkan context (validation layer always on) for the whole test
+// binary, a shader compiler with a cache in the build tree, and helpers to render scenes given
+// as JSON. Every test checks that no validation message appeared while it ran.
+#include <gtest/gtest.h>
+
+#include <memory>
+
+#include "asset/scene.h"
+#include "gpu/context.h"
+#include "gpu/shader.h"
+#include "render/renderer.h"
+
+namespace afterglow::test {
+
+gpu::Context& context();
+gpu::ShaderCompiler& compiler();
+
+struct Rendered {
+    render::FrameResult frame;
+    glm::mat4 view, proj;
+};
+
+// Parses `doc` as a scene file (paths relative to `dir`) and renders one frame, reading back
+// both the HDR and the 8-bit image.
+Rendered renderDoc(const Json& doc, uint32_t width, uint32_t height, const std::filesystem::path& dir = {});
+
+// HDR pixel (linear RGB) and 8-bit pixel accessors.
+glm::vec3 hdrAt(const Image& img, int x, int y);
+glm::vec3 ldrAt(const Image& img, int x, int y);
+
+class GpuTest : public ::testing::Test {
+protected:
+    void SetUp() override { before_ = context().validationMessages(); }
+    void TearDown() override {
+        EXPECT_EQ(context().validationMessages(), before_) << "validation messages during the test (see log)";
+    }
+
+private:
+    uint32_t before_ = 0;
+};
+
+// A temporary directory, removed at destruction.
+struct TempDir {
+    TempDir();
+    ~TempDir();
+    std::filesystem::path path;
+};
+
+}  // namespace afterglow::test
