@@ -14,8 +14,9 @@
 
 BIND(0) Texture2D<float4> hdr;
 BIND(1) RWTexture2D<float4> ldr;
+BIND(2) StructuredBuffer<float> exposureState;  // [0] auto exposure in EV (see exposure.hlsl)
 
-struct Push { uint2 size; float exposure; float k; float white; float gamma; uint srgb; };
+struct Push { uint2 size; float exposure; float k; float white; float gamma; uint srgb; uint autoExposure; };
 [[vk::push_constant]] ConstantBuffer<Push> pc;
 
 float3 encodeSrgb(float3 c) {
@@ -27,7 +28,8 @@ float3 encodeSrgb(float3 c) {
 [numthreads(8, 8, 1)]
 void main(uint3 id : SV_DispatchThreadID) {
     if (any(id.xy >= pc.size)) return;
-    float3 c = max(hdr.Load(int3(id.xy, 0)).rgb, 0.0) * pc.exposure;
+    float scale = pc.exposure * (pc.autoExposure != 0 ? exp2(exposureState[0]) : 1.0);
+    float3 c = max(hdr.Load(int3(id.xy, 0)).rgb, 0.0) * scale;
     c = tonemap(c, pc.k, pc.white);
     c = pc.srgb != 0 ? encodeSrgb(c) : pow(saturate(c), 1.0 / pc.gamma);
     ldr[id.xy] = float4(c, 1.0);

@@ -9,6 +9,7 @@ namespace afterglow {
 struct RenderOptions {
     std::string scene;
     std::string png, exr, timings, graphDot;
+    std::string effects;  // empty = as the scene says
     int width = 1280, height = 720;
     int frames = 1;
     bool printTimings = false;

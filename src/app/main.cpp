@@ -27,6 +27,7 @@ int main(int argc, char** argv) {
     render->add_option("--timings", ro.timings, "per-pass GPU timings as JSON");
     render->add_flag("--print-timings", ro.printTimings, "print per-pass GPU timings");
     render->add_option("--set", ro.overrides, "override a setting: path=value (e.g. render.aa=msaa)");
+    render->add_option("--effects", ro.effects, "post effects to run: all, none, or a list (ssr,bloom,lens_flare,tonemap,fxaa)");
     render->add_option("--graph", ro.graphDot, "write the render graph as Graphviz dot");
     render->add_option("--frames", ro.frames, "frames to render (timings are the last frame's)")->check(CLI::Range(1, 100000));
     render->add_flag("--validate", ro.gpu.validate, "enable the Khronos validation layer; any message fails the run");

@@ -30,6 +30,7 @@ int runRender(const RenderOptions& o) {
     gpu::Context ctx(contextOptions(o));
     gpu::ShaderCompiler compiler(gpu::ShaderCompiler::defaultRoot(), gpu::ShaderCompiler::defaultCacheDir());
     render::Renderer renderer(ctx, compiler, scene);
+    if (!o.effects.empty()) post::applyEffectList(renderer.postSettings(), o.effects);
     render::FrameRequest req;
     req.width = uint32_t(o.width);
     req.height = uint32_t(o.height);

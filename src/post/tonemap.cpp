@@ -5,28 +5,82 @@
 
 namespace afterglow::post {
 
+namespace {
+
+void computeBarrier(VkCommandBuffer cmd, VkPipelineStageFlags2 src, VkAccessFlags2 srcAccess) {
+    VkMemoryBarrier2 mb{VK_STRUCTURE_TYPE_MEMORY_BARRIER_2};
+    mb.srcStageMask = src;
+    mb.srcAccessMask = srcAccess;
+    mb.dstStageMask = VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT;
+    mb.dstAccessMask = VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT;
+    VkDependencyInfo dep{VK_STRUCTURE_TYPE_DEPENDENCY_INFO};
+    dep.memoryBarrierCount = 1;
+    dep.pMemoryBarriers = &mb;
+    vkCmdPipelineBarrier2(cmd, &dep);
+}
+
+}  // namespace
+
 graph::ResourceId addTonemap(PostContext& pc, graph::ResourceId hdr, const TonemapSettings& s) {
     int op = int(std::find(TonemapSettings::kOperators.begin(), TonemapSettings::kOperators.end(), s.op) -
                  TonemapSettings::kOperators.begin());
+    const uint32_t w = pc.frame.width, h = pc.frame.height;
+    gpu::Context* ctx = &pc.ctx;
+    bool autoExposure = s.exposureMode == "auto";
+    // Auto exposure's state lives across frames (it adapts over time).
+    gpu::Buffer& histogram = pc.state.buffer("exposure.histogram", 256 * 4,
+                                             VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT);
+    gpu::Buffer& state = pc.state.buffer("exposure.state", 16, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT);
+    VkBuffer histBuf = histogram.handle(), stateBuf = state.handle();
+
+    if (autoExposure) {
+        std::vector<VkDescriptorType> b = {VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
+                                           VK_DESCRIPTOR_TYPE_STORAGE_BUFFER};
+        const gpu::Pipeline& build = pc.pipelines.compute({"post/exposure.hlsl", "buildHistogram", VK_SHADER_STAGE_COMPUTE_BIT, {}}, b);
+        const gpu::Pipeline& adapt = pc.pipelines.compute({"post/exposure.hlsl", "adapt", VK_SHADER_STAGE_COMPUTE_BIT, {}}, b);
+        struct {
+            uint32_t size[2];
+            float minEv, maxEv, low, high, key, speed, dt;
+        } push{{w, h}, s.minEv, s.maxEv, s.lowPercent / 100.0f, s.highPercent / 100.0f, s.key, s.adaptationSpeed, 1.0f / 60.0f};
+        pc.graph.addPass("tonemap.histogram", graph::PassKind::Compute, [&](graph::PassBuilder& bld) {
+                    bld.read(hdr);
+                    bld.sideEffect();  // writes buffers the graph does not track
+                })
+            .execute([=, &build, &adapt](graph::PassContext& p) {
+                vkCmdFillBuffer(p.cmd, histBuf, 0, VK_WHOLE_SIZE, 0);
+                computeBarrier(p.cmd, VK_PIPELINE_STAGE_2_CLEAR_BIT | VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
+                               VK_ACCESS_2_TRANSFER_WRITE_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT);
+                gpu::bindPipeline(p.cmd, build);
+                gpu::Descriptors().sampled(0, p.image(hdr).view()).buffer(1, histBuf).buffer(2, stateBuf).push(*ctx, p.cmd, build);
+                gpu::pushConstants(p.cmd, build, &push, sizeof(push));
+                vkCmdDispatch(p.cmd, (w + 15) / 16, (h + 15) / 16, 1);
+                computeBarrier(p.cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT);
+                gpu::bindPipeline(p.cmd, adapt);
+                gpu::Descriptors().sampled(0, p.image(hdr).view()).buffer(1, histBuf).buffer(2, stateBuf).push(*ctx, p.cmd, adapt);
+                gpu::pushConstants(p.cmd, adapt, &push, sizeof(push));
+                vkCmdDispatch(p.cmd, 1, 1, 1);
+                computeBarrier(p.cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT);
+            });
+    }
+
     const gpu::Pipeline& pipe = pc.pipelines.compute(
         {"post/tonemap.hlsl", "main", VK_SHADER_STAGE_COMPUTE_BIT, {{"OPERATOR", std::to_string(op)}}},
-        {VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE});
-    uint32_t w = pc.frame.width, h = pc.frame.height;
+        {VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER});
     graph::ResourceId out = -1;
     struct {
         uint32_t size[2];
         float exposure, k, white, gamma;
-        uint32_t srgb;
-    } push{{w, h}, std::exp2(s.exposure), s.k, s.white, s.gamma, s.encoding == "srgb" ? 1u : 0u};
-    gpu::Context* ctx = &pc.ctx;
-    pc.graph.addPass(
-        "tonemap", graph::PassKind::Compute,
-        [&](graph::PassBuilder& b) {
-            b.read(hdr);
-            out = b.create("ldr", w, h, VK_FORMAT_R8G8B8A8_UNORM, graph::Usage::StorageWrite);
-        }).execute([=, &pipe](graph::PassContext& p) {
+        uint32_t srgb, autoExposure;
+    } push{{w, h}, std::exp2(s.exposure), s.k, s.white, s.gamma, s.encoding == "srgb" ? 1u : 0u, autoExposure ? 1u : 0u};
+    pc.graph
+        .addPass("tonemap", graph::PassKind::Compute,
+                 [&](graph::PassBuilder& b) {
+                     b.read(hdr);
+                     out = b.create("ldr", w, h, VK_FORMAT_R8G8B8A8_UNORM, graph::Usage::StorageWrite);
+                 })
+        .execute([=, &pipe](graph::PassContext& p) {
             gpu::bindPipeline(p.cmd, pipe);
-            gpu::Descriptors().sampled(0, p.image(hdr).view()).storage(1, p.image(out).view()).push(*ctx, p.cmd, pipe);
+            gpu::Descriptors().sampled(0, p.image(hdr).view()).storage(1, p.image(out).view()).buffer(2, stateBuf).push(*ctx, p.cmd, pipe);
             gpu::pushConstants(p.cmd, pipe, &push, sizeof(push));
             gpu::dispatch2D(p.cmd, w, h);
         });

@@ -1,5 +1,6 @@
 #pragma once
-// Exposure + tone mapping + display encoding: the last HDR step, producing the 8-bit image.
+// Exposure (manual EV, or auto from a luminance histogram) + tone mapping + display encoding:
+// the last HDR step, producing the 8-bit image.
 #include <string>
 
 #include "post/effect.h"
@@ -7,8 +8,14 @@
 namespace afterglow::post {
 
 struct TonemapSettings {
+    bool enabled = true;     // off: a plain clamp + sRGB encode (the baseline)
     std::string op = "aces_fitted";
-    float exposure = 0.0f;   // EV: the image is scaled by 2^exposure before the curve
+    std::string exposureMode = "manual";  // manual | auto
+    float exposure = 0.0f;   // EV: the image is scaled by 2^exposure (on top of auto exposure)
+    float key = 0.18f;       // auto: the metered average maps to this (middle grey)
+    float adaptationSpeed = 3.0f;  // auto: 1/s, exponential toward the target
+    float minEv = -10.0f, maxEv = 16.0f;  // auto: histogram range (log2 luminance)
+    float lowPercent = 10.0f, highPercent = 5.0f;  // auto: ignored darkest / brightest pixels
     float k = 0.6f;          // exponential: 1 - exp(-k c), the seed's 0.6
     float white = 4.0f;      // reinhard_extended: the input that maps to 1
     std::string encoding = "srgb";  // srgb | gamma
@@ -19,8 +26,16 @@ struct TonemapSettings {
 
     template <class V>
     void visit(V& v) {
+        v.field("enabled", enabled);
         v.choice("operator", op, kOperators);
+        v.choice("exposure_mode", exposureMode, {"manual", "auto"});
         v.field("exposure", exposure, -20.0f, 20.0f);
+        v.field("key", key, 0.001f, 10.0f);
+        v.field("adaptation_speed", adaptationSpeed, 0.0f, 1000.0f);
+        v.field("min_ev", minEv, -30.0f, 30.0f);
+        v.field("max_ev", maxEv, -30.0f, 30.0f);
+        v.field("low_percent", lowPercent, 0.0f, 49.0f);
+        v.field("high_percent", highPercent, 0.0f, 49.0f);
         v.field("k", k, 0.001f, 100.0f);
         v.field("white", white, 0.01f, 1e4f);
         v.choice("encoding", encoding, {"srgb", "gamma"});

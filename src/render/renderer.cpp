@@ -82,7 +82,8 @@ struct Renderer::SceneGpu {
 
 Renderer::Renderer(gpu::Context& ctx, gpu::ShaderCompiler& sc, const Scene& scene)
     : ctx_(ctx), scene_(scene), pipelines_(ctx, sc), samplers_(ctx), gpu_(std::make_unique<SceneGpu>()) {
-    post_ = post::readChainSettings(scene.post, scene.file.empty() ? scene.name : scene.file.string());
+    post_ = post::readChainSettings(scene.post, scene.file.empty() ? "(built-in scene)" : scene.file.string());
+    postState_ = std::make_unique<post::PostState>(ctx);
     SceneGpu& g = *gpu_;
 
     // Geometry: one vertex and one index buffer for the whole scene.
@@ -235,11 +236,42 @@ void Renderer::updateFrameData(const FrameRequest& req) {
     }
     if (!lights.empty()) g.lights.write(lights.data(), lights.size() * sizeof(LightData));
 
-    frameInputs_.width = req.width;
-    frameInputs_.height = req.height;
-    frameInputs_.view = f.view;
-    frameInputs_.proj = f.proj;
-    frameInputs_.invProj = f.invProj;
+    post::FrameInputs& fi = frameInputs_;
+    fi.width = req.width;
+    fi.height = req.height;
+    fi.view = f.view;
+    fi.proj = f.proj;
+    fi.invProj = f.invProj;
+    fi.invView = f.invView;
+    fi.envMap = g.env.view();
+    fi.envIntensity = env.intensity;
+    fi.envRotation = glm::radians(env.rotation);
+    fi.envMips = float(g.envMips);
+    fi.envHasMap = !env.image.empty();
+    fi.envColor = env.color;
+    fi.frameIndex = frameIndex_++;
+    // The lens flare follows the brightest point or spot light, else the first directional one.
+    const Light* flare = nullptr;
+    for (const Light& l : scene_.lights)
+        if (l.type != Light::Type::Directional && (!flare || l.intensity > flare->intensity)) flare = &l;
+    if (!flare)
+        for (const Light& l : scene_.lights)
+            if (l.type == Light::Type::Directional) { flare = &l; break; }
+    fi.lightInFront = false;
+    fi.lightColor = glm::vec3(0);
+    if (flare) {
+        bool directional = flare->type == Light::Type::Directional;
+        glm::vec4 pv = directional ? f.view * glm::vec4(-flare->direction, 0.0f) : f.view * glm::vec4(flare->position, 1.0f);
+        if (directional) pv = glm::vec4(glm::vec3(pv) * cam.zFar * 0.5f, 1.0f);
+        glm::vec4 clip = f.proj * pv;
+        fi.lightInFront = pv.z < -cam.zNear && clip.w > 0.0f;
+        if (fi.lightInFront) {
+            glm::vec3 ndc = glm::vec3(clip) / clip.w;
+            fi.lightUv = glm::vec2(ndc.x, ndc.y) * 0.5f + 0.5f;
+            fi.lightDepth = directional ? 0.0f : ndc.z;
+        }
+        fi.lightColor = flare->color * flare->intensity;
+    }
 }
 
 void Renderer::buildGraph(const FrameRequest& req) {
@@ -492,7 +524,7 @@ void Renderer::buildGraph(const FrameRequest& req) {
     frameInputs_.material = rMaterial;
     frameInputs_.width = w;
     frameInputs_.height = h;
-    post::PostContext pc{ctx_, pipelines_, samplers_, gr, frameInputs_};
+    post::PostContext pc{ctx_, *postState_, pipelines_, samplers_, gr, frameInputs_};
     post::ChainOutputs out = post::addPostChain(pc, post_);
     ldrOut_ = req.readLdr ? out.ldr : -1;
     hdrOut_ = req.readHdr ? out.hdr : -1;
@@ -535,8 +567,10 @@ FrameResult Renderer::render(const FrameRequest& req) {
     if (req.width == 0 || req.height == 0 || req.width > 16384 || req.height > 16384)
         throw Error("render", fmt::format("output size {}x{} is out of range (1..16384)", req.width, req.height));
     const RenderSettings& rs = scene_.render;
-    std::string key = fmt::format("{}x{}|{}|{}|{}|{}|{}|{}", req.width, req.height, rs.aa, rs.msaaSamples, rs.ssaaFactor,
-                                  rs.shadowMapSize, req.readLdr, req.readHdr);
+    // The graph is rebuilt when anything that shapes it changes; per-frame data (camera, lights,
+    // the flare's light position) is re-recorded each frame from the latest values.
+    std::string key = fmt::format("{}x{}|{}|{}|{}|{}|{}|{}|{}", req.width, req.height, rs.aa, rs.msaaSamples, rs.ssaaFactor,
+                                  rs.shadowMapSize, req.readLdr, req.readHdr, post::writeChainSettings(post_).dump());
     updateFrameData(req);
     if (!graph_ || key != graphKey_) {
         graph_.reset();

@@ -42,6 +42,7 @@ public:
     const Scene& scene() const { return scene_; }
     gpu::PipelineCache& pipelines() { return pipelines_; }
     const post::ChainSettings& postSettings() const { return post_; }
+    post::ChainSettings& postSettings() { return post_; }  // changes apply from the next frame
 
     struct SceneGpu;
 
@@ -60,6 +61,8 @@ private:
     graph::ResourceId ldrOut_ = -1, hdrOut_ = -1;
     std::unique_ptr<gpu::Buffer> ldrReadback_, hdrReadback_;
     post::FrameInputs frameInputs_;
+    std::unique_ptr<post::PostState> postState_;
+    uint32_t frameIndex_ = 0;
 };
 
 }  // namespace afterglow::render

@@ -1,0 +1,133 @@
+// Lens flare, two variants (entry points share one layout: two inputs, a sampler, an output).
+//  sprites (the seed's): procedural ghost sprites (soft discs, rings, hexagons) placed along the
+//    screen-space vector from the projected light through the centre at a fixed step, a tint per
+//    ghost, size relative to the viewport height, stronger as the light nears the centre, and
+//    scaled by the light's visibility measured from the depth buffer around it (occluded or off
+//    screen: no flare).
+//  screen (Chapman 2017, "Pseudo Lens Flare"): threshold a downsampled image, sample it at ghost
+//    positions mirrored through the centre with chromatic aberration, add a halo ring, then
+//    modulate by a procedural starburst and add to the image.
+#include "common/frame.hlsli"
+
+BIND(0) Texture2D<float4> inputA;
+BIND(1) Texture2D<float4> inputB;
+BIND(2) SamplerState linearClamp;
+BIND(3) RWTexture2D<float4> output;
+
+struct Push {
+    uint2 outSize;
+    float2 lightUv;
+    float lightDepth;   // reversed Z; 0 = at infinity (directional)
+    float inFront;      // 1 if the light is in front of the camera
+    float intensity;
+    float step;         // sprites: spacing along the line; screen: ghost spacing
+    float4 lightColor;  // rgb
+    uint ghosts;
+    float size;         // sprites: ghost size (fraction of viewport height); screen: halo width
+    float threshold;    // screen: bright-pass threshold
+    float distortion;   // screen: chromatic aberration (texels)
+    float aspect;       // width / height
+};
+[[vk::push_constant]] ConstantBuffer<Push> pc;
+
+float2 uvOf(uint2 id) { return (float2(id) + 0.5) / float2(pc.outSize); }
+
+// Fraction of a small disc around the light that is not covered by nearer geometry.
+float lightVisibility() {
+    if (pc.inFront < 0.5 || any(pc.lightUv < 0.0) || any(pc.lightUv > 1.0)) return 0.0;
+    float visible = 0.0;
+    float2 texel = 1.0 / float2(pc.outSize);
+    for (int y = -2; y <= 2; ++y)
+        for (int x = -2; x <= 2; ++x) {
+            float d = inputB.SampleLevel(linearClamp, pc.lightUv + float2(x, y) * texel * 3.0, 0).r;
+            visible += d <= pc.lightDepth + 1e-6 ? 1.0 : 0.0;
+        }
+    return visible / 25.0;
+}
+
+static const float3 kTints[8] = {float3(1.0, 0.6, 0.3), float3(0.4, 0.8, 1.0), float3(0.8, 1.0, 0.5), float3(1.0, 0.4, 0.8),
+                                 float3(0.5, 0.5, 1.0), float3(1.0, 0.9, 0.5), float3(0.5, 1.0, 0.9), float3(1.0, 0.5, 0.4)};
+
+float ghostShape(float2 d, float r, uint kind) {
+    float l = length(d) / r;
+    if (kind == 0) return saturate(1.0 - l * l);                        // soft disc
+    if (kind == 1) return saturate(1.0 - abs(l - 0.85) * 8.0) * 0.8;    // ring
+    // hexagon (aperture blades): distance to the nearest edge of a regular hexagon
+    float2 a = abs(d) / r;
+    float hex = max(a.x * 0.866025 + a.y * 0.5, a.y);
+    return saturate((1.0 - hex) * 6.0) * 0.6;
+}
+
+[numthreads(8, 8, 1)]
+void sprites(uint3 id : SV_DispatchThreadID) {
+    // inputA: image, inputB: depth.
+    if (any(id.xy >= pc.outSize)) return;
+    float2 uv = uvOf(id.xy);
+    float3 c = inputA.Load(int3(id.xy, 0)).rgb;
+    float vis = lightVisibility();
+    float3 flare = 0.0;
+    if (vis > 0.0) {
+        float2 toCentre = float2(0.5, 0.5) - pc.lightUv;
+        float centreFade = saturate(1.0 - length(toCentre) * 1.2);  // stronger near the centre
+        for (uint i = 0; i < pc.ghosts; ++i) {
+            float2 pos = pc.lightUv + toCentre * (pc.step * float(i + 1));
+            float r = pc.size * (0.5 + 0.35 * float((i * 7) % 5));  // sizes relative to the viewport height
+            float2 d = (uv - pos) * float2(pc.aspect, 1.0);
+            flare += kTints[i % 8] * ghostShape(d, r, i % 3);
+        }
+        flare *= pc.lightColor.rgb * pc.intensity * vis * (0.25 + 0.75 * centreFade);
+    }
+    output[id.xy] = float4(c + flare, 1.0);
+}
+
+[numthreads(8, 8, 1)]
+void bright(uint3 id : SV_DispatchThreadID) {
+    // Downsample (box over the 4x area this texel covers, bilinear taps) and threshold.
+    if (any(id.xy >= pc.outSize)) return;
+    float2 uv = uvOf(id.xy), t = 1.0 / float2(pc.outSize);
+    float3 c = 0.0;
+    for (int y = 0; y < 2; ++y)
+        for (int x = 0; x < 2; ++x) c += inputA.SampleLevel(linearClamp, uv + (float2(x, y) - 0.5) * t * 0.5, 0).rgb;
+    c *= 0.25;
+    output[id.xy] = float4(max(c - pc.threshold, 0.0), 1.0);
+}
+
+float3 sampleAberrated(float2 uv, float2 dir) {
+    float2 o = dir * pc.distortion / float2(pc.outSize);
+    return float3(inputA.SampleLevel(linearClamp, uv + o, 0).r, inputA.SampleLevel(linearClamp, uv, 0).g,
+                  inputA.SampleLevel(linearClamp, uv - o, 0).b);
+}
+
+[numthreads(8, 8, 1)]
+void features(uint3 id : SV_DispatchThreadID) {
+    // inputA: thresholded image. Ghosts along the line through the centre, and a halo.
+    if (any(id.xy >= pc.outSize)) return;
+    float2 uv = 1.0 - uvOf(id.xy);  // mirrored through the centre
+    float2 ghostVec = (0.5 - uv) * pc.step;
+    float2 dir = normalize(ghostVec + 1e-6);
+    float3 result = 0.0;
+    for (uint i = 0; i < pc.ghosts; ++i) {
+        float2 o = frac(uv + ghostVec * float(i));
+        float w = pow(1.0 - saturate(length(0.5 - o) / 0.70710678), 10.0);  // ghosts from the centre only
+        result += sampleAberrated(o, dir) * w;
+    }
+    float2 haloVec = dir * pc.size;
+    float2 ho = frac(uv + haloVec);
+    float hw = pow(1.0 - saturate(length(0.5 - ho) / 0.70710678), 5.0);
+    result += sampleAberrated(ho, dir) * hw;
+    output[id.xy] = float4(result, 1.0);
+}
+
+[numthreads(8, 8, 1)]
+void composite(uint3 id : SV_DispatchThreadID) {
+    // inputA: image, inputB: flare features (lower resolution, filtered).
+    if (any(id.xy >= pc.outSize)) return;
+    float2 uv = uvOf(id.xy);
+    float3 c = inputA.Load(int3(id.xy, 0)).rgb;
+    float3 f = inputB.SampleLevel(linearClamp, uv, 0).rgb;
+    // Procedural starburst: streaks by angle about the centre.
+    float2 d = (uv - 0.5) * float2(pc.aspect, 1.0);
+    float ang = atan2(d.y, d.x);
+    float burst = 0.6 + 0.4 * pow(abs(sin(ang * 6.0)), 8.0) + 0.2 * pow(abs(sin(ang * 17.0 + 1.3)), 16.0);
+    output[id.xy] = float4(c + f * burst * pc.intensity, 1.0);
+}

@@ -1,0 +1,167 @@
+// Screen-space reflections. For pixels with reflectivity > 0, reflect the view ray about the
+// normal and search the depth buffer for what it hits:
+//  VARIANT 0 `linear` (the seed): march in view space at a fixed step; the first point behind the
+//    stored depth (within `thickness`) is the hit.
+//  VARIANT 1 `dda` (McGuire & Mara 2014, "Efficient GPU Screen-Space Ray Tracing"): step in
+//    pixels along the projected ray with perspective-correct depth, a stride, per-pixel jitter,
+//    a thickness test against the ray's depth span, then binary refinement.
+// Both fade at screen edges, toward the ray's end, for back-facing hits and with roughness; a miss
+// falls back to the environment map. Output: rgb = reflected radiance, a = confidence.
+#include "common/frame.hlsli"
+
+#ifndef VARIANT
+#define VARIANT 1
+#endif
+
+BIND(0) Texture2D<float4> hdr;
+BIND(1) Texture2D<float> depthTex;
+BIND(2) Texture2D<float2> normalTex;
+BIND(3) Texture2D<float4> materialTex;
+BIND(4) Texture2D<float4> envMap;
+BIND(5) SamplerState linearClamp;
+BIND(6) RWTexture2D<float4> output;
+BIND(7) SamplerState envSampler;
+
+struct Push {
+    float4 proj;        // P[0][0], P[1][1], P[2][2], P[3][2] of the (reversed-Z) projection
+    float4 invView0;    // rows of the view→world rotation
+    float4 invView1;
+    float4 invView2;
+    float4 env;         // intensity, rotation, mip count, flags (1 = has map)
+    float4 envColor;
+    uint2 size;
+    uint maxSteps;
+    float stride;       // linear: step in view units; dda: pixels per step
+    float thickness;
+    float maxDistance;
+    float jitter;
+    uint refine;
+};
+[[vk::push_constant]] ConstantBuffer<Push> pc;
+
+float viewZ(float d) { return -pc.proj.w / (d + pc.proj.z); }  // reversed-Z depth -> view z (< 0)
+
+float3 viewPos(float2 uv, float d) {
+    float2 ndc = uv * 2.0 - 1.0;
+    float z = viewZ(d);
+    return float3(ndc.x * -z / pc.proj.x, ndc.y * -z / pc.proj.y, z);
+}
+
+float2 projectUV(float3 p) {
+    float2 ndc = float2(pc.proj.x * p.x, pc.proj.y * p.y) / -p.z;
+    return ndc * 0.5 + 0.5;
+}
+
+float sceneZAt(float2 uv) { return viewZ(depthTex.SampleLevel(linearClamp, uv, 0)); }
+
+float3 toWorld(float3 v) { return float3(dot(pc.invView0.xyz, v), dot(pc.invView1.xyz, v), dot(pc.invView2.xyz, v)); }
+
+float3 environment(float3 dirView, float roughness) {
+    if (pc.env.w < 0.5) return pc.envColor.rgb * pc.env.x;
+    float3 d = normalize(toWorld(dirView));
+    return envMap.SampleLevel(envSampler, equirectUV(d, pc.env.y), roughness * (pc.env.z - 1.0)).rgb * pc.env.x;
+}
+
+float hash(uint2 p) {
+    uint h = p.x * 1973u + p.y * 9277u + 26699u;
+    h = (h << 13) ^ h;
+    return float((h * (h * h * 15731u + 789221u) + 1376312589u) & 0x7fffffffu) / 2147483647.0;
+}
+
+// Returns hit uv (xy), confidence in [0,1] (z), 0 on a miss.
+float3 traceLinear(float3 P, float3 R) {
+    float t = pc.stride;
+    for (uint i = 0; i < pc.maxSteps; ++i, t += pc.stride) {
+        if (t > pc.maxDistance) break;
+        float3 Q = P + R * t;
+        if (Q.z >= -1e-3) break;  // behind the camera
+        float2 uv = projectUV(Q);
+        if (any(uv < 0.0) || any(uv > 1.0)) break;
+        float sz = sceneZAt(uv);
+        if (Q.z <= sz && sz - Q.z < pc.thickness) return float3(uv, 1.0 - t / pc.maxDistance);
+    }
+    return 0.0;
+}
+
+float3 traceDDA(float3 P, float3 R, uint2 pixel) {
+    float nearZ = -pc.proj.w / (1.0 + pc.proj.z);  // view z of the near plane
+    float len = (P.z + R.z * pc.maxDistance > nearZ) ? (nearZ - P.z) / R.z * 0.99 : pc.maxDistance;
+    float3 E = P + R * len;
+    float2 size = float2(pc.size);
+    // Homogeneous screen positions: pixel = (ndc*0.5+0.5)*size, with 1/w = 1/(-z).
+    float k0 = 1.0 / -P.z, k1 = 1.0 / -E.z;
+    float2 S0 = (float2(pc.proj.x * P.x, pc.proj.y * P.y) * k0 * 0.5 + 0.5) * size;
+    float2 S1 = (float2(pc.proj.x * E.x, pc.proj.y * E.y) * k1 * 0.5 + 0.5) * size;
+    float3 Q0 = P * k0, Q1 = E * k1;
+    float2 delta = S1 - S0;
+    if (dot(delta, delta) < 1e-4) return 0.0;
+    bool permute = abs(delta.x) < abs(delta.y);
+    if (permute) { delta = delta.yx; S0 = S0.yx; S1 = S1.yx; }
+    float stepDir = sign(delta.x), invdx = stepDir / delta.x;
+    float2 dS = float2(stepDir, delta.y * invdx) * pc.stride;
+    float3 dQ = (Q1 - Q0) * invdx * pc.stride;
+    float dk = (k1 - k0) * invdx * pc.stride;
+    float j = pc.jitter * hash(pixel);
+    float2 S = S0 + dS * j;
+    float3 Q = Q0 + dQ * j;
+    float k = k0 + dk * j;
+    float steps = min(float(pc.maxSteps), abs(delta.x) / pc.stride);
+    float prevZ = P.z;
+    for (float i = 0; i < steps; i += 1.0) {
+        S += dS; Q += dQ; k += dk;
+        float rayZ = Q.z / k;  // perspective-correct view z
+        float zMin = min(prevZ, rayZ), zMax = max(prevZ, rayZ);
+        prevZ = rayZ;
+        float2 px = permute ? S.yx : S;
+        float2 uv = px / size;
+        if (any(uv < 0.0) || any(uv > 1.0)) break;
+        float sz = sceneZAt(uv);
+        if (zMin <= sz && zMax >= sz - pc.thickness) {
+            // Binary refinement between the previous and this step.
+            float2 sa = S - dS, sb = S;
+            float3 qa = Q - dQ, qb = Q;
+            float ka = k - dk, kb = k;
+            for (uint r = 0; r < pc.refine; ++r) {
+                float2 sm = (sa + sb) * 0.5;
+                float3 qm = (qa + qb) * 0.5;
+                float km = (ka + kb) * 0.5;
+                float2 uvm = (permute ? sm.yx : sm) / size;
+                if (qm.z / km <= sceneZAt(uvm)) { sb = sm; qb = qm; kb = km; } else { sa = sm; qa = qm; ka = km; }
+            }
+            float2 hit = (permute ? sb.yx : sb) / size;
+            return float3(hit, 1.0 - i / steps);
+        }
+    }
+    return 0.0;
+}
+
+[numthreads(8, 8, 1)]
+void main(uint3 id : SV_DispatchThreadID) {
+    if (any(id.xy >= pc.size)) return;
+    float2 uv = (float2(id.xy) + 0.5) / float2(pc.size);
+    float4 m = materialTex.Load(int3(id.xy, 0));
+    float d = depthTex.Load(int3(id.xy, 0));
+    if (m.b <= 0.0 || d <= 0.0) { output[id.xy] = 0.0; return; }
+    float3 P = viewPos(uv, d);
+    float3 N = decodeNormal(normalTex.Load(int3(id.xy, 0)));
+    float3 V = normalize(P);
+    float3 R = normalize(reflect(V, N));
+    float roughness = m.r;
+#if VARIANT == 0
+    float3 hit = traceLinear(P, R);
+#else
+    float3 hit = traceDDA(P, R, id.xy);
+#endif
+    float conf = hit.z;
+    if (conf > 0.0) {
+        // Fade near the screen edges and for hits on surfaces facing away from the ray.
+        float2 e = min(hit.xy, 1.0 - hit.xy);
+        conf *= saturate(min(e.x, e.y) * 10.0);
+        float3 Nh = decodeNormal(normalTex.SampleLevel(linearClamp, hit.xy, 0));
+        conf *= saturate(-dot(Nh, R) * 4.0);
+        conf *= 1.0 - roughness;
+    }
+    float3 hitColor = conf > 0.0 ? hdr.SampleLevel(linearClamp, hit.xy, 0).rgb : 0.0;
+    float3 refl = hitColor * conf + environment(R, roughness) * (1.0 - conf);
+    output[id.xy] = float4(refl, conf);
+}

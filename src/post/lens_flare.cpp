@@ -1,0 +1,58 @@
+#include "post/lens_flare.h"
+
+namespace afterglow::post {
+
+graph::ResourceId addLensFlare(PostContext& pc, graph::ResourceId hdr, const LensFlareSettings& s) {
+    struct Push {
+        uint32_t outSize[2];
+        float lightUv[2];
+        float lightDepth, inFront, intensity, step;
+        glm::vec4 lightColor;
+        uint32_t ghosts;
+        float size, threshold, distortion, aspect;
+    };
+    // The light moves on screen every frame: push constants are built when the pass is recorded.
+    const FrameInputs* fp = &pc.frame;
+    auto makePush = [fp, s](uint32_t w, uint32_t h) {
+    const FrameInputs& f = *fp;
+    Push push{};
+    push.outSize[0] = w;
+    push.outSize[1] = h;
+    push.lightUv[0] = f.lightUv.x;
+    push.lightUv[1] = f.lightUv.y;
+    push.lightDepth = f.lightDepth;
+    push.inFront = f.lightInFront ? 1.0f : 0.0f;
+    push.intensity = s.intensity;
+    push.step = s.step;
+    // Ghost brightness follows the light's colour, normalised so intensity means the same for
+    // dim and bright lights.
+    float peak = std::max({f.lightColor.r, f.lightColor.g, f.lightColor.b, 1e-6f});
+    push.lightColor = glm::vec4(f.lightColor / peak, 0);
+    push.ghosts = uint32_t(s.ghosts);
+    push.size = s.size;
+    push.threshold = s.threshold;
+    push.distortion = s.distortion;
+    push.aspect = float(f.width) / float(f.height);
+    return push;
+    };
+    const FrameInputs& f = pc.frame;
+    auto pipe = [&](const char* entry) -> const gpu::Pipeline& {
+        return pc.pipelines.compute({"post/lens_flare.hlsl", entry, VK_SHADER_STAGE_COMPUTE_BIT, {}}, fullscreenBindings(2));
+    };
+    auto pass = [&](const std::string& name, const char* entry, graph::ResourceId a, graph::ResourceId b, uint32_t w,
+                    uint32_t h) {
+        return addFullscreenPass(pc, "lens_flare." + name, pipe(entry), {a, b}, "lens_flare." + name, w, h,
+                                 VK_FORMAT_R16G16B16A16_SFLOAT, [makePush, w, h](uint8_t* dst) {
+                                     Push p = makePush(w, h);
+                                     std::memcpy(dst, &p, sizeof(p));
+                                     return uint32_t(sizeof(p));
+                                 });
+    };
+    if (s.variant == "sprites") return pass("sprites", "sprites", hdr, f.depth, f.width, f.height);
+    uint32_t w = std::max(1u, f.width / 4), h = std::max(1u, f.height / 4);
+    graph::ResourceId b = pass("bright", "bright", hdr, hdr, w, h);
+    graph::ResourceId feat = pass("features", "features", b, b, w, h);
+    return pass("composite", "composite", hdr, feat, f.width, f.height);
+}
+
+}  // namespace afterglow::post

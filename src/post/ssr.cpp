@@ -1,0 +1,84 @@
+#include "post/ssr.h"
+
+namespace afterglow::post {
+
+SsrOutputs addSsr(PostContext& pc, graph::ResourceId hdr, const SsrSettings& s) {
+    const FrameInputs& f = pc.frame;
+    const uint32_t w = f.width, h = f.height;
+    const gpu::Pipeline& trace = pc.pipelines.compute(
+        {"post/ssr.hlsl", "main", VK_SHADER_STAGE_COMPUTE_BIT, {{"VARIANT", s.variant == "linear" ? "0" : "1"}}},
+        {VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE, VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE, VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE,
+         VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE, VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE, VK_DESCRIPTOR_TYPE_SAMPLER,
+         VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, VK_DESCRIPTOR_TYPE_SAMPLER});
+    struct Push {
+        glm::vec4 proj, inv0, inv1, inv2, env, envColor;
+        uint32_t size[2];
+        uint32_t maxSteps;
+        float stride, thickness, maxDistance, jitter;
+        uint32_t refine;
+    };
+    static_assert(sizeof(Push) <= gpu::kPushConstantBytes);
+    // Matrices change every frame: the push constants are built when the pass is recorded.
+    const FrameInputs* fp = &pc.frame;
+    auto makePush = [fp, s, w, h]() {
+    const FrameInputs& f = *fp;
+    Push push{};
+    push.proj = {f.proj[0][0], f.proj[1][1], f.proj[2][2], f.proj[3][2]};
+    glm::mat3 r(f.invView);  // columns; the shader wants rows
+    push.inv0 = {r[0][0], r[1][0], r[2][0], 0};
+    push.inv1 = {r[0][1], r[1][1], r[2][1], 0};
+    push.inv2 = {r[0][2], r[1][2], r[2][2], 0};
+    push.env = {f.envIntensity, f.envRotation, f.envMips, f.envHasMap ? 1.0f : 0.0f};
+    push.envColor = glm::vec4(f.envColor, 0);
+    push.size[0] = w;
+    push.size[1] = h;
+    push.maxSteps = uint32_t(s.maxSteps);
+    push.stride = s.variant == "linear" ? s.stride * 0.05f : s.stride;
+    push.thickness = s.thickness;
+    push.maxDistance = s.maxDistance;
+    push.jitter = s.jitter;
+    push.refine = uint32_t(s.refine);
+    return push;
+    };
+
+    SsrOutputs out;
+    gpu::Context* ctx = &pc.ctx;
+    VkSampler linear = pc.samplers.linearClamp.handle(), envSampler = pc.samplers.linearWrapU.handle();
+    VkImageView env = f.envMap;
+    graph::ResourceId depth = f.depth, normal = f.normal, material = f.material;
+    graph::ResourceId mask = -1;
+    pc.graph
+        .addPass("ssr.trace", graph::PassKind::Compute,
+                 [&](graph::PassBuilder& b) {
+                     for (graph::ResourceId r : {hdr, depth, normal, material}) b.read(r);
+                     mask = b.create("ssr.reflection", w, h, VK_FORMAT_R16G16B16A16_SFLOAT, graph::Usage::StorageWrite);
+                 })
+        .execute([=, &trace](graph::PassContext& p) {
+            gpu::bindPipeline(p.cmd, trace);
+            gpu::Descriptors()
+                .sampled(0, p.image(hdr).view())
+                .sampled(1, p.image(depth).view())
+                .sampled(2, p.image(normal).view())
+                .sampled(3, p.image(material).view())
+                .sampled(4, env)
+                .sampler(5, linear)
+                .storage(6, p.image(mask).view())
+                .sampler(7, envSampler)
+                .push(*ctx, p.cmd, trace);
+            Push push = makePush();
+            gpu::pushConstants(p.cmd, trace, &push, sizeof(push));
+            gpu::dispatch2D(p.cmd, w, h);
+        });
+    out.mask = mask;
+    const gpu::Pipeline& comp =
+        pc.pipelines.compute({"post/ssr_composite.hlsl", "main", VK_SHADER_STAGE_COMPUTE_BIT, {}}, fullscreenBindings(3));
+    struct {
+        uint32_t size[2];
+        float strength;
+    } cpush{{w, h}, s.strength};
+    out.hdr = addFullscreenPass(pc, "ssr.composite", comp, {hdr, mask, material}, "ssr.hdr", w, h,
+                                VK_FORMAT_R16G16B16A16_SFLOAT, pushOf(cpush));
+    return out;
+}
+
+}  // namespace afterglow::post

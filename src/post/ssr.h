@@ -1,0 +1,42 @@
+#pragma once
+// Screen-space reflections: `linear` (the seed's fixed-step view-space march) or `dda`
+// (McGuire & Mara 2014 screen-space DDA), composited into HDR by the material's reflectivity.
+#include <string>
+
+#include "post/effect.h"
+
+namespace afterglow::post {
+
+struct SsrSettings {
+    bool enabled = true;
+    std::string variant = "dda";
+    int maxSteps = 128;
+    float stride = 1.0f;        // linear: view-space step (scene units, scaled by 0.05); dda: pixels per step
+    float thickness = 0.3f;     // how far behind the depth buffer a hit may lie (view units)
+    float maxDistance = 30.0f;  // ray length (view units)
+    float jitter = 1.0f;        // dda: per-pixel start offset (0..1 of a step)
+    int refine = 4;             // dda: binary refinement steps
+    float strength = 1.0f;      // multiplies the material's reflectivity
+
+    template <class V>
+    void visit(V& v) {
+        v.field("enabled", enabled);
+        v.choice("variant", variant, {"linear", "dda"});
+        v.field("max_steps", maxSteps, 1, 4096);
+        v.field("stride", stride, 0.01f, 64.0f);
+        v.field("thickness", thickness, 0.0f, 100.0f);
+        v.field("max_distance", maxDistance, 0.01f, 1e5f);
+        v.field("jitter", jitter, 0.0f, 1.0f);
+        v.field("refine", refine, 0, 16);
+        v.field("strength", strength, 0.0f, 1.0f);
+    }
+};
+
+struct SsrOutputs {
+    graph::ResourceId hdr = -1;   // composited image
+    graph::ResourceId mask = -1;  // rgb reflection, a confidence
+};
+
+SsrOutputs addSsr(PostContext& pc, graph::ResourceId hdr, const SsrSettings& s);
+
+}  // namespace afterglow::post
