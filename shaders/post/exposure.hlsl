@@ -50,7 +50,7 @@ void adapt(uint gi : SV_GroupIndex) {
         }
         float avgEv = n > 0.0 ? sumEv / n : 0.0;
         float target = log2(pc.key) - avgEv;  // exposure (EV) that maps the average to the key
-        float current = state[2] > 0.5 ? state[0] : target;
+        float current = state[2] > 0.5 ? state[0] : 0.0;  // a fresh camera starts at 0 EV
         float next = current + (target - current) * (1.0 - exp(-pc.dt * pc.speed));
         state[0] = next;
         state[1] = exp2(avgEv);

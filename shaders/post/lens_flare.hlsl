@@ -36,10 +36,12 @@ float2 uvOf(uint2 id) { return (float2(id) + 0.5) / float2(pc.outSize); }
 float lightVisibility() {
     if (pc.inFront < 0.5 || any(pc.lightUv < 0.0) || any(pc.lightUv > 1.0)) return 0.0;
     float visible = 0.0;
-    float2 texel = 1.0 / float2(pc.outSize);
+    int2 centre = int2(pc.lightUv * float2(pc.outSize));
     for (int y = -2; y <= 2; ++y)
         for (int x = -2; x <= 2; ++x) {
-            float d = inputB.SampleLevel(linearClamp, pc.lightUv + float2(x, y) * texel * 3.0, 0).r;
+            // Depth is fetched, not filtered (depth formats need not support linear filtering).
+            int2 p = clamp(centre + int2(x, y) * 3, int2(0, 0), int2(pc.outSize) - 1);
+            float d = inputB.Load(int3(p, 0)).r;
             visible += d <= pc.lightDepth + 1e-6 ? 1.0 : 0.0;
         }
     return visible / 25.0;

@@ -52,7 +52,11 @@ float2 projectUV(float3 p) {
     return ndc * 0.5 + 0.5;
 }
 
-float sceneZAt(float2 uv) { return viewZ(depthTex.SampleLevel(linearClamp, uv, 0)); }
+// Depth is fetched, not filtered (depth formats need not support linear filtering).
+float sceneZAt(float2 uv) {
+    int2 p = clamp(int2(uv * float2(pc.size)), int2(0, 0), int2(pc.size) - 1);
+    return viewZ(depthTex.Load(int3(p, 0)));
+}
 
 float3 toWorld(float3 v) { return float3(dot(pc.invView0.xyz, v), dot(pc.invView1.xyz, v), dot(pc.invView2.xyz, v)); }
 

@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
+
 namespace afterglow::post {
 
 namespace {
@@ -17,6 +19,22 @@ struct Push {
 constexpr VkFormat kFormat = VK_FORMAT_R16G16B16A16_SFLOAT;
 
 }  // namespace
+
+BloomSettings matchedGaussian(const BloomSettings& pyramid) {
+    // The pyramid's halo grows with 2^levels. kPyramidSigma is the Gaussian sigma (pixels) with
+    // the same RMS halo radius per 2^(levels-1) at radius 1, measured with
+    // Bloom.VariantsAtMatchedSettingsHaveMatchingWidth (96×96, 2×2 spot) on lavapipe.
+    constexpr double kPyramidSigma = 1.39;
+    double sigma = kPyramidSigma * std::exp2(pyramid.levels - 1) * pyramid.radius;
+    // One H+V pass of the seed's 9-tap kernel at tap spacing r has sigma 1.689 r; n passes
+    // sqrt(n) times that. Keep r <= 2 texels so the taps don't skip pixels.
+    constexpr double kPassSigma = 1.689;
+    BloomSettings g = pyramid;
+    g.variant = "gaussian";
+    g.iterations = std::max(1, int(std::ceil(std::pow(sigma / (kPassSigma * 2.0), 2.0))));
+    g.radius = float(sigma / (kPassSigma * std::sqrt(double(g.iterations))));
+    return g;
+}
 
 graph::ResourceId addBloom(PostContext& pc, graph::ResourceId hdr, const BloomSettings& s) {
     auto pipe = [&](const char* entry) -> const gpu::Pipeline& {

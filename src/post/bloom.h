@@ -32,4 +32,8 @@ struct BloomSettings {
 
 graph::ResourceId addBloom(PostContext& pc, graph::ResourceId hdr, const BloomSettings& s);
 
+// The `gaussian` settings whose halo has the same RMS width as `pyramid`'s, for comparing the two
+// at a matched radius (same threshold and intensity; see the constant's comment for its origin).
+BloomSettings matchedGaussian(const BloomSettings& pyramid);
+
 }  // namespace afterglow::post

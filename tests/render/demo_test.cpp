@@ -25,7 +25,7 @@ class Demo : public GpuTest {};
 
 TEST_F(Demo, MatchesGoldenImage) {
     const std::filesystem::path golden = std::filesystem::path(AFTERGLOW_SOURCE_DIR) / "tests/golden/demo_256x144.png";
-    Rendered r = renderDoc(demoSceneDocument(), 256, 144);
+    Rendered r = renderWithPost(demoSceneDocument(), 256, 144);
     if (std::getenv("AFTERGLOW_UPDATE_GOLDEN")) writePng(golden, r.frame.ldr);
     Image ref = loadImage(golden);
     ASSERT_EQ(ref.width, 256);
@@ -40,7 +40,7 @@ TEST_F(Demo, EveryAntiAliasingModeRendersCleanly) {
     for (const char* aa : {"none", "ssaa", "msaa"}) {
         Json doc = demoSceneDocument();
         doc["render"]["aa"] = aa;
-        Rendered r = renderDoc(doc, 96, 54);
+        Rendered r = renderWithPost(doc, 96, 54);
         double sum = 0;
         for (float v : r.frame.hdr.f32) sum += std::isfinite(v) ? 0.0 : 1.0;
         EXPECT_EQ(sum, 0.0) << aa << ": non-finite HDR values";

@@ -20,9 +20,10 @@ gpu::ShaderCompiler& compiler() {
     return sc;
 }
 
-Rendered renderDoc(const Json& doc, uint32_t width, uint32_t height, const std::filesystem::path& dir) {
+Rendered renderDoc(const Json& doc, uint32_t width, uint32_t height, const std::filesystem::path& dir, bool postEffects) {
     Scene scene = parseScene(doc, dir.empty() ? std::filesystem::path() : dir / "scene.json");
     render::Renderer r(context(), compiler(), scene);
+    if (!postEffects) post::applyEffectList(r.postSettings(), "none");
     render::FrameRequest req;
     req.width = width;
     req.height = height;

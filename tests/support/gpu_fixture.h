@@ -22,8 +22,11 @@ struct Rendered {
 };
 
 // Parses `doc` as a scene file (paths relative to `dir`) and renders one frame, reading back
-// both the HDR and the 8-bit image.
-Rendered renderDoc(const Json& doc, uint32_t width, uint32_t height, const std::filesystem::path& dir = {});
+// both the HDR and the 8-bit image. With `postEffects` false (tests of the scene passes) every
+// post effect is off and tone mapping is a plain clamp, whatever the document says.
+Rendered renderDoc(const Json& doc, uint32_t width, uint32_t height, const std::filesystem::path& dir = {},
+                   bool postEffects = false);
+inline Rendered renderWithPost(const Json& doc, uint32_t width, uint32_t height) { return renderDoc(doc, width, height, {}, true); }
 
 // HDR pixel (linear RGB) and 8-bit pixel accessors.
 glm::vec3 hdrAt(const Image& img, int x, int y);

@@ -1,0 +1,114 @@
+// Bloom: a bright pixel spreads into a symmetric halo; the energy added stays within a stated
+// bound; the two variants at matched settings give halos of matching width.
+#include <cmath>
+
+#include "post/bloom.h"
+#include "support/post_harness.h"
+
+using namespace afterglow;
+using namespace afterglow::test;
+
+namespace {
+
+constexpr uint32_t W = 96, H = 96;
+
+// Black image with a 2×2 block of value `v` at the centre.
+std::vector<float> spot(float v) {
+    std::vector<float> img(W * H * 4, 0.0f);
+    for (uint32_t y = H / 2 - 1; y <= H / 2; ++y)
+        for (uint32_t x = W / 2 - 1; x <= W / 2; ++x)
+            for (int c = 0; c < 3; ++c) img[(y * W + x) * 4 + uint32_t(c)] = v;
+    for (size_t i = 3; i < img.size(); i += 4) img[i] = 1.0f;
+    return img;
+}
+
+std::vector<float> bloom(const post::BloomSettings& s, const std::vector<float>& in) {
+    return runEffect(in, W, H, [&](post::PostContext& pc, graph::ResourceId r) { return post::addBloom(pc, r, s); });
+}
+
+double total(const std::vector<float>& img) {
+    double t = 0;
+    for (size_t i = 0; i < img.size(); i += 4) t += img[i];
+    return t;
+}
+
+float at(const std::vector<float>& img, int x, int y) { return img[(size_t(y) * W + size_t(x)) * 4]; }
+
+// RMS distance from the spot's centre of the light outside the spot itself (the halo).
+double haloWidth(const std::vector<float>& out) {
+    double m = 0, m2 = 0;
+    for (int y = 0; y < int(H); ++y)
+        for (int x = 0; x < int(W); ++x) {
+            double dx = x + 0.5 - W / 2.0, dy = y + 0.5 - H / 2.0, r2 = dx * dx + dy * dy;
+            if (r2 < 2.0) continue;
+            m += at(out, x, y);
+            m2 += at(out, x, y) * r2;
+        }
+    return std::sqrt(m2 / m);
+}
+
+void expectSymmetricHalo(const std::vector<float>& out, const char* variant, std::initializer_list<int> distances) {
+    for (int d : distances) {
+        int c = int(W / 2);
+        float r = at(out, c + d, c - 1), l = at(out, c - 1 - d, c - 1);  // mirror about the spot's centre
+        float u = at(out, c - 1, c - 1 - d), dn = at(out, c - 1, c + d);
+        EXPECT_GT(r, 1e-3f) << variant << ": light spreads " << d << " px";
+        EXPECT_NEAR(l, r, 0.05f * r + 1e-4f) << variant << " left/right at " << d;
+        EXPECT_NEAR(u, r, 0.05f * r + 1e-4f) << variant << " up/right at " << d;
+        EXPECT_NEAR(dn, r, 0.05f * r + 1e-4f) << variant << " down/right at " << d;
+    }
+}
+
+}  // namespace
+
+class Bloom : public GpuTest {};
+
+TEST_F(Bloom, GaussianSpreadsSymmetricallyAndAddsItsIntensity) {
+    post::BloomSettings s;
+    s.variant = "gaussian";
+    s.threshold = 0.7f;  // the seed's
+    s.intensity = 1.0f;  // the seed's: added at weight 1
+    s.iterations = 2;
+    std::vector<float> in = spot(50.0f), out = bloom(s, in);
+    expectSymmetricHalo(out, "gaussian", {1, 2, 4});
+    // The blur's weights sum to 0.9998 per pass (the seed's 9 taps): the energy added is the
+    // bright-pass energy times intensity, within 1%.
+    double added = total(out) - total(in);
+    EXPECT_NEAR(added, total(in) * s.intensity, 0.01 * total(in));
+}
+
+TEST_F(Bloom, PyramidSpreadsSymmetricallyAndConservesEnergy) {
+    post::BloomSettings s;
+    s.variant = "pyramid";
+    s.threshold = 0.0f;
+    s.knee = 0.0f;
+    s.intensity = 0.5f;
+    s.levels = 5;
+    std::vector<float> in = spot(50.0f), out = bloom(s, in);
+    expectSymmetricHalo(out, "pyramid", {3, 6, 10});
+    // An energy-conserving blend: never more light than came in; the Karis average on the first
+    // level damps a tiny bright spot, so some is lost, but not most.
+    EXPECT_LE(total(out), total(in) * 1.01);
+    EXPECT_GE(total(out), total(in) * 0.5);
+}
+
+TEST_F(Bloom, VariantsAtMatchedSettingsHaveMatchingWidth) {
+    for (int levels : {3, 4}) {
+        post::BloomSettings p;
+        p.variant = "pyramid";
+        p.threshold = 0.0f;
+        p.knee = 0.0f;
+        p.levels = levels;
+        post::BloomSettings g = post::matchedGaussian(p);
+        double wp = haloWidth(bloom(p, spot(50.0f))), wg = haloWidth(bloom(g, spot(50.0f)));
+        EXPECT_NEAR(wg / wp, 1.0, 0.2) << levels << " levels: pyramid " << wp << " px, gaussian " << wg << " px";
+    }
+}
+
+TEST_F(Bloom, NothingBelowThresholdBlooms) {
+    post::BloomSettings s;
+    s.variant = "gaussian";
+    s.threshold = 0.7f;
+    std::vector<float> in = spot(0.5f), out = bloom(s, in);
+    EXPECT_NEAR(total(out), total(in), 1e-3);
+}

@@ -1,0 +1,166 @@
+// Facts about pixels for SSR, the lens flare and FXAA, and every on/off combination of the
+// chain rendering cleanly.
+#include "core/math.h"
+#include "support/gpu_fixture.h"
+
+using namespace afterglow;
+using namespace afterglow::test;
+
+namespace {
+
+Json only(const std::string& effect, Json settings = Json::object()) {
+    Json post = Json::object();
+    for (const char* e : {"ssr", "bloom", "lens_flare", "fxaa"}) post[e] = {{"enabled", effect == e}};
+    if (post.contains(effect))
+        for (auto& [k, v] : settings.items()) post[effect][k] = v;
+    return post;
+}
+
+Json mirrorScene(const Json& post) {
+    return {{"models",
+             {{{"shape", "plane"}, {"scale", 20.0},
+               {"material", {{"base_color", {0.02, 0.02, 0.02}}, {"roughness", 0.0}, {"reflectivity", 1.0}}}},
+              {{"shape", "box"}, {"position", {0, 0.6, 0}}, {"scale", 0.5},
+               {"material", {{"base_color", {0, 0, 0}}, {"emissive", {2, 0, 0}}}}}}},
+            {"environment", {{"color", {0, 0, 0}}, {"ibl", false}}},
+            {"render", {{"ambient", 0.0}}},
+            {"camera", {{"position", {0, 1.5, -5}}, {"target", {0, 0.2, 0}}, {"fov", 45.0}}},
+            {"post", post}};
+}
+
+}  // namespace
+
+class Effects : public GpuTest {};
+
+TEST_F(Effects, SsrPutsTheReflectionWhereGeometrySays) {
+    const int W = 128, H = 96;
+    for (const char* variant : {"linear", "dda"}) {
+        Rendered on = renderWithPost(mirrorScene(only("ssr", {{"variant", variant}})), W, H);
+        glm::mat4 vp = on.proj * on.view;
+        // The cube's centre mirrored in the floor (y = 0) is where its reflection must appear.
+        glm::vec3 mirrored = projectToPixel(vp, {0, -0.6f, 0}, W, H);
+        glm::vec3 c = hdrAt(on.frame.hdr, int(mirrored.x), int(mirrored.y));
+        EXPECT_GT(c.r, 0.5f) << variant << ": red reflection at (" << mirrored.x << ", " << mirrored.y << ")";
+        EXPECT_LT(c.g + c.b, 0.1f * c.r) << variant;
+        // Off to the side of the mirror image the floor reflects the black sky.
+        glm::vec3 side = projectToPixel(vp, {2.5f, -0.6f, 0}, W, H);
+        EXPECT_LT(hdrAt(on.frame.hdr, int(side.x), int(side.y)).r, 0.1f) << variant;
+    }
+    Rendered off = renderWithPost(mirrorScene(only("none")), W, H);
+    glm::vec3 mirrored = projectToPixel(off.proj * off.view, {0, -0.6f, 0}, W, H);
+    EXPECT_LT(hdrAt(off.frame.hdr, int(mirrored.x), int(mirrored.y)).r, 0.05f) << "no reflection without SSR";
+}
+
+namespace {
+
+constexpr int FW = 128, FH = 96;
+const glm::vec3 kLight(1.5f, 1.0f, 3.0f);
+
+Json flareScene(bool flare, glm::vec3 light, bool occluder) {
+    Json models = Json::array();
+    if (occluder)  // a box on the line of sight, halfway to the light
+        models.push_back({{"shape", "box"}, {"position", {light.x * 0.5, light.y * 0.5, (light.z - 5) * 0.5}}, {"scale", 0.6}});
+    return {{"models", models},
+            {"lights", {{{"type", "point"}, {"position", {light.x, light.y, light.z}}, {"intensity", 20.0}}}},
+            {"environment", {{"color", {0, 0, 0}}, {"ibl", false}}},
+            {"camera", {{"position", {0, 0, -5}}, {"target", {0, 0, 0}}, {"fov", 60.0}}},
+            {"post", only(flare ? "lens_flare" : "none", {{"variant", "sprites"}, {"intensity", 1.0}})}};
+}
+
+double flareEnergy(const Rendered& on, const Rendered& off) {
+    double e = 0;
+    for (size_t i = 0; i < on.frame.hdr.f32.size(); i += 4) e += std::abs(on.frame.hdr.f32[i] - off.frame.hdr.f32[i]);
+    return e;
+}
+
+}  // namespace
+
+TEST_F(Effects, LensFlareVisibleOccludedAndOffScreen) {
+    Rendered off = renderWithPost(flareScene(false, kLight, false), FW, FH);
+    Rendered on = renderWithPost(flareScene(true, kLight, false), FW, FH);
+    double visible = flareEnergy(on, off);
+    EXPECT_GT(visible, 10.0) << "flare visible with the light on screen";
+
+    Rendered offOcc = renderWithPost(flareScene(false, kLight, true), FW, FH);
+    Rendered occluded = renderWithPost(flareScene(true, kLight, true), FW, FH);
+    EXPECT_LT(flareEnergy(occluded, offOcc), 0.01 * visible) << "gone behind an occluder";
+
+    glm::vec3 behind(0, 0, -8);  // behind the camera
+    EXPECT_LT(flareEnergy(renderWithPost(flareScene(true, behind, false), FW, FH), renderWithPost(flareScene(false, behind, false), FW, FH)),
+              0.01 * visible)
+        << "gone with the light off screen";
+
+    // Ghosts lie on the line from the light through the centre: ghost 2 (t = 2 × 0.4) is brighter
+    // on the line than beside it.
+    glm::vec3 lp = projectToPixel(on.proj * on.view, kLight, FW, FH);
+    glm::vec2 light(lp.x, lp.y), centre(FW / 2.0f, FH / 2.0f);
+    glm::vec2 dir = glm::normalize(centre - light), perp(-dir.y, dir.x);
+    for (float t : {0.4f, 0.8f, 1.6f}) {
+        glm::vec2 g = light + (centre - light) * t;
+        glm::vec2 beside = g + perp * 20.0f;
+        auto flareAt = [&](glm::vec2 p) {
+            int x = std::clamp(int(p.x), 0, FW - 1), y = std::clamp(int(p.y), 0, FH - 1);
+            return glm::length(hdrAt(on.frame.hdr, x, y) - hdrAt(off.frame.hdr, x, y));
+        };
+        EXPECT_GT(flareAt(g), 2.0f * flareAt(beside) + 1e-3f) << "ghost at t = " << t;
+    }
+}
+
+TEST_F(Effects, LensFlareScreenVariantAddsLight) {
+    Json scene = {{"models", {{{"shape", "box"}, {"position", {1.2, 0.8, 0}}, {"scale", 0.3},
+                               {"material", {{"base_color", {0, 0, 0}}, {"emissive", {30, 30, 30}}}}}}},
+                  {"environment", {{"color", {0, 0, 0}}, {"ibl", false}}},
+                  {"camera", {{"position", {0, 0, -5}}, {"target", {0, 0, 0}}}}};
+    scene["post"] = only("none");
+    Rendered off = renderWithPost(scene, FW, FH);
+    scene["post"] = only("lens_flare", {{"variant", "screen"}, {"intensity", 1.0}});
+    Rendered on = renderWithPost(scene, FW, FH);
+    // Light appears on the opposite side of the centre from the bright source (mirrored ghosts).
+    glm::vec3 src = projectToPixel(on.proj * on.view, {1.2f, 0.8f, 0}, FW, FH);
+    double opposite = 0, same = 0;
+    for (int y = 0; y < FH; ++y)
+        for (int x = 0; x < FW; ++x) {
+            double d = hdrAt(on.frame.hdr, x, y).g - hdrAt(off.frame.hdr, x, y).g;
+            bool oppositeSide = (x - FW / 2.0) * (src.x - FW / 2.0) < 0;
+            (oppositeSide ? opposite : same) += d;
+        }
+    EXPECT_GT(opposite + same, 1.0);
+    EXPECT_GT(opposite, 0.2 * (opposite + same)) << "ghosts mirrored through the centre";
+}
+
+TEST_F(Effects, FxaaReducesEdgeErrorAgainstSupersampledReference) {
+    auto edge = [](const std::string& aa, int factor, bool fxaa) {
+        Json doc = {{"models", {{{"shape", "box"}, {"rotation", {0, 0, 17}}, {"scale", {1.4, 1.0, 0.1}},
+                                 {"material", {{"base_color", {0, 0, 0}}, {"emissive", {1, 1, 1}}}}}}},
+                    {"environment", {{"color", {0, 0, 0}}, {"ibl", false}}},
+                    {"camera", {{"position", {0, 0, -3}}, {"target", {0, 0, 0}}, {"fov", 40.0}}},
+                    {"render", {{"aa", aa}, {"ssaa_factor", factor}, {"ambient", 0.0}}},
+                    {"post", only(fxaa ? "fxaa" : "none")}};
+        return renderWithPost(doc, 64, 48).frame.ldr;
+    };
+    Image ref = edge("ssaa", 4, false), none = edge("none", 1, false), fx = edge("none", 1, true);
+    auto err = [&](const Image& a) {
+        double s = 0;
+        for (size_t i = 0; i < a.u8.size(); i += 4) s += std::abs(int(a.u8[i]) - int(ref.u8[i]));
+        return s / double(a.u8.size() / 4);
+    };
+    EXPECT_LT(err(fx), 0.8 * err(none)) << "fxaa " << err(fx) << " vs none " << err(none);
+}
+
+TEST_F(Effects, EveryOnOffCombinationRendersCleanly) {
+    Scene scene = parseScene(demoSceneDocument(), "");
+    render::Renderer r(context(), compiler(), scene);
+    render::FrameRequest req;
+    req.width = 48;
+    req.height = 27;
+    const std::vector<std::string> effects = {"ssr", "bloom", "lens_flare", "tonemap", "fxaa"};
+    for (int mask = 0; mask < 32; ++mask) {
+        for (size_t i = 0; i < effects.size(); ++i) r.postSettings().setEnabled(effects[i], mask & (1 << i));
+        render::FrameResult f = r.render(req);
+        size_t passes = f.timings.size();
+        EXPECT_GE(passes, 4u) << "mask " << mask;
+        long sum = 0;
+        for (uint8_t v : f.ldr.u8) sum += v;
+        EXPECT_GT(sum, 0) << "mask " << mask << " rendered black";
+    }
+}
