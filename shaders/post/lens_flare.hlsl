@@ -27,10 +27,14 @@ struct Push {
     float threshold;    // screen: bright-pass threshold
     float distortion;   // screen: chromatic aberration (texels)
     float aspect;       // width / height
+    float pad0;         // keeps projZ 8-byte aligned, as on the C++ side
+    float2 projZ;       // P[2][2], P[3][2]: reversed-Z depth -> view z
+    float occlusionBias; // geometry this close in front of the light (its own lamp) does not hide it
 };
 [[vk::push_constant]] ConstantBuffer<Push> pc;
 
 float2 uvOf(uint2 id) { return (float2(id) + 0.5) / float2(pc.outSize); }
+float viewZ(float d) { return -pc.projZ.y / (d + pc.projZ.x); }
 
 // Fraction of a small disc around the light that is not covered by nearer geometry.
 float lightVisibility() {
@@ -42,7 +46,10 @@ float lightVisibility() {
             // Depth is fetched, not filtered (depth formats need not support linear filtering).
             int2 p = clamp(centre + int2(x, y) * 3, int2(0, 0), int2(pc.outSize) - 1);
             float d = inputB.Load(int3(p, 0)).r;
-            visible += d <= pc.lightDepth + 1e-6 ? 1.0 : 0.0;
+            // Reversed Z: larger is nearer. Sky (0) never hides; a light at infinity (0) is hidden by
+            // any geometry; otherwise compare view distances with the bias.
+            bool hidden = pc.lightDepth <= 0.0 ? d > 0.0 : (d > pc.lightDepth && viewZ(d) > viewZ(pc.lightDepth) + pc.occlusionBias);
+            visible += hidden ? 0.0 : 1.0;
         }
     return visible / 25.0;
 }

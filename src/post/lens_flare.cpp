@@ -10,6 +10,9 @@ graph::ResourceId addLensFlare(PostContext& pc, graph::ResourceId hdr, const Len
         glm::vec4 lightColor;
         uint32_t ghosts;
         float size, threshold, distortion, aspect;
+        float pad0;  // HLSL aligns the float2 that follows to 8 bytes
+        float projZ[2];
+        float occlusionBias;
     };
     // The light moves on screen every frame: push constants are built when the pass is recorded.
     const FrameInputs* fp = &pc.frame;
@@ -33,6 +36,9 @@ graph::ResourceId addLensFlare(PostContext& pc, graph::ResourceId hdr, const Len
     push.threshold = s.threshold;
     push.distortion = s.distortion;
     push.aspect = float(f.width) / float(f.height);
+    push.projZ[0] = f.proj[2][2];
+    push.projZ[1] = f.proj[3][2];
+    push.occlusionBias = s.occlusionBias;
     return push;
     };
     const FrameInputs& f = pc.frame;

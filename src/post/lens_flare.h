@@ -16,6 +16,7 @@ struct LensFlareSettings {
     float size = 0.05f;       // sprites: ghost radius (fraction of viewport height); screen: halo width
     float threshold = 2.0f;   // screen: bright-pass threshold (HDR)
     float distortion = 4.0f;  // screen: chromatic aberration in texels
+    float occlusionBias = 0.5f;  // sprites: geometry within this distance in front of the light (its lamp) doesn't hide it
 
     template <class V>
     void visit(V& v) {
@@ -27,6 +28,7 @@ struct LensFlareSettings {
         v.field("size", size, 0.0f, 1.0f);
         v.field("threshold", threshold, 0.0f, 1e4f);
         v.field("distortion", distortion, 0.0f, 64.0f);
+        v.field("occlusion_bias", occlusionBias, 0.0f, 1e4f);
     }
 };
 

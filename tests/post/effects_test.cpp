@@ -56,8 +56,11 @@ namespace {
 constexpr int FW = 128, FH = 96;
 const glm::vec3 kLight(1.5f, 1.0f, 3.0f);
 
-Json flareScene(bool flare, glm::vec3 light, bool occluder) {
+Json flareScene(bool flare, glm::vec3 light, bool occluder, bool lamp = false) {
     Json models = Json::array();
+    if (lamp)  // a small emissive cube around the light, as in the demo: its own lamp must not hide it
+        models.push_back({{"shape", "box"}, {"position", {light.x, light.y, light.z}}, {"scale", 0.25},
+                          {"material", {{"emissive", {5, 5, 5}}}}});
     if (occluder)  // a box on the line of sight, halfway to the light
         models.push_back({{"shape", "box"}, {"position", {light.x * 0.5, light.y * 0.5, (light.z - 5) * 0.5}}, {"scale", 0.6}});
     return {{"models", models},
@@ -84,6 +87,10 @@ TEST_F(Effects, LensFlareVisibleOccludedAndOffScreen) {
     Rendered offOcc = renderWithPost(flareScene(false, kLight, true), FW, FH);
     Rendered occluded = renderWithPost(flareScene(true, kLight, true), FW, FH);
     EXPECT_LT(flareEnergy(occluded, offOcc), 0.01 * visible) << "gone behind an occluder";
+
+    Rendered lampOff = renderWithPost(flareScene(false, kLight, false, true), FW, FH);
+    Rendered lampOn = renderWithPost(flareScene(true, kLight, false, true), FW, FH);
+    EXPECT_GT(flareEnergy(lampOn, lampOff), 0.5 * visible) << "the light's own lamp does not occlude it";
 
     glm::vec3 behind(0, 0, -8);  // behind the camera
     EXPECT_LT(flareEnergy(renderWithPost(flareScene(true, behind, false), FW, FH), renderWithPost(flareScene(false, behind, false), FW, FH)),
