@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <filesystem>
 
+#include "app/bench.h"
 #include "app/commands.h"
 #include "core/error.h"
 #include "core/log.h"
@@ -34,6 +35,23 @@ int main(int argc, char** argv) {
     render->add_option("--device", ro.gpu.device, "pick the GPU whose name contains this");
     render->add_option("--max-gpu-memory", ro.maxGpuMemoryMiB, "fail cleanly beyond this much device memory (MiB)");
 
+    bench::Options bo;
+    std::string resolutions = "1280x720,1920x1080";
+    CLI::App* benchCmd = app.add_subcommand("bench", "per-pass GPU time over resolutions, beside a measured bandwidth floor");
+    benchCmd->add_option("scene", bo.scene, "scene file (JSON) or built-in name (demo)")->required();
+    benchCmd->add_option("--resolutions", resolutions, "comma-separated WIDTHxHEIGHT list");
+    benchCmd->add_option("--frames", bo.frames, "measured frames per configuration")->check(CLI::Range(1, 100000));
+    benchCmd->add_option("--warmup", bo.warmup, "discarded frames before measuring")->check(CLI::Range(0, 10000));
+    benchCmd->add_option("--effects", bo.effects, "post effects to run: all, none, or a list");
+    benchCmd->add_option("--set", bo.overrides, "override a setting: path=value");
+    benchCmd->add_flag("!--no-variants", bo.variants, "skip the variant comparisons");
+    benchCmd->add_flag("!--no-scaling", bo.scaling, "skip the triangle-count scaling");
+    benchCmd->add_option("-o,--output", bo.output, "JSON report");
+    benchCmd->add_option("--timing", bo.timing, "gpu (timestamps), serial (each pass alone, host-timed), auto (serial on CPU devices)")
+        ->check(CLI::IsMember({"auto", "gpu", "serial"}));
+    benchCmd->add_flag("--validate", bo.gpu.validate, "enable the Khronos validation layer");
+    benchCmd->add_option("--device", bo.gpu.device, "pick the GPU whose name contains this");
+
     CLI::App* devices = app.add_subcommand("devices", "list Vulkan devices");
 
     try {
@@ -51,6 +69,15 @@ int main(int argc, char** argv) {
     try {
         if (*render) return runRender(ro);
         if (*devices) return runDevices();
+        if (*benchCmd) {
+            bo.resolutions.clear();
+            for (size_t a = 0, b; a <= resolutions.size(); a = b + 1) {
+                b = resolutions.find(',', a);
+                if (b == std::string::npos) b = resolutions.size();
+                if (b > a) bo.resolutions.push_back(resolutions.substr(a, b - a));
+            }
+            return bench::run(bo);
+        }
     } catch (const Error& e) {
         std::fprintf(stderr, "error: %s\n", e.what());
         return 1;

@@ -36,6 +36,8 @@ int runRender(const RenderOptions& o) {
     req.height = uint32_t(o.height);
     req.readLdr = !o.png.empty();
     req.readHdr = !o.exr.empty();
+    // lavapipe's timestamps don't bracket compute work: time passes one by one on the host there.
+    req.serialTiming = ctx.info().type == "cpu";
     render::FrameResult result;
     auto t2 = std::chrono::steady_clock::now();
     for (int i = 0; i < o.frames; ++i) result = renderer.render(req);
@@ -60,6 +62,7 @@ int runRender(const RenderOptions& o) {
         Json passes = Json::array();
         for (auto& t : result.timings) passes.push_back({{"name", t.name}, {"ms", t.ms}});
         j["passes"] = passes;
+        j["timing"] = result.serialTiming ? "serial wall time per pass" : "GPU timestamps";
         j["gpu_ms"] = result.gpuMs;
         j["wall_ms_per_frame"] = ms(t3 - t2).count() / o.frames;
         j["memory"] = {{"transient_bytes", result.transientBytes},
@@ -71,7 +74,8 @@ int runRender(const RenderOptions& o) {
         std::printf("%s on %s, %dx%d (scene load %.0f ms, %d frame(s))\n", o.scene.c_str(), ctx.info().name.c_str(), o.width,
                     o.height, ms(t1 - t0).count(), o.frames);
         for (auto& t : result.timings) std::printf("  %-24s %8.3f ms\n", t.name.c_str(), t.ms);
-        std::printf("  %-24s %8.3f ms\n", "total (GPU)", result.gpuMs);
+        std::printf("  %-24s %8.3f ms  (%s)\n", "total", result.gpuMs,
+                    result.serialTiming ? "each pass submitted alone and timed on the host" : "GPU timestamps");
         std::printf("  transient memory %.1f MiB (%.1f MiB without aliasing), persistent %.1f MiB\n",
                     result.transientBytes / 1048576.0, result.transientBytesWithoutAliasing / 1048576.0,
                     result.persistentBytes / 1048576.0);

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <chrono>
 
 #include "core/error.h"
 
@@ -125,39 +126,56 @@ void RenderGraph::compile(bool alias) {
     compiled_ = true;
 }
 
+void RenderGraph::recordPass(VkCommandBuffer cmd, size_t pos, bool timestamps) {
+    size_t pi = size_t(plan_.order[pos]);
+    const auto& barriers = plan_.barriers[pi];
+    if (!barriers.empty()) {
+        std::vector<VkImageMemoryBarrier2> bs;
+        for (const Barrier& b : barriers) {
+            gpu::Image& img = image(b.resource);
+            VkImageMemoryBarrier2 ib{VK_STRUCTURE_TYPE_IMAGE_MEMORY_BARRIER_2};
+            ib.srcStageMask = b.srcStage;
+            ib.srcAccessMask = b.srcAccess;
+            ib.dstStageMask = b.dstStage;
+            ib.dstAccessMask = b.dstAccess;
+            ib.oldLayout = b.oldLayout;
+            ib.newLayout = b.newLayout;
+            ib.srcQueueFamilyIndex = ib.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
+            ib.image = img.handle();
+            ib.subresourceRange = {img.aspect(), 0, VK_REMAINING_MIP_LEVELS, 0, VK_REMAINING_ARRAY_LAYERS};
+            bs.push_back(ib);
+        }
+        VkDependencyInfo dep{VK_STRUCTURE_TYPE_DEPENDENCY_INFO};
+        dep.imageMemoryBarrierCount = uint32_t(bs.size());
+        dep.pImageMemoryBarriers = bs.data();
+        vkCmdPipelineBarrier2(cmd, &dep);
+    }
+    if (timestamps) vkCmdWriteTimestamp2(cmd, VK_PIPELINE_STAGE_2_TOP_OF_PIPE_BIT, queries_, uint32_t(pos * 2));
+    if (!records_[pi].record) throw Error("graph", fmt::format("pass '{}' has no execute function", passes_[pi].name));
+    PassContext pc{cmd, *this};
+    records_[pi].record(pc);
+    if (timestamps) vkCmdWriteTimestamp2(cmd, VK_PIPELINE_STAGE_2_BOTTOM_OF_PIPE_BIT, queries_, uint32_t(pos * 2 + 1));
+}
+
 void RenderGraph::execute(VkCommandBuffer cmd) {
     if (!compiled_) throw Error("graph", "execute before compile");
     if (queries_) vkCmdResetQueryPool(cmd, queries_, 0, uint32_t(plan_.order.size() * 2));
-    PassContext pc{cmd, *this};
+    for (size_t pos = 0; pos < plan_.order.size(); ++pos) recordPass(cmd, pos, queries_ != VK_NULL_HANDLE);
+}
+
+std::vector<PassTiming> RenderGraph::executeSerial() {
+    if (!compiled_) throw Error("graph", "execute before compile");
+    std::vector<PassTiming> out;
     for (size_t pos = 0; pos < plan_.order.size(); ++pos) {
-        size_t pi = size_t(plan_.order[pos]);
-        const auto& barriers = plan_.barriers[pi];
-        if (!barriers.empty()) {
-            std::vector<VkImageMemoryBarrier2> bs;
-            for (const Barrier& b : barriers) {
-                gpu::Image& img = image(b.resource);
-                VkImageMemoryBarrier2 ib{VK_STRUCTURE_TYPE_IMAGE_MEMORY_BARRIER_2};
-                ib.srcStageMask = b.srcStage;
-                ib.srcAccessMask = b.srcAccess;
-                ib.dstStageMask = b.dstStage;
-                ib.dstAccessMask = b.dstAccess;
-                ib.oldLayout = b.oldLayout;
-                ib.newLayout = b.newLayout;
-                ib.srcQueueFamilyIndex = ib.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
-                ib.image = img.handle();
-                ib.subresourceRange = {img.aspect(), 0, VK_REMAINING_MIP_LEVELS, 0, VK_REMAINING_ARRAY_LAYERS};
-                bs.push_back(ib);
-            }
-            VkDependencyInfo dep{VK_STRUCTURE_TYPE_DEPENDENCY_INFO};
-            dep.imageMemoryBarrierCount = uint32_t(bs.size());
-            dep.pImageMemoryBarriers = bs.data();
-            vkCmdPipelineBarrier2(cmd, &dep);
-        }
-        if (queries_) vkCmdWriteTimestamp2(cmd, VK_PIPELINE_STAGE_2_TOP_OF_PIPE_BIT, queries_, uint32_t(pos * 2));
-        if (!records_[pi].record) throw Error("graph", fmt::format("pass '{}' has no execute function", passes_[pi].name));
-        records_[pi].record(pc);
-        if (queries_) vkCmdWriteTimestamp2(cmd, VK_PIPELINE_STAGE_2_BOTTOM_OF_PIPE_BIT, queries_, uint32_t(pos * 2 + 1));
+        auto t0 = std::chrono::steady_clock::now();
+        ctx_.submitAndWait([&](VkCommandBuffer cmd) { recordPass(cmd, pos, false); });
+        double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+        const PassDecl& pd = passes_[size_t(plan_.order[pos])];
+        uint64_t bytes = 0;
+        for (const Access& a : pd.accesses) bytes += resources_[size_t(a.resource)].bytes();
+        out.push_back({pd.name, ms, bytes});
     }
+    return out;
 }
 
 std::vector<PassTiming> RenderGraph::timings() const {
@@ -169,7 +187,10 @@ std::vector<PassTiming> RenderGraph::timings() const {
                "vkGetQueryPoolResults");
     for (size_t pos = 0; pos < plan_.order.size(); ++pos) {
         double ns = double(ts[pos * 2 + 1] - ts[pos * 2]) * ctx_.timestampPeriodNs();
-        out.push_back({passes_[size_t(plan_.order[pos])].name, ns / 1e6});
+        const PassDecl& pd = passes_[size_t(plan_.order[pos])];
+        uint64_t bytes = 0;
+        for (const Access& a : pd.accesses) bytes += resources_[size_t(a.resource)].bytes();
+        out.push_back({pd.name, ns / 1e6, bytes});
     }
     return out;
 }

@@ -50,6 +50,7 @@ struct PassRecord {
 struct PassTiming {
     std::string name;
     double ms;
+    uint64_t bytes = 0;  // image bytes the pass reads plus writes (its memory-traffic floor)
 };
 
 class RenderGraph {
@@ -66,6 +67,9 @@ public:
 
     void compile(bool alias = true);
     void execute(VkCommandBuffer cmd);
+    // Each pass in its own submission, waited for, timed on the host. For CPU devices (lavapipe),
+    // whose timestamps do not bracket compute work; returns wall ms per pass.
+    std::vector<PassTiming> executeSerial();
     // After the command buffer has completed.
     std::vector<PassTiming> timings() const;
 
@@ -80,6 +84,7 @@ public:
 
 private:
     friend class PassBuilder;
+    void recordPass(VkCommandBuffer cmd, size_t pos, bool timestamps);
     gpu::Context& ctx_;
     std::vector<ResourceDecl> resources_;
     std::vector<PassDecl> passes_;

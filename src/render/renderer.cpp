@@ -578,10 +578,14 @@ FrameResult Renderer::render(const FrameRequest& req) {
         graphKey_ = key;
     }
     log::debug("{}", graph_->text());
-    ctx_.submitAndWait([&](VkCommandBuffer cmd) { graph_->execute(cmd); });
-
     FrameResult r;
-    r.timings = graph_->timings();
+    r.serialTiming = req.serialTiming;
+    if (req.serialTiming) {
+        r.timings = graph_->executeSerial();
+    } else {
+        ctx_.submitAndWait([&](VkCommandBuffer cmd) { graph_->execute(cmd); });
+        r.timings = graph_->timings();
+    }
     for (auto& t : r.timings) r.gpuMs += t.ms;
     r.graphText = graph_->text();
     r.graphDot = graph_->dot();

@@ -22,11 +22,15 @@ struct FrameRequest {
     bool readLdr = true;   // display image (PNG)
     bool readHdr = false;  // linear HDR after the post chain's HDR part (EXR)
     std::optional<Camera> camera;  // else the scene's
+    // Per-pass timing: GPU timestamps, or (serial) each pass submitted alone and timed on the
+    // host, for CPU devices whose timestamps don't bracket compute work.
+    bool serialTiming = false;
 };
 
 struct FrameResult {
     Image ldr, hdr;
-    std::vector<graph::PassTiming> timings;  // GPU ms per pass
+    std::vector<graph::PassTiming> timings;  // ms per pass (GPU timestamps, or serial wall time)
+    bool serialTiming = false;
     double gpuMs = 0.0;                        // first pass start to last pass end
     std::string graphText, graphDot;
     uint64_t transientBytes = 0, transientBytesWithoutAliasing = 0, persistentBytes = 0;

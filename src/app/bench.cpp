@@ -1,0 +1,352 @@
+#include "app/bench.h"
+
+#include <fmt/format.h>
+#include <sys/resource.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <ctime>
+#include <functional>
+#include <map>
+
+#include "asset/scene.h"
+#include "core/error.h"
+#include "core/file.h"
+#include "gpu/pipeline.h"
+#include "gpu/shader.h"
+#include "graph/graph.h"
+#include "render/renderer.h"
+
+namespace afterglow::bench {
+
+Stats stats(std::vector<double> v) {
+    Stats s;
+    if (v.empty()) return s;
+    std::sort(v.begin(), v.end());
+    auto rank = [&](double q) { return v[std::min(v.size() - 1, size_t(std::ceil(q * double(v.size()))) - (q > 0 ? 1 : 0))]; };
+    s.median = v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+    s.p10 = rank(0.10);
+    s.p90 = rank(0.90);
+    return s;
+}
+
+bool isPostPass(const std::string& n) {
+    return !(n == "shadow" || n == "gbuffer" || n == "lighting" || n == "ssaa.resolve" || n == "readback");
+}
+
+std::vector<PassReport> reportPasses(const std::vector<PassSamples>& passes, double bytesPerSecond) {
+    std::vector<PassReport> out;
+    for (const PassSamples& p : passes) {
+        PassReport r;
+        r.name = p.name;
+        r.ms = stats(p.ms);
+        r.bytes = p.bytes;
+        r.floorMs = bytesPerSecond > 0 ? double(p.bytes) / bytesPerSecond * 1e3 : 0.0;
+        r.xFloor = r.floorMs > 0 ? r.ms.median / r.floorMs : 0.0;
+        out.push_back(r);
+    }
+    return out;
+}
+
+Json toJson(const Stats& s) { return {{"median", s.median}, {"p10", s.p10}, {"p90", s.p90}}; }
+
+Json toJson(const PassReport& r) {
+    return {{"name", r.name}, {"ms", toJson(r.ms)}, {"bytes", r.bytes}, {"floor_ms", r.floorMs}, {"x_floor", r.xFloor}};
+}
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+uint64_t peakRssBytes() {
+    rusage u{};
+    getrusage(RUSAGE_SELF, &u);
+    return uint64_t(u.ru_maxrss) * 1024;
+}
+
+// Bytes per second of a compute copy over an RGBA16F image of w×h, from GPU timestamps.
+std::pair<double, double> measureBandwidth(gpu::Context& ctx, gpu::PipelineCache& pipes, uint32_t w, uint32_t h, int frames, bool serial) {
+    gpu::ImageDesc d;
+    d.format = VK_FORMAT_R16G16B16A16_SFLOAT;
+    d.width = w;
+    d.height = h;
+    d.usage = VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT;
+    gpu::Image src(ctx, d);
+    ctx.submitAndWait([&](VkCommandBuffer cmd) {
+        gpu::imageBarrier(cmd, src, VK_PIPELINE_STAGE_2_NONE, 0, VK_PIPELINE_STAGE_2_CLEAR_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
+                          VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL);
+        VkClearColorValue c{{0.25f, 0.5f, 0.75f, 1.0f}};
+        VkImageSubresourceRange range{VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
+        vkCmdClearColorImage(cmd, src.handle(), VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, &c, 1, &range);
+        gpu::imageBarrier(cmd, src, VK_PIPELINE_STAGE_2_CLEAR_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
+                          VK_ACCESS_2_SHADER_SAMPLED_READ_BIT, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, VK_IMAGE_LAYOUT_READ_ONLY_OPTIMAL);
+    });
+    const gpu::Pipeline& pipe = pipes.compute({"bench/copy.hlsl", "main", VK_SHADER_STAGE_COMPUTE_BIT, {}},
+                                              {VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE});
+    graph::RenderGraph g(ctx);
+    graph::ResourceId in = g.import("copy.src", src, VK_IMAGE_LAYOUT_READ_ONLY_OPTIMAL), out = -1;
+    g.addPass("copy", graph::PassKind::Compute, [&](graph::PassBuilder& b) {
+         b.read(in);
+         out = b.create("copy.dst", w, h, VK_FORMAT_R16G16B16A16_SFLOAT, graph::Usage::StorageWrite);
+         b.sideEffect();
+     }).execute([&](graph::PassContext& p) {
+        gpu::bindPipeline(p.cmd, pipe);
+        gpu::Descriptors().sampled(0, p.image(in).view()).storage(1, p.image(out).view()).push(ctx, p.cmd, pipe);
+        uint32_t size[2] = {w, h};
+        gpu::pushConstants(p.cmd, pipe, size, sizeof(size));
+        gpu::dispatch2D(p.cmd, w, h);
+    });
+    g.compile();
+    std::vector<double> ms;
+    for (int i = 0; i < frames + 2; ++i) {
+        if (serial) {
+            double t = g.executeSerial().at(0).ms;
+            if (i >= 2) ms.push_back(t);
+        } else {
+            ctx.submitAndWait([&](VkCommandBuffer cmd) { g.execute(cmd); });
+            if (i >= 2) ms.push_back(g.timings().at(0).ms);
+        }
+    }
+    double median = stats(ms).median;
+    double bytes = 2.0 * double(w) * h * 8.0;
+    return {median, median > 0 ? bytes / (median * 1e-3) : 0.0};
+}
+
+struct FrameSeries {
+    std::vector<PassSamples> passes;
+    std::vector<double> gpuMs, wallMs;
+    render::FrameResult last;
+};
+
+FrameSeries measure(render::Renderer& r, uint32_t w, uint32_t h, int warmup, int frames, bool serial) {
+    render::FrameRequest req;
+    req.serialTiming = serial;
+    req.width = w;
+    req.height = h;
+    req.readLdr = true;  // the image must go somewhere, or the graph culls every pass (like a present)
+    FrameSeries s;
+    for (int i = 0; i < warmup; ++i) r.render(req);
+    for (int i = 0; i < frames; ++i) {
+        auto t0 = Clock::now();
+        render::FrameResult f = r.render(req);
+        s.wallMs.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
+        s.gpuMs.push_back(f.gpuMs);
+        if (s.passes.empty())
+            for (auto& t : f.timings) s.passes.push_back({t.name, t.bytes, {}});
+        for (size_t k = 0; k < f.timings.size() && k < s.passes.size(); ++k) s.passes[k].ms.push_back(f.timings[k].ms);
+        s.last = std::move(f);
+    }
+    return s;
+}
+
+// Median over frames of the summed time of the passes whose names start with any of `prefixes`
+// ("a|b" lists several).
+double medianOf(const FrameSeries& s, const std::string& prefixes) {
+    std::vector<double> per(s.gpuMs.size(), 0.0);
+    auto matches = [&](const std::string& name) {
+        for (size_t a = 0, b; a <= prefixes.size(); a = b + 1) {
+            b = prefixes.find('|', a);
+            if (b == std::string::npos) b = prefixes.size();
+            if (name.rfind(prefixes.substr(a, b - a), 0) == 0) return true;
+        }
+        return false;
+    };
+    for (const PassSamples& p : s.passes)
+        if (matches(p.name))
+            for (size_t i = 0; i < p.ms.size(); ++i) per[i] += p.ms[i];
+    return stats(per).median;
+}
+
+std::pair<uint32_t, uint32_t> parseResolution(const std::string& r) {
+    unsigned w = 0, h = 0;
+    char x = 0;
+    if (std::sscanf(r.c_str(), "%u%c%u", &w, &x, &h) != 3 || (x != 'x' && x != 'X') || w == 0 || h == 0 || w > 16384 || h > 16384)
+        throw Error("--resolutions", fmt::format("'{}' is not WIDTHxHEIGHT (1..16384)", r));
+    return {w, h};
+}
+
+Scene sceneWith(const Options& o, std::vector<std::string> extra) {
+    std::vector<std::string> ov = o.overrides;
+    ov.insert(ov.end(), extra.begin(), extra.end());
+    return loadScene(o.scene, ov);
+}
+
+}  // namespace
+
+int run(const Options& o) {
+    std::vector<std::pair<uint32_t, uint32_t>> sizes;
+    for (const std::string& r : o.resolutions) sizes.push_back(parseResolution(r));
+    if (sizes.empty()) throw Error("--resolutions", "no resolution given");
+    Scene scene = sceneWith(o, {});
+    gpu::Context ctx(o.gpu);
+    if (!ctx.timestampsSupported()) throw Error("vulkan", fmt::format("{} has no GPU timestamps", ctx.info().name));
+    gpu::ShaderCompiler compiler(gpu::ShaderCompiler::defaultRoot(), gpu::ShaderCompiler::defaultCacheDir());
+    gpu::PipelineCache benchPipes(ctx, compiler);
+    bool serial = o.timing == "serial" || (o.timing == "auto" && ctx.info().type == "cpu");
+
+    Json report;
+    std::time_t now = std::time(nullptr);
+    char date[32];
+    std::strftime(date, sizeof(date), "%Y-%m-%d %H:%M UTC", std::gmtime(&now));
+    report["date"] = date;
+    report["device"] = ctx.info().name;
+    report["driver"] = ctx.info().driver;
+    report["device_type"] = ctx.info().type;
+    report["scene"] = o.scene;
+    report["frames"] = o.frames;
+    report["warmup"] = o.warmup;
+    report["overrides"] = o.overrides;
+    report["effects"] = o.effects.empty() ? "scene" : o.effects;
+    report["timing"] = serial ? "serial wall time per pass (each pass submitted alone)" : "GPU timestamps";
+
+    std::printf("afterglow bench: %s on %s (%s); timing: %s\n", o.scene.c_str(), ctx.info().name.c_str(),
+                ctx.info().driver.c_str(), serial ? "serial wall time per pass" : "GPU timestamps");
+    Json resolutions = Json::array();
+    {
+        render::Renderer renderer(ctx, compiler, scene);
+        if (!o.effects.empty()) post::applyEffectList(renderer.postSettings(), o.effects);
+        report["settings"] = {{"render", writeSettings(scene.render)}, {"post", post::writeChainSettings(renderer.postSettings())}};
+        for (auto [w, h] : sizes) {
+            auto [copyMs, bps] = measureBandwidth(ctx, benchPipes, w, h, o.frames, serial);
+            FrameSeries s = measure(renderer, w, h, o.warmup, o.frames, serial);
+            std::vector<PassReport> passes = reportPasses(s.passes, bps);
+            double postMs = 0, postFloor = 0;
+            Json pj = Json::array();
+            for (const PassReport& p : passes) {
+                pj.push_back(toJson(p));
+                if (isPostPass(p.name)) {
+                    postMs += p.ms.median;
+                    postFloor += p.floorMs;
+                }
+            }
+            Json rj;
+            rj["width"] = w;
+            rj["height"] = h;
+            rj["bandwidth"] = {{"copy_ms", copyMs}, {"bytes_per_s", bps}};
+            rj["frame"] = {{"gpu_ms", toJson(stats(s.gpuMs))}, {"wall_ms", toJson(stats(s.wallMs))}};
+            rj["passes"] = pj;
+            rj["post_stack"] = {{"median_ms", postMs}, {"floor_ms", postFloor}, {"x_floor", postFloor > 0 ? postMs / postFloor : 0.0}};
+            rj["memory"] = {{"transient_bytes", s.last.transientBytes},
+                            {"transient_bytes_without_aliasing", s.last.transientBytesWithoutAliasing},
+                            {"persistent_bytes", s.last.persistentBytes},
+                            {"device_total_bytes", s.last.transientBytes + s.last.persistentBytes},
+                            {"host_peak_rss_bytes", peakRssBytes()}};
+            resolutions.push_back(rj);
+            Stats fs = stats(s.gpuMs), ws = stats(s.wallMs);
+            std::printf("\n%ux%u  frame GPU %.3f ms (p10 %.3f, p90 %.3f), wall %.3f ms; copy floor %.1f GB/s\n", w, h, fs.median, fs.p10,
+                        fs.p90, ws.median, bps / 1e9);
+            std::printf("  %-22s %10s %10s %10s %10s %8s\n", "pass", "median ms", "p10", "p90", "floor ms", "x floor");
+            for (const PassReport& p : passes)
+                std::printf("  %-22s %10.3f %10.3f %10.3f %10.4f %8.1f\n", p.name.c_str(), p.ms.median, p.ms.p10, p.ms.p90, p.floorMs, p.xFloor);
+            std::printf("  post stack %.3f ms = %.1f x its floor (%.4f ms); device memory %.1f MiB (transient %.1f, %.1f without aliasing)\n",
+                        postMs, postFloor > 0 ? postMs / postFloor : 0.0, postFloor,
+                        (s.last.transientBytes + s.last.persistentBytes) / 1048576.0, s.last.transientBytes / 1048576.0,
+                        s.last.transientBytesWithoutAliasing / 1048576.0);
+        }
+    }
+    report["resolutions"] = resolutions;
+
+    auto [w0, h0] = sizes.front();
+    if (o.variants) {
+        Json variants = Json::array();
+        std::printf("\nvariants at %ux%u (median GPU ms of the effect's passes)\n", w0, h0);
+        auto compare = [&](const std::string& what, const std::string& prefix, const std::vector<std::pair<std::string, std::function<void(post::ChainSettings&)>>>& cfgs,
+                           const std::vector<std::string>& renderOverrides) {
+            Json entry{{"comparison", what}, {"passes", prefix + "*"}};
+            Json results = Json::array();
+            double first = 0;
+            for (size_t i = 0; i < cfgs.size(); ++i) {
+                std::vector<std::string> ov;  // space-separated assignments
+                if (!renderOverrides.empty())
+                    for (size_t a = 0, b; a < renderOverrides[i].size(); a = b + 1) {
+                        b = renderOverrides[i].find(' ', a);
+                        if (b == std::string::npos) b = renderOverrides[i].size();
+                        ov.push_back(renderOverrides[i].substr(a, b - a));
+                    }
+                Scene sc = sceneWith(o, ov);
+                render::Renderer r(ctx, compiler, sc);
+                if (!o.effects.empty()) post::applyEffectList(r.postSettings(), o.effects);
+                cfgs[i].second(r.postSettings());
+                FrameSeries s = measure(r, w0, h0, o.warmup, o.frames, serial);
+                double ms = medianOf(s, prefix), frame = stats(s.gpuMs).median;
+                if (i == 0) first = ms;
+                results.push_back({{"variant", cfgs[i].first}, {"ms", ms}, {"frame_ms", frame}, {"ratio_to_first", first > 0 ? ms / first : 0.0}});
+                std::printf("  %-28s %-10s %9.3f ms  (x%.2f)  frame %.3f ms\n", what.c_str(), cfgs[i].first.c_str(), ms,
+                            first > 0 ? ms / first : 0.0, frame);
+            }
+            entry["results"] = results;
+            variants.push_back(entry);
+        };
+        post::BloomSettings pyramid;
+        {
+            Scene sc = sceneWith(o, {});
+            pyramid = post::readChainSettings(sc.post, o.scene).bloom;
+        }
+        post::BloomSettings gaussian = post::matchedGaussian(pyramid);
+        compare("bloom (matched radius)", "bloom",
+                {{"pyramid", [&](post::ChainSettings& c) { c.bloom = pyramid; c.bloom.enabled = true; }},
+                 {"gaussian", [&](post::ChainSettings& c) { c.bloom = gaussian; c.bloom.enabled = true; }}},
+                {});
+        compare("ssr", "ssr",
+                {{"dda", [](post::ChainSettings& c) { c.ssr.enabled = true; c.ssr.variant = "dda"; }},
+                 {"linear", [](post::ChainSettings& c) { c.ssr.enabled = true; c.ssr.variant = "linear"; }}},
+                {});
+        compare("lens_flare", "lens_flare",
+                {{"sprites", [](post::ChainSettings& c) { c.lensFlare.enabled = true; c.lensFlare.variant = "sprites"; }},
+                 {"screen", [](post::ChainSettings& c) { c.lensFlare.enabled = true; c.lensFlare.variant = "screen"; }}},
+                {});
+        std::vector<std::pair<std::string, std::function<void(post::ChainSettings&)>>> aa;
+        std::vector<std::string> aaOv;
+        const auto& lim = ctx.properties().limits;
+        VkSampleCountFlags counts = lim.framebufferColorSampleCounts & lim.framebufferDepthSampleCounts;
+        aa.push_back({"none", [](post::ChainSettings&) {}});
+        aaOv.push_back("render.aa=none");
+        for (int n : {2, 4, 8})
+            if (counts & VkSampleCountFlags(n)) {
+                aa.push_back({fmt::format("msaa{}", n), [](post::ChainSettings&) {}});
+                aaOv.push_back(fmt::format("render.aa=msaa render.msaa_samples={}", n));
+            }
+        compare("geometry (gbuffer+lighting)", "gbuffer|lighting", aa, aaOv);
+        report["variants"] = variants;
+    }
+
+    if (o.scaling) {
+        std::printf("\nscaling with triangles at %ux%u\n", w0, h0);
+        Json sc = Json::array();
+        for (int n : {1, 8, 64}) {
+            Json doc = sceneDocument(o.scene);
+            Json models = Json::array();
+            int side = int(std::ceil(std::sqrt(double(n))));
+            for (int i = 0; i < n; ++i)
+                models.push_back({{"path", "/usr/share/assimp/models/Collada/teapot_instancenodes.DAE"},
+                                  {"node", "Teapot01-node"},
+                                  {"origin", "bottom_center"},
+                                  {"scale", 2.5 / side},
+                                  {"position", {(i % side - (side - 1) / 2.0) * 8.0 / side, 0.0, (i / side) * 8.0 / side - 2.0}}});
+            doc["models"] = models;
+            Scene s = parseScene(doc, "");
+            size_t tris = 0;
+            for (const Instance& in : s.instances) tris += s.meshes[size_t(in.mesh)].indices.size() / 3;
+            render::Renderer r(ctx, compiler, s);
+            if (!o.effects.empty()) post::applyEffectList(r.postSettings(), o.effects);
+            FrameSeries fs = measure(r, w0, h0, o.warmup, o.frames, serial);
+            double g = medianOf(fs, "gbuffer"), frame = stats(fs.gpuMs).median;
+            sc.push_back({{"instances", n}, {"triangles", tris}, {"gbuffer_ms", g}, {"frame_ms", frame}});
+            std::printf("  %3d teapots, %8zu triangles: gbuffer %8.3f ms, frame %8.3f ms\n", n, tris, g, frame);
+        }
+        report["scaling"] = sc;
+    }
+    report["host_peak_rss_bytes"] = peakRssBytes();
+    report["device_peak_bytes"] = ctx.peakAllocatedBytes();
+    if (ctx.validationEnabled() && ctx.validationMessages() > 0)
+        throw Error("validation", fmt::format("{} validation message(s); see the log above", ctx.validationMessages()));
+    if (!o.output.empty()) {
+        writeFileAtomic(o.output, report.dump(2) + "\n");
+        std::printf("\nwrote %s\n", o.output.c_str());
+    }
+    return 0;
+}
+
+}  // namespace afterglow::bench
