@@ -2,9 +2,10 @@
 // derivatives choose the mips), applies the normal map and writes the compact G-buffer:
 //   target 0  albedo    RGBA8 sRGB   rgb base colour, a ambient occlusion
 //   target 1  normal    RG16F        view-space normal, octahedral
-//   target 2  material  RGBA8        r roughness, g metallic (GGX) or Ks (Blinn-Phong),
-//                                    b reflectivity, a shading model (0 GGX, 1 Blinn-Phong)
-//   target 3  emissive  RGBA16F      rgb emitted radiance; a Blinn-Phong shininess / 1024
+//   target 2  material  RGBA8        r roughness (GGX) or sqrt(2 / (Ns + 2)) (Blinn-Phong, so the
+//                                    exponent Ns is recoverable), g metallic (GGX) or Ks / 4
+//                                    (Blinn-Phong), b reflectivity, a shading model (0 GGX, 1 BP)
+//   target 3  emissive  B10G11R11F   rgb emitted radiance
 //   depth     D32F, reversed Z
 #include "common/frame.hlsli"
 
@@ -80,6 +81,6 @@ PSOut psMain(VSOut i, bool front : SV_IsFrontFace) {
     o.albedo = float4(base.rgb, ao);
     o.normal = encodeNormal(n);
     o.material = float4(saturate(roughness), saturate(second), m.params2.x, phong ? 1.0 : 0.0);
-    o.emissive = float4(m.emissive.rgb * emissiveTex.Sample(materialSampler, i.uv).rgb, m.params.w / 1024.0);
+    o.emissive = float4(m.emissive.rgb * emissiveTex.Sample(materialSampler, i.uv).rgb, 1.0);
     return o;
 }

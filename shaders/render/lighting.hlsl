@@ -97,7 +97,8 @@ float3 shade(Surface s, float2 uv) {
     float3 N = s.n;
     bool phong = s.material.a > 0.5;
     float roughness = s.material.r;
-    float shininess = max(1.0, s.emissive.a * 1024.0);
+    // Blinn-Phong's exponent from its roughness encoding (see gbuffer.hlsl).
+    float shininess = clamp(2.0 / max(roughness * roughness, 1e-4) - 2.0, 1.0, 10000.0);
     float second = s.material.g;  // metallic, or Ks/4
 
     float3 color = 0.0;

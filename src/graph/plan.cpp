@@ -200,21 +200,27 @@ Plan compilePlan(const std::vector<ResourceDecl>& resources, const std::vector<P
         plan.transientBytesWithoutAliasing += resources[r].bytes();
     }
     std::stable_sort(byFirst.begin(), byFirst.end(), [&](int a, int b) { return plan.firstUse[size_t(a)] < plan.firstUse[size_t(b)]; });
-    struct Slot { int lastUse; uint64_t bytes; VkSampleCountFlagBits samples; bool depth; };
+    // Any kinds of image may share memory (the first use after a takeover starts from UNDEFINED);
+    // the allocator gives a slot's members separate memory if their memory types don't meet.
+    // Best fit: the free slot whose size is closest to the newcomer's, so small images don't
+    // grow the big slots.
+    struct Slot { int lastUse; uint64_t bytes; };
     std::vector<Slot> slots;
     for (int r : byFirst) {
         const ResourceDecl& res = resources[size_t(r)];
-        bool depth = gpu::isDepthFormat(res.format);
         int chosen = -1;
-        if (alias)
-            for (size_t s = 0; s < slots.size(); ++s)
-                // Same kind of image only (drivers may place depth/MSAA images in other memory types).
-                if (slots[s].lastUse < plan.firstUse[size_t(r)] && slots[s].samples == res.samples && slots[s].depth == depth) {
-                    chosen = int(s);
-                    break;
-                }
+        if (alias) {
+            uint64_t bestCost = UINT64_MAX;
+            for (size_t s = 0; s < slots.size(); ++s) {
+                if (slots[s].lastUse >= plan.firstUse[size_t(r)]) continue;
+                uint64_t grow = res.bytes() > slots[s].bytes ? res.bytes() - slots[s].bytes : 0;
+                uint64_t waste = slots[s].bytes > res.bytes() ? slots[s].bytes - res.bytes() : 0;
+                uint64_t cost = grow * 4 + waste;  // growing memory costs more than leaving some unused
+                if (cost < bestCost) { bestCost = cost; chosen = int(s); }
+            }
+        }
         if (chosen < 0) {
-            slots.push_back({-1, 0, res.samples, depth});
+            slots.push_back({-1, 0});
             chosen = int(slots.size() - 1);
         }
         slots[size_t(chosen)].lastUse = plan.lastUse[size_t(r)];

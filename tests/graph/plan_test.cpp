@@ -146,7 +146,7 @@ TEST(GraphPlan, AliasesTransientsWithDisjointLifetimes) {
     EXPECT_EQ(noAlias.slotCount, 4);
 }
 
-TEST(GraphPlan, DoesNotAliasDifferentSampleCounts) {
+TEST(GraphPlan, AliasesAcrossSampleCountsOnceDead) {
     std::vector<ResourceDecl> res = {image("ms"), image("X"), image("Y")};
     res[0].samples = VK_SAMPLE_COUNT_4_BIT;
     std::vector<PassDecl> passes = {
@@ -155,7 +155,22 @@ TEST(GraphPlan, DoesNotAliasDifferentSampleCounts) {
         {"p2", PassKind::Compute, {{1, Usage::Sampled}, {2, Usage::StorageWrite}}, true},
     };
     Plan p = compilePlan(res, passes);
-    EXPECT_NE(p.aliasSlot[0], p.aliasSlot[2]);
+    EXPECT_EQ(p.aliasSlot[0], p.aliasSlot[2]) << "the MSAA image is dead after p1: its memory is reused";
+    EXPECT_NE(p.aliasSlot[0], p.aliasSlot[1]);
+}
+
+TEST(GraphPlan, AliasingPrefersTheClosestSize) {
+    // Two dead slots (big, small); a small newcomer takes the small one.
+    std::vector<ResourceDecl> res = {image("big", 256, 256), image("small", 16, 16), image("gate"), image("newSmall", 16, 16),
+                                     image("out")};
+    std::vector<PassDecl> passes = {
+        {"a", PassKind::Compute, {{0, Usage::StorageWrite}, {1, Usage::StorageWrite}}},
+        {"b", PassKind::Compute, {{0, Usage::Sampled}, {1, Usage::Sampled}, {2, Usage::StorageWrite}}},
+        {"c", PassKind::Compute, {{2, Usage::Sampled}, {3, Usage::StorageWrite}}},
+        {"d", PassKind::Compute, {{3, Usage::Sampled}, {4, Usage::StorageWrite}}, true},
+    };
+    Plan p = compilePlan(res, passes);
+    EXPECT_EQ(p.aliasSlot[3], p.aliasSlot[1]);
 }
 
 TEST(GraphPlan, ReadingUnwrittenResourceIsAnError) {

@@ -1,0 +1,23 @@
+#!/usr/bin/env bash
+# Packs a Release build for the NVIDIA machine (shared/GPU.md): the executables, the shared
+# libraries they need that the machine lacks, the Khronos validation layer, and the Debian assets
+# the built-in demo and the GPU tests read. Output: .gpu/ (ignored by git), carried with `.gl`.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+rm -rf .gpu && mkdir -p .gpu/bin .gpu/lib .gpu/layer .gpu/assets
+cp build/release/afterglow build/release/afterglow_tests .gpu/bin/
+# Libraries from Debian's -dev packages; glibc, libstdc++ and the Vulkan loader come from the machine / .gl.
+ldd build/release/afterglow build/release/afterglow_tests | awk '/=> \//{print $3}' | sort -u |
+  grep -vE '/(libc|libm|libstdc\+\+|libgcc_s|libvulkan|ld-linux)[.-]' | xargs -I{} cp -L {} .gpu/lib/
+cp /usr/lib/x86_64-linux-gnu/libVkLayer_khronos_validation.so .gpu/layer/
+sed 's|"library_path": *"[^"]*"|"library_path": "./libVkLayer_khronos_validation.so"|' \
+  /usr/share/vulkan/explicit_layer.d/VkLayer_khronos_validation.json > .gpu/layer/VkLayer_khronos_validation.json
+for f in /usr/share/assimp/models/Collada/teapot_instancenodes.DAE /usr/share/assimp/models/OBJ/wal67ar_small.jpg \
+         /usr/share/assimp/models/glTF2/BoxTextured-glTF /usr/share/assimp/models/glTF2/2CylinderEngine-glTF-Binary \
+         /usr/share/blender/datafiles/studiolights/world/sunset.exr; do
+  mkdir -p ".gpu/assets$(dirname "$f")" && cp -r "$f" ".gpu/assets$(dirname "$f")/"
+done
+strip .gpu/bin/*
+# The machine takes 64 MiB per call: carry the bundle compressed.
+tar -cJf .gpu.tar.xz .gpu
+ls -la .gpu.tar.xz
