@@ -36,16 +36,20 @@ struct Push {
 float2 uvOf(uint2 id) { return (float2(id) + 0.5) / float2(pc.outSize); }
 float viewZ(float d) { return -pc.projZ.y / (d + pc.projZ.x); }
 
-// Fraction of a small disc around the light that is not covered by nearer geometry.
-float lightVisibility() {
+// Fraction of a small disc around the light that is not covered by nearer geometry; `depth`
+// is the frame's depth buffer.
+float lightVisibility(Texture2D<float4> depth) {
     if (pc.inFront < 0.5 || any(pc.lightUv < 0.0) || any(pc.lightUv > 1.0)) return 0.0;
+    uint dw, dh;
+    depth.GetDimensions(dw, dh);
+    int2 size = int2(dw, dh);
     float visible = 0.0;
-    int2 centre = int2(pc.lightUv * float2(pc.outSize));
+    int2 centre = int2(pc.lightUv * float2(size));
     for (int y = -2; y <= 2; ++y)
         for (int x = -2; x <= 2; ++x) {
             // Depth is fetched, not filtered (depth formats need not support linear filtering).
-            int2 p = clamp(centre + int2(x, y) * 3, int2(0, 0), int2(pc.outSize) - 1);
-            float d = inputB.Load(int3(p, 0)).r;
+            int2 p = clamp(centre + int2(x, y) * 3, int2(0, 0), size - 1);
+            float d = depth.Load(int3(p, 0)).r;
             // Reversed Z: larger is nearer. Sky (0) never hides; a light at infinity (0) is hidden by
             // any geometry; otherwise compare view distances with the bias.
             bool hidden = pc.lightDepth <= 0.0 ? d > 0.0 : (d > pc.lightDepth && viewZ(d) > viewZ(pc.lightDepth) + pc.occlusionBias);
@@ -67,13 +71,19 @@ float ghostShape(float2 d, float r, uint kind) {
     return saturate((1.0 - hex) * 6.0) * 0.6;
 }
 
+// Once per frame: the light's visibility into a 1×1 image (inputB: depth).
+[numthreads(1, 1, 1)]
+void visibility(uint3 id : SV_DispatchThreadID) {
+    output[uint2(0, 0)] = float4(lightVisibility(inputB), 0, 0, 1);
+}
+
 [numthreads(8, 8, 1)]
 void sprites(uint3 id : SV_DispatchThreadID) {
-    // inputA: image, inputB: depth.
+    // inputA: image, inputB: the 1×1 visibility.
     if (any(id.xy >= pc.outSize)) return;
     float2 uv = uvOf(id.xy);
     float3 c = inputA.Load(int3(id.xy, 0)).rgb;
-    float vis = lightVisibility();
+    float vis = inputB.Load(int3(0, 0, 0)).r;
     float3 flare = 0.0;
     if (vis > 0.0) {
         float2 toCentre = float2(0.5, 0.5) - pc.lightUv;

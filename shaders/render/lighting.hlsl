@@ -151,18 +151,22 @@ void main(uint3 id : SV_DispatchThreadID) {
     float2 uv = (float2(id.xy) + 0.5) * frame.viewport.zw;
     Surface s0 = fetch(p, 0);
 #if MSAA_SAMPLES > 1
+    // Classify with depth and normal only (the cheap fetches); fetch everything per sample only
+    // on edges.
     bool edge = false;
-    for (int k = 1; k < MSAA_SAMPLES; ++k) {
-        Surface sk = fetch(p, k);
-        edge = edge || abs(sk.depth - s0.depth) > 1e-5 * max(s0.depth, 1e-3) || dot(sk.n, s0.n) < 0.99
-                    || any(abs(sk.albedo - s0.albedo) > 0.02);
+    for (int k = 1; k < MSAA_SAMPLES && !edge; ++k) {
+        float dk = gDepth.Load(p, k);
+        float3 nk = decodeNormal(gNormal.Load(p, k));
+        // Reversed-Z depth is about near/distance, so a relative difference in depth is one in
+        // distance: 2% tells a silhouette from a slanted surface within one pixel.
+        edge = abs(dk - s0.depth) > 0.02 * max(s0.depth, dk) || dot(nk, s0.n) < 0.99;
     }
     float3 c;
     if (edge) {
         float3 sum = 0.0;
         float wsum = 0.0;
         for (int k = 0; k < MSAA_SAMPLES; ++k) {
-            float3 ck = shade(fetch(p, k), uv);
+            float3 ck = shade(k == 0 ? s0 : fetch(p, k), uv);
             float w = 1.0 / (1.0 + max(ck.r, max(ck.g, ck.b)));
             sum += ck * w;
             wsum += w;

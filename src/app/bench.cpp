@@ -195,6 +195,7 @@ int run(const Options& o) {
     report["driver"] = ctx.info().driver;
     report["device_type"] = ctx.info().type;
     report["scene"] = o.scene;
+    report["command"] = o.commandLine;
     report["frames"] = o.frames;
     report["warmup"] = o.warmup;
     report["overrides"] = o.overrides;

@@ -42,6 +42,7 @@ struct Options {
     std::vector<std::string> overrides;
     bool variants = true, scaling = true;
     std::string output;
+    std::string commandLine;     // recorded in the report
     std::string timing = "auto";  // auto (serial on CPU devices) | gpu | serial
     gpu::ContextOptions gpu;
 };

@@ -76,6 +76,8 @@ int main(int argc, char** argv) {
                 if (b == std::string::npos) b = resolutions.size();
                 if (b > a) bo.resolutions.push_back(resolutions.substr(a, b - a));
             }
+            bo.commandLine = "afterglow";
+            for (int i = 1; i < argc; ++i) bo.commandLine += std::string(" ") + argv[i];
             return bench::run(bo);
         }
     } catch (const Error& e) {

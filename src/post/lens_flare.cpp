@@ -54,7 +54,10 @@ graph::ResourceId addLensFlare(PostContext& pc, graph::ResourceId hdr, const Len
                                      return uint32_t(sizeof(p));
                                  });
     };
-    if (s.variant == "sprites") return pass("sprites", "sprites", hdr, f.depth, f.width, f.height);
+    if (s.variant == "sprites") {
+        graph::ResourceId vis = pass("visibility", "visibility", hdr, f.depth, 1, 1);
+        return pass("sprites", "sprites", hdr, vis, f.width, f.height);
+    }
     uint32_t w = std::max(1u, f.width / 4), h = std::max(1u, f.height / 4);
     graph::ResourceId b = pass("bright", "bright", hdr, hdr, w, h);
     graph::ResourceId feat = pass("features", "features", b, b, w, h);

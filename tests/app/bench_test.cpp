@@ -1,0 +1,65 @@
+// The benchmark: statistics and floor arithmetic on fake pass lists (no GPU), and a short real
+// run whose JSON has every pass and the fields BENCHMARKS.md is generated from. No timing
+// assertions.
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "app/bench.h"
+#include "support/gpu_fixture.h"
+
+using namespace afterglow;
+
+TEST(Bench, StatsAreNearestRankPercentiles) {
+    bench::Stats s = bench::stats({5, 1, 4, 2, 3, 10, 7, 6, 9, 8});
+    EXPECT_DOUBLE_EQ(s.median, 5.5);
+    EXPECT_DOUBLE_EQ(s.p10, 1);
+    EXPECT_DOUBLE_EQ(s.p90, 9);
+    EXPECT_DOUBLE_EQ(bench::stats({}).median, 0);
+    EXPECT_DOUBLE_EQ(bench::stats({3}).p90, 3);
+}
+
+TEST(Bench, FloorIsBytesOverMeasuredBandwidth) {
+    // 1 GB/s: a pass moving 2 MB has a 2 ms floor; taking 5 ms it runs at 2.5× its floor.
+    std::vector<bench::PassSamples> passes = {{"bloom.down0", 2'000'000, {5, 5, 5}}, {"gbuffer", 1'000'000, {1, 2, 3}}};
+    std::vector<bench::PassReport> r = bench::reportPasses(passes, 1e9);
+    ASSERT_EQ(r.size(), 2u);
+    EXPECT_DOUBLE_EQ(r[0].floorMs, 2.0);
+    EXPECT_DOUBLE_EQ(r[0].xFloor, 2.5);
+    EXPECT_DOUBLE_EQ(r[1].ms.median, 2.0);
+    EXPECT_TRUE(bench::isPostPass("bloom.down0"));
+    EXPECT_FALSE(bench::isPostPass("gbuffer"));
+    EXPECT_FALSE(bench::isPostPass("readback"));
+    EXPECT_DOUBLE_EQ(bench::reportPasses(passes, 0)[0].xFloor, 0.0) << "no bandwidth, no floor";
+}
+
+TEST(Bench, ShortRunReportsEveryPass) {
+    test::TempDir dir;
+    std::string out = (dir.path / "bench.json").string();
+    std::string cmd = std::string(AFTERGLOW_EXE) + " bench demo --resolutions 64x36,96x54 --frames 2 --warmup 1 --validate -o " + out +
+                      " >/dev/null 2>&1";
+    ASSERT_EQ(std::system(cmd.c_str()), 0);
+    std::ifstream in(out);
+    Json j = Json::parse(in);
+    for (const char* k : {"date", "device", "driver", "timing", "settings", "resolutions", "variants", "scaling", "host_peak_rss_bytes"})
+        EXPECT_TRUE(j.contains(k)) << k;
+    ASSERT_EQ(j["resolutions"].size(), 2u);
+    for (const Json& r : j["resolutions"]) {
+        EXPECT_GT(r["bandwidth"]["bytes_per_s"].get<double>(), 0.0);
+        std::vector<std::string> names;
+        for (const Json& p : r["passes"]) {
+            names.push_back(p["name"]);
+            for (const char* k : {"ms", "bytes", "floor_ms", "x_floor"}) EXPECT_TRUE(p.contains(k)) << k;
+            EXPECT_GE(p["ms"]["p90"].get<double>(), p["ms"]["p10"].get<double>());
+        }
+        for (const char* pass : {"shadow", "gbuffer", "lighting", "ssr.trace", "bloom.composite", "lens_flare.sprites", "tonemap", "fxaa"})
+            EXPECT_NE(std::find(names.begin(), names.end(), pass), names.end()) << pass;
+        for (const char* k : {"transient_bytes", "transient_bytes_without_aliasing", "persistent_bytes", "host_peak_rss_bytes"})
+            EXPECT_GT(r["memory"][k].get<double>(), 0.0) << k;
+        EXPECT_LE(r["memory"]["transient_bytes"].get<double>(), r["memory"]["transient_bytes_without_aliasing"].get<double>());
+    }
+    std::vector<std::string> comparisons;
+    for (const Json& v : j["variants"]) comparisons.push_back(v["comparison"]);
+    EXPECT_EQ(comparisons.size(), 4u);
+    EXPECT_EQ(j["scaling"].size(), 3u);
+}

@@ -1,0 +1,10 @@
+#!/usr/bin/env bash
+# Renders the README's pictures: the demo at 1280×720 and the strip of each effect off/on.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+exe=build/release/afterglow
+mkdir -p docs/img
+$exe render demo --width 1280 --height 720 -o docs/img/demo.png
+for fx in none ssr bloom lens_flare tonemap fxaa all; do
+  $exe render demo --width 320 --height 180 --effects "$fx" -o "docs/img/fx-$fx.png"
+done
