@@ -102,14 +102,16 @@ float3 traceDDA(float3 P, float3 R, uint2 pixel) {
     bool permute = abs(delta.x) < abs(delta.y);
     if (permute) { delta = delta.yx; S0 = S0.yx; S1 = S1.yx; }
     float stepDir = sign(delta.x), invdx = stepDir / delta.x;
-    float2 dS = float2(stepDir, delta.y * invdx) * pc.stride;
-    float3 dQ = (Q1 - Q0) * invdx * pc.stride;
-    float dk = (k1 - k0) * invdx * pc.stride;
+    // The stride grows so the whole projected ray fits in maxSteps; refinement restores precision.
+    float stride = max(pc.stride, abs(delta.x) / float(pc.maxSteps));
+    float2 dS = float2(stepDir, delta.y * invdx) * stride;
+    float3 dQ = (Q1 - Q0) * invdx * stride;
+    float dk = (k1 - k0) * invdx * stride;
     float j = pc.jitter * hash(pixel);
     float2 S = S0 + dS * j;
     float3 Q = Q0 + dQ * j;
     float k = k0 + dk * j;
-    float steps = min(float(pc.maxSteps), abs(delta.x) / pc.stride);
+    float steps = min(float(pc.maxSteps), abs(delta.x) / stride);
     float prevZ = P.z;
     for (float i = 0; i < steps; i += 1.0) {
         S += dS; Q += dQ; k += dk;

@@ -10,7 +10,7 @@ namespace afterglow::post {
 struct SsrSettings {
     bool enabled = true;
     std::string variant = "dda";
-    int maxSteps = 128;
+    int maxSteps = 64;
     float stride = 1.0f;        // linear: view-space step (scene units, scaled by 0.05); dda: pixels per step
     float thickness = 0.3f;     // how far behind the depth buffer a hit may lie (view units)
     float maxDistance = 30.0f;  // ray length (view units)
