@@ -8,6 +8,7 @@
 
 #include "app/bench.h"
 #include "app/commands.h"
+#include "app/study.h"
 #include "core/error.h"
 #include "core/log.h"
 
@@ -52,6 +53,18 @@ int main(int argc, char** argv) {
     benchCmd->add_flag("--validate", bo.gpu.validate, "enable the Khronos validation layer");
     benchCmd->add_option("--device", bo.gpu.device, "pick the GPU whose name contains this");
 
+    study::Options so;
+    CLI::App* studyCmd = app.add_subcommand("study", "what each effect changes (PSNR/SSIM/FLIP vs references) and costs, as an HTML report");
+    studyCmd->add_option("scene", so.scene, "scene file (JSON) or built-in name (demo)")->required();
+    studyCmd->add_option("-o,--output", so.output, "output folder (index.html, results.json, results.csv)");
+    studyCmd->add_option("--width", so.width, "image width")->check(CLI::Range(16, 8192));
+    studyCmd->add_option("--height", so.height, "image height")->check(CLI::Range(16, 8192));
+    studyCmd->add_option("--cameras", so.cameras, "cameras: the scene's, then orbits about its target")->check(CLI::Range(1, 16));
+    studyCmd->add_option("--ppd", so.pixelsPerDegree, "FLIP viewing condition, pixels per degree")->check(CLI::Range(1.0, 1000.0));
+    studyCmd->add_option("--set", so.overrides, "override a setting: path=value");
+    studyCmd->add_flag("--validate", so.gpu.validate, "enable the Khronos validation layer");
+    studyCmd->add_option("--device", so.gpu.device, "pick the GPU whose name contains this");
+
     CLI::App* devices = app.add_subcommand("devices", "list Vulkan devices");
 
     try {
@@ -69,6 +82,11 @@ int main(int argc, char** argv) {
     try {
         if (*render) return runRender(ro);
         if (*devices) return runDevices();
+        if (*studyCmd) {
+            so.commandLine = "afterglow";
+            for (int i = 1; i < argc; ++i) so.commandLine += std::string(" ") + argv[i];
+            return study::run(so);
+        }
         if (*benchCmd) {
             bo.resolutions.clear();
             for (size_t a = 0, b; a <= resolutions.size(); a = b + 1) {

@@ -118,14 +118,19 @@ Image loadImage(const fs::path& path) {
     return loadImageFromMemory(bytes, path.string());
 }
 
-void writePng(const fs::path& path, const Image& img) {
-    if (img.type != Image::Type::U8) throw Error(path.string(), "PNG output needs an 8-bit image");
+std::vector<uint8_t> encodePng(const Image& img) {
+    if (img.type != Image::Type::U8) throw Error("png", "PNG output needs an 8-bit image");
     int len = 0;
     unsigned char* png = stbi_write_png_to_mem(img.u8.data(), img.width * 4, img.width, img.height, 4, &len);
-    if (!png) throw Error(path.string(), "PNG encoding failed");
+    if (!png) throw Error("png", "PNG encoding failed");
     std::vector<uint8_t> bytes(png, png + len);
     STBIW_FREE(png);
-    writeFileAtomic(path, bytes);
+    return bytes;
+}
+
+void writePng(const fs::path& path, const Image& img) {
+    if (img.type != Image::Type::U8) throw Error(path.string(), "PNG output needs an 8-bit image");
+    writeFileAtomic(path, encodePng(img));
 }
 
 void writeExr(const fs::path& path, const Image& img) {

@@ -27,6 +27,7 @@ Image loadImageFromMemory(std::span<const uint8_t> bytes, const std::string& nam
 
 // PNG of an 8-bit image; EXR (half float RGBA) of a float image. Both written atomically.
 void writePng(const std::filesystem::path& path, const Image& img);
+std::vector<uint8_t> encodePng(const Image& img);
 void writeExr(const std::filesystem::path& path, const Image& img);
 
 }  // namespace afterglow

@@ -1,0 +1,156 @@
+#include "analysis/report.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+
+namespace afterglow::analysis {
+
+// 20 lines of base64 are simpler than a dependency for it.
+std::string base64(const std::vector<uint8_t>& in) {
+    static const char* t = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+    std::string out;
+    out.reserve((in.size() + 2) / 3 * 4);
+    for (size_t i = 0; i < in.size(); i += 3) {
+        uint32_t v = uint32_t(in[i]) << 16 | (i + 1 < in.size() ? uint32_t(in[i + 1]) << 8 : 0) | (i + 2 < in.size() ? in[i + 2] : 0);
+        out += t[(v >> 18) & 63];
+        out += t[(v >> 12) & 63];
+        out += i + 1 < in.size() ? t[(v >> 6) & 63] : '=';
+        out += i + 2 < in.size() ? t[v & 63] : '=';
+    }
+    return out;
+}
+
+static Json finite(double v) { return std::isfinite(v) ? Json(v) : Json("inf"); }
+
+Json toJson(const StudyReport& r) {
+    Json j;
+    j["scene"] = r.scene;
+    j["device"] = r.device;
+    j["driver"] = r.driver;
+    j["command"] = r.commandLine;
+    j["date"] = r.date;
+    j["timing"] = r.timing;
+    j["width"] = r.width;
+    j["height"] = r.height;
+    j["flip_pixels_per_degree"] = r.pixelsPerDegree;
+    Json entries = Json::array();
+    for (const StudyEntry& e : r.entries) {
+        Json p = Json::array();
+        for (const PassCost& c : e.passes) p.push_back({{"name", c.name}, {"ms", c.ms}});
+        entries.push_back({{"camera", e.camera}, {"name", e.name}, {"group", e.group}, {"reference", e.reference},
+                           {"psnr_db", finite(e.psnr)}, {"ssim", e.ssim}, {"flip", e.flip}, {"gpu_ms", e.gpuMs},
+                           {"passes", p}, {"settings", e.settings}});
+    }
+    j["entries"] = entries;
+    return j;
+}
+
+std::string toCsv(const StudyReport& r) {
+    std::string s = "camera,name,group,reference,psnr_db,ssim,flip,gpu_ms\n";
+    for (const StudyEntry& e : r.entries)
+        s += fmt::format("{},\"{}\",{},\"{}\",{},{:.6f},{:.6f},{:.4f}\n", e.camera, e.name, e.group, e.reference,
+                         std::isfinite(e.psnr) ? fmt::format("{:.4f}", e.psnr) : "inf", e.ssim, e.flip, e.gpuMs);
+    return s;
+}
+
+namespace {
+
+std::string esc(const std::string& s) {
+    std::string o;
+    for (char c : s) {
+        if (c == '<') o += "&lt;";
+        else if (c == '>') o += "&gt;";
+        else if (c == '&') o += "&amp;";
+        else if (c == '"') o += "&quot;";
+        else o += c;
+    }
+    return o;
+}
+
+std::string dataUri(const Image& img) { return img.empty() ? "" : "data:image/png;base64," + base64(encodePng(img)); }
+
+// Horizontal bar chart as inline SVG.
+std::string barChart(const std::string& title, const std::vector<std::pair<std::string, double>>& bars, const std::string& unit) {
+    double maxv = 0;
+    for (auto& b : bars) maxv = std::max(maxv, std::isfinite(b.second) ? b.second : 0.0);
+    if (maxv <= 0) maxv = 1;
+    const int rowH = 18, labelW = 190, barW = 360;
+    int h = int(bars.size()) * rowH + 28;
+    std::string s = fmt::format("<svg class=\"chart\" width=\"{}\" height=\"{}\" xmlns=\"http://www.w3.org/2000/svg\">"
+                                "<text x=\"0\" y=\"14\" font-weight=\"bold\">{}</text>",
+                                labelW + barW + 90, h, esc(title));
+    for (size_t i = 0; i < bars.size(); ++i) {
+        double v = std::isfinite(bars[i].second) ? bars[i].second : 0.0;
+        int y = 22 + int(i) * rowH;
+        s += fmt::format("<text x=\"{}\" y=\"{}\" text-anchor=\"end\" font-size=\"12\">{}</text>", labelW - 6, y + 12, esc(bars[i].first));
+        s += fmt::format("<rect x=\"{}\" y=\"{}\" width=\"{:.1f}\" height=\"{}\" fill=\"#c2497a\"/>", labelW, y + 2, barW * v / maxv, rowH - 5);
+        s += fmt::format("<text x=\"{:.1f}\" y=\"{}\" font-size=\"11\">{:.4g} {}</text>", labelW + barW * v / maxv + 4, y + 12, v, unit);
+    }
+    return s + "</svg>";
+}
+
+}  // namespace
+
+std::string toHtml(const StudyReport& r) {
+    std::string h = R"(<!doctype html><html><head><meta charset="utf-8"><title>afterglow study</title><style>
+body{font-family:system-ui,sans-serif;margin:24px;color:#222;max-width:1500px}
+table{border-collapse:collapse;margin:8px 0 20px}td,th{border:1px solid #ccc;padding:3px 8px;font-size:13px;text-align:right}
+td:first-child,th:first-child{text-align:left}.grid{display:flex;flex-wrap:wrap;gap:14px}
+figure{margin:0}figcaption{font-size:12px;max-width:340px}img{image-rendering:pixelated;display:block}
+.ab{position:relative;display:inline-block}.ab img.top{position:absolute;left:0;top:0;clip-path:inset(0 50% 0 0)}
+.ab input{width:100%}.chart{margin:6px 16px 6px 0}code{background:#f3f3f3;padding:1px 4px}
+</style></head><body>)";
+    h += "<h1>afterglow study: " + esc(r.scene) + "</h1>";
+    h += fmt::format("<p>{}×{} on <b>{}</b> ({}), {}. FLIP at {:.0f} pixels per degree. Timing: {}.<br>Command: <code>{}</code></p>",
+                     r.width, r.height, esc(r.device), esc(r.driver), esc(r.date), r.pixelsPerDegree, esc(r.timing), esc(r.commandLine));
+    h += "<p>Every configuration is compared with its reference: effects with the baseline (no post-processing), "
+         "anti-aliasing with the same frame supersampled 16× (SSAA 4×4). Higher PSNR and SSIM, lower FLIP mean closer. "
+         "Drag a slider to wipe between an image (left) and its reference (right).</p>";
+    std::vector<std::string> cameras;
+    for (const StudyEntry& e : r.entries)
+        if (std::find(cameras.begin(), cameras.end(), e.camera) == cameras.end()) cameras.push_back(e.camera);
+    int slider = 0;
+    for (const std::string& cam : cameras) {
+        h += "<h2>Camera " + esc(cam) + "</h2>";
+        std::map<std::string, const StudyEntry*> byName;
+        for (const StudyEntry& e : r.entries)
+            if (e.camera == cam) byName[e.name] = &e;
+        h += "<table><tr><th>configuration</th><th>group</th><th>against</th><th>PSNR dB</th><th>SSIM</th><th>FLIP</th><th>GPU ms</th></tr>";
+        std::vector<std::pair<std::string, double>> cost, err;
+        for (const StudyEntry& e : r.entries) {
+            if (e.camera != cam) continue;
+            h += fmt::format("<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{:.4f}</td><td>{:.4f}</td><td>{:.3f}</td></tr>", esc(e.name),
+                             e.group, esc(e.reference), std::isfinite(e.psnr) ? fmt::format("{:.2f}", e.psnr) : "∞", e.ssim, e.flip, e.gpuMs);
+            cost.push_back({e.name, e.gpuMs});
+            if (!e.reference.empty()) err.push_back({e.name, e.flip});
+        }
+        h += "</table><div class=\"grid\">" + barChart("GPU time per frame", cost, "ms") + barChart("FLIP against the reference", err, "") + "</div>";
+        h += "<div class=\"grid\">";
+        for (const StudyEntry& e : r.entries) {
+            if (e.camera != cam) continue;
+            const StudyEntry* ref = byName.count(e.reference) ? byName[e.reference] : nullptr;
+            h += "<figure>";
+            if (ref) {
+                std::string id = fmt::format("ab{}", slider++);
+                h += fmt::format("<div class=\"ab\"><img src=\"{}\"><img class=\"top\" id=\"{}\" src=\"{}\">"
+                                 "<input type=\"range\" min=\"0\" max=\"100\" value=\"50\" "
+                                 "oninput=\"document.getElementById('{}').style.clipPath='inset(0 '+(100-this.value)+'% 0 0)'\"></div>",
+                                 dataUri(ref->image), id, dataUri(e.image), id);
+                h += fmt::format("<div class=\"grid\"><img src=\"{}\" title=\"FLIP error (magma)\"><img src=\"{}\" title=\"|difference|\"></div>",
+                                 dataUri(e.flipMap), dataUri(e.diffMap));
+            } else {
+                h += fmt::format("<img src=\"{}\">", dataUri(e.image));
+            }
+            h += fmt::format("<figcaption><b>{}</b>{}</figcaption></figure>", esc(e.name),
+                             ref ? fmt::format(" vs {}: FLIP {:.4f}, PSNR {:.2f} dB; below: FLIP map, |difference|", esc(e.reference), e.flip, e.psnr) : "");
+        }
+        h += "</div>";
+    }
+    h += "<h2>Settings</h2><pre>" + esc(r.entries.empty() ? "" : r.entries.front().settings.dump(1)) + "</pre>";
+    return h + "</body></html>\n";
+}
+
+}  // namespace afterglow::analysis

@@ -1,0 +1,175 @@
+#include "app/study.h"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <cstdio>
+#include <ctime>
+#include <functional>
+#include <glm/gtc/matrix_transform.hpp>
+
+#include "analysis/metrics.h"
+#include "analysis/report.h"
+#include "asset/scene.h"
+#include "core/error.h"
+#include "core/file.h"
+#include "gpu/shader.h"
+#include "render/renderer.h"
+
+namespace afterglow::study {
+
+namespace {
+
+struct Config {
+    std::string name, group, reference;
+    std::vector<std::string> renderOverrides;        // scene-level (anti-aliasing)
+    std::function<void(post::ChainSettings&)> post;  // post-chain settings
+};
+
+std::vector<Config> configurations(const gpu::Context& ctx, const post::ChainSettings& base) {
+    std::vector<Config> c;
+    auto effects = [](const std::string& list) { return [list](post::ChainSettings& s) { post::applyEffectList(s, list); }; };
+    c.push_back({"baseline", "baseline", "", {}, effects("none")});
+    for (const std::string& fx : post::kDefaultOrder) c.push_back({fx + " alone", "alone", "baseline", {}, effects(fx)});
+    c.push_back({"all", "all", "baseline", {}, effects("all")});
+    for (const std::string& fx : post::kDefaultOrder) {
+        std::string list;
+        for (const std::string& o : post::kDefaultOrder)
+            if (o != fx) list += (list.empty() ? "" : ",") + o;
+        c.push_back({"all but " + fx, "all_but", "all", {}, effects(list)});
+    }
+    // Variants, each in the full chain, measured against the full chain and against each other.
+    post::BloomSettings pyramid = base.bloom;
+    pyramid.variant = "pyramid";
+    post::BloomSettings gaussian = post::matchedGaussian(pyramid);
+    auto variant = [&](const std::string& name, const std::string& other, std::function<void(post::ChainSettings&)> f) {
+        c.push_back({name, "variant", other, {}, [f](post::ChainSettings& s) { post::applyEffectList(s, "all"); f(s); }});
+    };
+    variant("bloom=pyramid", "all", [=](post::ChainSettings& s) { s.bloom = pyramid; });
+    variant("bloom=gaussian", "bloom=pyramid", [=](post::ChainSettings& s) { s.bloom = gaussian; });
+    variant("ssr=dda", "all", [](post::ChainSettings& s) { s.ssr.variant = "dda"; });
+    variant("ssr=linear", "ssr=dda", [](post::ChainSettings& s) { s.ssr.variant = "linear"; });
+    variant("lens_flare=sprites", "all", [](post::ChainSettings& s) { s.lensFlare.variant = "sprites"; });
+    variant("lens_flare=screen", "lens_flare=sprites", [](post::ChainSettings& s) { s.lensFlare.variant = "screen"; });
+    for (const std::string& op : post::TonemapSettings::kOperators)
+        variant("tonemap=" + op, "all", [op](post::ChainSettings& s) { s.tonemap.op = op; });
+    // Geometric anti-aliasing against the frame supersampled 16×; tone mapping only.
+    auto aa = effects("tonemap");
+    c.push_back({"aa reference (ssaa 4x4)", "reference", "", {"render.aa=ssaa", "render.ssaa_factor=4"}, aa});
+    c.push_back({"aa none", "aa", "aa reference (ssaa 4x4)", {"render.aa=none"}, aa});
+    c.push_back({"ssaa 2x2", "aa", "aa reference (ssaa 4x4)", {"render.aa=ssaa", "render.ssaa_factor=2"}, aa});
+    const auto& lim = ctx.properties().limits;
+    VkSampleCountFlags counts = lim.framebufferColorSampleCounts & lim.framebufferDepthSampleCounts;
+    for (int n : {2, 4, 8})
+        if (counts & VkSampleCountFlags(n))
+            c.push_back({fmt::format("msaa {}x", n), "aa", "aa reference (ssaa 4x4)", {"render.aa=msaa", fmt::format("render.msaa_samples={}", n)}, aa});
+    c.push_back({"fxaa", "aa", "aa reference (ssaa 4x4)", {"render.aa=none"}, effects("tonemap,fxaa")});
+    return c;
+}
+
+Camera orbit(const Camera& c, int index) {
+    if (index == 0) return c;
+    // Alternate sides, 20° apart, about the target's vertical axis.
+    float angle = glm::radians(20.0f * float((index + 1) / 2) * (index % 2 ? 1.0f : -1.0f));
+    glm::vec3 d = c.position - c.target;
+    Camera o = c;
+    o.position = c.target + glm::vec3(glm::rotate(glm::mat4(1.0f), angle, {0, 1, 0}) * glm::vec4(d, 0.0f));
+    return o;
+}
+
+void progress(size_t done, size_t total, const std::string& what) {
+    int width = 30, filled = int(double(done) / double(total) * width);
+    std::fprintf(stderr, "\r[%s%s] %zu/%zu %-40.40s", std::string(size_t(filled), '#').c_str(),
+                 std::string(size_t(width - filled), ' ').c_str(), done, total, what.c_str());
+    if (done == total) std::fprintf(stderr, "\n");
+}
+
+}  // namespace
+
+int run(const Options& o) {
+    if (o.width < 16 || o.height < 16 || o.width > 8192 || o.height > 8192)
+        throw Error("study", fmt::format("size {}x{} out of range (16..8192)", o.width, o.height));
+    if (o.cameras < 1 || o.cameras > 16) throw Error("--cameras", "1..16");
+    Scene base = loadScene(o.scene, o.overrides);  // validates everything before the GPU starts
+    gpu::Context ctx(o.gpu);
+    gpu::ShaderCompiler compiler(gpu::ShaderCompiler::defaultRoot(), gpu::ShaderCompiler::defaultCacheDir());
+    bool serial = ctx.info().type == "cpu";
+
+    analysis::StudyReport report;
+    report.scene = o.scene;
+    report.device = ctx.info().name;
+    report.driver = ctx.info().driver;
+    report.commandLine = o.commandLine;
+    report.width = o.width;
+    report.height = o.height;
+    report.pixelsPerDegree = o.pixelsPerDegree;
+    report.timing = serial ? "serial wall time per pass (CPU device)" : "GPU timestamps";
+    std::time_t now = std::time(nullptr);
+    char date[32];
+    std::strftime(date, sizeof(date), "%Y-%m-%d %H:%M UTC", std::gmtime(&now));
+    report.date = date;
+
+    post::ChainSettings baseChain = post::readChainSettings(base.post, o.scene);
+    std::vector<Config> configs = configurations(ctx, baseChain);
+    size_t total = configs.size() * size_t(o.cameras), done = 0;
+    for (int cam = 0; cam < o.cameras; ++cam) {
+        std::string camName = fmt::format("cam{}", cam);
+        Camera camera = orbit(base.camera, cam);
+        std::map<std::string, size_t> index;
+        // One renderer per distinct scene-level setting, reused across post configurations.
+        std::map<std::string, std::pair<std::unique_ptr<Scene>, std::unique_ptr<render::Renderer>>> renderers;
+        for (const Config& c : configs) {
+            progress(done, total, camName + " " + c.name);
+            std::string key = fmt::format("{}", fmt::join(c.renderOverrides, " "));
+            auto& slot = renderers[key];
+            if (!slot.second) {
+                std::vector<std::string> ov = o.overrides;
+                ov.insert(ov.end(), c.renderOverrides.begin(), c.renderOverrides.end());
+                slot.first = std::make_unique<Scene>(loadScene(o.scene, ov));
+                slot.second = std::make_unique<render::Renderer>(ctx, compiler, *slot.first);
+            }
+            render::Renderer& r = *slot.second;
+            r.postSettings() = baseChain;
+            c.post(r.postSettings());
+            render::FrameRequest req;
+            req.width = uint32_t(o.width);
+            req.height = uint32_t(o.height);
+            req.camera = camera;
+            req.serialTiming = serial;
+            r.render(req);  // warm-up: pipelines built, auto exposure settled one step
+            render::FrameResult f = r.render(req);
+            analysis::StudyEntry e;
+            e.camera = camName;
+            e.name = c.name;
+            e.group = c.group;
+            e.reference = c.reference;
+            e.image = std::move(f.ldr);
+            e.gpuMs = f.gpuMs;
+            for (auto& t : f.timings) e.passes.push_back({t.name, t.ms});
+            e.settings = {{"render", writeSettings(slot.first->render)}, {"post", post::writeChainSettings(r.postSettings())}};
+            if (!c.reference.empty()) {
+                const analysis::StudyEntry& ref = report.entries.at(index.at(c.reference));
+                e.psnr = analysis::psnr(e.image, ref.image);
+                e.ssim = analysis::ssim(e.image, ref.image);
+                analysis::FlipResult fl = analysis::flip(ref.image, e.image, o.pixelsPerDegree);
+                e.flip = fl.mean;
+                e.flipMap = analysis::colourMap(fl.map, o.width, o.height);
+                e.diffMap = analysis::differenceHeatmap(e.image, ref.image);
+            }
+            index[c.name] = report.entries.size();
+            report.entries.push_back(std::move(e));
+            ++done;
+        }
+    }
+    progress(done, total, "writing report");
+    if (ctx.validationEnabled() && ctx.validationMessages() > 0)
+        throw Error("validation", fmt::format("{} validation message(s); see the log above", ctx.validationMessages()));
+    std::filesystem::path dir(o.output);
+    writeFileAtomic(dir / "results.json", analysis::toJson(report).dump(2) + "\n");
+    writeFileAtomic(dir / "results.csv", analysis::toCsv(report));
+    writeFileAtomic(dir / "index.html", analysis::toHtml(report));
+    std::printf("wrote %s/index.html, results.json, results.csv (%zu configurations)\n", o.output.c_str(), report.entries.size());
+    return 0;
+}
+
+}  // namespace afterglow::study

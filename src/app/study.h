@@ -1,0 +1,24 @@
+#pragma once
+// `afterglow study`: what each post-process changes (PSNR / SSIM / FLIP against the baseline or
+// a ground-truth reference) and what it costs (GPU ms), as an HTML report plus JSON and CSV.
+#include <string>
+#include <vector>
+
+#include "gpu/context.h"
+
+namespace afterglow::study {
+
+struct Options {
+    std::string scene;
+    std::string output = "study";
+    int width = 320, height = 180;
+    int cameras = 1;
+    double pixelsPerDegree = 67.0;
+    std::vector<std::string> overrides;
+    std::string commandLine;
+    gpu::ContextOptions gpu;
+};
+
+int run(const Options& o);
+
+}  // namespace afterglow::study

@@ -1,0 +1,72 @@
+// The study: a small run on a tiny scene produces a report with every effect and variant and
+// finite numbers; the supersampling reference converges.
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "analysis/metrics.h"
+#include "core/settings.h"
+#include "support/gpu_fixture.h"
+
+using namespace afterglow;
+using namespace afterglow::test;
+
+TEST(Study, SmallStudyReportsEveryEffectAndVariant) {
+    TempDir dir;
+    std::ofstream(dir.path / "tiny.json") << R"({
+      "models": [{"shape": "plane", "scale": 10, "material": {"roughness": 0.05, "reflectivity": 0.9}},
+                 {"shape": "box", "position": [0, 0.5, 0], "material": {"base_color": [0.8, 0.1, 0.1]}},
+                 {"shape": "box", "position": [1, 1.5, 2], "scale": 0.3, "material": {"emissive": [20, 20, 20]}}],
+      "lights": [{"type": "point", "position": [1, 1.5, 2], "intensity": 10},
+                 {"type": "directional", "direction": [0.3, -1, 0.2], "intensity": 2, "shadow": true}],
+      "environment": {"color": [0.2, 0.25, 0.3]},
+      "camera": {"position": [0, 2, -5], "target": [0, 0.5, 0]},
+      "render": {"shadow_map_size": 256}})";
+    std::string out = (dir.path / "report").string();
+    std::string cmd = std::string(AFTERGLOW_EXE) + " study " + (dir.path / "tiny.json").string() + " --width 48 --height 32 --cameras 2 --validate -o " +
+                      out + " >/dev/null 2>&1";
+    ASSERT_EQ(std::system(cmd.c_str()), 0);
+    for (const char* f : {"index.html", "results.json", "results.csv"}) EXPECT_TRUE(std::filesystem::exists(dir.path / "report" / f)) << f;
+    std::ifstream in(dir.path / "report/results.json");
+    Json j = Json::parse(in);
+    std::vector<std::string> names;
+    for (const Json& e : j["entries"]) {
+        if (e["camera"] == "cam0") names.push_back(e["name"]);
+        EXPECT_TRUE(e["gpu_ms"].is_number()) << e["name"];
+        EXPECT_GT(e["gpu_ms"].get<double>(), 0.0) << e["name"];
+        if (e["reference"] != "") {
+            EXPECT_TRUE(e["ssim"].is_number() && std::isfinite(e["ssim"].get<double>())) << e["name"];
+            EXPECT_TRUE(e["flip"].get<double>() >= 0.0 && e["flip"].get<double>() <= 1.0) << e["name"];
+            EXPECT_TRUE(e["psnr_db"].is_number() || e["psnr_db"] == "inf") << e["name"];
+        }
+    }
+    for (const char* want : {"baseline", "ssr alone", "bloom alone", "lens_flare alone", "tonemap alone", "fxaa alone", "all",
+                             "all but ssr", "all but bloom", "all but lens_flare", "all but tonemap", "all but fxaa",
+                             "bloom=pyramid", "bloom=gaussian", "ssr=dda", "ssr=linear", "lens_flare=sprites",
+                             "lens_flare=screen", "tonemap=clamp", "tonemap=exponential", "tonemap=reinhard",
+                             "tonemap=reinhard_extended", "tonemap=aces_fitted", "tonemap=hable", "tonemap=agx",
+                             "tonemap=pbr_neutral", "aa reference (ssaa 4x4)", "aa none", "ssaa 2x2", "fxaa"})
+        EXPECT_NE(std::find(names.begin(), names.end(), want), names.end()) << want;
+    size_t cam1 = 0;
+    for (const Json& e : j["entries"]) cam1 += e["camera"] == "cam1";
+    EXPECT_EQ(cam1, names.size()) << "every configuration for every camera";
+}
+
+class StudyReference : public GpuTest {};
+
+TEST_F(StudyReference, SupersamplingConverges) {
+    // 3×3 (9 samples) is much closer to 4×4 (16) than 1 sample is.
+    Json doc = {{"models", {{{"shape", "sphere"}, {"scale", 1.5}, {"material", {{"base_color", {0.9, 0.9, 0.9}}}}},
+                            {{"shape", "box"}, {"position", {0.9, 0.2, -0.5}}, {"rotation", {10, 30, 20}}, {"scale", 0.6}}}},
+                {"lights", {{{"type", "directional"}, {"direction", {-0.5, -1, 0.7}}, {"intensity", 3.0}}}},
+                {"environment", {{"color", {0.1, 0.1, 0.15}}}},
+                {"camera", {{"position", {0, 0.5, -4}}, {"target", {0, 0, 0}}}}};
+    auto at = [&](const std::string& aa, int k) {
+        Json d = doc;
+        d["render"] = {{"aa", aa}, {"ssaa_factor", k}};
+        return renderDoc(d, 64, 48).frame.ldr;
+    };
+    Image ref = at("ssaa", 4);
+    double far = analysis::flip(ref, at("none", 1)).mean, near = analysis::flip(ref, at("ssaa", 3)).mean;
+    EXPECT_LT(near, 0.5 * far) << "ssaa 3x3 FLIP " << near << " vs 1 sample " << far;
+}
