@@ -18,6 +18,7 @@ find_package(CLI11 REQUIRED)
 find_package(spdlog REQUIRED)
 find_package(glm REQUIRED)
 find_package(GTest REQUIRED)
+find_package(embree 3 REQUIRED)
 
 # shaderc: Debian's shared libshaderc expects glslang from the executable; link it and
 # glslang statically in one group (see DESIGN.md, toolchain facts).
@@ -39,7 +40,7 @@ target_compile_definitions(afterglow_lib PUBLIC
   GLM_FORCE_DEPTH_ZERO_TO_ONE GLM_FORCE_RADIANS GLM_ENABLE_EXPERIMENTAL
   AFTERGLOW_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 target_link_libraries(afterglow_lib PUBLIC Vulkan::Vulkan assimp::assimp OpenEXR::OpenEXR
-  nlohmann_json::nlohmann_json spdlog::spdlog glm::glm ${SHADERC_LIBS})
+  nlohmann_json::nlohmann_json spdlog::spdlog glm::glm embree ${SHADERC_LIBS})
 
 add_executable(afterglow src/app/main.cpp)
 target_compile_options(afterglow PRIVATE ${WARNINGS})

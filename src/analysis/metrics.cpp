@@ -266,6 +266,58 @@ FlipResult flip(const Image& reference, const Image& test, double ppd) {
     return out;
 }
 
+double psnrMasked(const Image& a, const Image& b, const std::vector<float>& mask) {
+    checkSameSize(a, b);
+    double se = 0;
+    size_t n = 0;
+    for (size_t i = 0; i < mask.size(); ++i) {
+        if (mask[i] <= 0) continue;
+        for (int c = 0; c < 3; ++c) {
+            double d = (double(a.u8[i * 4 + size_t(c)]) - double(b.u8[i * 4 + size_t(c)])) / 255.0;
+            se += d * d;
+            ++n;
+        }
+    }
+    if (n == 0 || se == 0) return std::numeric_limits<double>::infinity();
+    return 10.0 * std::log10(1.0 / (se / double(n)));
+}
+
+double maskedMean(const std::vector<float>& values, const std::vector<float>& mask) {
+    double s = 0;
+    size_t n = 0;
+    for (size_t i = 0; i < values.size() && i < mask.size(); ++i)
+        if (mask[i] > 0) {
+            s += values[i];
+            ++n;
+        }
+    return n ? s / double(n) : 0.0;
+}
+
+Image displayEncode(const Image& hdr) {
+    // Stephen Hill's ACES fit (BakingLab), as in shaders/post/tonemap_operators.hlsli.
+    const float in[3][3] = {{0.59719f, 0.35458f, 0.04823f}, {0.07600f, 0.90834f, 0.01566f}, {0.02840f, 0.13383f, 0.83777f}};
+    const float out[3][3] = {{1.60475f, -0.53108f, -0.07367f}, {-0.10208f, 1.10813f, -0.00605f}, {-0.00327f, -0.07276f, 1.07602f}};
+    auto mul = [](const float m[3][3], glm::vec3 v) {
+        return glm::vec3(m[0][0] * v.x + m[0][1] * v.y + m[0][2] * v.z, m[1][0] * v.x + m[1][1] * v.y + m[1][2] * v.z,
+                         m[2][0] * v.x + m[2][1] * v.y + m[2][2] * v.z);
+    };
+    Image o;
+    o.width = hdr.width;
+    o.height = hdr.height;
+    o.u8.resize(size_t(hdr.width) * hdr.height * 4);
+    for (size_t i = 0; i < size_t(hdr.width) * hdr.height; ++i) {
+        glm::vec3 c = glm::max(glm::vec3(hdr.f32[i * 4], hdr.f32[i * 4 + 1], hdr.f32[i * 4 + 2]), 0.0f);
+        glm::vec3 v = mul(in, c);
+        glm::vec3 t = glm::clamp(mul(out, (v * (v + 0.0245786f) - 0.000090537f) / (v * (0.983729f * v + 0.4329510f) + 0.238081f)), 0.0f, 1.0f);
+        for (int k = 0; k < 3; ++k) {
+            float e = t[k] <= 0.0031308f ? 12.92f * t[k] : 1.055f * std::pow(t[k], 1.0f / 2.4f) - 0.055f;
+            o.u8[i * 4 + size_t(k)] = uint8_t(std::lround(std::clamp(e, 0.0f, 1.0f) * 255.0f));
+        }
+        o.u8[i * 4 + 3] = 255;
+    }
+    return o;
+}
+
 glm::vec3 magma(float t) {
     t = std::clamp(t, 0.0f, 1.0f);
     const glm::vec3 c[7] = {{-0.002136485f, -0.000749655f, -0.005386128f}, {0.251660541f, 0.677523244f, 2.494026599f},

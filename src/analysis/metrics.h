@@ -27,6 +27,13 @@ struct FlipResult {
 };
 FlipResult flip(const Image& reference, const Image& test, double pixelsPerDegree = 67.0);
 
+// PSNR over the pixels where mask > 0 only.
+double psnrMasked(const Image& a, const Image& b, const std::vector<float>& mask);
+// Mean of `values` where mask > 0.
+double maskedMean(const std::vector<float>& values, const std::vector<float>& mask);
+// Linear HDR → display: Hill's ACES fit then sRGB (the renderer's default tone mapping).
+Image displayEncode(const Image& hdr);
+
 // The magma colour map (a polynomial fit by Matt Zucker, public domain), t in [0,1].
 glm::vec3 magma(float t);
 // An 8-bit image of an error map through magma.

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <ctime>
@@ -9,6 +10,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "analysis/metrics.h"
+#include "analysis/raytrace.h"
 #include "analysis/report.h"
 #include "asset/scene.h"
 #include "core/error.h"
@@ -111,7 +113,7 @@ int run(const Options& o) {
 
     post::ChainSettings baseChain = post::readChainSettings(base.post, o.scene);
     std::vector<Config> configs = configurations(ctx, baseChain);
-    size_t total = configs.size() * size_t(o.cameras), done = 0;
+    size_t total = (configs.size() + 3) * size_t(o.cameras), done = 0;
     for (int cam = 0; cam < o.cameras; ++cam) {
         std::string camName = fmt::format("cam{}", cam);
         Camera camera = orbit(base.camera, cam);
@@ -157,6 +159,65 @@ int run(const Options& o) {
                 e.diffMap = analysis::differenceHeatmap(e.image, ref.image);
             }
             index[c.name] = report.entries.size();
+            report.entries.push_back(std::move(e));
+            ++done;
+        }
+
+        // Reflections: each SSR variant's reflection against the ray-traced one (Embree), on the
+        // reflective pixels only.
+        progress(done, total, camName + " ray-traced reflections");
+        auto rtStart = std::chrono::steady_clock::now();
+        analysis::ReflectionReference rt = analysis::traceReflections(base, camera, o.width, o.height);
+        double rtMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - rtStart).count();
+        analysis::StudyEntry truth;
+        truth.camera = camName;
+        truth.name = "reflections, ray traced";
+        truth.group = "ssr_reference";
+        truth.image = analysis::displayEncode(rt.reflection);
+        truth.settings = {{"method", "Embree 3 ray tracing on the CPU: mirror reflection of each reflective pixel's camera ray, shaded with the renderer's lighting model and ray-traced shadows"},
+                          {"cpu_ms", rtMs}};
+        index[truth.name] = report.entries.size();
+        report.entries.push_back(truth);
+        ++done;
+        for (const char* variant : {"dda", "linear"}) {
+            progress(done, total, camName + " ssr " + variant + " vs ray traced");
+            render::Renderer& r = *renderers[""].second;
+            r.postSettings() = baseChain;
+            post::applyEffectList(r.postSettings(), "ssr");
+            r.postSettings().ssr.variant = variant;
+            render::FrameRequest req;
+            req.width = uint32_t(o.width);
+            req.height = uint32_t(o.height);
+            req.camera = camera;
+            req.serialTiming = serial;
+            req.readResource = "ssr.reflection";
+            r.render(req);
+            render::FrameResult f = r.render(req);
+            Image refl = f.resource;
+            size_t missed = 0, reflective = 0;
+            for (size_t i = 0; i < rt.reflectivity.size(); ++i) {
+                if (rt.reflectivity[i] <= 0) { for (int k = 0; k < 4; ++k) refl.f32[i * 4 + size_t(k)] = 0; continue; }
+                ++reflective;
+                if (refl.f32[i * 4 + 3] < 0.5f) ++missed;  // SSR fell back to the environment here
+            }
+            analysis::StudyEntry e;
+            e.camera = camName;
+            e.name = fmt::format("ssr={} reflections", variant);
+            e.group = "ssr_vs_ray_traced";
+            e.reference = truth.name;
+            e.image = analysis::displayEncode(refl);
+            const analysis::StudyEntry& ref = report.entries[index[truth.name]];
+            e.psnr = analysis::psnrMasked(e.image, ref.image, rt.reflectivity);
+            e.ssim = analysis::ssim(e.image, ref.image);
+            analysis::FlipResult fl = analysis::flip(ref.image, e.image, o.pixelsPerDegree);
+            e.flip = analysis::maskedMean(fl.map, rt.reflectivity);
+            e.flipMap = analysis::colourMap(fl.map, o.width, o.height);
+            e.diffMap = analysis::differenceHeatmap(e.image, ref.image);
+            e.gpuMs = f.gpuMs;
+            for (auto& t : f.timings) e.passes.push_back({t.name, t.ms});
+            e.settings = {{"post", post::writeChainSettings(r.postSettings())},
+                          {"reflective_pixels", reflective},
+                          {"ssr_fallback_fraction", reflective ? double(missed) / double(reflective) : 0.0}};
             report.entries.push_back(std::move(e));
             ++done;
         }

@@ -532,14 +532,24 @@ void Renderer::buildGraph(const FrameRequest& req) {
     // ---- readback
     if (req.readLdr) ldrReadback_ = std::make_unique<gpu::Buffer>(ctx_, size_t(w) * h * 4, VK_BUFFER_USAGE_TRANSFER_DST_BIT, true);
     if (req.readHdr) hdrReadback_ = std::make_unique<gpu::Buffer>(ctx_, size_t(w) * h * 8, VK_BUFFER_USAGE_TRANSFER_DST_BIT, true);
-    ResourceId ldrId = ldrOut_, hdrId = hdrOut_;
+    resourceOut_ = -1;
+    if (!req.readResource.empty()) {
+        ResourceId id = gr.find(req.readResource);
+        if (id >= 0 && gr.resource(id).format == VK_FORMAT_R16G16B16A16_SFLOAT && gr.resource(id).width == w && gr.resource(id).height == h) {
+            resourceOut_ = id;
+            resourceReadback_ = std::make_unique<gpu::Buffer>(ctx_, size_t(w) * h * 8, VK_BUFFER_USAGE_TRANSFER_DST_BIT, true);
+        }
+    }
+    ResourceId ldrId = ldrOut_, hdrId = hdrOut_, resId = resourceOut_;
     gpu::Buffer* ldrBuf = ldrReadback_.get();
     gpu::Buffer* hdrBuf = hdrReadback_.get();
+    gpu::Buffer* resBuf = resourceReadback_.get();
     gr.addPass(
         "readback", PassKind::Transfer,
         [&](graph::PassBuilder& b) {
             if (ldrId >= 0) b.read(ldrId, Usage::TransferSrc);
             if (hdrId >= 0) b.read(hdrId, Usage::TransferSrc);
+            if (resId >= 0 && resId != hdrId) b.read(resId, Usage::TransferSrc);
             b.sideEffect();
         }).execute([=](graph::PassContext& p) {
             auto copy = [&](ResourceId id, gpu::Buffer* buf) {
@@ -550,6 +560,7 @@ void Renderer::buildGraph(const FrameRequest& req) {
             };
             if (ldrId >= 0) copy(ldrId, ldrBuf);
             if (hdrId >= 0) copy(hdrId, hdrBuf);
+            if (resId >= 0) copy(resId, resBuf);
             VkMemoryBarrier2 mb{VK_STRUCTURE_TYPE_MEMORY_BARRIER_2};
             mb.srcStageMask = VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT;
             mb.srcAccessMask = VK_ACCESS_2_TRANSFER_WRITE_BIT;
@@ -570,7 +581,7 @@ FrameResult Renderer::render(const FrameRequest& req) {
     // The graph is rebuilt when anything that shapes it changes; per-frame data (camera, lights,
     // the flare's light position) is re-recorded each frame from the latest values.
     std::string key = fmt::format("{}x{}|{}|{}|{}|{}|{}|{}|{}", req.width, req.height, rs.aa, rs.msaaSamples, rs.ssaaFactor,
-                                  rs.shadowMapSize, req.readLdr, req.readHdr, post::writeChainSettings(post_).dump());
+                                  rs.shadowMapSize, req.readLdr, req.readHdr, post::writeChainSettings(post_).dump() + req.readResource);
     updateFrameData(req);
     if (!graph_ || key != graphKey_) {
         graph_.reset();
@@ -598,14 +609,18 @@ FrameResult Renderer::render(const FrameRequest& req) {
         r.ldr.u8.resize(size_t(req.width) * req.height * 4);
         std::memcpy(r.ldr.u8.data(), ldrReadback_->mapped(), r.ldr.u8.size());
     }
-    if (hdrOut_ >= 0) {
-        r.hdr.width = int(req.width);
-        r.hdr.height = int(req.height);
-        r.hdr.type = Image::Type::F32;
-        r.hdr.f32.resize(size_t(req.width) * req.height * 4);
-        const uint16_t* h = static_cast<const uint16_t*>(hdrReadback_->mapped());
-        for (size_t i = 0; i < r.hdr.f32.size(); ++i) r.hdr.f32[i] = glm::unpackHalf1x16(h[i]);
-    }
+    auto halfImage = [&](const gpu::Buffer& b) {
+        Image img;
+        img.width = int(req.width);
+        img.height = int(req.height);
+        img.type = Image::Type::F32;
+        img.f32.resize(size_t(req.width) * req.height * 4);
+        const uint16_t* h = static_cast<const uint16_t*>(b.mapped());
+        for (size_t i = 0; i < img.f32.size(); ++i) img.f32[i] = glm::unpackHalf1x16(h[i]);
+        return img;
+    };
+    if (hdrOut_ >= 0) r.hdr = halfImage(*hdrReadback_);
+    if (resourceOut_ >= 0) r.resource = halfImage(*resourceReadback_);
     return r;
 }
 

@@ -25,10 +25,13 @@ struct FrameRequest {
     // Per-pass timing: GPU timestamps, or (serial) each pass submitted alone and timed on the
     // host, for CPU devices whose timestamps don't bracket compute work.
     bool serialTiming = false;
+    // Also read back this graph resource (RGBA16F, output size), e.g. "ssr.reflection".
+    std::string readResource;
 };
 
 struct FrameResult {
     Image ldr, hdr;
+    Image resource;  // FrameRequest::readResource, as floats (empty if it did not run)
     std::vector<graph::PassTiming> timings;  // ms per pass (GPU timestamps, or serial wall time)
     bool serialTiming = false;
     double gpuMs = 0.0;                        // first pass start to last pass end
@@ -63,7 +66,8 @@ private:
     std::unique_ptr<graph::RenderGraph> graph_;
     std::string graphKey_;
     graph::ResourceId ldrOut_ = -1, hdrOut_ = -1;
-    std::unique_ptr<gpu::Buffer> ldrReadback_, hdrReadback_;
+    std::unique_ptr<gpu::Buffer> ldrReadback_, hdrReadback_, resourceReadback_;
+    graph::ResourceId resourceOut_ = -1;
     post::FrameInputs frameInputs_;
     std::unique_ptr<post::PostState> postState_;
     uint32_t frameIndex_ = 0;

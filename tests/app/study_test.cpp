@@ -33,7 +33,7 @@ TEST(Study, SmallStudyReportsEveryEffectAndVariant) {
     for (const Json& e : j["entries"]) {
         if (e["camera"] == "cam0") names.push_back(e["name"]);
         EXPECT_TRUE(e["gpu_ms"].is_number()) << e["name"];
-        EXPECT_GT(e["gpu_ms"].get<double>(), 0.0) << e["name"];
+        if (e["group"] != "ssr_reference") EXPECT_GT(e["gpu_ms"].get<double>(), 0.0) << e["name"];  // that one is CPU ray tracing
         if (e["reference"] != "") {
             EXPECT_TRUE(e["ssim"].is_number() && std::isfinite(e["ssim"].get<double>())) << e["name"];
             EXPECT_TRUE(e["flip"].get<double>() >= 0.0 && e["flip"].get<double>() <= 1.0) << e["name"];
@@ -45,7 +45,8 @@ TEST(Study, SmallStudyReportsEveryEffectAndVariant) {
                              "bloom=pyramid", "bloom=gaussian", "ssr=dda", "ssr=linear", "lens_flare=sprites",
                              "lens_flare=screen", "tonemap=clamp", "tonemap=exponential", "tonemap=reinhard",
                              "tonemap=reinhard_extended", "tonemap=aces_fitted", "tonemap=hable", "tonemap=agx",
-                             "tonemap=pbr_neutral", "aa reference (ssaa 4x4)", "aa none", "ssaa 2x2", "fxaa"})
+                             "tonemap=pbr_neutral", "aa reference (ssaa 4x4)", "aa none", "ssaa 2x2", "fxaa",
+                             "reflections, ray traced", "ssr=dda reflections", "ssr=linear reflections"})
         EXPECT_NE(std::find(names.begin(), names.end(), want), names.end()) << want;
     size_t cam1 = 0;
     for (const Json& e : j["entries"]) cam1 += e["camera"] == "cam1";

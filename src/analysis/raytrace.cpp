@@ -1,0 +1,258 @@
+#include "analysis/raytrace.h"
+
+#include <embree3/rtcore.h>
+#include <fmt/format.h>
+
+#include <cmath>
+#include <glm/gtc/constants.hpp>
+
+#include "core/error.h"
+#include "core/math.h"
+#include "render/ibl.h"
+
+namespace afterglow::analysis {
+
+namespace {
+
+struct Prim {
+    int instance;
+};
+
+glm::vec3 srgbDecode(glm::vec3 c) {
+    auto f = [](float v) { return v <= 0.04045f ? v / 12.92f : std::pow((v + 0.055f) / 1.055f, 2.4f); };
+    return {f(c.r), f(c.g), f(c.b)};
+}
+
+// Bilinear, repeating: what the GPU's sampler does at the finest mip.
+glm::vec4 sampleTexture(const Texture& t, glm::vec2 uv) {
+    const Image& img = t.image;
+    float x = uv.x * img.width - 0.5f, y = uv.y * img.height - 0.5f;
+    int x0 = int(std::floor(x)), y0 = int(std::floor(y));
+    float fx = x - x0, fy = y - y0;
+    auto at = [&](int xi, int yi) {
+        xi = ((xi % img.width) + img.width) % img.width;
+        yi = ((yi % img.height) + img.height) % img.height;
+        const uint8_t* p = &img.u8[(size_t(yi) * img.width + xi) * 4];
+        glm::vec4 c = glm::vec4(p[0], p[1], p[2], p[3]) / 255.0f;
+        if (t.srgb) c = glm::vec4(srgbDecode(glm::vec3(c)), c.a);
+        return c;
+    };
+    return glm::mix(glm::mix(at(x0, y0), at(x0 + 1, y0), fx), glm::mix(at(x0, y0 + 1), at(x0 + 1, y0 + 1), fx), fy);
+}
+
+glm::vec3 sampleEquirect(const Environment& env, glm::vec3 d) {
+    if (env.image.empty()) return env.color * env.intensity;
+    const Image& img = env.image;
+    float phi = std::atan2(d.x, -d.z) + glm::radians(env.rotation);
+    float u = phi / glm::two_pi<float>() + 0.5f;
+    u -= std::floor(u);
+    float v = std::acos(std::clamp(d.y, -1.0f, 1.0f)) / glm::pi<float>();
+    float x = u * img.width - 0.5f, y = std::clamp(v * img.height - 0.5f, 0.0f, float(img.height - 1));
+    int x0 = int(std::floor(x)), y0 = int(std::floor(y));
+    float fx = x - x0, fy = y - y0;
+    auto at = [&](int xi, int yi) {
+        xi = ((xi % img.width) + img.width) % img.width;
+        yi = std::clamp(yi, 0, img.height - 1);
+        const float* p = &img.f32[(size_t(yi) * img.width + xi) * 4];
+        return glm::vec3(p[0], p[1], p[2]);
+    };
+    return glm::mix(glm::mix(at(x0, y0), at(x0 + 1, y0), fx), glm::mix(at(x0, y0 + 1), at(x0 + 1, y0 + 1), fx), fy) * env.intensity;
+}
+
+class Tracer {
+public:
+    explicit Tracer(const Scene& s) : s_(s) {
+        device_ = rtcNewDevice(nullptr);
+        if (!device_) throw Error("embree", "cannot create an Embree device");
+        scene_ = rtcNewScene(device_);
+        for (size_t i = 0; i < s.instances.size(); ++i) {
+            const Instance& inst = s.instances[i];
+            const Mesh& m = s.meshes[size_t(inst.mesh)];
+            RTCGeometry g = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_TRIANGLE);
+            auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), m.vertices.size()));
+            for (size_t k = 0; k < m.vertices.size(); ++k) {
+                glm::vec3 p = glm::vec3(inst.transform * glm::vec4(m.vertices[k].position, 1.0f));
+                v[k * 3] = p.x; v[k * 3 + 1] = p.y; v[k * 3 + 2] = p.z;
+            }
+            auto* idx = static_cast<unsigned*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned), m.indices.size() / 3));
+            for (size_t k = 0; k < m.indices.size(); ++k) idx[k] = m.indices[k];
+            rtcCommitGeometry(g);
+            rtcAttachGeometryByID(scene_, g, unsigned(i));
+            rtcReleaseGeometry(g);
+            normals_.push_back(glm::mat3(normalMatrix(inst.transform)));
+        }
+        rtcCommitScene(scene_);
+        if (rtcGetDeviceError(device_) != RTC_ERROR_NONE) throw Error("embree", "building the scene failed");
+        sh_ = render::projectSH(s.environment.image, glm::radians(s.environment.rotation));
+        if (s.environment.image.empty()) sh_[0] = s.environment.color * float(4.0 * glm::pi<double>() * 0.282095);
+    }
+    ~Tracer() {
+        rtcReleaseScene(scene_);
+        rtcReleaseDevice(device_);
+    }
+
+    struct Hit {
+        bool hit = false;
+        float t = 0;
+        int instance = 0;
+        glm::vec3 p, n, albedo, emissive;
+        const Material* m = nullptr;
+        float roughness = 0.5f, metallic = 0.0f, specular = 1.0f, ao = 1.0f;
+    };
+
+    Hit intersect(glm::vec3 o, glm::vec3 d) const {
+        RTCRayHit rh{};
+        rh.ray.org_x = o.x; rh.ray.org_y = o.y; rh.ray.org_z = o.z;
+        rh.ray.dir_x = d.x; rh.ray.dir_y = d.y; rh.ray.dir_z = d.z;
+        rh.ray.tnear = 0.0f;
+        rh.ray.tfar = 1e30f;
+        rh.ray.mask = ~0u;
+        rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+        RTCIntersectContext ctx;
+        rtcInitIntersectContext(&ctx);
+        rtcIntersect1(scene_, &ctx, &rh);
+        Hit h;
+        if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return h;
+        h.hit = true;
+        h.t = rh.ray.tfar;
+        h.instance = int(rh.hit.geomID);
+        const Mesh& mesh = s_.meshes[size_t(s_.instances[size_t(h.instance)].mesh)];
+        const Vertex& a = mesh.vertices[mesh.indices[rh.hit.primID * 3]];
+        const Vertex& b = mesh.vertices[mesh.indices[rh.hit.primID * 3 + 1]];
+        const Vertex& c = mesh.vertices[mesh.indices[rh.hit.primID * 3 + 2]];
+        float u = rh.hit.u, v = rh.hit.v, w = 1.0f - u - v;
+        h.p = o + d * h.t;
+        h.n = glm::normalize(normals_[size_t(h.instance)] * (a.normal * w + b.normal * u + c.normal * v));
+        if (glm::dot(h.n, d) > 0.0f) h.n = -h.n;
+        glm::vec2 uv = a.uv * w + b.uv * u + c.uv * v;
+        h.m = &s_.materials[size_t(mesh.material)];
+        glm::vec4 base = h.m->baseColor;
+        if (h.m->baseColorTex >= 0) base *= sampleTexture(s_.textures[size_t(h.m->baseColorTex)], uv);
+        h.albedo = glm::vec3(base);
+        h.emissive = h.m->emissive;
+        if (h.m->emissiveTex >= 0) h.emissive *= glm::vec3(sampleTexture(s_.textures[size_t(h.m->emissiveTex)], uv));
+        h.roughness = h.m->roughness;
+        h.metallic = h.m->metallic;
+        if (h.m->metalRoughTex >= 0) {
+            glm::vec4 mr = sampleTexture(s_.textures[size_t(h.m->metalRoughTex)], uv);
+            h.roughness *= mr.g;
+            h.metallic *= mr.b;
+        }
+        h.specular = h.m->specular;
+        if (h.m->specularTex >= 0) h.specular *= sampleTexture(s_.textures[size_t(h.m->specularTex)], uv).r;
+        if (h.m->occlusionTex >= 0) h.ao = sampleTexture(s_.textures[size_t(h.m->occlusionTex)], uv).r;
+        return h;
+    }
+
+    bool occluded(glm::vec3 o, glm::vec3 d, float tfar) const {
+        RTCRay r{};
+        r.org_x = o.x; r.org_y = o.y; r.org_z = o.z;
+        r.dir_x = d.x; r.dir_y = d.y; r.dir_z = d.z;
+        r.tnear = 0.0f;
+        r.tfar = tfar;
+        r.mask = ~0u;
+        RTCIntersectContext ctx;
+        rtcInitIntersectContext(&ctx);
+        rtcOccluded1(scene_, &ctx, &r);
+        return r.tfar < 0.0f;
+    }
+
+    // Radiance leaving hit h toward -d, with the renderer's lighting model (shaders/render/lighting.hlsl).
+    glm::vec3 shade(const Hit& h, glm::vec3 d) const {
+        glm::vec3 V = -d, N = h.n, P = h.p + N * 1e-3f, c(0.0f);
+        bool phong = h.m->model == ShadingModel::BlinnPhong;
+        for (const Light& l : s_.lights) {
+            glm::vec3 L, radiance = l.color * l.intensity;
+            float dist = 1e30f;
+            if (l.type == Light::Type::Directional) {
+                L = -l.direction;
+            } else {
+                glm::vec3 toL = l.position - h.p;
+                float d2 = std::max(glm::dot(toL, toL), 1e-8f);
+                dist = std::sqrt(d2);
+                L = toL / dist;
+                if (l.inverseSquare) radiance /= d2;
+                if (l.range > 0) {
+                    float x = d2 / (l.range * l.range), win = std::clamp(1.0f - x * x, 0.0f, 1.0f);
+                    radiance *= win * win;
+                }
+                if (l.type == Light::Type::Spot) {
+                    float co = std::cos(glm::radians(l.outerAngle)), ci = std::cos(glm::radians(l.innerAngle));
+                    float t = std::clamp((glm::dot(-L, l.direction) - co) / std::max(ci - co, 1e-5f), 0.0f, 1.0f);
+                    radiance *= t * t * (3 - 2 * t);
+                }
+            }
+            float NoL = glm::dot(N, L);
+            if (NoL <= 0.0f || occluded(P, L, dist * 0.999f)) continue;
+            glm::vec3 H = glm::normalize(L + V);
+            if (phong) {
+                c += (h.albedo * NoL + h.specular * std::pow(std::max(glm::dot(N, H), 0.0f), h.m->shininess)) * radiance;
+            } else {
+                float a = std::max(h.roughness * h.roughness, 2e-3f), a2 = a * a;
+                float NoV = std::max(glm::dot(N, V), 1e-4f), NoH = std::clamp(glm::dot(N, H), 0.0f, 1.0f), VoH = std::clamp(glm::dot(V, H), 0.0f, 1.0f);
+                float dd = NoH * NoH * (a2 - 1) + 1, D = a2 / (glm::pi<float>() * dd * dd);
+                float gv = NoL * std::sqrt(NoV * NoV * (1 - a2) + a2), gl = NoV * std::sqrt(NoL * NoL * (1 - a2) + a2);
+                float Vis = 0.5f / std::max(gv + gl, 1e-7f);
+                glm::vec3 f0 = glm::mix(glm::vec3(0.04f), h.albedo, h.metallic);
+                glm::vec3 F = f0 + (1.0f - f0) * std::pow(1.0f - VoH, 5.0f);
+                c += ((1.0f - F) * (1.0f - h.metallic) * h.albedo / glm::pi<float>() + D * Vis * F) * radiance * NoL;
+            }
+        }
+        const Environment& env = s_.environment;
+        if (!phong && env.ibl) {
+            float NoV = std::max(glm::dot(N, V), 1e-4f);
+            glm::vec3 f0 = glm::mix(glm::vec3(0.04f), h.albedo, h.metallic);
+            // Karis 2014 analytic environment BRDF, as on the GPU.
+            glm::vec4 r = h.roughness * glm::vec4(-1, -0.0275f, -0.572f, 0.022f) + glm::vec4(1, 0.0425f, 1.04f, -0.04f);
+            float a004 = std::min(r.x * r.x, std::exp2(-9.28f * NoV)) * r.x + r.y;
+            glm::vec2 AB = glm::vec2(-1.04f, 1.04f) * a004 + glm::vec2(r.z, r.w);
+            glm::vec3 R = glm::reflect(-V, N);
+            c += (render::shIrradiance(sh_, N) * env.intensity * h.albedo * (1.0f - h.metallic) / glm::pi<float>() +
+                  sampleEquirect(env, R) * (f0 * AB.x + AB.y)) * h.ao;
+        } else {
+            c += s_.render.ambient * h.albedo * h.ao;
+        }
+        return c + h.emissive;
+    }
+
+    glm::vec3 sky(glm::vec3 d) const { return sampleEquirect(s_.environment, d); }
+
+private:
+    const Scene& s_;
+    RTCDevice device_ = nullptr;
+    RTCScene scene_ = nullptr;
+    std::vector<glm::mat3> normals_;
+    std::array<glm::vec3, 9> sh_{};
+};
+
+}  // namespace
+
+ReflectionReference traceReflections(const Scene& scene, const Camera& cam, int w, int h) {
+    Tracer tracer(scene);
+    glm::mat4 view = viewMatrix(cam.position, cam.target);
+    glm::mat4 proj = perspectiveReversedZ(glm::radians(cam.fov), float(w) / float(h), cam.zNear, cam.zFar);
+    glm::mat4 inv = glm::inverse(proj * view);
+    ReflectionReference out;
+    out.reflection.width = w;
+    out.reflection.height = h;
+    out.reflection.type = Image::Type::F32;
+    out.reflection.f32.assign(size_t(w) * h * 4, 0.0f);
+    out.reflectivity.assign(size_t(w) * h, 0.0f);
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+            glm::vec2 ndc((x + 0.5f) / w * 2 - 1, (y + 0.5f) / h * 2 - 1);
+            glm::vec4 farP = inv * glm::vec4(ndc, 0.5f, 1.0f);
+            glm::vec3 d = glm::normalize(glm::vec3(farP) / farP.w - cam.position);
+            Tracer::Hit hit = tracer.intersect(cam.position, d);
+            if (!hit.hit || hit.m->reflectivity <= 0.0f) continue;
+            glm::vec3 r = glm::normalize(glm::reflect(d, hit.n));
+            Tracer::Hit second = tracer.intersect(hit.p + hit.n * 1e-3f, r);
+            glm::vec3 c = second.hit ? tracer.shade(second, r) : tracer.sky(r);
+            float* p = &out.reflection.f32[(size_t(y) * w + x) * 4];
+            p[0] = c.r; p[1] = c.g; p[2] = c.b; p[3] = 1.0f;
+            out.reflectivity[size_t(y) * w + x] = hit.m->reflectivity;
+        }
+    return out;
+}
+
+}  // namespace afterglow::analysis
