@@ -99,6 +99,8 @@ struct RenderSettings {
     float shadowBias = 0.002f;
     int shadowPcf = 2;        // PCF kernel radius in texels: (2r+1)² taps
     float exposure = 0.0f;    // EV offset applied before output until tone mapping takes over
+    int anisotropy = 0;       // material texture filtering: 0 = auto (16× on GPUs; off on CPU
+                              // devices, where lavapipe's anisotropic sampling costs ~15×), 1..16
 
     template <class V>
     void visit(V& v) {
@@ -110,6 +112,7 @@ struct RenderSettings {
         v.field("shadow_bias", shadowBias, 0.0f, 1.0f);
         v.field("shadow_pcf", shadowPcf, 0, 4);
         v.field("exposure", exposure, -20.0f, 20.0f);
+        v.field("anisotropy", anisotropy, 0, 16);
     }
 };
 

@@ -182,12 +182,13 @@ static VkSamplerCreateInfo samplerInfo(VkFilter filter, VkSamplerAddressMode u, 
     return ci;
 }
 
-Samplers::Samplers(Context& ctx) {
+Samplers::Samplers(Context& ctx, float anisotropy) {
     auto rep = VK_SAMPLER_ADDRESS_MODE_REPEAT, clamp = VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE;
     VkSamplerCreateInfo ci = samplerInfo(VK_FILTER_LINEAR, rep, rep);
-    if (ctx.maxAnisotropy() > 1.0f) {
+    float aniso = std::min(anisotropy, ctx.maxAnisotropy());
+    if (aniso > 1.0f) {
         ci.anisotropyEnable = VK_TRUE;
-        ci.maxAnisotropy = std::min(16.0f, ctx.maxAnisotropy());
+        ci.maxAnisotropy = aniso;
     }
     linearRepeat = Sampler(ctx, ci);
     linearClamp = Sampler(ctx, samplerInfo(VK_FILTER_LINEAR, clamp, clamp));

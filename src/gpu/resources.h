@@ -93,7 +93,8 @@ private:
 
 // The samplers every pass chooses from.
 struct Samplers {
-    explicit Samplers(Context& ctx);
+    // `anisotropy`: the material sampler's maximum (1 = trilinear only), capped by the device.
+    explicit Samplers(Context& ctx, float anisotropy = 16.0f);
     Sampler linearRepeat;   // trilinear + anisotropic where supported: material textures
     Sampler linearClamp;    // full-screen inputs
     Sampler pointClamp;     // exact texel fetches

@@ -81,7 +81,11 @@ struct Renderer::SceneGpu {
 };
 
 Renderer::Renderer(gpu::Context& ctx, gpu::ShaderCompiler& sc, const Scene& scene)
-    : ctx_(ctx), scene_(scene), pipelines_(ctx, sc), samplers_(ctx), gpu_(std::make_unique<SceneGpu>()) {
+    : ctx_(ctx),
+      scene_(scene),
+      pipelines_(ctx, sc),
+      samplers_(ctx, scene.render.anisotropy > 0 ? float(scene.render.anisotropy) : ctx.info().type == "cpu" ? 1.0f : 16.0f),
+      gpu_(std::make_unique<SceneGpu>()) {
     post_ = post::readChainSettings(scene.post, scene.file.empty() ? "(built-in scene)" : scene.file.string());
     postState_ = std::make_unique<post::PostState>(ctx);
     SceneGpu& g = *gpu_;

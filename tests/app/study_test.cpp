@@ -51,6 +51,18 @@ TEST(Study, SmallStudyReportsEveryEffectAndVariant) {
     size_t cam1 = 0;
     for (const Json& e : j["entries"]) cam1 += e["camera"] == "cam1";
     EXPECT_EQ(cam1, names.size()) << "every configuration for every camera";
+
+    // Reproducible: the same scene, settings and device give the same image metrics.
+    std::string again = (dir.path / "again").string();
+    std::string cmd2 = std::string(AFTERGLOW_EXE) + " study " + (dir.path / "tiny.json").string() + " --width 48 --height 32 --cameras 2 -o " +
+                       again + " >/dev/null 2>&1";
+    ASSERT_EQ(std::system(cmd2.c_str()), 0);
+    std::ifstream in2(dir.path / "again/results.json");
+    Json k = Json::parse(in2);
+    ASSERT_EQ(k["entries"].size(), j["entries"].size());
+    for (size_t i = 0; i < j["entries"].size(); ++i)
+        for (const char* m : {"psnr_db", "ssim", "flip"})
+            EXPECT_EQ(j["entries"][i][m], k["entries"][i][m]) << j["entries"][i]["name"] << " " << m;
 }
 
 class StudyReference : public GpuTest {};
