@@ -19,6 +19,14 @@ find_package(spdlog REQUIRED)
 find_package(glm REQUIRED)
 find_package(GTest REQUIRED)
 find_package(embree 3 REQUIRED)
+find_package(SDL2 REQUIRED)
+find_library(IMGUI_LIB libimgui.a imgui REQUIRED)
+# Dear ImGui's SDL2 and Vulkan back ends ship as sources in Debian's libimgui-dev; built as they are.
+set(IMGUI_BACKENDS /usr/share/doc/libimgui-dev/examples/backends)
+add_library(imgui_backends STATIC ${IMGUI_BACKENDS}/imgui_impl_sdl.cpp ${IMGUI_BACKENDS}/imgui_impl_vulkan.cpp)
+target_include_directories(imgui_backends SYSTEM PUBLIC /usr/include/imgui /usr/include/imgui/backends)
+target_compile_options(imgui_backends PRIVATE -w)
+target_link_libraries(imgui_backends PUBLIC ${IMGUI_LIB} SDL2::SDL2 Vulkan::Vulkan)
 
 # shaderc: Debian's shared libshaderc expects glslang from the executable; link it and
 # glslang statically in one group (see DESIGN.md, toolchain facts).
@@ -31,7 +39,10 @@ set(SHADERC_LIBS -Wl,--start-group ${SHADERC_COMBINED} glslang::glslang glslang:
 set(WARNINGS -Wall -Wextra -Wno-missing-field-initializers)
 
 file(GLOB_RECURSE LIB_SOURCES CONFIGURE_DEPENDS src/*.cpp)
-list(FILTER LIB_SOURCES EXCLUDE REGEX "src/app/main.cpp$")
+list(FILTER LIB_SOURCES EXCLUDE REGEX "src/app/main.cpp$|src/third_party/")
+# Object files (not archived) so they resolve libimgui.a's references whatever the link order.
+add_library(imgui_stb OBJECT src/third_party/imgui_stb.cpp)
+target_include_directories(imgui_stb SYSTEM PRIVATE /usr/include/stb)
 add_library(afterglow_lib STATIC ${LIB_SOURCES})
 target_include_directories(afterglow_lib PUBLIC src)
 target_include_directories(afterglow_lib SYSTEM PUBLIC /usr/include/stb)
@@ -40,15 +51,15 @@ target_compile_definitions(afterglow_lib PUBLIC
   GLM_FORCE_DEPTH_ZERO_TO_ONE GLM_FORCE_RADIANS GLM_ENABLE_EXPERIMENTAL
   AFTERGLOW_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 target_link_libraries(afterglow_lib PUBLIC Vulkan::Vulkan assimp::assimp OpenEXR::OpenEXR
-  nlohmann_json::nlohmann_json spdlog::spdlog glm::glm embree ${SHADERC_LIBS})
+  nlohmann_json::nlohmann_json spdlog::spdlog glm::glm embree imgui_backends ${SHADERC_LIBS})
 
-add_executable(afterglow src/app/main.cpp)
+add_executable(afterglow src/app/main.cpp $<TARGET_OBJECTS:imgui_stb>)
 target_compile_options(afterglow PRIVATE ${WARNINGS})
 target_link_libraries(afterglow PRIVATE afterglow_lib CLI11::CLI11)
 
 enable_testing()
 file(GLOB_RECURSE TEST_SOURCES CONFIGURE_DEPENDS tests/*.cpp)
-add_executable(afterglow_tests ${TEST_SOURCES})
+add_executable(afterglow_tests ${TEST_SOURCES} $<TARGET_OBJECTS:imgui_stb>)
 target_compile_options(afterglow_tests PRIVATE ${WARNINGS})
 target_compile_definitions(afterglow_tests PRIVATE
   AFTERGLOW_EXE="$<TARGET_FILE:afterglow>")

@@ -9,6 +9,7 @@
 #include "app/bench.h"
 #include "app/commands.h"
 #include "app/study.h"
+#include "app/viewer.h"
 #include "core/error.h"
 #include "core/log.h"
 
@@ -65,6 +66,18 @@ int main(int argc, char** argv) {
     studyCmd->add_flag("--validate", so.gpu.validate, "enable the Khronos validation layer");
     studyCmd->add_option("--device", so.gpu.device, "pick the GPU whose name contains this");
 
+    view::Options vo;
+    CLI::App* viewCmd = app.add_subcommand("view", "interactive viewer: free camera, live effect panel, GPU timings, A/B split");
+    viewCmd->add_option("scene", vo.scene, "scene file (JSON) or built-in name (demo)")->required();
+    viewCmd->add_option("--width", vo.width, "window width")->check(CLI::Range(64, 16384));
+    viewCmd->add_option("--height", vo.height, "window height")->check(CLI::Range(64, 16384));
+    viewCmd->add_flag("!--no-vsync", vo.vsync, "present with mailbox/immediate instead of FIFO");
+    viewCmd->add_option("--script", vo.script, "JSON file of events by frame (keys, mouse, screenshot, toggle, set, resize, quit)");
+    viewCmd->add_option("--screenshot-dir", vo.screenshotDir, "where F12 screenshots go");
+    viewCmd->add_option("--set", vo.overrides, "override a setting: path=value");
+    viewCmd->add_flag("--validate", vo.gpu.validate, "enable the Khronos validation layer; any message fails the run");
+    viewCmd->add_option("--device", vo.gpu.device, "pick the GPU whose name contains this");
+
     CLI::App* devices = app.add_subcommand("devices", "list Vulkan devices");
 
     try {
@@ -82,6 +95,7 @@ int main(int argc, char** argv) {
     try {
         if (*render) return runRender(ro);
         if (*devices) return runDevices();
+        if (*viewCmd) return view::run(vo);
         if (*studyCmd) {
             so.commandLine = "afterglow";
             for (int i = 1; i < argc; ++i) so.commandLine += std::string(" ") + argv[i];

@@ -54,7 +54,7 @@ static const char* deviceTypeName(VkPhysicalDeviceType t) {
     }
 }
 
-static VkInstance createInstance(bool validate, bool* haveDebugUtils) {
+static VkInstance createInstance(bool validate, bool* haveDebugUtils, const std::vector<std::string>& extra = {}) {
     VkApplicationInfo app{VK_STRUCTURE_TYPE_APPLICATION_INFO};
     app.pApplicationName = "afterglow";
     app.apiVersion = VK_API_VERSION_1_3;
@@ -72,6 +72,7 @@ static VkInstance createInstance(bool validate, bool* haveDebugUtils) {
         exts.push_back(VK_EXT_DEBUG_UTILS_EXTENSION_NAME);
         *haveDebugUtils = true;
     }
+    for (const std::string& e : extra) exts.push_back(e.c_str());
     VkInstanceCreateInfo ci{VK_STRUCTURE_TYPE_INSTANCE_CREATE_INFO};
     ci.pApplicationInfo = &app;
     ci.enabledLayerCount = uint32_t(layers.size());
@@ -118,7 +119,7 @@ std::vector<DeviceInfo> Context::listDevices() {
 
 Context::Context(const ContextOptions& options) : validate_(options.validate), budget_(options.maxDeviceMemory) {
     bool debugUtils = false;
-    instance_ = createInstance(validate_, &debugUtils);
+    instance_ = createInstance(validate_, &debugUtils, options.instanceExtensions);
     if (debugUtils) {
         VkDebugUtilsMessengerCreateInfoEXT mci{VK_STRUCTURE_TYPE_DEBUG_UTILS_MESSENGER_CREATE_INFO_EXT};
         mci.messageSeverity = VK_DEBUG_UTILS_MESSAGE_SEVERITY_WARNING_BIT_EXT | VK_DEBUG_UTILS_MESSAGE_SEVERITY_ERROR_BIT_EXT;
@@ -130,6 +131,8 @@ Context::Context(const ContextOptions& options) : validate_(options.validate), b
             vkGetInstanceProcAddr(instance_, "vkCreateDebugUtilsMessengerEXT"));
         if (create) check(create(instance_, &mci, nullptr, &messenger_), "vkCreateDebugUtilsMessengerEXT");
     }
+
+    if (options.createSurface) surface_ = options.createSurface(instance_);
 
     // Pick: the named device, else discrete > integrated > virtual > cpu, among those with 1.3.
     auto rank = [](const DeviceInfo& i) {
@@ -166,13 +169,16 @@ Context::Context(const ContextOptions& options) : validate_(options.validate), b
     std::vector<VkQueueFamilyProperties> qf(nq);
     vkGetPhysicalDeviceQueueFamilyProperties(phys_, &nq, qf.data());
     bool foundQueue = false;
-    for (uint32_t i = 0; i < nq; ++i)
-        if ((qf[i].queueFlags & VK_QUEUE_GRAPHICS_BIT) && (qf[i].queueFlags & VK_QUEUE_COMPUTE_BIT)) {
+    for (uint32_t i = 0; i < nq; ++i) {
+        VkBool32 present = VK_TRUE;
+        if (surface_) vkGetPhysicalDeviceSurfaceSupportKHR(phys_, i, surface_, &present);
+        if ((qf[i].queueFlags & VK_QUEUE_GRAPHICS_BIT) && (qf[i].queueFlags & VK_QUEUE_COMPUTE_BIT) && present) {
             queueFamily_ = i;
             foundQueue = true;
             timestamps_ = qf[i].timestampValidBits > 0 && props_.limits.timestampComputeAndGraphics;
             break;
         }
+    }
     if (!foundQueue) throw Error("vulkan", fmt::format("{}: no graphics+compute queue", info_.name));
 
     VkPhysicalDeviceFeatures supported{};
@@ -200,13 +206,14 @@ Context::Context(const ContextOptions& options) : validate_(options.validate), b
     qci.queueFamilyIndex = queueFamily_;
     qci.queueCount = 1;
     qci.pQueuePriorities = &prio;
-    const char* exts[] = {VK_KHR_PUSH_DESCRIPTOR_EXTENSION_NAME};
+    std::vector<const char*> exts = {VK_KHR_PUSH_DESCRIPTOR_EXTENSION_NAME};
+    if (surface_) exts.push_back(VK_KHR_SWAPCHAIN_EXTENSION_NAME);
     VkDeviceCreateInfo dci{VK_STRUCTURE_TYPE_DEVICE_CREATE_INFO};
     dci.pNext = &f2;
     dci.queueCreateInfoCount = 1;
     dci.pQueueCreateInfos = &qci;
-    dci.enabledExtensionCount = 1;
-    dci.ppEnabledExtensionNames = exts;
+    dci.enabledExtensionCount = uint32_t(exts.size());
+    dci.ppEnabledExtensionNames = exts.data();
     check(vkCreateDevice(phys_, &dci, nullptr, &device_), "vkCreateDevice");
     vkGetDeviceQueue(device_, queueFamily_, 0, &queue_);
     cmdPushDescriptorSet = reinterpret_cast<PFN_vkCmdPushDescriptorSetKHR>(vkGetDeviceProcAddr(device_, "vkCmdPushDescriptorSetKHR"));
@@ -232,6 +239,7 @@ Context::~Context() {
         vkDestroyCommandPool(device_, pool_, nullptr);
         vkDestroyDevice(device_, nullptr);
     }
+    if (surface_) vkDestroySurfaceKHR(instance_, surface_, nullptr);
     if (messenger_) {
         auto destroy = reinterpret_cast<PFN_vkDestroyDebugUtilsMessengerEXT>(
             vkGetInstanceProcAddr(instance_, "vkDestroyDebugUtilsMessengerEXT"));

@@ -14,6 +14,10 @@ struct ContextOptions {
     bool validate = false;       // Khronos validation layer; every message is counted
     std::string device;          // substring of the device name to pick; empty = prefer discrete
     uint64_t maxDeviceMemory = 0;  // 0 = no budget; else allocations beyond it fail cleanly
+    // For a window: instance extensions the surface needs, and a function creating the surface
+    // once the instance exists. The device then has VK_KHR_swapchain and a queue that presents.
+    std::vector<std::string> instanceExtensions;
+    std::function<VkSurfaceKHR(VkInstance)> createSurface;
 };
 
 struct DeviceInfo {
@@ -34,6 +38,7 @@ public:
     VkPhysicalDevice physicalDevice() const { return phys_; }
     VkDevice device() const { return device_; }
     VkQueue queue() const { return queue_; }
+    VkSurfaceKHR surface() const { return surface_; }
     uint32_t queueFamily() const { return queueFamily_; }
     const VkPhysicalDeviceProperties& properties() const { return props_; }
     const DeviceInfo& info() const { return info_; }
@@ -63,6 +68,7 @@ private:
     static VkBool32 VKAPI_PTR debugCallback(VkDebugUtilsMessageSeverityFlagBitsEXT, VkDebugUtilsMessageTypeFlagsEXT,
                                              const VkDebugUtilsMessengerCallbackDataEXT*, void*);
     VkInstance instance_ = VK_NULL_HANDLE;
+    VkSurfaceKHR surface_ = VK_NULL_HANDLE;
     VkDebugUtilsMessengerEXT messenger_ = VK_NULL_HANDLE;
     VkPhysicalDevice phys_ = VK_NULL_HANDLE;
     VkDevice device_ = VK_NULL_HANDLE;

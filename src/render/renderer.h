@@ -47,6 +47,8 @@ public:
     FrameResult render(const FrameRequest& req);
 
     const Scene& scene() const { return scene_; }
+    // The last frame's display image (RGBA8, in TRANSFER_SRC_OPTIMAL when it was read back).
+    gpu::Image* displayImage() { return graph_ && ldrOut_ >= 0 ? &graph_->image(ldrOut_) : nullptr; }
     gpu::PipelineCache& pipelines() { return pipelines_; }
     const post::ChainSettings& postSettings() const { return post_; }
     post::ChainSettings& postSettings() { return post_; }  // changes apply from the next frame

@@ -1,0 +1,23 @@
+#pragma once
+// `afterglow view`: the same renderer in an SDL2 window with a Vulkan swapchain, a free camera,
+// a Dear ImGui panel generated from the settings structs, per-pass timings, an A/B split view,
+// screenshots, and a scripted mode for tests.
+#include <string>
+
+#include "gpu/context.h"
+
+namespace afterglow::view {
+
+struct Options {
+    std::string scene;
+    int width = 1280, height = 720;
+    bool vsync = true;
+    std::string script;          // JSON file of timed events (see docs/viewer.md)
+    std::string screenshotDir = ".";
+    std::vector<std::string> overrides;
+    gpu::ContextOptions gpu;
+};
+
+int run(const Options& o);
+
+}  // namespace afterglow::view

@@ -1,0 +1,22 @@
+#pragma once
+// Scripted viewer sessions (for tests and reproducible demos): events keyed by frame number, so a
+// script plays the same on any machine (the viewer then advances time by 1/60 s per frame).
+#include <string>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+namespace afterglow::view {
+
+struct ScriptEvent {
+    int frame = 0;
+    std::string action;  // key | mouse | screenshot | toggle | set | resize | minimize | restore | split | print_camera | quit
+    std::string text;    // key name, path, effect, assignment
+    bool down = true;
+    glm::vec2 xy{0.0f};
+};
+
+// Throws Error(path, ...) on malformed scripts.
+std::vector<ScriptEvent> loadScript(const std::string& path);
+
+}  // namespace afterglow::view

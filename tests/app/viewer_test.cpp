@@ -1,0 +1,77 @@
+// The viewer under Xvfb on lavapipe with the validation layer: scripted sessions exit 0, the
+// screenshot matches `afterglow render` of the same camera, toggling an effect or moving the camera
+// changes the next one, and resizing / minimising keep it running without validation messages.
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "analysis/metrics.h"
+#include "support/gpu_fixture.h"  // TempDir
+
+using namespace afterglow;
+namespace fs = std::filesystem;
+
+namespace {
+
+int runViewer(const fs::path& dir, const std::string& script, const std::string& extra = "") {
+    std::ofstream(dir / "script.json") << script;
+    std::string cmd = "xvfb-run -a -s '-screen 0 1024x768x24' " + std::string(AFTERGLOW_EXE) + " view demo --width 160 --height 96 --validate --script " +
+                      (dir / "script.json").string() + " " + extra + " > " + (dir / "viewer.log").string() + " 2>&1";
+    int rc = std::system(cmd.c_str());
+    return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+}
+
+std::string log(const fs::path& dir) {
+    std::ifstream in(dir / "viewer.log");
+    return {std::istreambuf_iterator<char>(in), {}};
+}
+
+}  // namespace
+
+TEST(Viewer, ScreenshotMatchesHeadlessRenderAndChangesWithEffectsAndCamera) {
+    test::TempDir dir;
+    std::string d = dir.path.string() + "/";
+    ASSERT_EQ(runViewer(dir.path, R"({"events": [
+        {"frame": 2, "screenshot": ")" + d + R"(a.png"},
+        {"frame": 3, "toggle": "bloom"},
+        {"frame": 4, "screenshot": ")" + d + R"(b.png"},
+        {"frame": 5, "toggle": "bloom"},
+        {"frame": 5, "key": "w", "down": true},
+        {"frame": 30, "key": "w", "down": false},
+        {"frame": 31, "screenshot": ")" + d + R"(c.png"},
+        {"frame": 32, "print_camera": true},
+        {"frame": 33, "quit": true}]})"), 0) << log(dir.path);
+    std::string cmd = std::string(AFTERGLOW_EXE) + " render demo --width 160 --height 96 -o " + d + "ref.png";
+    ASSERT_EQ(std::system(cmd.c_str()), 0);
+    Image a = loadImage(d + "a.png"), b = loadImage(d + "b.png"), c = loadImage(d + "c.png"), ref = loadImage(d + "ref.png");
+    EXPECT_GT(analysis::psnr(a, ref), 40.0) << "the viewer is the same renderer";
+    double toggled = analysis::psnr(a, b);
+    EXPECT_LT(toggled, 45.0) << "bloom off changes the image";
+    EXPECT_LT(analysis::psnr(a, c), 30.0) << "moving forward changes the view";
+    EXPECT_NE(log(dir.path).find("\"camera\""), std::string::npos) << "print_camera writes scene-file JSON";
+}
+
+TEST(Viewer, SurvivesResizeAndMinimise) {
+    test::TempDir dir;
+    std::string d = dir.path.string() + "/";
+    EXPECT_EQ(runViewer(dir.path, R"({"events": [
+        {"frame": 2, "resize": [200, 120]},
+        {"frame": 4, "resize": [96, 64]},
+        {"frame": 6, "minimize": true},
+        {"frame": 9, "restore": true},
+        {"frame": 10, "resize": [180, 100]},
+        {"frame": 12, "split": true},
+        {"frame": 14, "window_screenshot": ")" + d + R"(w.png"},
+        {"frame": 15, "set": "render.aa=ssaa"},
+        {"frame": 17, "screenshot": ")" + d + R"(s.png"},
+        {"frame": 18, "quit": true}]})"), 0) << log(dir.path);
+    Image w = loadImage(d + "w.png"), s = loadImage(d + "s.png");
+    EXPECT_GT(w.width, 0);
+    EXPECT_EQ(s.width, w.width) << "the frame follows the window size";
+}
+
+TEST(Viewer, BadScriptIsOneLineError) {
+    test::TempDir dir;
+    EXPECT_NE(runViewer(dir.path, R"({"events": [{"frame": 1, "jump": true}]})"), 0);
+    EXPECT_NE(log(dir.path).find("events[0]"), std::string::npos) << log(dir.path);
+}
