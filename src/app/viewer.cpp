@@ -282,6 +282,22 @@ int run(const Options& o) {
     std::vector<graph::PassTiming> lastTimings;
     std::string status;
     size_t nextEvent = 0;
+    gpu::ShaderWatcher watcher(compiler.root());
+    auto lastWatch = std::chrono::steady_clock::now();
+    bool reloadNow = false;
+    auto reloadShaders = [&] {
+        try {
+            renderer->pipelines().reloadAll();
+            if (rendererB) rendererB->pipelines().reloadAll();
+            status = "shaders reloaded";
+            std::printf("shaders reloaded\n");
+        } catch (const Error& e) {
+            // The last good pipelines keep running; the compiler's message goes to the panel.
+            status = std::string("shader reload failed: ") + e.what();
+            std::printf("shader reload failed: %s\n", e.what());
+        }
+        std::fflush(stdout);
+    };
     auto last = std::chrono::steady_clock::now();
     int frame = 0;
     int exitCode = 0;
@@ -380,9 +396,15 @@ int run(const Options& o) {
             else if (e.action == "restore") SDL_RestoreWindow(window);
             else if (e.action == "split") split = !split;
             else if (e.action == "print_camera") printCamera();
+            else if (e.action == "reload_shaders") reloadNow = true;
             else if (e.action == "quit") quit = true;
         }
         auto now = std::chrono::steady_clock::now();
+        if (reloadNow || now - lastWatch > std::chrono::milliseconds(500)) {  // hot reload: edits apply within a second
+            lastWatch = now;
+            if (watcher.changed() || reloadNow) reloadShaders();
+            reloadNow = false;
+        }
         float dt = script.empty() ? std::chrono::duration<float>(now - last).count() : 1.0f / 60.0f;  // scripts: fixed steps
         last = now;
         camera.update(in, std::min(dt, 0.25f));

@@ -19,7 +19,7 @@ std::vector<ScriptEvent> loadScript(const std::string& path) {
     if (!events || !events->is_array()) root.fail("events", "expected an array of events");
     std::vector<ScriptEvent> out;
     const std::vector<std::string> actions = {"key", "mouse", "screenshot", "window_screenshot", "toggle", "set", "resize",
-                                              "minimize", "restore", "split", "print_camera", "quit"};
+                                              "minimize", "restore", "split", "print_camera", "reload_shaders", "quit"};
     for (size_t i = 0; i < events->size(); ++i) {
         JsonObject o((*events)[i], fmt::format("events[{}]", i), path);
         ScriptEvent e;

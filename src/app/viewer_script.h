@@ -10,7 +10,8 @@ namespace afterglow::view {
 
 struct ScriptEvent {
     int frame = 0;
-    std::string action;  // key | mouse | screenshot | toggle | set | resize | minimize | restore | split | print_camera | quit
+    std::string action;  // key | mouse | screenshot | window_screenshot | toggle | set | resize | minimize | restore |
+                         // split | print_camera | reload_shaders | quit
     std::string text;    // key name, path, effect, assignment
     bool down = true;
     glm::vec2 xy{0.0f};

@@ -231,16 +231,48 @@ static std::string keyOf(const ShaderSource& s) {
 
 const Pipeline& PipelineCache::compute(const ShaderSource& src, const std::vector<VkDescriptorType>& bindings) {
     std::string key = "compute:" + keyOf(src);
-    for (auto& [k, p] : pipelines_) if (k == key) return *p;
-    pipelines_.emplace_back(key, std::make_unique<Pipeline>(Pipeline::compute(ctx_, sc_, src, bindings)));
-    return *pipelines_.back().second;
+    for (auto& e : pipelines_) if (e.key == key) return *e.pipeline;
+    Entry e{key, std::make_unique<Pipeline>(Pipeline::compute(ctx_, sc_, src, bindings)), true, src, bindings, {}};
+    pipelines_.push_back(std::move(e));
+    return *pipelines_.back().pipeline;
 }
 
 const Pipeline& PipelineCache::graphics(const std::string& key, const Pipeline::GraphicsDesc& desc) {
     std::string k = "graphics:" + key;
-    for (auto& [kk, p] : pipelines_) if (kk == k) return *p;
-    pipelines_.emplace_back(k, std::make_unique<Pipeline>(Pipeline::graphics(ctx_, sc_, desc)));
-    return *pipelines_.back().second;
+    for (auto& e : pipelines_) if (e.key == k) return *e.pipeline;
+    Entry e{k, std::make_unique<Pipeline>(Pipeline::graphics(ctx_, sc_, desc)), false, {}, {}, desc};
+    pipelines_.push_back(std::move(e));
+    return *pipelines_.back().pipeline;
+}
+
+void PipelineCache::reloadAll() {
+    std::vector<Pipeline> fresh;
+    fresh.reserve(pipelines_.size());
+    for (const Entry& e : pipelines_)  // throws on the first broken shader; nothing replaced yet
+        fresh.push_back(e.isCompute ? Pipeline::compute(ctx_, sc_, e.source, e.bindings) : Pipeline::graphics(ctx_, sc_, e.graphics));
+    vkDeviceWaitIdle(ctx_.device());
+    for (size_t i = 0; i < pipelines_.size(); ++i) *pipelines_[i].pipeline = std::move(fresh[i]);
+}
+
+ShaderWatcher::ShaderWatcher(std::filesystem::path root) : root_(std::move(root)) { latest_ = scan(); }
+
+std::filesystem::file_time_type ShaderWatcher::scan() const {
+    // min(), not {}: libstdc++'s file clock has its epoch in 2174, so real file times are negative.
+    std::filesystem::file_time_type t = std::filesystem::file_time_type::min();
+    std::error_code ec;
+    for (auto it = std::filesystem::recursive_directory_iterator(root_, ec); !ec && it != std::filesystem::recursive_directory_iterator();
+         it.increment(ec)) {
+        auto ext = it->path().extension();
+        if (ext == ".hlsl" || ext == ".hlsli") t = std::max(t, it->last_write_time(ec));
+    }
+    return t;
+}
+
+bool ShaderWatcher::changed() {
+    auto t = scan();
+    if (t == latest_) return false;
+    latest_ = t;
+    return true;
 }
 
 }  // namespace afterglow::gpu

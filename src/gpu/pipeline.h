@@ -1,6 +1,7 @@
 #pragma once
 // Compute and graphics pipelines, each with one push-descriptor set (bindings pushed per dispatch
 // or draw; lavapipe has no bindless) and a push-constant block.
+#include <filesystem>
 #include <memory>
 #include <string>
 #include <vector>
@@ -89,13 +90,38 @@ public:
     const Pipeline& compute(const ShaderSource& src, const std::vector<VkDescriptorType>& bindings);
     const Pipeline& graphics(const std::string& key, const Pipeline::GraphicsDesc& desc);
     void clear() { pipelines_.clear(); }
+    // Hot reload: rebuilds every pipeline from its current source. All or nothing: if any shader
+    // fails to compile, the running pipelines stay and the compiler's message is thrown.
+    // Pipelines are replaced in place, so references held by recorded passes stay valid.
+    void reloadAll();
+    size_t size() const { return pipelines_.size(); }
     Context& context() { return ctx_; }
     ShaderCompiler& compiler() { return sc_; }
 
 private:
     Context& ctx_;
     ShaderCompiler& sc_;
-    std::vector<std::pair<std::string, std::unique_ptr<Pipeline>>> pipelines_;
+    struct Entry {
+        std::string key;
+        std::unique_ptr<Pipeline> pipeline;
+        bool isCompute;
+        ShaderSource source;                 // compute
+        std::vector<VkDescriptorType> bindings;
+        Pipeline::GraphicsDesc graphics;     // graphics
+    };
+    std::vector<Entry> pipelines_;
+};
+
+// Watches the shader sources (.hlsl/.hlsli under a root) by modification time.
+class ShaderWatcher {
+public:
+    explicit ShaderWatcher(std::filesystem::path root);
+    bool changed();  // since the last call
+
+private:
+    std::filesystem::path root_;
+    std::filesystem::file_time_type latest_{};
+    std::filesystem::file_time_type scan() const;
 };
 
 }  // namespace afterglow::gpu

@@ -6,6 +6,7 @@
 #include <fstream>
 
 #include "analysis/metrics.h"
+#include "gpu/shader.h"
 #include "support/gpu_fixture.h"  // TempDir
 
 using namespace afterglow;
@@ -74,4 +75,37 @@ TEST(Viewer, BadScriptIsOneLineError) {
     test::TempDir dir;
     EXPECT_NE(runViewer(dir.path, R"({"events": [{"frame": 1, "jump": true}]})"), 0);
     EXPECT_NE(log(dir.path).find("events[0]"), std::string::npos) << log(dir.path);
+}
+
+TEST(Viewer, BrokenShaderDuringHotReloadKeepsTheLastGoodPipeline) {
+    test::TempDir dir;
+    fs::path shaders = dir.path / "shaders";
+    fs::copy(gpu::ShaderCompiler::defaultRoot(), shaders, fs::copy_options::recursive);
+    std::string d = dir.path.string() + "/";
+    std::ofstream(dir.path / "script.json") << R"({"events": [
+        {"frame": 2, "screenshot": ")" + d + R"(a.png"},
+        {"frame": 120, "screenshot": ")" + d + R"(b.png"},
+        {"frame": 121, "quit": true}]})";
+    std::string cmd = "AFTERGLOW_SHADERS=" + shaders.string() + " AFTERGLOW_SHADER_CACHE=" + (dir.path / "cache").string() +
+                      " xvfb-run -a -s '-screen 0 1024x768x24' " + std::string(AFTERGLOW_EXE) +
+                      " view demo --width 96 --height 64 --validate --set render.aa=none --script " + (dir.path / "script.json").string() + " 2>&1";
+    FILE* p = popen(cmd.c_str(), "r");
+    ASSERT_NE(p, nullptr);
+    // Break the tone mapper once the first frame is out; the viewer notices within a second.
+    std::string out;
+    char line[4096];
+    bool broke = false;
+    while (std::fgets(line, sizeof(line), p)) {
+        out += line;
+        if (!broke && out.find("screenshot " + d + "a.png") != std::string::npos) {
+            std::ofstream(shaders / "post/tonemap.hlsl", std::ios::app) << "\nthis is not HLSL;\n";
+            broke = true;
+        }
+    }
+    int rc = pclose(p);
+    EXPECT_TRUE(WIFEXITED(rc) && WEXITSTATUS(rc) == 0) << out;
+    EXPECT_TRUE(broke) << out;
+    EXPECT_NE(out.find("shader reload failed: post/tonemap.hlsl"), std::string::npos) << out;
+    Image a = loadImage(d + "a.png"), b = loadImage(d + "b.png");
+    EXPECT_GT(analysis::psnr(a, b), 40.0) << "the image stays";
 }

@@ -7,6 +7,7 @@
 
 #include "core/error.h"
 #include "core/file.h"
+#include "gpu/pipeline.h"
 #include "gpu/shader.h"
 #include "support/gpu_fixture.h"  // TempDir
 
@@ -67,4 +68,15 @@ TEST(Shaders, ErrorsNameFileAndLineAndIncludesResolve) {
         EXPECT_NE(m.find("bad.hlsl:3:"), std::string::npos) << m;
         EXPECT_NE(m.find("undefined_thing"), std::string::npos) << m;
     }
+}
+
+TEST(Shaders, WatcherNoticesAnEdit) {
+    test::TempDir dir;
+    fs::create_directories(dir.path / "post");
+    std::ofstream(dir.path / "post/x.hlsl") << "a";
+    gpu::ShaderWatcher w(dir.path);
+    EXPECT_FALSE(w.changed());
+    fs::last_write_time(dir.path / "post/x.hlsl", fs::last_write_time(dir.path / "post/x.hlsl") + std::chrono::seconds(2));
+    EXPECT_TRUE(w.changed());
+    EXPECT_FALSE(w.changed()) << "reported once";
 }
