@@ -10,6 +10,7 @@ struct RenderOptions {
     std::string scene;
     std::string png, exr, timings, graphDot;
     std::string effects;  // empty = as the scene says
+    std::string cameraPath, framesDir, video;  // render a camera path to frames (and an MP4)
     int width = 1280, height = 720;
     int frames = 1;
     bool printTimings = false;

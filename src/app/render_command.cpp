@@ -1,9 +1,12 @@
 #include <fmt/format.h>
 
 #include <chrono>
+#include <cmath>
+#include <cstdio>
 #include <cstdlib>
 
 #include "app/commands.h"
+#include "asset/camera_path.h"
 #include "asset/scene.h"
 #include "core/error.h"
 #include "core/file.h"
@@ -20,7 +23,50 @@ static gpu::ContextOptions contextOptions(const RenderOptions& o) {
     return c;
 }
 
+static int renderCameraPath(const RenderOptions& o, render::Renderer& renderer, gpu::Context& ctx) {
+    CameraPath path = loadCameraPath(o.cameraPath);
+    if (o.framesDir.empty()) throw Error("--camera-path", "needs --frames-dir");
+    namespace fs = std::filesystem;
+    fs::create_directories(o.framesDir);
+    int frames = std::max(1, int(std::floor(path.duration() * path.fps)) + 1);
+    render::FrameRequest req;
+    req.width = uint32_t(o.width);
+    req.height = uint32_t(o.height);
+    for (int i = 0; i < frames; ++i) {
+        req.camera = path.at(float(i) / path.fps);
+        render::FrameResult f = renderer.render(req);
+        writePng(fs::path(o.framesDir) / fmt::format("frame_{:05d}.png", i), f.ldr);
+        std::fprintf(stderr, "\rframe %d/%d", i + 1, frames);
+    }
+    std::fprintf(stderr, "\n");
+    if (ctx.validationEnabled() && ctx.validationMessages() > 0)
+        throw Error("validation", fmt::format("{} validation message(s); see the log above", ctx.validationMessages()));
+    if (!o.video.empty()) {
+        if (std::system("command -v ffmpeg >/dev/null 2>&1") != 0) throw Error(o.video, "ffmpeg not found (Debian: apt-get install ffmpeg)");
+        fs::path tmp = o.video + ".tmp.mp4";
+        std::string cmd = fmt::format("ffmpeg -loglevel error -y -framerate {} -i '{}/frame_%05d.png' -c:v libx264 -pix_fmt yuv420p '{}'",
+                                      path.fps, o.framesDir, tmp.string());
+        if (std::system(cmd.c_str()) != 0) {
+            std::error_code ec;
+            fs::remove(tmp, ec);
+            throw Error(o.video, "ffmpeg failed to encode the frames");
+        }
+        fs::rename(tmp, o.video);
+    }
+    std::printf("rendered %d frames to %s%s\n", frames, o.framesDir.c_str(), o.video.empty() ? "" : (" and " + o.video).c_str());
+    return 0;
+}
+
 int runRender(const RenderOptions& o) {
+    if (!o.cameraPath.empty()) {
+        (void)loadCameraPath(o.cameraPath);  // validate before the GPU starts
+        Scene scene = loadScene(o.scene, o.overrides);
+        gpu::Context ctx(contextOptions(o));
+        gpu::ShaderCompiler compiler(gpu::ShaderCompiler::defaultRoot(), gpu::ShaderCompiler::defaultCacheDir());
+        render::Renderer renderer(ctx, compiler, scene);
+        if (!o.effects.empty()) post::applyEffectList(renderer.postSettings(), o.effects);
+        return renderCameraPath(o, renderer, ctx);
+    }
     if (o.png.empty() && o.exr.empty() && o.timings.empty() && !o.printTimings && o.graphDot.empty())
         throw Error("render", "nothing to write: give -o PNG, --exr EXR, --timings JSON or --print-timings");
     auto t0 = std::chrono::steady_clock::now();

@@ -18,6 +18,7 @@
 #include "app/camera_control.h"
 #include "app/settings_ui.h"
 #include "app/viewer_script.h"
+#include "asset/camera_path.h"
 #include "asset/scene.h"
 #include "core/error.h"
 #include "core/log.h"
@@ -282,6 +283,22 @@ int run(const Options& o) {
     std::vector<graph::PassTiming> lastTimings;
     std::string status;
     size_t nextEvent = 0;
+    CameraPath path;       // recorded keyframes (K adds one, P plays, "save path" writes JSON)
+    bool playing = false;
+    float playTime = 0.0f, recordTime = 0.0f;
+    auto addKeyframe = [&] {
+        path.keys.push_back({path.keys.empty() ? 0.0f : recordTime, camera.camera()});
+        status = fmt::format("keyframe {} at {:.1f} s", path.keys.size(), path.keys.back().time);
+    };
+    auto savePath = [&](const std::string& file) {
+        std::FILE* f = std::fopen(file.c_str(), "w");
+        if (!f) { status = "cannot write " + file; return; }
+        std::fprintf(f, "%s\n", cameraPathJson(path).dump(2).c_str());
+        std::fclose(f);
+        status = "saved " + file;
+        std::printf("camera path %s\n", file.c_str());
+        std::fflush(stdout);
+    };
     gpu::ShaderWatcher watcher(compiler.root());
     auto lastWatch = std::chrono::steady_clock::now();
     bool reloadNow = false;
@@ -368,6 +385,8 @@ int run(const Options& o) {
                         if (k == SDLK_f) camera.frame(scene.boundsMin(), scene.boundsMax());
                         if (k == SDLK_o) camera.setOrbit(!camera.orbit());
                         if (k == SDLK_TAB) showUi = !showUi;
+                        if (k == SDLK_k) addKeyframe();
+                        if (k == SDLK_p && path.keys.size() >= 2) { playing = !playing; playTime = 0.0f; }
                     }
                     break;
                 }
@@ -397,6 +416,9 @@ int run(const Options& o) {
             else if (e.action == "split") split = !split;
             else if (e.action == "print_camera") printCamera();
             else if (e.action == "reload_shaders") reloadNow = true;
+            else if (e.action == "add_keyframe") addKeyframe();
+            else if (e.action == "play_path") { playing = path.keys.size() >= 2; playTime = 0.0f; }
+            else if (e.action == "save_path") savePath(e.text);
             else if (e.action == "quit") quit = true;
         }
         auto now = std::chrono::steady_clock::now();
@@ -408,6 +430,7 @@ int run(const Options& o) {
         float dt = script.empty() ? std::chrono::duration<float>(now - last).count() : 1.0f / 60.0f;  // scripts: fixed steps
         last = now;
         camera.update(in, std::min(dt, 0.25f));
+        recordTime += dt;
         ++frame;
         if (quit) break;
 
@@ -479,10 +502,18 @@ int run(const Options& o) {
                     settingsUi("B: fxaa", settingsB.fxaa);
                 }
             }
+            if (ImGui::CollapsingHeader("Camera path")) {
+                ImGui::Text("%zu keyframes, %.1f s%s", path.keys.size(), path.duration(), playing ? " (playing)" : "");
+                if (ImGui::Button("add keyframe (K)")) addKeyframe();
+                ImGui::SameLine();
+                if (ImGui::Button("play (P)") && path.keys.size() >= 2) { playing = true; playTime = 0.0f; }
+                ImGui::SameLine();
+                if (ImGui::Button("save path")) savePath((std::filesystem::path(o.screenshotDir) / ("afterglow-path-" + timestampName() + ".json")).string());
+            }
             Camera c = camera.camera();
             ImGui::Text("camera (%.2f, %.2f, %.2f) speed %.2f %s", c.position.x, c.position.y, c.position.z, camera.speed,
                         camera.orbit() ? "orbit" : "free");
-            ImGui::TextWrapped("RMB: look; WASD/QE move, Shift faster, wheel speed; O orbit, F frame; C print camera; F12 screenshot; Tab UI");
+            ImGui::TextWrapped("RMB: look; WASD/QE move, Shift faster, wheel speed; O orbit, F frame; C print camera; K keyframe, P play path; F12 screenshot; Tab UI");
             ImGui::End();
         }
         ImGui::Render();
@@ -492,6 +523,11 @@ int run(const Options& o) {
         req.width = sc.extent.width;
         req.height = sc.extent.height;
         req.camera = camera.camera();
+        if (playing) {
+            playTime += dt;
+            req.camera = path.at(playTime);
+            if (playTime >= path.duration()) playing = false;
+        }
         req.readLdr = true;
         req.readHdr = shotExr && !pendingShot.empty();
         auto t0 = std::chrono::steady_clock::now();

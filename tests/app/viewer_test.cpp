@@ -109,3 +109,28 @@ TEST(Viewer, BrokenShaderDuringHotReloadKeepsTheLastGoodPipeline) {
     Image a = loadImage(d + "a.png"), b = loadImage(d + "b.png");
     EXPECT_GT(analysis::psnr(a, b), 40.0) << "the image stays";
 }
+
+TEST(Viewer, RecordsACameraPathThatRenderReplaysToFrames) {
+    test::TempDir dir;
+    std::string d = dir.path.string() + "/";
+    ASSERT_EQ(runViewer(dir.path, R"({"events": [
+        {"frame": 1, "add_keyframe": true},
+        {"frame": 1, "key": "w", "down": true},
+        {"frame": 31, "key": "w", "down": false},
+        {"frame": 31, "add_keyframe": true},
+        {"frame": 32, "save_path": ")" + d + R"(path.json"},
+        {"frame": 33, "quit": true}]})"), 0) << log(dir.path);
+    std::ifstream in(dir.path / "path.json");
+    Json p = Json::parse(in);
+    ASSERT_EQ(p["keyframes"].size(), 2u);
+    EXPECT_NE(p["keyframes"][0]["position"], p["keyframes"][1]["position"]) << "the camera moved between keyframes";
+    EXPECT_NEAR(p["keyframes"][1]["time"].get<double>(), 0.5, 0.05) << "30 frames at 1/60 s";
+    std::string cmd = std::string(AFTERGLOW_EXE) + " render demo --width 64 --height 36 --validate --camera-path " + d + "path.json --frames-dir " +
+                      d + "frames > /dev/null 2>&1";
+    ASSERT_EQ(std::system(cmd.c_str()), 0);
+    int frames = 0;
+    for (auto& e : fs::directory_iterator(dir.path / "frames")) frames += e.path().extension() == ".png";
+    EXPECT_EQ(frames, 16) << "0.5 s at 30 fps, both ends";
+    Image first = loadImage(d + "frames/frame_00000.png"), last = loadImage(d + "frames/frame_00015.png");
+    EXPECT_LT(analysis::psnr(first, last), 35.0) << "the path moves";
+}
