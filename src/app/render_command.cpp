@@ -82,6 +82,7 @@ int runRender(const RenderOptions& o) {
     req.height = uint32_t(o.height);
     req.readLdr = !o.png.empty();
     req.readHdr = !o.exr.empty();
+    req.debugView = o.debugView;
     // lavapipe's timestamps don't bracket compute work: time passes one by one on the host there.
     req.serialTiming = ctx.info().type == "cpu";
     render::FrameResult result;

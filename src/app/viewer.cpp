@@ -272,6 +272,7 @@ int run(const Options& o) {
     std::unique_ptr<render::Renderer> rendererB;
     post::ChainSettings settingsB = renderer->postSettings();
     bool split = false;
+    std::string debugView;  // a graph resource shown instead of the image ("" = the image)
     float divider = 0.5f;
     CameraControl camera(scene.camera);
     CameraInput held;
@@ -417,6 +418,7 @@ int run(const Options& o) {
             else if (e.action == "print_camera") printCamera();
             else if (e.action == "reload_shaders") reloadNow = true;
             else if (e.action == "add_keyframe") addKeyframe();
+            else if (e.action == "debug_view") debugView = e.text;
             else if (e.action == "play_path") { playing = path.keys.size() >= 2; playTime = 0.0f; }
             else if (e.action == "save_path") savePath(e.text);
             else if (e.action == "quit") quit = true;
@@ -491,6 +493,14 @@ int run(const Options& o) {
                 }
                 if (!scene.lights.empty()) ImGui::DragFloat("light 0 intensity", &scene.lights[0].intensity, 0.05f, 0.0f, 1e4f);
             }
+            if (ImGui::CollapsingHeader("Debug view")) {
+                if (ImGui::BeginCombo("resource", debugView.empty() ? "(final image)" : debugView.c_str())) {
+                    if (ImGui::Selectable("(final image)", debugView.empty())) debugView.clear();
+                    for (const std::string& n : renderer->viewableResources())
+                        if (ImGui::Selectable(n.c_str(), n == debugView)) debugView = n;
+                    ImGui::EndCombo();
+                }
+            }
             if (ImGui::CollapsingHeader("A/B split")) {
                 ImGui::Checkbox("split view (B on the right; middle mouse drags the divider)", &split);
                 ImGui::SliderFloat("divider", &divider, 0.0f, 1.0f);
@@ -530,6 +540,7 @@ int run(const Options& o) {
         }
         req.readLdr = true;
         req.readHdr = shotExr && !pendingShot.empty();
+        req.debugView = debugView;
         auto t0 = std::chrono::steady_clock::now();
         render::FrameResult fa;
         render::FrameResult fb;
@@ -638,6 +649,12 @@ int run(const Options& o) {
         if (frameTimes.size() > 240) frameTimes.pop_front();
     }
 
+    if (!frameTimes.empty()) {
+        std::vector<float> sorted(frameTimes.begin(), frameTimes.end());
+        std::sort(sorted.begin(), sorted.end());
+        std::printf("%d frames at %ux%u on %s; frame time median %.1f ms over the last %zu\n", frame, sc.extent.width, sc.extent.height,
+                    ctx.info().name.c_str(), sorted[sorted.size() / 2], sorted.size());
+    }
     vkDeviceWaitIdle(ctx.device());
     rendererB.reset();
     renderer.reset();

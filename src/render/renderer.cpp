@@ -530,6 +530,37 @@ void Renderer::buildGraph(const FrameRequest& req) {
     frameInputs_.height = h;
     post::PostContext pc{ctx_, *postState_, pipelines_, samplers_, gr, frameInputs_};
     post::ChainOutputs out = post::addPostChain(pc, post_);
+    // ---- debug view: any single-sample image, mapped for display, in place of the final image
+    if (!req.debugView.empty()) {
+        ResourceId src = gr.find(req.debugView);
+        if (src < 0) throw Error("debug view", fmt::format("no resource named '{}' in this frame", req.debugView));
+        const graph::ResourceDecl& d = gr.resource(src);
+        if (d.samples != VK_SAMPLE_COUNT_1_BIT) throw Error("debug view", fmt::format("'{}' is multisampled", req.debugView));
+        uint32_t mode = d.format == VK_FORMAT_R8G8B8A8_UNORM || d.format == VK_FORMAT_R8G8B8A8_SRGB ? 1u
+                        : d.format == VK_FORMAT_D32_SFLOAT || d.format == VK_FORMAT_R32_SFLOAT           ? 2u
+                        : d.format == VK_FORMAT_R16G16_SFLOAT                                             ? 3u
+                        : req.debugView.find("reflection") != std::string::npos                           ? 4u
+                                                                                                          : 0u;
+        const gpu::Pipeline& pipe = pipelines_.compute({"render/debug_view.hlsl", "main", VK_SHADER_STAGE_COMPUTE_BIT, {}},
+                                                       {VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE, VK_DESCRIPTOR_TYPE_SAMPLER, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE});
+        struct {
+            uint32_t size[2];
+            uint32_t mode;
+            float depthScale;
+        } push{{w, h}, mode, 50.0f};
+        VkSampler point = samplers_.pointClamp.handle();
+        ResourceId view = -1;
+        gr.addPass("debug_view", PassKind::Compute, [&](graph::PassBuilder& b) {
+              b.read(src);
+              view = b.create("debug_view", w, h, VK_FORMAT_R8G8B8A8_UNORM, Usage::StorageWrite);
+          }).execute([=, &pipe](graph::PassContext& p) {
+            gpu::bindPipeline(p.cmd, pipe);
+            gpu::Descriptors().sampled(0, p.image(src).view()).sampler(1, point).storage(2, p.image(view).view()).push(*ctx, p.cmd, pipe);
+            gpu::pushConstants(p.cmd, pipe, &push, sizeof(push));
+            gpu::dispatch2D(p.cmd, w, h);
+        });
+        out.ldr = view;
+    }
     ldrOut_ = req.readLdr ? out.ldr : -1;
     hdrOut_ = req.readHdr ? out.hdr : -1;
 
@@ -578,6 +609,17 @@ void Renderer::buildGraph(const FrameRequest& req) {
     gr.compile();
 }
 
+std::vector<std::string> Renderer::viewableResources() const {
+    std::vector<std::string> names;
+    if (!graph_) return names;
+    const graph::Plan& plan = graph_->plan();
+    for (size_t r = 0; r < plan.firstUse.size(); ++r) {
+        const graph::ResourceDecl& d = graph_->resource(graph::ResourceId(r));
+        if (plan.firstUse[r] >= 0 && d.samples == VK_SAMPLE_COUNT_1_BIT && d.name != "debug_view") names.push_back(d.name);
+    }
+    return names;
+}
+
 FrameResult Renderer::render(const FrameRequest& req) {
     if (req.width == 0 || req.height == 0 || req.width > 16384 || req.height > 16384)
         throw Error("render", fmt::format("output size {}x{} is out of range (1..16384)", req.width, req.height));
@@ -585,7 +627,7 @@ FrameResult Renderer::render(const FrameRequest& req) {
     // The graph is rebuilt when anything that shapes it changes; per-frame data (camera, lights,
     // the flare's light position) is re-recorded each frame from the latest values.
     std::string key = fmt::format("{}x{}|{}|{}|{}|{}|{}|{}|{}", req.width, req.height, rs.aa, rs.msaaSamples, rs.ssaaFactor,
-                                  rs.shadowMapSize, req.readLdr, req.readHdr, post::writeChainSettings(post_).dump() + req.readResource);
+                                  rs.shadowMapSize, req.readLdr, req.readHdr, post::writeChainSettings(post_).dump() + req.readResource + "|" + req.debugView);
     updateFrameData(req);
     if (!graph_ || key != graphKey_) {
         graph_.reset();

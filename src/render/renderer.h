@@ -27,6 +27,8 @@ struct FrameRequest {
     bool serialTiming = false;
     // Also read back this graph resource (RGBA16F, output size), e.g. "ssr.reflection".
     std::string readResource;
+    // Show this graph resource instead of the final image (mapped for display by its kind).
+    std::string debugView;
 };
 
 struct FrameResult {
@@ -52,6 +54,8 @@ public:
     gpu::PipelineCache& pipelines() { return pipelines_; }
     const post::ChainSettings& postSettings() const { return post_; }
     post::ChainSettings& postSettings() { return post_; }  // changes apply from the next frame
+    // Single-sample images of the last frame's graph that debugView can show.
+    std::vector<std::string> viewableResources() const;
 
     struct SceneGpu;
 

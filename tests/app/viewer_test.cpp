@@ -134,3 +134,29 @@ TEST(Viewer, RecordsACameraPathThatRenderReplaysToFrames) {
     Image first = loadImage(d + "frames/frame_00000.png"), last = loadImage(d + "frames/frame_00015.png");
     EXPECT_LT(analysis::psnr(first, last), 35.0) << "the path moves";
 }
+
+TEST(Viewer, DebugViewShowsGraphResources) {
+    test::TempDir dir;
+    std::string d = dir.path.string() + "/";
+    ASSERT_EQ(runViewer(dir.path, R"({"events": [
+        {"frame": 2, "screenshot": ")" + d + R"(image.png"},
+        {"frame": 3, "debug_view": "lighting.normal"},
+        {"frame": 4, "screenshot": ")" + d + R"(normal.png"},
+        {"frame": 5, "debug_view": "bloom.down2"},
+        {"frame": 6, "screenshot": ")" + d + R"(bloom.png"},
+        {"frame": 7, "quit": true}]})"), 0) << log(dir.path);
+    Image image = loadImage(d + "image.png"), normal = loadImage(d + "normal.png"), bloom = loadImage(d + "bloom.png");
+    EXPECT_LT(analysis::psnr(image, normal), 20.0);
+    EXPECT_LT(analysis::psnr(normal, bloom), 20.0);
+    // The floor faces up: its view-space normal has a large +y, so green dominates there.
+    const uint8_t* floor = &normal.u8[(size_t(90) * normal.width + 80) * 4];
+    EXPECT_GT(int(floor[1]), int(floor[0]));
+    // A missing resource from the command line: one clear line.
+    std::string cmd = std::string(AFTERGLOW_EXE) + " render demo --width 32 --height 18 --debug-view nope -o " + d + "x.png 2>&1";
+    FILE* p = popen(cmd.c_str(), "r");
+    char buf[512] = {0};
+    size_t n = fread(buf, 1, sizeof(buf) - 1, p);
+    pclose(p);
+    EXPECT_EQ(std::string(buf, n).rfind("error: debug view: no resource named 'nope'", 0), 0u) << buf;
+    EXPECT_FALSE(fs::exists(d + "x.png"));
+}
