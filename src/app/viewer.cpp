@@ -500,6 +500,15 @@ int run(const Options& o) {
                         if (ImGui::Selectable(n.c_str(), n == debugView)) debugView = n;
                     ImGui::EndCombo();
                 }
+                std::vector<uint32_t> hist = renderer->luminanceHistogram();
+                if (hist.empty()) {
+                    ImGui::TextWrapped("luminance histogram: set tonemap.exposure_mode = auto");
+                } else {
+                    std::vector<float> hf(hist.begin(), hist.end());
+                    const post::TonemapSettings& t = renderer->postSettings().tonemap;
+                    ImGui::Text("luminance histogram, log2 from %.0f to %.0f EV", t.minEv, t.maxEv);
+                    ImGui::PlotHistogram("##lum", hf.data(), int(hf.size()), 0, nullptr, 0.0f, FLT_MAX, {0, 60});
+                }
             }
             if (ImGui::CollapsingHeader("A/B split")) {
                 ImGui::Checkbox("split view (B on the right; middle mouse drags the divider)", &split);

@@ -14,6 +14,12 @@ gpu::Buffer& PostState::buffer(const std::string& name, VkDeviceSize size, VkBuf
     return *buffers_.back().second;
 }
 
+gpu::Buffer* PostState::find(const std::string& name) {
+    for (auto& [n, b] : buffers_)
+        if (n == name) return b.get();
+    return nullptr;
+}
+
 std::vector<VkDescriptorType> fullscreenBindings(size_t inputs) {
     std::vector<VkDescriptorType> b(inputs, VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE);
     b.push_back(VK_DESCRIPTOR_TYPE_SAMPLER);

@@ -41,6 +41,7 @@ class PostState {
 public:
     explicit PostState(gpu::Context& ctx) : ctx_(ctx) {}
     gpu::Buffer& buffer(const std::string& name, VkDeviceSize size, VkBufferUsageFlags usage);
+    gpu::Buffer* find(const std::string& name);  // nullptr if no effect made it
 
 private:
     gpu::Context& ctx_;

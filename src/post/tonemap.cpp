@@ -29,7 +29,8 @@ graph::ResourceId addTonemap(PostContext& pc, graph::ResourceId hdr, const Tonem
     bool autoExposure = s.exposureMode == "auto";
     // Auto exposure's state lives across frames (it adapts over time).
     gpu::Buffer& histogram = pc.state.buffer("exposure.histogram", 256 * 4,
-                                             VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT);
+                                             VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT |
+                                                 VK_BUFFER_USAGE_TRANSFER_SRC_BIT);
     gpu::Buffer& state = pc.state.buffer("exposure.state", 16, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT);
     VkBuffer histBuf = histogram.handle(), stateBuf = state.handle();
 

@@ -609,6 +609,18 @@ void Renderer::buildGraph(const FrameRequest& req) {
     gr.compile();
 }
 
+std::vector<uint32_t> Renderer::luminanceHistogram() {
+    gpu::Buffer* h = postState_->find("exposure.histogram");
+    if (!h || post_.tonemap.exposureMode != "auto") return {};
+    gpu::Buffer host(ctx_, 256 * 4, VK_BUFFER_USAGE_TRANSFER_DST_BIT, true);
+    ctx_.submitAndWait([&](VkCommandBuffer cmd) {
+        VkBufferCopy c{0, 0, 256 * 4};
+        vkCmdCopyBuffer(cmd, h->handle(), host.handle(), 1, &c);
+    });
+    const uint32_t* v = static_cast<const uint32_t*>(host.mapped());
+    return {v, v + 256};
+}
+
 std::vector<std::string> Renderer::viewableResources() const {
     std::vector<std::string> names;
     if (!graph_) return names;

@@ -54,6 +54,9 @@ public:
     gpu::PipelineCache& pipelines() { return pipelines_; }
     const post::ChainSettings& postSettings() const { return post_; }
     post::ChainSettings& postSettings() { return post_; }  // changes apply from the next frame
+    // Auto exposure's last luminance histogram (256 bins of log2 luminance over
+    // [tonemap.min_ev, tonemap.max_ev]); empty when auto exposure has not run.
+    std::vector<uint32_t> luminanceHistogram();
     // Single-sample images of the last frame's graph that debugView can show.
     std::vector<std::string> viewableResources() const;
 
