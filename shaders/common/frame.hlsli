@@ -71,6 +71,13 @@ float3 viewPosition(float4x4 invProj, float2 uv, float depth) {
 
 float luminance(float3 c) { return dot(c, float3(0.2126, 0.7152, 0.0722)); }
 
+// Display encoding, IEC 61966-2-1 (sRGB), of values clamped to [0, 1].
+float3 srgbEncode(float3 c) {
+    c = saturate(c);
+    float3 lo = c * 12.92, hi = 1.055 * pow(c, 1.0 / 2.4) - 0.055;
+    return float3(c.r <= 0.0031308 ? lo.r : hi.r, c.g <= 0.0031308 ? lo.g : hi.g, c.b <= 0.0031308 ? lo.b : hi.b);
+}
+
 // Equirectangular lookup: +Y up; u grows with the angle from -Z toward +X.
 float2 equirectUV(float3 d, float rotation) {
     float phi = atan2(d.x, -d.z) + rotation;

@@ -19,18 +19,12 @@ BIND(2) StructuredBuffer<float> exposureState;  // [0] auto exposure in EV (see 
 struct Push { uint2 size; float exposure; float k; float white; float gamma; uint srgb; uint autoExposure; };
 [[vk::push_constant]] ConstantBuffer<Push> pc;
 
-float3 encodeSrgb(float3 c) {
-    c = saturate(c);
-    float3 lo = c * 12.92, hi = 1.055 * pow(c, 1.0 / 2.4) - 0.055;
-    return float3(c.r <= 0.0031308 ? lo.r : hi.r, c.g <= 0.0031308 ? lo.g : hi.g, c.b <= 0.0031308 ? lo.b : hi.b);
-}
-
 [numthreads(8, 8, 1)]
 void main(uint3 id : SV_DispatchThreadID) {
     if (any(id.xy >= pc.size)) return;
     float scale = pc.exposure * (pc.autoExposure != 0 ? exp2(exposureState[0]) : 1.0);
     float3 c = max(hdr.Load(int3(id.xy, 0)).rgb, 0.0) * scale;
     c = tonemap(c, pc.k, pc.white);
-    c = pc.srgb != 0 ? encodeSrgb(c) : pow(saturate(c), 1.0 / pc.gamma);
+    c = pc.srgb != 0 ? srgbEncode(c) : pow(saturate(c), 1.0 / pc.gamma);
     ldr[id.xy] = float4(c, 1.0);
 }

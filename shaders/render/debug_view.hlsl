@@ -10,12 +10,6 @@ BIND(2) RWTexture2D<float4> output;
 struct Push { uint2 size; uint mode; float depthScale; };
 [[vk::push_constant]] ConstantBuffer<Push> pc;
 
-float3 srgb(float3 c) {
-    c = saturate(c);
-    float3 lo = c * 12.92, hi = 1.055 * pow(c, 1.0 / 2.4) - 0.055;
-    return float3(c.r <= 0.0031308 ? lo.r : hi.r, c.g <= 0.0031308 ? lo.g : hi.g, c.b <= 0.0031308 ? lo.b : hi.b);
-}
-
 [numthreads(8, 8, 1)]
 void main(uint3 id : SV_DispatchThreadID) {
     if (any(id.xy >= pc.size)) return;
@@ -24,7 +18,7 @@ void main(uint3 id : SV_DispatchThreadID) {
     int2 p = int2((float2(id.xy) + 0.5) / float2(pc.size) * float2(w, h));  // nearest: any size, any format
     float4 v = source.Load(int3(p, 0));
     float3 c;
-    if (pc.mode == 0) c = srgb(v.rgb / (1.0 + v.rgb));
+    if (pc.mode == 0) c = srgbEncode(v.rgb / (1.0 + v.rgb));
     else if (pc.mode == 1) c = v.rgb;
     else if (pc.mode == 2) c = v.r > 0.0 ? saturate(v.r * pc.depthScale) : float3(0.0, 0.0, 0.1);  // sky tinted
     else if (pc.mode == 3) c = decodeNormal(v.rg) * 0.5 + 0.5;
