@@ -22,6 +22,7 @@
 
 #include "core/error.h"
 #include "core/file.h"
+#include "core/limits.h"
 
 namespace afterglow {
 
@@ -29,9 +30,8 @@ namespace fs = std::filesystem;
 
 static void checkSize(int w, int h, const std::string& name) {
     if (w <= 0 || h <= 0) throw Error(name, "image has no pixels");
-    if (w > kMaxImageSize || h > kMaxImageSize)
-        throw Error(name, fmt::format("image is {}x{}, larger than the limit of {}x{}", w, h, kMaxImageSize,
-                                      kMaxImageSize));
+    int m = limits().maxImageSize;
+    if (w > m || h > m) throw Error(name, fmt::format("image is {}x{}, larger than the limit of {}x{}", w, h, m, m));
 }
 
 // OpenEXR reads through this stream so errors name our file and memory input works the same way.

@@ -18,7 +18,6 @@ struct Image {
     bool empty() const { return width == 0 || height == 0; }
 };
 
-constexpr int kMaxImageSize = 16384;  // larger images are refused (they would exhaust memory)
 
 // PNG / JPEG / TGA / BMP (8-bit) and HDR / EXR (float). Throws Error(path, reason).
 Image loadImage(const std::filesystem::path& path);

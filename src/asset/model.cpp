@@ -146,6 +146,8 @@ struct Importer {
           for (unsigned i = 0; i < n->mNumMeshes; ++i)
             if (n->mMeshes[i] < meshIndex.size() && meshIndex[n->mMeshes[i]] >= 0)
                 out.parts.push_back({meshIndex[n->mMeshes[i]], m});
+        if (out.parts.size() > limits().maxInstances)
+            throw Error(path.string(), fmt::format("more than the limit of {} mesh instances", limits().maxInstances));
         for (unsigned i = 0; i < n->mNumChildren; ++i) nodes(n->mChildren[i], m, out, depth + 1, selected);
     }
 
@@ -173,7 +175,7 @@ struct Importer {
         for (unsigned i = 0; i < ai->mNumMaterials; ++i) scene.materials.push_back(material(ai->mMaterials[i], gltf));
         if (ai->mNumMaterials == 0) scene.materials.push_back(Material{});
 
-        size_t total = 0;
+        size_t total = 0, totalIndices = 0;
         for (unsigned i = 0; i < ai->mNumMeshes; ++i) {
             const aiMesh* am = ai->mMeshes[i];
             if (!(am->mPrimitiveTypes & aiPrimitiveType_TRIANGLE) || am->mNumFaces == 0) {
@@ -181,8 +183,11 @@ struct Importer {
                 continue;
             }
             total += am->mNumVertices;
-            if (total > kMaxVerticesPerScene)
-                throw Error(path.string(), fmt::format("more than {} vertices", kMaxVerticesPerScene));
+            if (total > limits().maxVertices)
+                throw Error(path.string(), fmt::format("more than the limit of {} vertices", limits().maxVertices));
+            totalIndices += size_t(am->mNumFaces) * 3;
+            if (totalIndices > limits().maxIndices)
+                throw Error(path.string(), fmt::format("more than the limit of {} indices", limits().maxIndices));
             Mesh mesh;
             mesh.name = am->mName.C_Str();
             mesh.material = materialBase + int(std::min(am->mMaterialIndex, ai->mNumMaterials ? ai->mNumMaterials - 1 : 0));

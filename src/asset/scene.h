@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "asset/image.h"
+#include "core/limits.h"
 #include "core/settings.h"
 
 namespace afterglow {
@@ -133,10 +134,6 @@ struct Scene {
     glm::vec3 boundsMin() const, boundsMax() const;
 };
 
-// Limits that keep a hostile file from exhausting memory.
-constexpr size_t kMaxVerticesPerScene = 50'000'000;
-constexpr size_t kMaxInstances = 100'000;
-constexpr size_t kMaxLights = 256;
 
 // Scene file (JSON) or built-in name. Overrides are "--set path=value" strings.
 Scene loadScene(const std::string& fileOrBuiltin, const std::vector<std::string>& overrides = {});

@@ -226,11 +226,12 @@ struct Parser {
         root.read("name", scene.name);
         if (const Json* models = root.find("models")) {
             if (!models->is_array()) root.fail("models", "expected an array");
+            if (models->size() > limits().maxModels) root.fail("models", fmt::format("more than the limit of {} models", limits().maxModels));
             for (size_t i = 0; i < models->size(); ++i) readModel((*models)[i], fmt::format("models[{}]", i));
         }
         if (const Json* lights = root.find("lights")) {
             if (!lights->is_array()) root.fail("lights", "expected an array");
-            if (lights->size() > kMaxLights) root.fail("lights", fmt::format("more than {} lights", kMaxLights));
+            if (lights->size() > limits().maxLights) root.fail("lights", fmt::format("more than the limit of {} lights", limits().maxLights));
             for (size_t i = 0; i < lights->size(); ++i) readLight((*lights)[i], fmt::format("lights[{}]", i));
         }
         if (const Json* env = root.find("environment")) readEnvironment(*env);
@@ -243,8 +244,13 @@ struct Parser {
         root.finish();
         size_t vertices = 0;
         for (const Mesh& m : scene.meshes) vertices += m.vertices.size();
-        if (vertices > kMaxVerticesPerScene) throw Error(fname(), fmt::format("scene has {} vertices, more than the limit of {}", vertices, kMaxVerticesPerScene));
-        if (scene.instances.size() > kMaxInstances) throw Error(fname(), fmt::format("scene has more than {} model instances", kMaxInstances));
+        size_t indices = 0;
+        for (const Mesh& m : scene.meshes) indices += m.indices.size();
+        const Limits& lim = limits();
+        if (vertices > lim.maxVertices) throw Error(fname(), fmt::format("scene has {} vertices, more than the limit of {}", vertices, lim.maxVertices));
+        if (indices > lim.maxIndices) throw Error(fname(), fmt::format("scene has {} indices, more than the limit of {}", indices, lim.maxIndices));
+        if (scene.instances.size() > lim.maxInstances)
+            throw Error(fname(), fmt::format("scene has {} model instances, more than the limit of {}", scene.instances.size(), lim.maxInstances));
         if (scene.materials.empty()) scene.materials.push_back(Material{});
     }
 };

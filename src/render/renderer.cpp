@@ -294,8 +294,8 @@ void Renderer::buildGraph(const FrameRequest& req) {
     }
     uint32_t k = ssaa ? uint32_t(rs.ssaaFactor) : 1u;
     uint32_t w = req.width, h = req.height, rw = w * k, rh = h * k;
-    if (rw > 16384 || rh > 16384)
-        throw Error("render", fmt::format("render size {}x{} (with SSAA {}×) exceeds 16384", rw, rh, k));
+    if (rw > uint32_t(limits().maxOutputSize) || rh > uint32_t(limits().maxOutputSize))
+        throw Error("render", fmt::format("render size {}x{} (with SSAA {}×) exceeds the limit of {}", rw, rh, k, limits().maxOutputSize));
 
     graph_ = std::make_unique<graph::RenderGraph>(ctx_);
     graph::RenderGraph& gr = *graph_;
@@ -633,8 +633,8 @@ std::vector<std::string> Renderer::viewableResources() const {
 }
 
 FrameResult Renderer::render(const FrameRequest& req) {
-    if (req.width == 0 || req.height == 0 || req.width > 16384 || req.height > 16384)
-        throw Error("render", fmt::format("output size {}x{} is out of range (1..16384)", req.width, req.height));
+    if (req.width == 0 || req.height == 0 || req.width > uint32_t(limits().maxOutputSize) || req.height > uint32_t(limits().maxOutputSize))
+        throw Error("render", fmt::format("output size {}x{} is out of range (1..{})", req.width, req.height, limits().maxOutputSize));
     const RenderSettings& rs = scene_.render;
     // The graph is rebuilt when anything that shapes it changes; per-frame data (camera, lights,
     // the flare's light position) is re-recorded each frame from the latest values.

@@ -1,0 +1,8 @@
+#include "core/limits.h"
+
+namespace afterglow {
+Limits& limits() {
+    static Limits l;
+    return l;
+}
+}  // namespace afterglow
