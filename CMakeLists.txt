@@ -38,6 +38,27 @@ set(SHADERC_LIBS -Wl,--start-group ${SHADERC_COMBINED} glslang::glslang glslang:
 # -Wno-missing-field-initializers: Vulkan structs are zero-filled with `T x{sType}` on purpose.
 set(WARNINGS -Wall -Wextra -Wno-missing-field-initializers)
 
+option(AFTERGLOW_FUZZ "build only the libFuzzer targets (clang)" OFF)
+if(AFTERGLOW_FUZZ)
+  # The parsers of outside input (core + asset + the viewer's script reader), with libFuzzer,
+  # ASan and UBSan. See docs/robustness.md.
+  file(GLOB FUZZ_LIB_SOURCES src/core/*.cpp src/asset/*.cpp src/app/viewer_script.cpp)
+  set(FUZZ_FLAGS -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer -g)
+  add_library(fuzz_parsers STATIC ${FUZZ_LIB_SOURCES})
+  target_include_directories(fuzz_parsers PUBLIC src)
+  target_include_directories(fuzz_parsers SYSTEM PUBLIC /usr/include/stb)
+  target_compile_options(fuzz_parsers PUBLIC ${FUZZ_FLAGS} -fsanitize=fuzzer-no-link)
+  target_compile_definitions(fuzz_parsers PUBLIC GLM_FORCE_DEPTH_ZERO_TO_ONE GLM_FORCE_RADIANS GLM_ENABLE_EXPERIMENTAL)
+  target_link_libraries(fuzz_parsers PUBLIC assimp::assimp OpenEXR::OpenEXR nlohmann_json::nlohmann_json spdlog::spdlog glm::glm)
+  foreach(t scene_json model image text_formats)
+    add_executable(fuzz_${t} fuzz/${t}.cpp)
+    target_compile_options(fuzz_${t} PRIVATE ${FUZZ_FLAGS} -fsanitize=fuzzer)
+    target_link_options(fuzz_${t} PRIVATE -fsanitize=fuzzer,address,undefined)
+    target_link_libraries(fuzz_${t} PRIVATE fuzz_parsers)
+  endforeach()
+  return()
+endif()
+
 file(GLOB_RECURSE LIB_SOURCES CONFIGURE_DEPENDS src/*.cpp)
 list(FILTER LIB_SOURCES EXCLUDE REGEX "src/app/main.cpp$|src/third_party/")
 # Object files (not archived) so they resolve libimgui.a's references whatever the link order.

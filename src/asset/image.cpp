@@ -11,6 +11,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <cstring>
 #include <sstream>
 
@@ -83,10 +84,74 @@ static Image loadExr(std::span<const uint8_t> bytes, const std::string& name) {
     }
 }
 
+// Debian's stb_image (2.27) trusts the symbol counts of a JPEG's Huffman tables and writes past
+// its 257-entry size list when they sum to more than 256 (found by fuzzing; newer stb rejects
+// such files). Check every DHT segment before stb sees the file. 0xFF 0xC4 cannot occur inside
+// entropy-coded data (0xFF is stuffed as 0xFF 0x00 there), so a scan for it finds every table.
+static bool jpegHuffmanTablesValid(std::span<const uint8_t> b) {
+    auto at = [&](size_t i) -> uint32_t { return i < b.size() ? b[i] : 0u; };  // stb reads 0 past the end
+    for (size_t i = 0; i + 4 <= b.size(); ++i) {
+        if (b[i] != 0xFF || b[i + 1] != 0xC4) continue;
+        // Walk the tables the way stb does: while the segment length says more follow.
+        long remaining = long(at(i + 2) << 8 | at(i + 3)) - 2;
+        size_t p = i + 4;
+        while (remaining > 0 && p < b.size()) {
+            uint32_t sum = 0;
+            for (size_t k = 0; k < 16; ++k) sum += at(p + 1 + k);
+            if (sum > 256) return false;
+            remaining -= 17 + long(sum);
+            p += 17 + sum;
+        }
+    }
+    return true;
+}
+
+// stb_image 2.27's Radiance (.hdr) decoder loops forever on a run-length of 0 in an RLE scanline,
+// and on a file that ends inside one (it reads zeros past the end). Walk the scanlines the way
+// it does and refuse such files first. Returns false only for RLE data stb would hang on.
+static bool hdrScanlinesTerminate(std::span<const uint8_t> b) {
+    std::string text(reinterpret_cast<const char*>(b.data()), std::min<size_t>(b.size(), 4096));
+    if (text.rfind("#?RADIANCE", 0) != 0 && text.rfind("#?RGBE", 0) != 0) return true;
+    size_t blank = text.find("\n\n");
+    if (blank == std::string::npos) return true;  // stb rejects it itself
+    size_t lineEnd = text.find('\n', blank + 2);
+    if (lineEnd == std::string::npos) return true;
+    int h = 0, w = 0;
+    if (std::sscanf(text.c_str() + blank + 2, "-Y %d +X %d", &h, &w) != 2 || w < 8 || w >= 32768 || h <= 0) return true;  // flat: no RLE
+    size_t p = lineEnd + 1;
+    auto get = [&]() -> int { return p < b.size() ? b[p++] : -1; };
+    for (int y = 0; y < h; ++y) {
+        int c1 = get(), c2 = get(), len = get();
+        if (c1 < 0 || c2 < 0 || len < 0) return false;
+        if (c1 != 2 || c2 != 2 || (len & 0x80)) return true;  // stb switches to flat data: that path ends
+        int lo = get();
+        if (lo < 0 || ((len << 8) | lo) != w) return true;     // stb reports the error itself
+        for (int k = 0; k < 4; ++k)
+            for (int i = 0; i < w;) {
+                int count = get();
+                if (count <= 0) return false;  // 0: no progress; -1: past the end
+                if (count > 128) {
+                    count -= 128;
+                    if (get() < 0) return false;
+                } else {
+                    for (int z = 0; z < count; ++z)
+                        if (get() < 0) return false;
+                }
+                if (count > w - i) return true;  // stb reports the error itself
+                i += count;
+            }
+    }
+    return true;
+}
+
 Image loadImageFromMemory(std::span<const uint8_t> bytes, const std::string& name) {
     if (bytes.size() >= 4 && bytes[0] == 0x76 && bytes[1] == 0x2f && bytes[2] == 0x31 && bytes[3] == 0x01)
         return loadExr(bytes, name);
     if (bytes.empty()) throw Error(name, "image file is empty");
+    // stb takes any run of 0xFF fill bytes before D8 as the JPEG start, so check whatever begins with 0xFF.
+    if (bytes.size() >= 2 && bytes[0] == 0xFF && !jpegHuffmanTablesValid(bytes))
+        throw Error(name, "cannot decode image: corrupt JPEG (Huffman table larger than 256 symbols)");
+    if (!hdrScanlinesTerminate(bytes)) throw Error(name, "cannot decode image: corrupt Radiance HDR (bad run length)");
     if (bytes.size() > size_t(INT32_MAX)) throw Error(name, "image file is too large");
     int w = 0, h = 0, comp = 0;
     auto* data = reinterpret_cast<const stbi_uc*>(bytes.data());

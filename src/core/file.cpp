@@ -5,7 +5,10 @@
 #include <sstream>
 #include <unistd.h>
 
+#include <fmt/format.h>
+
 #include "core/error.h"
+#include "core/limits.h"
 
 namespace afterglow {
 
@@ -15,6 +18,11 @@ static std::ifstream openForRead(const fs::path& path) {
     std::error_code ec;
     if (!fs::exists(path, ec)) throw Error(path.string(), "file not found");
     if (fs::is_directory(path, ec)) throw Error(path.string(), "is a directory, not a file");
+    // Devices and pipes (/dev/zero, a FIFO) would never end: only regular files are read.
+    if (!fs::is_regular_file(path, ec)) throw Error(path.string(), "not a regular file");
+    uintmax_t size = fs::file_size(path, ec);
+    if (!ec && size > limits().maxFileBytes)
+        throw Error(path.string(), fmt::format("file is {} MiB, more than the limit of {} MiB", size >> 20, limits().maxFileBytes >> 20));
     std::ifstream in(path, std::ios::binary);
     if (!in) throw Error(path.string(), "cannot open for reading");
     return in;

@@ -14,6 +14,7 @@ struct Limits {
     size_t maxModels = 10'000;             // entries in a scene file's "models"
     size_t maxLights = 256;
     int maxOutputSize = 16384;             // pixels per side of a render (SSAA included)
+    size_t maxFileBytes = size_t(2) << 30; // any file read (scene, model, image)
 };
 
 Limits& limits();

@@ -1,7 +1,9 @@
 #include "core/settings.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
+#include <optional>
 #include <fmt/format.h>
 
 namespace afterglow {
@@ -89,6 +91,12 @@ bool JsonObject::readChoice(const std::string& key, std::string& out, const std:
     return true;
 }
 
+// An array index, or nullopt if `s` is not a plain decimal number.
+static std::optional<size_t> parseIndex(const std::string& s) {
+    if (s.empty() || s.size() > 9 || !std::all_of(s.begin(), s.end(), ::isdigit)) return std::nullopt;
+    return size_t(std::stoul(s));
+}
+
 void applyOverride(Json& doc, const std::string& assignment, const std::string& fallbackRoot,
                    const std::vector<std::string>& topLevelKeys) {
     auto eq = assignment.find('=');
@@ -114,12 +122,10 @@ void applyOverride(Json& doc, const std::string& assignment, const std::string& 
     for (size_t i = 0; i + 1 < parts.size(); ++i) {
         const std::string& p = parts[i];
         if (node->is_array()) {
-            size_t idx = 0;
-            try { idx = std::stoul(p); } catch (...) {
-                throw Error("--set", fmt::format("'{}': '{}' is not an array index", assignment, p));
-            }
-            if (idx >= node->size()) throw Error("--set", fmt::format("'{}': index {} out of range", assignment, idx));
-            node = &(*node)[idx];
+            std::optional<size_t> idx = parseIndex(p);
+            if (!idx) throw Error("--set", fmt::format("'{}': '{}' is not an array index", assignment, p));
+            if (*idx >= node->size()) throw Error("--set", fmt::format("'{}': index {} out of range", assignment, *idx));
+            node = &(*node)[*idx];
         } else {
             if (node->is_null()) *node = Json::object();
             if (!node->is_object()) throw Error("--set", fmt::format("'{}': '{}' is not an object", assignment, p));
@@ -128,9 +134,10 @@ void applyOverride(Json& doc, const std::string& assignment, const std::string& 
     }
     if (node->is_null()) *node = Json::object();
     if (node->is_array()) {
-        size_t idx = std::stoul(parts.back());
-        if (idx >= node->size()) throw Error("--set", fmt::format("'{}': index out of range", assignment));
-        (*node)[idx] = parsed;
+        std::optional<size_t> idx = parseIndex(parts.back());
+        if (!idx) throw Error("--set", fmt::format("'{}': '{}' is not an array index", assignment, parts.back()));
+        if (*idx >= node->size()) throw Error("--set", fmt::format("'{}': index {} out of range", assignment, *idx));
+        (*node)[*idx] = parsed;
     } else if (node->is_object()) {
         (*node)[parts.back()] = parsed;
     } else {

@@ -1,0 +1,58 @@
+// Inputs that crashed the parsers under fuzzing (fuzz/, docs/robustness.md), kept so they never
+// do again: each must now give a clean error.
+#include <gtest/gtest.h>
+
+#include "asset/scene.h"
+#include "core/error.h"
+#include "core/file.h"
+
+using namespace afterglow;
+
+static std::filesystem::path regression(const char* name) {
+    return std::filesystem::path(AFTERGLOW_SOURCE_DIR) / "tests/regression" / name;
+}
+
+TEST(Regression, StbJpegHuffmanOverflowIsRejected) {
+    // stb_image 2.27 wrote past its Huffman size list for this file (UBSan: index 257 out of bounds).
+    // The second one declares a segment too short for its tables; stb reads them anyway.
+    for (const char* f : {"image-stb-huffman-overflow.bin", "image-stb-huffman-overflow-2.bin"}) {
+        std::vector<uint8_t> bytes = readBinaryFile(regression(f));
+        try {
+            loadImageFromMemory(bytes, "x.jpg");
+            FAIL() << f << " accepted";
+        } catch (const Error& e) {
+            EXPECT_NE(std::string(e.what()).find("x.jpg: cannot decode image"), std::string::npos) << e.what();
+        }
+    }
+}
+
+TEST(Regression, StbHdrRunLengthHangIsRejected) {
+    // stb_image 2.27 looped forever on a zero run length in an RLE scanline (libFuzzer timeout).
+    std::vector<uint8_t> bytes = readBinaryFile(regression("image-stb-hdr-rle-hang.bin"));
+    try {
+        loadImageFromMemory(bytes, "x.hdr");
+        FAIL() << "accepted";
+    } catch (const Error& e) {
+        EXPECT_EQ(std::string(e.what()), "x.hdr: cannot decode image: corrupt Radiance HDR (bad run length)");
+    }
+    // A valid RLE HDR still loads (the guard walks the same scanlines).
+    Image ok = loadImage(std::filesystem::path(AFTERGLOW_SOURCE_DIR) / "fuzz/corpus/image/tiny.hdr");
+    EXPECT_EQ(ok.width, 8);
+}
+
+TEST(Regression, SetWithNonNumericArrayIndexIsAnError) {
+    // std::stoul threw std::invalid_argument out of applyOverride (the CLI turned it into a
+    // generic message; the fuzzer into a crash).
+    Json doc = {{"lights", Json::array({Json::object()})}};
+    EXPECT_THROW(applyOverride(doc, "lights.x=1", "post", {"lights"}), Error);
+    EXPECT_THROW(applyOverride(doc, "lights.-1=1", "post", {"lights"}), Error);
+    EXPECT_THROW(applyOverride(doc, "lights.99999999999999999999=1", "post", {"lights"}), Error);
+    EXPECT_NO_THROW(applyOverride(doc, "lights.0.intensity=2", "post", {"lights"}));
+}
+
+TEST(Regression, FuzzedSceneOverrideFile) {
+    std::string text = readTextFile(regression("scene-set-bad-index.bin"));
+    std::string first = text.substr(0, text.find('\n'));
+    Json doc = Json::parse(text.substr(text.find('\n') + 1));
+    EXPECT_THROW(applyOverride(doc, first, "post", {"lights"}), Error) << first;
+}
