@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 #include <sys/resource.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
@@ -59,6 +60,16 @@ Json toJson(const PassReport& r) {
 namespace {
 
 using Clock = std::chrono::steady_clock;
+
+// Resident set size now (not the peak), from /proc/self/statm.
+uint64_t currentRssBytes() {
+    std::FILE* f = std::fopen("/proc/self/statm", "r");
+    if (!f) return 0;
+    unsigned long pages = 0, resident = 0;
+    int n = std::fscanf(f, "%lu %lu", &pages, &resident);
+    std::fclose(f);
+    return n == 2 ? uint64_t(resident) * uint64_t(sysconf(_SC_PAGESIZE)) : 0;
+}
 
 uint64_t peakRssBytes() {
     rusage u{};
@@ -118,9 +129,10 @@ struct FrameSeries {
     std::vector<PassSamples> passes;
     std::vector<double> gpuMs, wallMs;
     render::FrameResult last;
+    uint64_t rssStart = 0, rssEnd = 0, deviceStart = 0, deviceEnd = 0;  // after warm-up, after the last frame
 };
 
-FrameSeries measure(render::Renderer& r, uint32_t w, uint32_t h, int warmup, int frames, bool serial) {
+FrameSeries measure(render::Renderer& r, uint32_t w, uint32_t h, int warmup, int frames, bool serial, gpu::Context& ctx) {
     render::FrameRequest req;
     req.serialTiming = serial;
     req.width = w;
@@ -128,6 +140,8 @@ FrameSeries measure(render::Renderer& r, uint32_t w, uint32_t h, int warmup, int
     req.readLdr = true;  // the image must go somewhere, or the graph culls every pass (like a present)
     FrameSeries s;
     for (int i = 0; i < warmup; ++i) r.render(req);
+    s.rssStart = currentRssBytes();
+    s.deviceStart = ctx.allocatedBytes();
     for (int i = 0; i < frames; ++i) {
         auto t0 = Clock::now();
         render::FrameResult f = r.render(req);
@@ -138,6 +152,8 @@ FrameSeries measure(render::Renderer& r, uint32_t w, uint32_t h, int warmup, int
         for (size_t k = 0; k < f.timings.size() && k < s.passes.size(); ++k) s.passes[k].ms.push_back(f.timings[k].ms);
         s.last = std::move(f);
     }
+    s.rssEnd = currentRssBytes();
+    s.deviceEnd = ctx.allocatedBytes();
     return s;
 }
 
@@ -211,7 +227,7 @@ int run(const Options& o) {
         report["settings"] = {{"render", writeSettings(scene.render)}, {"post", post::writeChainSettings(renderer.postSettings())}};
         for (auto [w, h] : sizes) {
             auto [copyMs, bps] = measureBandwidth(ctx, benchPipes, w, h, o.frames, serial);
-            FrameSeries s = measure(renderer, w, h, o.warmup, o.frames, serial);
+            FrameSeries s = measure(renderer, w, h, o.warmup, o.frames, serial, ctx);
             std::vector<PassReport> passes = reportPasses(s.passes, bps);
             double postMs = 0, postFloor = 0;
             Json pj = Json::array();
@@ -228,6 +244,8 @@ int run(const Options& o) {
             rj["bandwidth"] = {{"copy_ms", copyMs}, {"bytes_per_s", bps}};
             rj["frame"] = {{"gpu_ms", toJson(stats(s.gpuMs))}, {"wall_ms", toJson(stats(s.wallMs))}};
             rj["passes"] = pj;
+            rj["soak"] = {{"frames", o.frames}, {"host_rss_start_bytes", s.rssStart}, {"host_rss_end_bytes", s.rssEnd},
+                          {"device_bytes_start", s.deviceStart}, {"device_bytes_end", s.deviceEnd}};
             rj["post_stack"] = {{"median_ms", postMs}, {"floor_ms", postFloor}, {"x_floor", postFloor > 0 ? postMs / postFloor : 0.0}};
             rj["memory"] = {{"transient_bytes", s.last.transientBytes},
                             {"transient_bytes_without_aliasing", s.last.transientBytesWithoutAliasing},
@@ -270,7 +288,7 @@ int run(const Options& o) {
                 render::Renderer r(ctx, compiler, sc);
                 if (!o.effects.empty()) post::applyEffectList(r.postSettings(), o.effects);
                 cfgs[i].second(r.postSettings());
-                FrameSeries s = measure(r, w0, h0, o.warmup, o.frames, serial);
+                FrameSeries s = measure(r, w0, h0, o.warmup, o.frames, serial, ctx);
                 double ms = medianOf(s, prefix), frame = stats(s.gpuMs).median;
                 if (i == 0) first = ms;
                 results.push_back({{"variant", cfgs[i].first}, {"ms", ms}, {"frame_ms", frame}, {"ratio_to_first", first > 0 ? ms / first : 0.0}});
@@ -332,7 +350,7 @@ int run(const Options& o) {
             for (const Instance& in : s.instances) tris += s.meshes[size_t(in.mesh)].indices.size() / 3;
             render::Renderer r(ctx, compiler, s);
             if (!o.effects.empty()) post::applyEffectList(r.postSettings(), o.effects);
-            FrameSeries fs = measure(r, w0, h0, o.warmup, o.frames, serial);
+            FrameSeries fs = measure(r, w0, h0, o.warmup, o.frames, serial, ctx);
             double g = medianOf(fs, "gbuffer"), frame = stats(fs.gpuMs).median;
             sc.push_back({{"instances", n}, {"triangles", tris}, {"gbuffer_ms", g}, {"frame_ms", frame}});
             std::printf("  %3d teapots, %8zu triangles: gbuffer %8.3f ms, frame %8.3f ms\n", n, tris, g, frame);

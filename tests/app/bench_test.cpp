@@ -63,3 +63,20 @@ TEST(Bench, ShortRunReportsEveryPass) {
     EXPECT_EQ(comparisons.size(), 4u);
     EXPECT_EQ(j["scaling"].size(), 3u);
 }
+
+TEST(Bench, SoakKeepsMemoryFlat) {
+    // 500 frames: host RSS may wobble (allocator, driver caches) but must not grow by more than
+    // 16 MiB; device memory must not grow at all.
+    test::TempDir dir;
+    std::string out = (dir.path / "soak.json").string();
+    std::string cmd = std::string(AFTERGLOW_EXE) + " bench demo --resolutions 32x18 --frames 500 --warmup 5 --no-variants --no-scaling -o " + out +
+                      " >/dev/null 2>&1";
+    ASSERT_EQ(std::system(cmd.c_str()), 0);
+    std::ifstream in(out);
+    Json j = Json::parse(in);
+    const Json& s = j["resolutions"][0]["soak"];
+    double growth = s["host_rss_end_bytes"].get<double>() - s["host_rss_start_bytes"].get<double>();
+    RecordProperty("rss_growth_bytes", std::to_string(growth));
+    EXPECT_LT(growth, 16.0 * 1048576.0) << "host RSS grew by " << growth / 1048576.0 << " MiB over 500 frames";
+    EXPECT_EQ(s["device_bytes_end"], s["device_bytes_start"]) << "device memory grew";
+}
