@@ -59,10 +59,18 @@ static Image loadExr(std::span<const uint8_t> bytes, const std::string& name) {
         MemoryIStream stream(bytes, name);
         Imf::RgbaInputFile file(stream);
         Imath::Box2i dw = file.dataWindow();
-        int w = dw.max.x - dw.min.x + 1, h = dw.max.y - dw.min.y + 1;
+        // In 64 bits: a hostile data window overflows int (found by fuzzing).
+        int64_t w64 = int64_t(dw.max.x) - dw.min.x + 1, h64 = int64_t(dw.max.y) - dw.min.y + 1;
+        const int64_t kFar = int64_t(1) << 24;
+        if (w64 <= 0 || h64 <= 0 || w64 > limits().maxImageSize || h64 > limits().maxImageSize || std::abs(int64_t(dw.min.x)) > kFar ||
+            std::abs(int64_t(dw.min.y)) > kFar)
+            throw Error(name, fmt::format("EXR data window ({}, {})..({}, {}) is out of range", dw.min.x, dw.min.y, dw.max.x, dw.max.y));
+        int w = int(w64), h = int(h64);
         checkSize(w, h, name);
         Imf::Array2D<Imf::Rgba> px(h, w);
-        file.setFrameBuffer(&px[0][0] - dw.min.x - dw.min.y * w, 1, size_t(w));
+        // OpenEXR addresses pixels from the data window's origin.
+        std::ptrdiff_t origin = -std::ptrdiff_t(dw.min.x) - std::ptrdiff_t(dw.min.y) * w;
+        file.setFrameBuffer(&px[0][0] + origin, 1, size_t(w));
         file.readPixels(dw.min.y, dw.max.y);
         Image img;
         img.width = w;

@@ -10,6 +10,7 @@
 #include <assimp/DefaultLogger.hpp>
 #include <assimp/Importer.hpp>
 #include <cmath>
+#include <fstream>
 
 #include "asset/scene.h"
 #include "core/error.h"
@@ -151,9 +152,23 @@ struct Importer {
         for (unsigned i = 0; i < n->mNumChildren; ++i) nodes(n->mChildren[i], m, out, depth + 1, selected);
     }
 
+    // assimp 5.2's PLY reader never returns on a header without "end_header" (found by fuzzing):
+    // check before handing it the file.
+    void rejectKnownHangs() {
+        std::ifstream in(path, std::ios::binary);
+        std::string head(4096, '\0');
+        in.read(head.data(), std::streamsize(head.size()));
+        head.resize(size_t(in.gcount()));
+        if (head.rfind("ply", 0) == 0 && head.find("end_header") == std::string::npos)
+            throw Error(path.string(), "cannot import model: PLY header without end_header in its first 4 KiB");
+    }
+
     ImportedModel run() {
         std::error_code ec;
         if (!fs::exists(path, ec)) throw Error(path.string(), "file not found");
+        if (!fs::is_regular_file(path, ec)) throw Error(path.string(), "not a regular file");
+        if (fs::file_size(path, ec) > limits().maxFileBytes) throw Error(path.string(), "file larger than the limit");
+        rejectKnownHangs();
         Assimp::Importer imp;
         // Lines and points are dropped; what remains is triangulated.
         imp.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);

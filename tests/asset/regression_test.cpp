@@ -56,3 +56,24 @@ TEST(Regression, FuzzedSceneOverrideFile) {
     Json doc = Json::parse(text.substr(text.find('\n') + 1));
     EXPECT_THROW(applyOverride(doc, first, "post", {"lights"}), Error) << first;
 }
+
+TEST(Regression, ExrDataWindowOverflowIsRejected) {
+    // int overflow computing the pixel origin from a hostile data window (UBSan).
+    std::vector<uint8_t> bytes = readBinaryFile(regression("image-exr-data-window-overflow.bin"));
+    EXPECT_THROW(loadImageFromMemory(bytes, "x.exr"), Error);
+}
+
+TEST(Regression, PlyWithoutEndHeaderIsRejected) {
+    // assimp never returned on this header (libFuzzer timeout). The first byte selected .ply.
+    std::vector<uint8_t> bytes = readBinaryFile(regression("model-ply-no-end-header-hang.bin"));
+    std::filesystem::path f = std::filesystem::temp_directory_path() / "afterglow-regression.ply";
+    writeFileAtomic(f, std::span<const uint8_t>(bytes.data() + 1, bytes.size() - 1));
+    Scene s;
+    try {
+        importModel(s, f);
+        FAIL() << "accepted";
+    } catch (const Error& e) {
+        EXPECT_NE(std::string(e.what()).find("PLY header without end_header"), std::string::npos) << e.what();
+    }
+    std::filesystem::remove(f);
+}
