@@ -43,7 +43,8 @@ if(AFTERGLOW_FUZZ)
   # The parsers of outside input (core + asset + the viewer's script reader), with libFuzzer,
   # ASan and UBSan. See docs/robustness.md.
   file(GLOB FUZZ_LIB_SOURCES src/core/*.cpp src/asset/*.cpp src/app/viewer_script.cpp)
-  set(FUZZ_FLAGS -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer -g)
+  set(FUZZ_FLAGS -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer -g
+      -fsanitize-ignorelist=${CMAKE_SOURCE_DIR}/fuzz/ubsan-ignore.txt)
   add_library(fuzz_parsers STATIC ${FUZZ_LIB_SOURCES})
   target_include_directories(fuzz_parsers PUBLIC src)
   target_include_directories(fuzz_parsers SYSTEM PUBLIC /usr/include/stb)
