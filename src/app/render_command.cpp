@@ -95,7 +95,7 @@ int runRender(const RenderOptions& o) {
 
     if (!o.png.empty()) writePng(o.png, result.ldr);
     if (!o.exr.empty()) writeExr(o.exr, result.hdr);
-    if (!o.graphDot.empty()) writeFileAtomic(o.graphDot, result.graphDot);
+    if (!o.graphDot.empty()) writeFileAtomic(o.graphDot, renderer.graphDot());
     using ms = std::chrono::duration<double, std::milli>;
     if (!o.timings.empty()) {
         Json j;

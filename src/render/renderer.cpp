@@ -609,6 +609,9 @@ void Renderer::buildGraph(const FrameRequest& req) {
     gr.compile();
 }
 
+std::string Renderer::graphText() const { return graph_ ? graph_->text() : std::string(); }
+std::string Renderer::graphDot() const { return graph_ ? graph_->dot() : std::string(); }
+
 std::vector<uint32_t> Renderer::luminanceHistogram() {
     gpu::Buffer* h = postState_->find("exposure.histogram");
     if (!h || post_.tonemap.exposureMode != "auto") return {};
@@ -646,7 +649,7 @@ FrameResult Renderer::render(const FrameRequest& req) {
         buildGraph(req);
         graphKey_ = key;
     }
-    log::debug("{}", graph_->text());
+    if (spdlog::should_log(spdlog::level::debug)) log::debug("{}", graph_->text());
     FrameResult r;
     r.serialTiming = req.serialTiming;
     if (req.serialTiming) {
@@ -656,8 +659,6 @@ FrameResult Renderer::render(const FrameRequest& req) {
         r.timings = graph_->timings();
     }
     for (auto& t : r.timings) r.gpuMs += t.ms;
-    r.graphText = graph_->text();
-    r.graphDot = graph_->dot();
     r.transientBytes = graph_->transientBytesAllocated();
     r.transientBytesWithoutAliasing = graph_->transientBytesWithoutAliasing();
     r.persistentBytes = ctx_.allocatedBytes() - r.transientBytes;

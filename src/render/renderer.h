@@ -37,7 +37,6 @@ struct FrameResult {
     std::vector<graph::PassTiming> timings;  // ms per pass (GPU timestamps, or serial wall time)
     bool serialTiming = false;
     double gpuMs = 0.0;                        // first pass start to last pass end
-    std::string graphText, graphDot;
     uint64_t transientBytes = 0, transientBytesWithoutAliasing = 0, persistentBytes = 0;
 };
 
@@ -54,6 +53,9 @@ public:
     gpu::PipelineCache& pipelines() { return pipelines_; }
     const post::ChainSettings& postSettings() const { return post_; }
     post::ChainSettings& postSettings() { return post_; }  // changes apply from the next frame
+    // The last frame's render graph, as text and as Graphviz dot (made on request, not per frame).
+    std::string graphText() const;
+    std::string graphDot() const;
     // Auto exposure's last luminance histogram (256 bins of log2 luminance over
     // [tonemap.min_ev, tonemap.max_ev]); empty when auto exposure has not run.
     std::vector<uint32_t> luminanceHistogram();
