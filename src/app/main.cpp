@@ -13,6 +13,15 @@
 #include "core/error.h"
 #include "core/log.h"
 
+// The options every scene-rendering subcommand shares.
+static void addSceneOptions(CLI::App* cmd, std::string& scene, std::vector<std::string>& overrides,
+                            afterglow::gpu::ContextOptions& gpu) {
+    cmd->add_option("scene", scene, "scene file (JSON) or built-in name (demo)")->required();
+    cmd->add_option("--set", overrides, "override a setting: path=value (e.g. render.aa=msaa, bloom.variant=gaussian)");
+    cmd->add_flag("--validate", gpu.validate, "enable the Khronos validation layer; any message fails the run");
+    cmd->add_option("--device", gpu.device, "pick the GPU whose name contains this");
+}
+
 int main(int argc, char** argv) {
     using namespace afterglow;
     CLI::App app{"afterglow: a Vulkan renderer built around its post-processing pipeline"};
@@ -22,14 +31,13 @@ int main(int argc, char** argv) {
 
     RenderOptions ro;
     CLI::App* render = app.add_subcommand("render", "render a scene headless to PNG / EXR");
-    render->add_option("scene", ro.scene, "scene file (JSON) or built-in name (demo)")->required();
+    addSceneOptions(render, ro.scene, ro.overrides, ro.gpu);
     render->add_option("-o,--output", ro.png, "PNG output (display-referred, tone mapped)");
     render->add_option("--exr", ro.exr, "EXR output (linear HDR)");
     render->add_option("--width", ro.width, "output width in pixels")->check(CLI::Range(1, 16384));
     render->add_option("--height", ro.height, "output height in pixels")->check(CLI::Range(1, 16384));
     render->add_option("--timings", ro.timings, "per-pass GPU timings as JSON");
     render->add_flag("--print-timings", ro.printTimings, "print per-pass GPU timings");
-    render->add_option("--set", ro.overrides, "override a setting: path=value (e.g. render.aa=msaa)");
     render->add_option("--effects", ro.effects, "post effects to run: all, none, or a list (ssr,bloom,lens_flare,tonemap,fxaa)");
     render->add_option("--camera-path", ro.cameraPath, "render this camera path (JSON keyframes) to --frames-dir");
     render->add_option("--frames-dir", ro.framesDir, "folder for the path's frames (frame_00000.png …)");
@@ -37,50 +45,39 @@ int main(int argc, char** argv) {
     render->add_option("--debug-view", ro.debugView, "output this graph resource instead (e.g. lighting.depth, lighting.normal, ssr.reflection, bloom.down2)");
     render->add_option("--graph", ro.graphDot, "write the render graph as Graphviz dot");
     render->add_option("--frames", ro.frames, "frames to render (timings are the last frame's)")->check(CLI::Range(1, 100000));
-    render->add_flag("--validate", ro.gpu.validate, "enable the Khronos validation layer; any message fails the run");
-    render->add_option("--device", ro.gpu.device, "pick the GPU whose name contains this");
     render->add_option("--max-gpu-memory", ro.maxGpuMemoryMiB, "fail cleanly beyond this much device memory (MiB)");
 
     bench::Options bo;
     std::string resolutions = "1280x720,1920x1080";
     CLI::App* benchCmd = app.add_subcommand("bench", "per-pass GPU time over resolutions, beside a measured bandwidth floor");
-    benchCmd->add_option("scene", bo.scene, "scene file (JSON) or built-in name (demo)")->required();
+    addSceneOptions(benchCmd, bo.scene, bo.overrides, bo.gpu);
     benchCmd->add_option("--resolutions", resolutions, "comma-separated WIDTHxHEIGHT list");
     benchCmd->add_option("--frames", bo.frames, "measured frames per configuration")->check(CLI::Range(1, 100000));
     benchCmd->add_option("--warmup", bo.warmup, "discarded frames before measuring")->check(CLI::Range(0, 10000));
     benchCmd->add_option("--effects", bo.effects, "post effects to run: all, none, or a list");
-    benchCmd->add_option("--set", bo.overrides, "override a setting: path=value");
     benchCmd->add_flag("!--no-variants", bo.variants, "skip the variant comparisons");
     benchCmd->add_flag("!--no-scaling", bo.scaling, "skip the triangle-count scaling");
     benchCmd->add_option("-o,--output", bo.output, "JSON report");
     benchCmd->add_option("--timing", bo.timing, "gpu (timestamps), serial (each pass alone, host-timed), auto (serial on CPU devices)")
         ->check(CLI::IsMember({"auto", "gpu", "serial"}));
-    benchCmd->add_flag("--validate", bo.gpu.validate, "enable the Khronos validation layer");
-    benchCmd->add_option("--device", bo.gpu.device, "pick the GPU whose name contains this");
 
     study::Options so;
     CLI::App* studyCmd = app.add_subcommand("study", "what each effect changes (PSNR/SSIM/FLIP vs references) and costs, as an HTML report");
-    studyCmd->add_option("scene", so.scene, "scene file (JSON) or built-in name (demo)")->required();
+    addSceneOptions(studyCmd, so.scene, so.overrides, so.gpu);
     studyCmd->add_option("-o,--output", so.output, "output folder (index.html, results.json, results.csv)");
     studyCmd->add_option("--width", so.width, "image width")->check(CLI::Range(16, 8192));
     studyCmd->add_option("--height", so.height, "image height")->check(CLI::Range(16, 8192));
     studyCmd->add_option("--cameras", so.cameras, "cameras: the scene's, then orbits about its target")->check(CLI::Range(1, 16));
     studyCmd->add_option("--ppd", so.pixelsPerDegree, "FLIP viewing condition, pixels per degree")->check(CLI::Range(1.0, 1000.0));
-    studyCmd->add_option("--set", so.overrides, "override a setting: path=value");
-    studyCmd->add_flag("--validate", so.gpu.validate, "enable the Khronos validation layer");
-    studyCmd->add_option("--device", so.gpu.device, "pick the GPU whose name contains this");
 
     view::Options vo;
     CLI::App* viewCmd = app.add_subcommand("view", "interactive viewer: free camera, live effect panel, GPU timings, A/B split");
-    viewCmd->add_option("scene", vo.scene, "scene file (JSON) or built-in name (demo)")->required();
+    addSceneOptions(viewCmd, vo.scene, vo.overrides, vo.gpu);
     viewCmd->add_option("--width", vo.width, "window width")->check(CLI::Range(64, 16384));
     viewCmd->add_option("--height", vo.height, "window height")->check(CLI::Range(64, 16384));
     viewCmd->add_flag("!--no-vsync", vo.vsync, "present with mailbox/immediate instead of FIFO");
     viewCmd->add_option("--script", vo.script, "JSON file of events by frame (keys, mouse, screenshot, toggle, set, resize, quit)");
     viewCmd->add_option("--screenshot-dir", vo.screenshotDir, "where F12 screenshots go");
-    viewCmd->add_option("--set", vo.overrides, "override a setting: path=value");
-    viewCmd->add_flag("--validate", vo.gpu.validate, "enable the Khronos validation layer; any message fails the run");
-    viewCmd->add_option("--device", vo.gpu.device, "pick the GPU whose name contains this");
 
     CLI::App* devices = app.add_subcommand("devices", "list Vulkan devices");
 
