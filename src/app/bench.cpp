@@ -129,7 +129,9 @@ struct FrameSeries {
     std::vector<PassSamples> passes;
     std::vector<double> gpuMs, wallMs;
     render::FrameResult last;
-    uint64_t rssStart = 0, rssEnd = 0, deviceStart = 0, deviceEnd = 0;  // after warm-up, after the last frame
+    // After warm-up, half-way and after the last frame: growth in the second half means a leak;
+    // the first half may still see drivers' lazy one-time allocations.
+    uint64_t rssStart = 0, rssHalf = 0, rssEnd = 0, deviceStart = 0, deviceEnd = 0;
 };
 
 FrameSeries measure(render::Renderer& r, uint32_t w, uint32_t h, int warmup, int frames, bool serial, gpu::Context& ctx) {
@@ -143,6 +145,7 @@ FrameSeries measure(render::Renderer& r, uint32_t w, uint32_t h, int warmup, int
     s.rssStart = currentRssBytes();
     s.deviceStart = ctx.allocatedBytes();
     for (int i = 0; i < frames; ++i) {
+        if (i == frames / 2) s.rssHalf = currentRssBytes();
         auto t0 = Clock::now();
         render::FrameResult f = r.render(req);
         s.wallMs.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
@@ -244,7 +247,7 @@ int run(const Options& o) {
             rj["bandwidth"] = {{"copy_ms", copyMs}, {"bytes_per_s", bps}};
             rj["frame"] = {{"gpu_ms", toJson(stats(s.gpuMs))}, {"wall_ms", toJson(stats(s.wallMs))}};
             rj["passes"] = pj;
-            rj["soak"] = {{"frames", o.frames}, {"host_rss_start_bytes", s.rssStart}, {"host_rss_end_bytes", s.rssEnd},
+            rj["soak"] = {{"frames", o.frames}, {"host_rss_start_bytes", s.rssStart}, {"host_rss_half_bytes", s.rssHalf}, {"host_rss_end_bytes", s.rssEnd},
                           {"device_bytes_start", s.deviceStart}, {"device_bytes_end", s.deviceEnd}};
             rj["post_stack"] = {{"median_ms", postMs}, {"floor_ms", postFloor}, {"x_floor", postFloor > 0 ? postMs / postFloor : 0.0}};
             rj["memory"] = {{"transient_bytes", s.last.transientBytes},

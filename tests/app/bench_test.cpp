@@ -65,8 +65,9 @@ TEST(Bench, ShortRunReportsEveryPass) {
 }
 
 TEST(Bench, SoakKeepsMemoryFlat) {
-    // 500 frames: host RSS may wobble (allocator, driver caches) but must not grow by more than
-    // 16 MiB; device memory must not grow at all.
+    // 500 frames: over the second half host RSS must not grow by more than 8 MiB (the first half
+    // may still see lavapipe's lazy one-time allocations: up to 25 MiB seen in a loaded CI-like
+    // run, none of it repeating); device memory must not grow at all.
     test::TempDir dir;
     std::string out = (dir.path / "soak.json").string();
     std::string cmd = std::string(AFTERGLOW_EXE) + " bench demo --resolutions 32x18 --frames 500 --warmup 5 --no-variants --no-scaling -o " + out +
@@ -75,8 +76,8 @@ TEST(Bench, SoakKeepsMemoryFlat) {
     std::ifstream in(out);
     Json j = Json::parse(in);
     const Json& s = j["resolutions"][0]["soak"];
-    double growth = s["host_rss_end_bytes"].get<double>() - s["host_rss_start_bytes"].get<double>();
+    double growth = s["host_rss_end_bytes"].get<double>() - s["host_rss_half_bytes"].get<double>();
     RecordProperty("rss_growth_bytes", std::to_string(growth));
-    EXPECT_LT(growth, 16.0 * 1048576.0) << "host RSS grew by " << growth / 1048576.0 << " MiB over 500 frames";
+    EXPECT_LT(growth, 8.0 * 1048576.0) << "host RSS grew by " << growth / 1048576.0 << " MiB over the last 250 frames";
     EXPECT_EQ(s["device_bytes_end"], s["device_bytes_start"]) << "device memory grew";
 }
