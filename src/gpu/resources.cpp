@@ -205,19 +205,25 @@ Samplers::Samplers(Context& ctx, float anisotropy) {
 }
 
 // -------------------------------------------------------------------------------------- transfers
-void imageBarrier(VkCommandBuffer cmd, const Image& img, VkPipelineStageFlags2 srcStage, VkAccessFlags2 srcAccess,
-                  VkPipelineStageFlags2 dstStage, VkAccessFlags2 dstAccess, VkImageLayout oldLayout,
-                  VkImageLayout newLayout, uint32_t baseMip, uint32_t mipCount) {
+void imageBarrier(VkCommandBuffer cmd, VkImage img, VkImageAspectFlags aspect, VkPipelineStageFlags2 srcStage,
+                  VkAccessFlags2 srcAccess, VkPipelineStageFlags2 dstStage, VkAccessFlags2 dstAccess,
+                  VkImageLayout oldLayout, VkImageLayout newLayout, uint32_t baseMip, uint32_t mipCount) {
     VkImageMemoryBarrier2 b{VK_STRUCTURE_TYPE_IMAGE_MEMORY_BARRIER_2};
     b.srcStageMask = srcStage; b.srcAccessMask = srcAccess; b.dstStageMask = dstStage; b.dstAccessMask = dstAccess;
     b.oldLayout = oldLayout; b.newLayout = newLayout;
     b.srcQueueFamilyIndex = b.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
-    b.image = img.handle();
-    b.subresourceRange = {img.aspect(), baseMip, mipCount, 0, VK_REMAINING_ARRAY_LAYERS};
+    b.image = img;
+    b.subresourceRange = {aspect, baseMip, mipCount, 0, VK_REMAINING_ARRAY_LAYERS};
     VkDependencyInfo dep{VK_STRUCTURE_TYPE_DEPENDENCY_INFO};
     dep.imageMemoryBarrierCount = 1;
     dep.pImageMemoryBarriers = &b;
     vkCmdPipelineBarrier2(cmd, &dep);
+}
+
+void imageBarrier(VkCommandBuffer cmd, const Image& img, VkPipelineStageFlags2 srcStage, VkAccessFlags2 srcAccess,
+                  VkPipelineStageFlags2 dstStage, VkAccessFlags2 dstAccess, VkImageLayout oldLayout,
+                  VkImageLayout newLayout, uint32_t baseMip, uint32_t mipCount) {
+    imageBarrier(cmd, img.handle(), img.aspect(), srcStage, srcAccess, dstStage, dstAccess, oldLayout, newLayout, baseMip, mipCount);
 }
 
 void uploadImage(Context& ctx, Image& img, std::span<const uint8_t> bytes) {

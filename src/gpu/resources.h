@@ -102,7 +102,11 @@ struct Samplers {
     Sampler linearWrapU;    // equirect maps: wrap horizontally, clamp vertically
 };
 
-// One image barrier (synchronization2).
+// One image barrier (synchronization2), on a raw handle (swapchain images) or an Image.
+void imageBarrier(VkCommandBuffer cmd, VkImage img, VkImageAspectFlags aspect, VkPipelineStageFlags2 srcStage,
+                  VkAccessFlags2 srcAccess, VkPipelineStageFlags2 dstStage, VkAccessFlags2 dstAccess,
+                  VkImageLayout oldLayout, VkImageLayout newLayout, uint32_t baseMip = 0,
+                  uint32_t mipCount = VK_REMAINING_MIP_LEVELS);
 void imageBarrier(VkCommandBuffer cmd, const Image& img, VkPipelineStageFlags2 srcStage, VkAccessFlags2 srcAccess,
                   VkPipelineStageFlags2 dstStage, VkAccessFlags2 dstAccess, VkImageLayout oldLayout,
                   VkImageLayout newLayout, uint32_t baseMip = 0, uint32_t mipCount = VK_REMAINING_MIP_LEVELS);

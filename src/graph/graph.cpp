@@ -163,6 +163,12 @@ void RenderGraph::execute(VkCommandBuffer cmd) {
     for (size_t pos = 0; pos < plan_.order.size(); ++pos) recordPass(cmd, pos, queries_ != VK_NULL_HANDLE);
 }
 
+uint64_t RenderGraph::passBytes(const PassDecl& pd) const {
+    uint64_t bytes = 0;
+    for (const Access& a : pd.accesses) bytes += resources_[size_t(a.resource)].bytes();
+    return bytes;
+}
+
 std::vector<PassTiming> RenderGraph::executeSerial() {
     if (!compiled_) throw Error("graph", "execute before compile");
     std::vector<PassTiming> out;
@@ -171,9 +177,7 @@ std::vector<PassTiming> RenderGraph::executeSerial() {
         ctx_.submitAndWait([&](VkCommandBuffer cmd) { recordPass(cmd, pos, false); });
         double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
         const PassDecl& pd = passes_[size_t(plan_.order[pos])];
-        uint64_t bytes = 0;
-        for (const Access& a : pd.accesses) bytes += resources_[size_t(a.resource)].bytes();
-        out.push_back({pd.name, ms, bytes});
+        out.push_back({pd.name, ms, passBytes(pd)});
     }
     return out;
 }
@@ -188,9 +192,7 @@ std::vector<PassTiming> RenderGraph::timings() const {
     for (size_t pos = 0; pos < plan_.order.size(); ++pos) {
         double ns = double(ts[pos * 2 + 1] - ts[pos * 2]) * ctx_.timestampPeriodNs();
         const PassDecl& pd = passes_[size_t(plan_.order[pos])];
-        uint64_t bytes = 0;
-        for (const Access& a : pd.accesses) bytes += resources_[size_t(a.resource)].bytes();
-        out.push_back({pd.name, ns / 1e6, bytes});
+        out.push_back({pd.name, ns / 1e6, passBytes(pd)});
     }
     return out;
 }

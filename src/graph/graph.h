@@ -85,6 +85,7 @@ public:
 private:
     friend class PassBuilder;
     void recordPass(VkCommandBuffer cmd, size_t pos, bool timestamps);
+    uint64_t passBytes(const PassDecl& pd) const;  // what it reads plus writes
     gpu::Context& ctx_;
     std::vector<ResourceDecl> resources_;
     std::vector<PassDecl> passes_;
