@@ -1,6 +1,7 @@
 #include "app/bench.h"
 
 #include <fmt/format.h>
+#include <malloc.h>
 #include <sys/resource.h>
 #include <unistd.h>
 
@@ -71,6 +72,10 @@ uint64_t currentRssBytes() {
     return n == 2 ? uint64_t(resident) * uint64_t(sysconf(_SC_PAGESIZE)) : 0;
 }
 
+// Bytes the allocator has handed out and not had back: unlike RSS, not moved by pages the
+// allocator keeps or returns, so it shows a leak of a few bytes per frame.
+uint64_t heapInUseBytes() { return uint64_t(mallinfo2().uordblks) + uint64_t(mallinfo2().hblkhd); }
+
 uint64_t peakRssBytes() {
     rusage u{};
     getrusage(RUSAGE_SELF, &u);
@@ -131,7 +136,7 @@ struct FrameSeries {
     render::FrameResult last;
     // After warm-up, half-way and after the last frame: growth in the second half means a leak;
     // the first half may still see drivers' lazy one-time allocations.
-    uint64_t rssStart = 0, rssHalf = 0, rssEnd = 0, deviceStart = 0, deviceEnd = 0;
+    uint64_t rssStart = 0, rssHalf = 0, rssEnd = 0, heapHalf = 0, heapEnd = 0, deviceStart = 0, deviceEnd = 0;
 };
 
 FrameSeries measure(render::Renderer& r, uint32_t w, uint32_t h, int warmup, int frames, bool serial, gpu::Context& ctx) {
@@ -145,7 +150,10 @@ FrameSeries measure(render::Renderer& r, uint32_t w, uint32_t h, int warmup, int
     s.rssStart = currentRssBytes();
     s.deviceStart = ctx.allocatedBytes();
     for (int i = 0; i < frames; ++i) {
-        if (i == frames / 2) s.rssHalf = currentRssBytes();
+        if (i == frames / 2) {
+            s.rssHalf = currentRssBytes();
+            s.heapHalf = heapInUseBytes();
+        }
         auto t0 = Clock::now();
         render::FrameResult f = r.render(req);
         s.wallMs.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
@@ -156,6 +164,7 @@ FrameSeries measure(render::Renderer& r, uint32_t w, uint32_t h, int warmup, int
         s.last = std::move(f);
     }
     s.rssEnd = currentRssBytes();
+    s.heapEnd = heapInUseBytes();
     s.deviceEnd = ctx.allocatedBytes();
     return s;
 }
@@ -248,6 +257,7 @@ int run(const Options& o) {
             rj["frame"] = {{"gpu_ms", toJson(stats(s.gpuMs))}, {"wall_ms", toJson(stats(s.wallMs))}};
             rj["passes"] = pj;
             rj["soak"] = {{"frames", o.frames}, {"host_rss_start_bytes", s.rssStart}, {"host_rss_half_bytes", s.rssHalf}, {"host_rss_end_bytes", s.rssEnd},
+                          {"heap_in_use_half_bytes", s.heapHalf}, {"heap_in_use_end_bytes", s.heapEnd},
                           {"device_bytes_start", s.deviceStart}, {"device_bytes_end", s.deviceEnd}};
             rj["post_stack"] = {{"median_ms", postMs}, {"floor_ms", postFloor}, {"x_floor", postFloor > 0 ? postMs / postFloor : 0.0}};
             rj["memory"] = {{"transient_bytes", s.last.transientBytes},

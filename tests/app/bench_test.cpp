@@ -65,9 +65,10 @@ TEST(Bench, ShortRunReportsEveryPass) {
 }
 
 TEST(Bench, SoakKeepsMemoryFlat) {
-    // 500 frames: over the second half host RSS must not grow by more than 8 MiB (the first half
-    // may still see lavapipe's lazy one-time allocations: up to 25 MiB seen in a loaded CI-like
-    // run, none of it repeating); device memory must not grow at all.
+    // 500 frames: over the second half the heap in use must not grow by more than 1 MiB (RSS is
+    // recorded too but swings ±10 MiB as the allocator keeps and returns pages, too noisy to
+    // judge; the first half may still see lavapipe's lazy one-time allocations); device memory
+    // must not grow at all.
     test::TempDir dir;
     std::string out = (dir.path / "soak.json").string();
     std::string cmd = std::string(AFTERGLOW_EXE) + " bench demo --resolutions 32x18 --frames 500 --warmup 5 --no-variants --no-scaling -o " + out +
@@ -76,8 +77,8 @@ TEST(Bench, SoakKeepsMemoryFlat) {
     std::ifstream in(out);
     Json j = Json::parse(in);
     const Json& s = j["resolutions"][0]["soak"];
-    double growth = s["host_rss_end_bytes"].get<double>() - s["host_rss_half_bytes"].get<double>();
-    RecordProperty("rss_growth_bytes", std::to_string(growth));
-    EXPECT_LT(growth, 8.0 * 1048576.0) << "host RSS grew by " << growth / 1048576.0 << " MiB over the last 250 frames";
+    double growth = s["heap_in_use_end_bytes"].get<double>() - s["heap_in_use_half_bytes"].get<double>();
+    RecordProperty("heap_growth_bytes", std::to_string(growth));
+    EXPECT_LT(growth, 1.0 * 1048576.0) << "the heap grew by " << growth / 1048576.0 << " MiB over the last 250 frames";
     EXPECT_EQ(s["device_bytes_end"], s["device_bytes_start"]) << "device memory grew";
 }
