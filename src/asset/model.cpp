@@ -9,8 +9,12 @@
 #include <algorithm>
 #include <assimp/DefaultLogger.hpp>
 #include <assimp/Importer.hpp>
+#include <chrono>
 #include <cmath>
 #include <fstream>
+#include <future>
+#include <memory>
+#include <thread>
 
 #include "asset/scene.h"
 #include "core/error.h"
@@ -152,15 +156,46 @@ struct Importer {
         for (unsigned i = 0; i < n->mNumChildren; ++i) nodes(n->mChildren[i], m, out, depth + 1, selected);
     }
 
-    // assimp 5.2's PLY reader never returns on a header without "end_header" (found by fuzzing):
-    // check before handing it the file.
+    // assimp 5.2's PLY reader never returns on two kinds of header (both found by fuzzing): one
+    // without "end_header", and one whose "end_header" is not a line of its own (the PLY format
+    // ends the header with "end_header" and a line break). Check before handing it the file.
     void rejectKnownHangs() {
         std::ifstream in(path, std::ios::binary);
         std::string head(4096, '\0');
         in.read(head.data(), std::streamsize(head.size()));
         head.resize(size_t(in.gcount()));
-        if (head.rfind("ply", 0) == 0 && head.find("end_header") == std::string::npos)
+        if (head.rfind("ply", 0) != 0) return;
+        size_t end = head.find("end_header");
+        if (end == std::string::npos)
             throw Error(path.string(), "cannot import model: PLY header without end_header in its first 4 KiB");
+        size_t after = head.find_first_not_of(" \t\r", end + 10);
+        if (head[end - 1] != '\n' || after == std::string::npos || head[after] != '\n')
+            throw Error(path.string(), "cannot import model: PLY end_header is not a line of its own");
+    }
+
+    // assimp runs on a thread of its own, so that an import stuck on a malformed file (a third-party
+    // hang not yet guarded above) becomes an error after limits().maxImportSeconds rather than a
+    // hung process. A stuck import's thread is left behind, detached, owning its importer.
+    struct ImportJob {
+        Assimp::Importer importer;
+        const aiScene* scene = nullptr;
+    };
+    std::shared_ptr<ImportJob> job;
+
+    void readWithTimeLimit(unsigned flags) {
+        job = std::make_shared<ImportJob>();
+        // Lines and points are dropped; what remains is triangulated.
+        job->importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
+        std::promise<void> done;
+        std::future<void> finished = done.get_future();
+        std::thread([job = job, file = path.string(), flags, done = std::move(done)]() mutable {
+            job->scene = job->importer.ReadFile(file, flags);
+            done.set_value();
+        }).detach();
+        double limit = limits().maxImportSeconds;
+        if (finished.wait_for(std::chrono::duration<double>(limit)) != std::future_status::ready)
+            throw Error(path.string(), fmt::format("cannot import model: assimp did not finish within the limit of {} s", limit));
+        ai = job->scene;
     }
 
     ImportedModel run() {
@@ -169,15 +204,11 @@ struct Importer {
         if (!fs::is_regular_file(path, ec)) throw Error(path.string(), "not a regular file");
         if (fs::file_size(path, ec) > limits().maxFileBytes) throw Error(path.string(), "file larger than the limit");
         rejectKnownHangs();
-        Assimp::Importer imp;
-        // Lines and points are dropped; what remains is triangulated.
-        imp.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
-        unsigned flags = aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_GenSmoothNormals |
-                         aiProcess_CalcTangentSpace | aiProcess_SortByPType | aiProcess_ValidateDataStructure |
-                         aiProcess_FlipUVs | aiProcess_FindInvalidData;
-        ai = imp.ReadFile(path.string(), flags);
+        readWithTimeLimit(aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_GenSmoothNormals |
+                          aiProcess_CalcTangentSpace | aiProcess_SortByPType | aiProcess_ValidateDataStructure |
+                          aiProcess_FlipUVs | aiProcess_FindInvalidData);
         if (!ai) {
-            std::string err = imp.GetErrorString();
+            std::string err = job->importer.GetErrorString();
             std::replace(err.begin(), err.end(), '\n', ' ');
             throw Error(path.string(), fmt::format("cannot import model: {}", err));
         }

@@ -15,6 +15,7 @@ struct Limits {
     size_t maxLights = 256;
     int maxOutputSize = 16384;             // pixels per side of a render (SSAA included)
     size_t maxFileBytes = size_t(2) << 30; // any file read (scene, model, image)
+    double maxImportSeconds = 600;         // one model import (assimp), before it is given up as stuck
 };
 
 Limits& limits();

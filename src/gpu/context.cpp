@@ -2,6 +2,11 @@
 
 #include <fmt/format.h>
 
+#if defined(__SANITIZE_ADDRESS__)
+#include <dlfcn.h>
+#include <link.h>
+#endif
+
 #include <algorithm>
 #include <cstring>
 
@@ -117,6 +122,23 @@ std::vector<DeviceInfo> Context::listDevices() {
     return out;
 }
 
+namespace {
+// LeakSanitizer reports leaks at exit, after the Vulkan loader has dlclose()d its drivers and
+// layers; their frames then read "<unknown module>" and tools/lsan.supp cannot match them. In
+// sanitizer builds every library loaded so far is pinned (RTLD_NODELETE) once the device exists,
+// so each leak is named by the library that made it.
+void pinLoadedLibrariesForLeakReports() {
+#if defined(__SANITIZE_ADDRESS__)
+    dl_iterate_phdr(
+        [](dl_phdr_info* info, size_t, void*) {
+            if (info->dlpi_name && info->dlpi_name[0]) dlopen(info->dlpi_name, RTLD_NOW | RTLD_NOLOAD | RTLD_NODELETE);
+            return 0;
+        },
+        nullptr);
+#endif
+}
+}  // namespace
+
 Context::Context(const ContextOptions& options) : validate_(options.validate), budget_(options.maxDeviceMemory) {
     bool debugUtils = false;
     instance_ = createInstance(validate_, &debugUtils, options.instanceExtensions);
@@ -229,6 +251,7 @@ Context::Context(const ContextOptions& options) : validate_(options.validate), b
     VkSemaphoreCreateInfo sci{VK_STRUCTURE_TYPE_SEMAPHORE_CREATE_INFO};
     sci.pNext = &sti;
     check(vkCreateSemaphore(device_, &sci, nullptr, &timeline_), "vkCreateSemaphore");
+    pinLoadedLibrariesForLeakReports();
     log::info("device: {} ({}, {})", info_.name, info_.type, info_.driver);
 }
 

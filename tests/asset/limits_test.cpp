@@ -64,6 +64,17 @@ TEST(Limits, InstancesAndModels) {
               std::string::npos);
 }
 
+TEST(Limits, ModelImportTime) {
+    // A 1 ms budget is far less than assimp needs for this model (tens of ms): the import is
+    // given up with one line instead of waiting on it.
+    Limits l;
+    l.maxImportSeconds = 0.001;
+    ScopedLimits scope(l);
+    const char* glb = "/usr/share/assimp/models/glTF2/2CylinderEngine-glTF-Binary/2CylinderEngine.glb";
+    EXPECT_EQ(errorOf([&] { Scene s; importModel(s, glb); }),
+              std::string(glb) + ": cannot import model: assimp did not finish within the limit of 0.001 s");
+}
+
 TEST(Limits, Lights) {
     Limits l;
     l.maxLights = 2;

@@ -63,17 +63,30 @@ TEST(Regression, ExrDataWindowOverflowIsRejected) {
     EXPECT_THROW(loadImageFromMemory(bytes, "x.exr"), Error);
 }
 
-TEST(Regression, PlyWithoutEndHeaderIsRejected) {
-    // assimp never returned on this header (libFuzzer timeout). The first byte selected .ply.
-    std::vector<uint8_t> bytes = readBinaryFile(regression("model-ply-no-end-header-hang.bin"));
+namespace {
+// Imports a fuzzer input whose first byte selected .ply; returns the error message ("" if none).
+std::string importFuzzedPly(const char* name) {
+    std::vector<uint8_t> bytes = readBinaryFile(regression(name));
     std::filesystem::path f = std::filesystem::temp_directory_path() / "afterglow-regression.ply";
     writeFileAtomic(f, std::span<const uint8_t>(bytes.data() + 1, bytes.size() - 1));
-    Scene s;
+    std::string message;
     try {
+        Scene s;
         importModel(s, f);
-        FAIL() << "accepted";
     } catch (const Error& e) {
-        EXPECT_NE(std::string(e.what()).find("PLY header without end_header"), std::string::npos) << e.what();
+        message = e.what();
     }
     std::filesystem::remove(f);
+    return message;
+}
+}  // namespace
+
+TEST(Regression, PlyWithoutEndHeaderIsRejected) {
+    // assimp never returned on this header (libFuzzer timeout).
+    EXPECT_NE(importFuzzedPly("model-ply-no-end-header-hang.bin").find("PLY header without end_header"), std::string::npos);
+}
+
+TEST(Regression, PlyEndHeaderFollowedByDataOnItsLineIsRejected) {
+    // assimp never returned on "end_header\xff\xff\xff3 0" (libFuzzer timeout).
+    EXPECT_NE(importFuzzedPly("model-ply-hang-2.bin").find("PLY end_header is not a line of its own"), std::string::npos);
 }
