@@ -42,7 +42,7 @@ option(AFTERGLOW_FUZZ "build only the libFuzzer targets (clang)" OFF)
 if(AFTERGLOW_FUZZ)
   # The parsers of outside input (core + asset + the viewer's script reader), with libFuzzer,
   # ASan and UBSan. See docs/robustness.md.
-  file(GLOB FUZZ_LIB_SOURCES src/core/*.cpp src/asset/*.cpp src/app/viewer_script.cpp)
+  file(GLOB FUZZ_LIB_SOURCES CONFIGURE_DEPENDS src/core/*.cpp src/asset/*.cpp src/app/viewer_script.cpp)
   set(FUZZ_FLAGS -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer -g
       -fsanitize-ignorelist=${CMAKE_SOURCE_DIR}/fuzz/ubsan-ignore.txt)
   add_library(fuzz_parsers STATIC ${FUZZ_LIB_SOURCES})

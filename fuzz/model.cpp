@@ -9,6 +9,7 @@
 
 #include "asset/scene.h"
 #include "core/error.h"
+#include "core/limits.h"
 
 using namespace afterglow;
 
@@ -19,6 +20,14 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     std::filesystem::create_directories(dir);
     std::filesystem::path file = dir / (std::string("model") + ext[data[0] % 8]);
     std::ofstream(file, std::ios::binary).write(reinterpret_cast<const char*>(data + 1), std::streamsize(size - 1));
+    // assimp runs in a child process (asset/assimp_import.h); tighter limits than a user's keep
+    // each run short: a malformed DAE makes assimp allocate without bound until the limit stops it.
+    static const ScopedLimits tight([] {
+        Limits l;
+        l.maxImportSeconds = 5;
+        l.maxImportBytes = size_t(1) << 30;
+        return l;
+    }());
     try {
         Scene s;
         importModel(s, file);

@@ -1,9 +1,6 @@
 #include "app/bench.h"
 
 #include <fmt/format.h>
-#include <malloc.h>
-#include <sys/resource.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
@@ -16,6 +13,7 @@
 #include "asset/scene.h"
 #include "core/error.h"
 #include "core/file.h"
+#include "core/memory.h"
 #include "gpu/pipeline.h"
 #include "gpu/shader.h"
 #include "graph/graph.h"
@@ -61,26 +59,6 @@ Json toJson(const PassReport& r) {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-
-// Resident set size now (not the peak), from /proc/self/statm.
-uint64_t currentRssBytes() {
-    std::FILE* f = std::fopen("/proc/self/statm", "r");
-    if (!f) return 0;
-    unsigned long pages = 0, resident = 0;
-    int n = std::fscanf(f, "%lu %lu", &pages, &resident);
-    std::fclose(f);
-    return n == 2 ? uint64_t(resident) * uint64_t(sysconf(_SC_PAGESIZE)) : 0;
-}
-
-// Bytes the allocator has handed out and not had back: unlike RSS, not moved by pages the
-// allocator keeps or returns, so it shows a leak of a few bytes per frame.
-uint64_t heapInUseBytes() { return uint64_t(mallinfo2().uordblks) + uint64_t(mallinfo2().hblkhd); }
-
-uint64_t peakRssBytes() {
-    rusage u{};
-    getrusage(RUSAGE_SELF, &u);
-    return uint64_t(u.ru_maxrss) * 1024;
-}
 
 // Bytes per second of a compute copy over an RGBA16F image of w×h, from GPU timestamps.
 std::pair<double, double> measureBandwidth(gpu::Context& ctx, gpu::PipelineCache& pipes, uint32_t w, uint32_t h, int frames, bool serial) {
@@ -137,6 +115,10 @@ struct FrameSeries {
     // After warm-up, half-way and after the last frame: growth in the second half means a leak;
     // the first half may still see drivers' lazy one-time allocations.
     uint64_t rssStart = 0, rssHalf = 0, rssEnd = 0, heapHalf = 0, heapEnd = 0, deviceStart = 0, deviceEnd = 0;
+    // Heap in use every `heapEvery` frames (and after the last): a leak grows it in every interval,
+    // a driver's one-time pool allocation in one.
+    int heapEvery = 1;
+    std::vector<uint64_t> heapSamples;
 };
 
 FrameSeries measure(render::Renderer& r, uint32_t w, uint32_t h, int warmup, int frames, bool serial, gpu::Context& ctx) {
@@ -146,10 +128,18 @@ FrameSeries measure(render::Renderer& r, uint32_t w, uint32_t h, int warmup, int
     req.height = h;
     req.readLdr = true;  // the image must go somewhere, or the graph culls every pass (like a present)
     FrameSeries s;
-    for (int i = 0; i < warmup; ++i) r.render(req);
+    for (int i = 0; i < warmup; ++i) s.last = r.render(req);
+    // Everything the loop stores is reserved first, so the heap samples see the renderer alone.
+    s.wallMs.reserve(size_t(frames));
+    s.gpuMs.reserve(size_t(frames));
+    for (auto& t : s.last.timings) s.passes.push_back({t.name, t.bytes, {}});
+    for (auto& p : s.passes) p.ms.reserve(size_t(frames));
+    s.heapEvery = std::max(1, frames / 50);
+    s.heapSamples.reserve(size_t(frames / s.heapEvery + 2));
     s.rssStart = currentRssBytes();
     s.deviceStart = ctx.allocatedBytes();
     for (int i = 0; i < frames; ++i) {
+        if (i % s.heapEvery == 0) s.heapSamples.push_back(heapInUseBytes());
         if (i == frames / 2) {
             s.rssHalf = currentRssBytes();
             s.heapHalf = heapInUseBytes();
@@ -165,6 +155,7 @@ FrameSeries measure(render::Renderer& r, uint32_t w, uint32_t h, int warmup, int
     }
     s.rssEnd = currentRssBytes();
     s.heapEnd = heapInUseBytes();
+    s.heapSamples.push_back(s.heapEnd);
     s.deviceEnd = ctx.allocatedBytes();
     return s;
 }
@@ -258,6 +249,7 @@ int run(const Options& o) {
             rj["passes"] = pj;
             rj["soak"] = {{"frames", o.frames}, {"host_rss_start_bytes", s.rssStart}, {"host_rss_half_bytes", s.rssHalf}, {"host_rss_end_bytes", s.rssEnd},
                           {"heap_in_use_half_bytes", s.heapHalf}, {"heap_in_use_end_bytes", s.heapEnd},
+                          {"heap_sample_every_frames", s.heapEvery}, {"heap_in_use_samples_bytes", s.heapSamples},
                           {"device_bytes_start", s.deviceStart}, {"device_bytes_end", s.deviceEnd}};
             rj["post_stack"] = {{"median_ms", postMs}, {"floor_ms", postFloor}, {"x_floor", postFloor > 0 ? postMs / postFloor : 0.0}};
             rj["memory"] = {{"transient_bytes", s.last.transientBytes},

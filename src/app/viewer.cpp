@@ -21,7 +21,9 @@
 #include "asset/camera_path.h"
 #include "asset/scene.h"
 #include "core/error.h"
+#include "core/file.h"
 #include "core/log.h"
+#include "core/memory.h"
 #include "gpu/shader.h"
 #include "render/renderer.h"
 
@@ -273,14 +275,31 @@ int run(const Options& o) {
         path.keys.push_back({path.keys.empty() ? 0.0f : recordTime, camera.camera()});
         status = fmt::format("keyframe {} at {:.1f} s", path.keys.size(), path.keys.back().time);
     };
+    // Saves `text` to `file` (atomically); the status line says whether it worked.
+    auto saveText = [&](const std::string& file, const std::string& text) {
+        try {
+            writeFileAtomic(file, text);
+            status = "saved " + file;
+            return true;
+        } catch (const Error& e) {
+            status = e.what();
+            log::error("{}", e.what());
+            return false;
+        }
+    };
     auto savePath = [&](const std::string& file) {
-        std::FILE* f = std::fopen(file.c_str(), "w");
-        if (!f) { status = "cannot write " + file; return; }
-        std::fprintf(f, "%s\n", cameraPathJson(path).dump(2).c_str());
-        std::fclose(f);
-        status = "saved " + file;
+        if (!saveText(file, cameraPathJson(path).dump(2) + "\n")) return;
         std::printf("camera path %s\n", file.c_str());
         std::fflush(stdout);
+    };
+    // The "memory" script event: host and device memory now, added to the samples kept in `file`
+    // (rewritten whole each time), for the scripted resize soak.
+    std::map<std::string, Json> memorySamples;
+    auto sampleMemory = [&](const std::string& file, int frame) {
+        Json& all = memorySamples[file];
+        all.push_back({{"frame", frame}, {"heap_in_use_bytes", heapInUseBytes()}, {"host_rss_bytes", currentRssBytes()},
+                       {"device_bytes", ctx.allocatedBytes()}});
+        saveText(file, all.dump(1) + "\n");
     };
     gpu::ShaderWatcher watcher(compiler.root());
     auto lastWatch = std::chrono::steady_clock::now();
@@ -299,7 +318,7 @@ int run(const Options& o) {
         std::fflush(stdout);
     };
     auto last = std::chrono::steady_clock::now();
-    int frame = 0;
+    int frame = 0, swapchainRebuilds = 0;
     int exitCode = 0;
 
     auto setKey = [&](const std::string& k, bool down) {
@@ -403,6 +422,7 @@ int run(const Options& o) {
             else if (e.action == "debug_view") debugView = e.text;
             else if (e.action == "play_path") { playing = path.keys.size() >= 2; playTime = 0.0f; }
             else if (e.action == "save_path") savePath(e.text);
+            else if (e.action == "memory") sampleMemory(e.text, frame);
             else if (e.action == "quit") quit = true;
         }
         auto now = std::chrono::steady_clock::now();
@@ -426,6 +446,7 @@ int run(const Options& o) {
             SDL_Vulkan_GetDrawableSize(window, &dw, &dh);
             haveSwapchain = dw > 0 && dh > 0 && sc.create(uint32_t(dw), uint32_t(dh), o.vsync);
             if (!haveSwapchain) { SDL_Delay(10); continue; }
+            ++swapchainRebuilds;
         }
 
         // ---- UI
@@ -458,12 +479,7 @@ int run(const Options& o) {
                 settingsUi("fxaa", s.fxaa);
                 if (ImGui::Button("save settings")) {
                     std::string path = (std::filesystem::path(o.screenshotDir) / ("afterglow-post-" + timestampName() + ".json")).string();
-                    std::FILE* f = std::fopen(path.c_str(), "w");
-                    if (f) {
-                        std::fprintf(f, "%s\n", Json{{"post", post::writeChainSettings(s)}}.dump(2).c_str());
-                        std::fclose(f);
-                        status = "saved " + path;
-                    }
+                    saveText(path, Json{{"post", post::writeChainSettings(s)}}.dump(2) + "\n");
                 }
             }
             if (ImGui::CollapsingHeader("Scene passes")) {
@@ -637,8 +653,9 @@ int run(const Options& o) {
     if (!frameTimes.empty()) {
         std::vector<float> sorted(frameTimes.begin(), frameTimes.end());
         std::sort(sorted.begin(), sorted.end());
-        std::printf("%d frames at %ux%u on %s; frame time median %.1f ms over the last %zu\n", frame, sc.extent.width, sc.extent.height,
-                    ctx.info().name.c_str(), sorted[sorted.size() / 2], sorted.size());
+        std::printf("%d frames at %ux%u on %s; frame time median %.1f ms over the last %zu; %d swapchain rebuilds\n", frame,
+                    sc.extent.width, sc.extent.height, ctx.info().name.c_str(), sorted[sorted.size() / 2], sorted.size(),
+                    swapchainRebuilds);
     }
     vkDeviceWaitIdle(ctx.device());
     rendererB.reset();

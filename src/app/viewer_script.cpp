@@ -19,7 +19,7 @@ std::vector<ScriptEvent> loadScript(const std::string& path) {
     if (!events || !events->is_array()) root.fail("events", "expected an array of events");
     std::vector<ScriptEvent> out;
     const std::vector<std::string> actions = {"key", "mouse", "screenshot", "window_screenshot", "toggle", "set", "resize",
-                                              "minimize", "restore", "split", "print_camera", "reload_shaders", "add_keyframe", "play_path", "save_path", "debug_view", "quit"};
+                                              "minimize", "restore", "split", "print_camera", "reload_shaders", "add_keyframe", "play_path", "save_path", "debug_view", "memory", "quit"};
     for (size_t i = 0; i < events->size(); ++i) {
         JsonObject o((*events)[i], fmt::format("events[{}]", i), path);
         ScriptEvent e;
@@ -37,7 +37,7 @@ std::vector<ScriptEvent> loadScript(const std::string& path) {
             if (!v.is_array() || v.size() != 2 || !v[0].is_number() || !v[1].is_number()) o.fail(found, "expected [x, y]");
             e.xy = {v[0].get<float>(), v[1].get<float>()};
             if (found == "resize" && (e.xy.x < 1 || e.xy.y < 1 || e.xy.x > 16384 || e.xy.y > 16384)) o.fail(found, "size out of range");
-        } else if (found == "key" || found == "screenshot" || found == "window_screenshot" || found == "toggle" || found == "set" || found == "save_path" || found == "debug_view") {
+        } else if (found == "key" || found == "screenshot" || found == "window_screenshot" || found == "toggle" || found == "set" || found == "save_path" || found == "debug_view" || found == "memory") {
             if (!v.is_string()) o.fail(found, "expected a string");
             e.text = v.get<std::string>();
             o.read("down", e.down);

@@ -11,7 +11,8 @@ namespace afterglow::view {
 struct ScriptEvent {
     int frame = 0;
     std::string action;  // key | mouse | screenshot | window_screenshot | toggle | set | resize | minimize | restore |
-                         // split | print_camera | reload_shaders | quit
+                         // split | print_camera | reload_shaders | add_keyframe | play_path | save_path |
+                         // debug_view | memory | quit
     std::string text;    // key name, path, effect, assignment
     bool down = true;
     glm::vec2 xy{0.0f};

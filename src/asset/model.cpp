@@ -9,13 +9,10 @@
 #include <algorithm>
 #include <assimp/DefaultLogger.hpp>
 #include <assimp/Importer.hpp>
-#include <chrono>
 #include <cmath>
 #include <fstream>
-#include <future>
-#include <memory>
-#include <thread>
 
+#include "asset/assimp_import.h"
 #include "asset/scene.h"
 #include "core/error.h"
 #include "core/log.h"
@@ -173,30 +170,7 @@ struct Importer {
             throw Error(path.string(), "cannot import model: PLY end_header is not a line of its own");
     }
 
-    // assimp runs on a thread of its own, so that an import stuck on a malformed file (a third-party
-    // hang not yet guarded above) becomes an error after limits().maxImportSeconds rather than a
-    // hung process. A stuck import's thread is left behind, detached, owning its importer.
-    struct ImportJob {
-        Assimp::Importer importer;
-        const aiScene* scene = nullptr;
-    };
-    std::shared_ptr<ImportJob> job;
-
-    void readWithTimeLimit(unsigned flags) {
-        job = std::make_shared<ImportJob>();
-        // Lines and points are dropped; what remains is triangulated.
-        job->importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
-        std::promise<void> done;
-        std::future<void> finished = done.get_future();
-        std::thread([job = job, file = path.string(), flags, done = std::move(done)]() mutable {
-            job->scene = job->importer.ReadFile(file, flags);
-            done.set_value();
-        }).detach();
-        double limit = limits().maxImportSeconds;
-        if (finished.wait_for(std::chrono::duration<double>(limit)) != std::future_status::ready)
-            throw Error(path.string(), fmt::format("cannot import model: assimp did not finish within the limit of {} s", limit));
-        ai = job->scene;
-    }
+    Assimp::Importer reader;  // owns `ai`, read back from the child process that imported the file
 
     ImportedModel run() {
         std::error_code ec;
@@ -204,14 +178,14 @@ struct Importer {
         if (!fs::is_regular_file(path, ec)) throw Error(path.string(), "not a regular file");
         if (fs::file_size(path, ec) > limits().maxFileBytes) throw Error(path.string(), "file larger than the limit");
         rejectKnownHangs();
-        readWithTimeLimit(aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_GenSmoothNormals |
-                          aiProcess_CalcTangentSpace | aiProcess_SortByPType | aiProcess_ValidateDataStructure |
-                          aiProcess_FlipUVs | aiProcess_FindInvalidData);
-        if (!ai) {
-            std::string err = job->importer.GetErrorString();
-            std::replace(err.begin(), err.end(), '\n', ' ');
-            throw Error(path.string(), fmt::format("cannot import model: {}", err));
-        }
+        ai = importInChildProcess(reader, path,
+                                  aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_GenSmoothNormals |
+                                      aiProcess_CalcTangentSpace | aiProcess_SortByPType | aiProcess_ValidateDataStructure |
+                                      aiProcess_FlipUVs | aiProcess_FindInvalidData,
+                                  [](Assimp::Importer& imp) {
+                                      // Lines and points are dropped; what remains is triangulated.
+                                      imp.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
+                                  });
         if (ai->mFlags & AI_SCENE_FLAGS_INCOMPLETE) throw Error(path.string(), "model file is incomplete");
         std::string ext = path.extension().string();
         std::transform(ext.begin(), ext.end(), ext.begin(), ::tolower);
@@ -284,7 +258,7 @@ struct Importer {
 }  // namespace
 
 ImportedModel importModel(Scene& scene, const fs::path& path, const std::string& node) {
-    Importer imp{scene, path, node, false, nullptr, {}};
+    Importer imp{scene, path, node};
     return imp.run();
 }
 

@@ -16,6 +16,7 @@ struct Limits {
     int maxOutputSize = 16384;             // pixels per side of a render (SSAA included)
     size_t maxFileBytes = size_t(2) << 30; // any file read (scene, model, image)
     double maxImportSeconds = 600;         // one model import (assimp), before it is given up as stuck
+    size_t maxImportBytes = size_t(8) << 30; // memory one model import may allocate
 };
 
 Limits& limits();

@@ -2,7 +2,8 @@
 
 #include <fmt/format.h>
 
-#if defined(__SANITIZE_ADDRESS__)
+#include "core/sanitizer.h"
+#if AFTERGLOW_ASAN
 #include <dlfcn.h>
 #include <link.h>
 #endif
@@ -128,7 +129,7 @@ namespace {
 // sanitizer builds every library loaded so far is pinned (RTLD_NODELETE) once the device exists,
 // so each leak is named by the library that made it.
 void pinLoadedLibrariesForLeakReports() {
-#if defined(__SANITIZE_ADDRESS__)
+#if AFTERGLOW_ASAN
     dl_iterate_phdr(
         [](dl_phdr_info* info, size_t, void*) {
             if (info->dlpi_name && info->dlpi_name[0]) dlopen(info->dlpi_name, RTLD_NOW | RTLD_NOLOAD | RTLD_NODELETE);

@@ -3,6 +3,7 @@
 // assertions.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <fstream>
 
 #include "app/bench.h"
@@ -64,13 +65,13 @@ TEST(Bench, ShortRunReportsEveryPass) {
     EXPECT_EQ(j["scaling"].size(), 3u);
 }
 
-// DISABLED: in fresh clones the heap grew 25 MiB once in the second half (not per frame; cause not
-// yet found, see docs/robustness.md). Run it with --gtest_also_run_disabled_tests.
-TEST(Bench, DISABLED_SoakKeepsMemoryFlat) {
-    // 500 frames: over the second half the heap in use must not grow by more than 1 MiB (RSS is
-    // recorded too but swings ±10 MiB as the allocator keeps and returns pages, too noisy to
-    // judge; the first half may still see lavapipe's lazy one-time allocations); device memory
-    // must not grow at all.
+TEST(Bench, SoakKeepsMemoryFlat) {
+    // 500 frames, the heap in use sampled every 10. Its floor (the least of a run of samples) must
+    // not rise by more than 64 KiB from frames 125-250 to frames 375-500: a leak of 256 bytes a
+    // frame would. The floor, not single samples: lavapipe's threads hold a 25.45 MiB block for
+    // part of some frames, so any one sample may or may not include it (that made the check of
+    // two single samples flaky). RSS is recorded but swings ±10 MiB as the allocator keeps and
+    // returns pages. Device memory must not grow at all.
     test::TempDir dir;
     std::string out = (dir.path / "soak.json").string();
     std::string cmd = std::string(AFTERGLOW_EXE) + " bench demo --resolutions 32x18 --frames 500 --warmup 5 --no-variants --no-scaling -o " + out +
@@ -79,8 +80,12 @@ TEST(Bench, DISABLED_SoakKeepsMemoryFlat) {
     std::ifstream in(out);
     Json j = Json::parse(in);
     const Json& s = j["resolutions"][0]["soak"];
-    double growth = s["heap_in_use_end_bytes"].get<double>() - s["heap_in_use_half_bytes"].get<double>();
-    RecordProperty("heap_growth_bytes", std::to_string(growth));
-    EXPECT_LT(growth, 1.0 * 1048576.0) << "the heap grew by " << growth / 1048576.0 << " MiB over the last 250 frames";
+    ASSERT_EQ(s["heap_sample_every_frames"], 10);
+    std::vector<double> heap = s["heap_in_use_samples_bytes"].get<std::vector<double>>();
+    ASSERT_EQ(heap.size(), 51u);
+    auto floorOf = [&](size_t from, size_t to) { return *std::min_element(heap.begin() + long(from), heap.begin() + long(to)); };
+    double growth = floorOf(38, 51) - floorOf(13, 26);
+    RecordProperty("heap_floor_growth_bytes", std::to_string(growth));
+    EXPECT_LT(growth, 64.0 * 1024.0) << "the heap's floor rose by " << growth / 1024.0 << " KiB over 250 frames";
     EXPECT_EQ(s["device_bytes_end"], s["device_bytes_start"]) << "device memory grew";
 }

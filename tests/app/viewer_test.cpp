@@ -3,6 +3,9 @@
 // changes the next one, and resizing / minimising keep it running without validation messages.
 #include <gtest/gtest.h>
 
+#include <fmt/format.h>
+
+#include <algorithm>
 #include <fstream>
 
 #include "analysis/metrics.h"
@@ -69,6 +72,49 @@ TEST(Viewer, SurvivesResizeAndMinimise) {
     Image w = loadImage(d + "w.png"), s = loadImage(d + "s.png");
     EXPECT_GT(w.width, 0);
     EXPECT_EQ(s.width, w.width) << "the frame follows the window size";
+}
+
+TEST(Viewer, ThreeHundredResizesLeaveMemoryFlat) {
+    // 300 resizes, one a frame, through 10 window sizes. At two checkpoints (after 100 and after
+    // 300 resizes) the window goes back to 96x64 and memory is sampled over 8 frames. Device memory
+    // must be the same at both, and the heap's floor (the least of the 8 samples: lavapipe's
+    // threads hold a large block for part of some frames) must not rise by more than 256 KiB: a
+    // leak of 1.3 KB a resize would.
+    test::TempDir dir;
+    std::string mem = (dir.path / "memory.json").string();
+    std::string events;
+    auto add = [&](int frame, const std::string& what) { events += fmt::format("{{\"frame\": {}, {}}},\n", frame, what); };
+    int frame = 1, resizes = 0;
+    auto resizeFor = [&](int count) {
+        for (int i = 0; i < count; ++i, ++resizes)
+            add(frame++, fmt::format("\"resize\": [{}, {}]", 64 + 8 * (resizes % 10), 40 + 6 * (resizes % 7)));
+    };
+    auto checkpoint = [&] {
+        add(frame, "\"resize\": [96, 64]");
+        frame += 4;
+        for (int i = 0; i < 8; ++i) add(frame++, "\"memory\": \"" + mem + "\"");
+    };
+    resizeFor(100);
+    checkpoint();
+    resizeFor(200);
+    checkpoint();
+    add(frame, "\"quit\": true");
+    events.resize(events.size() - 2);  // the last ",\n"
+    ASSERT_EQ(runViewer(dir.path, "{\"events\": [\n" + events + "]}", "--set render.aa=none"), 0) << log(dir.path);
+    std::ifstream in(mem);
+    Json samples = Json::parse(in);
+    ASSERT_EQ(samples.size(), 16u);
+    auto floorOf = [&](size_t from) {
+        double m = 1e300;
+        for (size_t i = from; i < from + 8; ++i) m = std::min(m, samples[i]["heap_in_use_bytes"].get<double>());
+        return m;
+    };
+    double growth = floorOf(8) - floorOf(0);
+    RecordProperty("heap_floor_growth_bytes", std::to_string(growth));
+    EXPECT_LT(growth, 256.0 * 1024.0) << "the heap's floor rose by " << growth / 1024.0 << " KiB over 200 resizes";
+    EXPECT_EQ(samples[15]["device_bytes"], samples[7]["device_bytes"]) << "device memory grew over 200 resizes";
+    EXPECT_EQ(resizes, 300);
+    EXPECT_NE(log(dir.path).find("; 302 swapchain rebuilds"), std::string::npos) << "every resize rebuilt the swapchain: " << log(dir.path);
 }
 
 TEST(Viewer, BadScriptIsOneLineError) {

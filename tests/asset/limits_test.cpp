@@ -5,6 +5,7 @@
 
 #include "asset/scene.h"
 #include "core/error.h"
+#include "core/limits.h"
 #include "support/gpu_fixture.h"  // TempDir
 
 using namespace afterglow;
@@ -73,6 +74,16 @@ TEST(Limits, ModelImportTime) {
     const char* glb = "/usr/share/assimp/models/glTF2/2CylinderEngine-glTF-Binary/2CylinderEngine.glb";
     EXPECT_EQ(errorOf([&] { Scene s; importModel(s, glb); }),
               std::string(glb) + ": cannot import model: assimp did not finish within the limit of 0.001 s");
+}
+
+TEST(Limits, ModelImportMemory) {
+    // 2CylinderEngine.glb is 1.7 MB; assimp needs several times that to import it.
+    Limits l;
+    l.maxImportBytes = 1 << 20;
+    ScopedLimits scope(l);
+    const char* glb = "/usr/share/assimp/models/glTF2/2CylinderEngine-glTF-Binary/2CylinderEngine.glb";
+    std::string e = errorOf([&] { Scene s; importModel(s, glb); });
+    EXPECT_EQ(e, std::string(glb) + ": cannot import model: assimp ran out of memory (the import may use 1 MiB)");
 }
 
 TEST(Limits, Lights) {

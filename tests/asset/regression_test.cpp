@@ -5,6 +5,7 @@
 #include "asset/scene.h"
 #include "core/error.h"
 #include "core/file.h"
+#include "core/limits.h"
 
 using namespace afterglow;
 
@@ -64,10 +65,10 @@ TEST(Regression, ExrDataWindowOverflowIsRejected) {
 }
 
 namespace {
-// Imports a fuzzer input whose first byte selected .ply; returns the error message ("" if none).
-std::string importFuzzedPly(const char* name) {
+// Imports a fuzzer input (its first byte selected the format, here `ext`); returns the error message ("" if none).
+std::string importFuzzedModel(const char* name, const char* ext) {
     std::vector<uint8_t> bytes = readBinaryFile(regression(name));
-    std::filesystem::path f = std::filesystem::temp_directory_path() / "afterglow-regression.ply";
+    std::filesystem::path f = std::filesystem::temp_directory_path() / (std::string("afterglow-regression") + ext);
     writeFileAtomic(f, std::span<const uint8_t>(bytes.data() + 1, bytes.size() - 1));
     std::string message;
     try {
@@ -79,6 +80,7 @@ std::string importFuzzedPly(const char* name) {
     std::filesystem::remove(f);
     return message;
 }
+std::string importFuzzedPly(const char* name) { return importFuzzedModel(name, ".ply"); }
 }  // namespace
 
 TEST(Regression, PlyWithoutEndHeaderIsRejected) {
@@ -89,4 +91,18 @@ TEST(Regression, PlyWithoutEndHeaderIsRejected) {
 TEST(Regression, PlyEndHeaderFollowedByDataOnItsLineIsRejected) {
     // assimp never returned on "end_header\xff\xff\xff3 0" (libFuzzer timeout).
     EXPECT_NE(importFuzzedPly("model-ply-hang-2.bin").find("PLY end_header is not a line of its own"), std::string::npos);
+}
+
+TEST(Regression, PlyFaceWithoutIndicesIsRejectedBeforePostProcessing) {
+    // assimp's SortByPType step read out of bounds (SEGV) on a face with no indices.
+    EXPECT_NE(importFuzzedPly("model-ply-face-without-indices.bin").find("face 2 has no indices"), std::string::npos);
+}
+
+TEST(Regression, DaeThatAllocatesWithoutBoundIsStoppedByTheImportMemoryLimit) {
+    // assimp's Collada reader grew its memory until std::bad_alloc, over a minute and the whole
+    // machine's memory; the import's child process is held to limits().maxImportBytes.
+    Limits l;
+    l.maxImportBytes = size_t(256) << 20;
+    ScopedLimits scope(l);
+    EXPECT_NE(importFuzzedModel("model-dae-unbounded-allocation.bin", ".dae").find("assimp ran out of memory"), std::string::npos);
 }
