@@ -24,7 +24,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     // each run short: a malformed DAE makes assimp allocate without bound until the limit stops it.
     static const ScopedLimits tight([] {
         Limits l;
-        l.maxImportSeconds = 5;
+        l.maxImportSeconds = 2;
         l.maxImportBytes = size_t(1) << 30;
         return l;
     }());

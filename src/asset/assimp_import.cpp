@@ -18,6 +18,11 @@
 
 #include "core/error.h"
 #include "core/limits.h"
+#include "core/sanitizer.h"
+
+#if AFTERGLOW_ASAN
+#include <sanitizer/common_interface_defs.h>
+#endif
 
 namespace afterglow {
 
@@ -66,6 +71,12 @@ void limitChildMemory() {
 // The child: import, validate, post-process, hand back 'S' + assbin dump or 'E' + message.
 [[noreturn]] void child(int out, const std::string& file, unsigned postProcess,
                         const std::function<void(Assimp::Importer&)>& configure) {
+    // A crash in assimp is the child's alone: default signal actions, not the parent's handlers
+    // (a fuzzer's, a sanitizer's), which would report it as the parent's.
+    for (int sig : {SIGSEGV, SIGBUS, SIGABRT, SIGFPE, SIGILL}) ::signal(sig, SIG_DFL);
+#if AFTERGLOW_ASAN
+    __sanitizer_set_death_callback(nullptr);
+#endif
     std::string reply;
     try {
         limitChildMemory();

@@ -12,6 +12,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <sstream>
 
@@ -118,15 +119,35 @@ static bool jpegHuffmanTablesValid(std::span<const uint8_t> b) {
 // and on a file that ends inside one (it reads zeros past the end). Walk the scanlines the way
 // it does and refuse such files first. Returns false only for RLE data stb would hang on.
 static bool hdrScanlinesTerminate(std::span<const uint8_t> b) {
-    std::string text(reinterpret_cast<const char*>(b.data()), std::min<size_t>(b.size(), 4096));
-    if (text.rfind("#?RADIANCE", 0) != 0 && text.rfind("#?RGBE", 0) != 0) return true;
-    size_t blank = text.find("\n\n");
-    if (blank == std::string::npos) return true;  // stb rejects it itself
-    size_t lineEnd = text.find('\n', blank + 2);
-    if (lineEnd == std::string::npos) return true;
-    int h = 0, w = 0;
-    if (std::sscanf(text.c_str() + blank + 2, "-Y %d +X %d", &h, &w) != 2 || w < 8 || w >= 32768 || h <= 0) return true;  // flat: no RLE
-    size_t p = lineEnd + 1;
+    // stb's own reading: get8 gives 0 past the end; a token is a line (up to 1023 bytes), read as
+    // a C string, so a line starting with NUL ends the header like an empty one.
+    size_t p = 0;
+    auto atEnd = [&] { return p >= b.size(); };
+    auto get8 = [&]() -> int { return p < b.size() ? b[p++] : 0; };
+    auto token = [&] {
+        std::string t;
+        char c = char(get8());
+        while (!atEnd() && c != '\n') {
+            t.push_back(c);
+            if (t.size() == 1023) {
+                while (!atEnd() && get8() != '\n') {}
+                break;
+            }
+            c = char(get8());
+        }
+        return std::string(t.c_str());
+    };
+    std::string magic = token();
+    if (magic != "#?RADIANCE" && magic != "#?RGBE") return true;
+    while (!token().empty()) {}
+    std::string res = token();
+    if (res.rfind("-Y ", 0) != 0) return true;  // stb rejects it itself
+    char* rest = nullptr;
+    long h = std::strtol(res.c_str() + 3, &rest, 10);
+    while (*rest == ' ') ++rest;
+    if (std::strncmp(rest, "+X ", 3) != 0) return true;
+    long w = std::strtol(rest + 3, nullptr, 10);
+    if (w < 8 || w >= 32768 || h <= 0 || h > (1 << 24)) return true;  // flat data, or stb refuses the size
     auto get = [&]() -> int { return p < b.size() ? b[p++] : -1; };
     for (int y = 0; y < h; ++y) {
         int c1 = get(), c2 = get(), len = get();

@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <assimp/DefaultLogger.hpp>
 #include <assimp/Importer.hpp>
+#include <cctype>
 #include <cmath>
 #include <fstream>
 
@@ -161,7 +162,8 @@ struct Importer {
         std::string head(4096, '\0');
         in.read(head.data(), std::streamsize(head.size()));
         head.resize(size_t(in.gcount()));
-        if (head.rfind("ply", 0) != 0) return;
+        // assimp takes "ply" in any case as the magic word
+        if (head.size() < 3 || std::tolower(head[0]) != 'p' || std::tolower(head[1]) != 'l' || std::tolower(head[2]) != 'y') return;
         size_t end = head.find("end_header");
         if (end == std::string::npos)
             throw Error(path.string(), "cannot import model: PLY header without end_header in its first 4 KiB");

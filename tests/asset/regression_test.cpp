@@ -36,6 +36,14 @@ TEST(Regression, StbHdrRunLengthHangIsRejected) {
     } catch (const Error& e) {
         EXPECT_EQ(std::string(e.what()), "x.hdr: cannot decode image: corrupt Radiance HDR (bad run length)");
     }
+    // The header ends at a line that starts with NUL, as in stb: found as a second hang.
+    bytes = readBinaryFile(regression("image-stb-hdr-nul-header-line-hang.bin"));
+    try {
+        loadImageFromMemory(bytes, "y.hdr");
+        FAIL() << "accepted";
+    } catch (const Error& e) {
+        EXPECT_EQ(std::string(e.what()), "y.hdr: cannot decode image: corrupt Radiance HDR (bad run length)");
+    }
     // A valid RLE HDR still loads (the guard walks the same scanlines).
     Image ok = loadImage(std::filesystem::path(AFTERGLOW_SOURCE_DIR) / "fuzz/corpus/image/tiny.hdr");
     EXPECT_EQ(ok.width, 8);
@@ -105,4 +113,9 @@ TEST(Regression, DaeThatAllocatesWithoutBoundIsStoppedByTheImportMemoryLimit) {
     l.maxImportBytes = size_t(256) << 20;
     ScopedLimits scope(l);
     EXPECT_NE(importFuzzedModel("model-dae-unbounded-allocation.bin", ".dae").find("assimp ran out of memory"), std::string::npos);
+}
+
+TEST(Regression, PlyWithCapitalisedMagicIsCheckedToo) {
+    // "Ply" without end_header: assimp reads "ply" in any case, and never returned on it.
+    EXPECT_NE(importFuzzedPly("model-ply-capitalised-magic-hang.bin").find("PLY header without end_header"), std::string::npos);
 }
