@@ -2,6 +2,8 @@
 # Packs a Release build for the NVIDIA machine (shared/GPU.md): the executables, the shared
 # libraries they need that the machine lacks, the Khronos validation layer, and the Debian assets
 # the built-in demo and the GPU tests read. Output: .gpu/ (ignored by git), carried with `.gl`.
+# With --fuzz, also the fuzz targets (build/fuzz, unstripped for their reports) and their
+# corpora, for long fuzzing runs on the machine's 16 cores.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 rm -rf .gpu && mkdir -p .gpu/bin .gpu/lib .gpu/layer .gpu/assets
@@ -18,6 +20,14 @@ for f in /usr/share/assimp/models/Collada/teapot_instancenodes.DAE /usr/share/as
   mkdir -p ".gpu/assets$(dirname "$f")" && cp -r "$f" ".gpu/assets$(dirname "$f")/"
 done
 strip .gpu/bin/*
+if [ "${1:-}" = "--fuzz" ]; then
+  mkdir -p .gpu/fuzz
+  cp build/fuzz/fuzz_model build/fuzz/fuzz_image .gpu/fuzz/
+  ldd build/fuzz/fuzz_model build/fuzz/fuzz_image | awk '/=> \//{print $3}' | sort -u |
+    grep -vE '/(libc|libm|libstdc\+\+|libgcc_s|libvulkan|ld-linux)[.-]' | xargs -I{} cp -Ln {} .gpu/lib/
+  cp -r fuzz/corpus .gpu/fuzz/seeds
+  [ -d build/fuzz/corpus ] && cp -r build/fuzz/corpus .gpu/fuzz/grown
+fi
 # The machine takes 64 MiB per call: carry the bundle compressed.
 tar -cJf .gpu.tar.xz .gpu
 ls -la .gpu.tar.xz

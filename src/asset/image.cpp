@@ -42,7 +42,9 @@ public:
     MemoryIStream(std::span<const uint8_t> d, const std::string& name) : Imf::IStream(name.c_str()), d_(d) {}
     bool isMemoryMapped() const override { return false; }
     bool read(char c[], int n) override {
-        if (n < 0 || pos_ + uint64_t(n) > d_.size()) throw std::runtime_error("unexpected end of file");
+        // Not pos_ + n > size: OpenEXR seeks wherever a hostile offset table says, and pos_ + n
+        // wrapped around past 2^64 (found by fuzzing).
+        if (n < 0 || pos_ > d_.size() || uint64_t(n) > d_.size() - pos_) throw std::runtime_error("unexpected end of file");
         std::memcpy(c, d_.data() + pos_, size_t(n));
         pos_ += uint64_t(n);
         return pos_ < d_.size();

@@ -72,6 +72,13 @@ TEST(Regression, ExrDataWindowOverflowIsRejected) {
     EXPECT_THROW(loadImageFromMemory(bytes, "x.exr"), Error);
 }
 
+TEST(Regression, ExrSeekPastTheEndIsAnError) {
+    // A hostile offset table seeked OpenEXR to 2^64 - 1; our stream's bound check wrapped around
+    // and it read before the buffer (UBSan pointer overflow; the ASan suite catches a relapse).
+    std::vector<uint8_t> bytes = readBinaryFile(regression("image-exr-seek-wraparound.bin"));
+    EXPECT_THROW(loadImageFromMemory(bytes, "x.exr"), Error);
+}
+
 namespace {
 // Imports a fuzzer input (its first byte selected the format, here `ext`); returns the error message ("" if none).
 std::string importFuzzedModel(const char* name, const char* ext) {
