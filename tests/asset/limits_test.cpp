@@ -6,6 +6,7 @@
 #include "asset/scene.h"
 #include "core/error.h"
 #include "core/limits.h"
+#include "core/sanitizer.h"
 #include "support/gpu_fixture.h"  // TempDir
 
 using namespace afterglow;
@@ -83,6 +84,8 @@ TEST(Limits, ModelImportMemory) {
     ScopedLimits scope(l);
     const char* glb = "/usr/share/assimp/models/glTF2/2CylinderEngine-glTF-Binary/2CylinderEngine.glb";
     std::string e = errorOf([&] { Scene s; importModel(s, glb); });
+    if (AFTERGLOW_ASAN && e.find("assimp crashed on it (signal 6") != std::string::npos)
+        return;  // ASan's allocator aborts the child when it cannot map memory even to report it: contained too
     EXPECT_EQ(e, std::string(glb) + ": cannot import model: assimp ran out of memory (the import may use 1 MiB)");
 }
 

@@ -6,6 +6,7 @@
 #include "core/error.h"
 #include "core/file.h"
 #include "core/limits.h"
+#include "core/sanitizer.h"
 
 using namespace afterglow;
 
@@ -72,6 +73,18 @@ TEST(Regression, ExrDataWindowOverflowIsRejected) {
     EXPECT_THROW(loadImageFromMemory(bytes, "x.exr"), Error);
 }
 
+TEST(Regression, PnmIsNotDecoded) {
+    // stb's PNM header reader overflowed int on a long width (UBSan); PNM is not a format we take,
+    // so its decoder is compiled out.
+    std::vector<uint8_t> bytes = readBinaryFile(regression("image-stb-pnm-size-overflow.bin"));
+    try {
+        loadImageFromMemory(bytes, "x.ppm");
+        FAIL() << "accepted";
+    } catch (const Error& e) {
+        EXPECT_EQ(std::string(e.what()).rfind("x.ppm: cannot decode image: ", 0), 0u) << e.what();
+    }
+}
+
 TEST(Regression, ExrSeekPastTheEndIsAnError) {
     // A hostile offset table seeked OpenEXR to 2^64 - 1; our stream's bound check wrapped around
     // and it read before the buffer (UBSan pointer overflow; the ASan suite catches a relapse).
@@ -119,7 +132,10 @@ TEST(Regression, DaeThatAllocatesWithoutBoundIsStoppedByTheImportMemoryLimit) {
     Limits l;
     l.maxImportBytes = size_t(256) << 20;
     ScopedLimits scope(l);
-    EXPECT_NE(importFuzzedModel("model-dae-unbounded-allocation.bin", ".dae").find("assimp ran out of memory"), std::string::npos);
+    std::string e = importFuzzedModel("model-dae-unbounded-allocation.bin", ".dae");
+    if (AFTERGLOW_ASAN && e.find("assimp crashed on it (signal 6") != std::string::npos)
+        return;  // ASan's allocator aborts the child when it cannot map memory even to report it: contained too
+    EXPECT_NE(e.find("assimp ran out of memory"), std::string::npos) << e;
 }
 
 TEST(Regression, PlyWithCapitalisedMagicIsCheckedToo) {
