@@ -7,7 +7,7 @@
 #include "core/error.h"
 #include "core/limits.h"
 #include "core/sanitizer.h"
-#include "support/gpu_fixture.h"  // TempDir
+#include "support/gpu_fixture.h"  // TempDir, containedUnderAsan
 
 using namespace afterglow;
 
@@ -81,11 +81,11 @@ TEST(Limits, ModelImportMemory) {
     // 2CylinderEngine.glb is 1.7 MB; assimp needs several times that to import it.
     Limits l;
     l.maxImportBytes = 1 << 20;
+    l.maxImportSeconds = 10;  // see containedUnderAsan
     ScopedLimits scope(l);
     const char* glb = "/usr/share/assimp/models/glTF2/2CylinderEngine-glTF-Binary/2CylinderEngine.glb";
     std::string e = errorOf([&] { Scene s; importModel(s, glb); });
-    if (AFTERGLOW_ASAN && e.find("assimp crashed on it (signal 6") != std::string::npos)
-        return;  // ASan's allocator aborts the child when it cannot map memory even to report it: contained too
+    if (AFTERGLOW_ASAN && test::containedUnderAsan(e)) return;
     EXPECT_EQ(e, std::string(glb) + ": cannot import model: assimp ran out of memory (the import may use 1 MiB)");
 }
 

@@ -7,6 +7,7 @@
 #include "core/file.h"
 #include "core/limits.h"
 #include "core/sanitizer.h"
+#include "support/gpu_fixture.h"  // containedUnderAsan
 
 using namespace afterglow;
 
@@ -131,10 +132,10 @@ TEST(Regression, DaeThatAllocatesWithoutBoundIsStoppedByTheImportMemoryLimit) {
     // machine's memory; the import's child process is held to limits().maxImportBytes.
     Limits l;
     l.maxImportBytes = size_t(256) << 20;
+    l.maxImportSeconds = 10;  // see containedUnderAsan
     ScopedLimits scope(l);
     std::string e = importFuzzedModel("model-dae-unbounded-allocation.bin", ".dae");
-    if (AFTERGLOW_ASAN && e.find("assimp crashed on it (signal 6") != std::string::npos)
-        return;  // ASan's allocator aborts the child when it cannot map memory even to report it: contained too
+    if (AFTERGLOW_ASAN && test::containedUnderAsan(e)) return;
     EXPECT_NE(e.find("assimp ran out of memory"), std::string::npos) << e;
 }
 

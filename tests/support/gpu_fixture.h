@@ -43,6 +43,15 @@ private:
     uint32_t before_ = 0;
 };
 
+// Under ASan a model import's child process that reaches its memory limit cannot always fail
+// cleanly: the sanitizer's own allocator dies when it cannot map memory, and its report can
+// deadlock in the forked child. Either way the import stays contained: the child is reported as
+// crashed or, once stuck, killed at the time limit. True for those two outcomes.
+inline bool containedUnderAsan(const std::string& error) {
+    return error.find("assimp crashed on it (signal") != std::string::npos ||
+           error.find("assimp did not finish within the limit") != std::string::npos;
+}
+
 // A temporary directory, removed at destruction.
 struct TempDir {
     TempDir();
