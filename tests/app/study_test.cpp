@@ -33,7 +33,9 @@ TEST(Study, SmallStudyReportsEveryEffectAndVariant) {
     for (const Json& e : j["entries"]) {
         if (e["camera"] == "cam0") names.push_back(e["name"]);
         EXPECT_TRUE(e["gpu_ms"].is_number()) << e["name"];
-        if (e["group"] != "ssr_reference") EXPECT_GT(e["gpu_ms"].get<double>(), 0.0) << e["name"];  // that one is CPU ray tracing
+        if (e["group"] != "ssr_reference") {  // that one is CPU ray tracing
+            EXPECT_GT(e["gpu_ms"].get<double>(), 0.0) << e["name"];
+        }
         if (e["reference"] != "") {
             EXPECT_TRUE(e["ssim"].is_number() && std::isfinite(e["ssim"].get<double>())) << e["name"];
             EXPECT_TRUE(e["flip"].get<double>() >= 0.0 && e["flip"].get<double>() <= 1.0) << e["name"];

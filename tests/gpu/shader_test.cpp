@@ -35,7 +35,9 @@ TEST(Shaders, EveryShaderCompiles) {
             // No storage image keeps glslang's Rgba32f.
             for (size_t i = 5; i < spv.size();) {
                 uint32_t op = spv[i] & 0xffff, n = spv[i] >> 16;
-                if (op == 25 && n >= 9 && spv[i + 7] == 2) EXPECT_EQ(spv[i + 8], 0u) << rel << ":" << s.entry;
+                if (op == 25 && n >= 9 && spv[i + 7] == 2) {
+                    EXPECT_EQ(spv[i + 8], 0u) << rel << ":" << s.entry;
+                }
                 i += n;
             }
             ++compiled;
