@@ -25,7 +25,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     static const ScopedLimits tight([] {
         Limits l;
         l.maxImportSeconds = 2;
-        l.maxImportBytes = size_t(1) << 30;
+        l.maxImportBytes = size_t(256) << 20;
         return l;
     }());
     try {
