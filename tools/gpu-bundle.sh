@@ -4,6 +4,10 @@
 # the built-in demo and the GPU tests read. Output: .gpu/ (ignored by git), carried with `.gl`.
 # With --fuzz, also the fuzz targets (build/fuzz, unstripped for their reports) and their
 # corpora, for long fuzzing runs on the machine's 16 cores.
+# There, after GPU.md's set-up: `tar -xJf .gpu.tar.xz && cp -r .gpu/assets/usr / &&
+# mkdir -p build/release && ln -sf ../../.gpu/bin/afterglow build/release/afterglow`, a link
+# /work/main to the tree, LD_LIBRARY_PATH=.gpu/lib VK_LAYER_PATH=.gpu/layer; the tests then find
+# the executable and every file they read at the paths they were built with.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 rm -rf .gpu && mkdir -p .gpu/bin .gpu/lib .gpu/layer .gpu/assets
@@ -14,8 +18,11 @@ ldd build/release/afterglow build/release/afterglow_tests | awk '/=> \//{print $
 cp /usr/lib/x86_64-linux-gnu/libVkLayer_khronos_validation.so .gpu/layer/
 sed 's|"library_path": *"[^"]*"|"library_path": "./libVkLayer_khronos_validation.so"|' \
   /usr/share/vulkan/explicit_layer.d/VkLayer_khronos_validation.json > .gpu/layer/VkLayer_khronos_validation.json
-for f in /usr/share/assimp/models/Collada/teapot_instancenodes.DAE /usr/share/assimp/models/OBJ/wal67ar_small.jpg \
-         /usr/share/assimp/models/glTF2/BoxTextured-glTF /usr/share/assimp/models/glTF2/2CylinderEngine-glTF-Binary \
+m=/usr/share/assimp/models
+for f in $m/Collada/teapot_instancenodes.DAE $m/Collada/duck.dae $m/Collada/duckCM.tga $m/PLY/cube.ply \
+         $m/OBJ/spider.obj $m/OBJ/spider.mtl $m/OBJ/SpiderTex.jpg $m/OBJ/drkwood2.jpg $m/OBJ/engineflare1.jpg \
+         $m/OBJ/wal67ar_small.jpg $m/OBJ/wal69ar_small.jpg $m/glTF2/BoxTextured-glTF $m/glTF2/BoxTextured-glTF-Binary \
+         $m/glTF2/2CylinderEngine-glTF-Binary $m/glTF2/ClearCoat-glTF \
          /usr/share/blender/datafiles/studiolights/world/sunset.exr; do
   mkdir -p ".gpu/assets$(dirname "$f")" && cp -r "$f" ".gpu/assets$(dirname "$f")/"
 done

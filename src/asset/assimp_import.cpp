@@ -63,6 +63,7 @@ void limitChildMemory() {
     size_t kib = 0;
     while (status >> key)
         if (key == "VmData:") { status >> kib; break; }
+    if (kib == 0) return;  // no /proc: no relative limit to set
     rlim_t cap = rlim_t(kib) * 1024 + rlim_t(limits().maxImportBytes);
     rlimit r{cap, cap};
     setrlimit(RLIMIT_DATA, &r);
