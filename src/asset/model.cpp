@@ -7,7 +7,6 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <assimp/DefaultLogger.hpp>
 #include <assimp/Importer.hpp>
 #include <cctype>
 #include <cmath>
@@ -16,6 +15,7 @@
 #include "asset/assimp_import.h"
 #include "asset/scene.h"
 #include "core/error.h"
+#include "core/file.h"
 #include "core/log.h"
 
 namespace afterglow {
@@ -157,8 +157,7 @@ struct Importer {
     // assimp 5.2's PLY reader never returns on two kinds of header (both found by fuzzing): one
     // without "end_header", and one whose "end_header" is not a line of its own (the PLY format
     // ends the header with "end_header" and a line break). Check before handing it the file.
-    void rejectKnownHangs() {
-        std::ifstream in(path, std::ios::binary);
+    void rejectKnownHangs(std::ifstream& in) {
         std::string head(4096, '\0');
         in.read(head.data(), std::streamsize(head.size()));
         head.resize(size_t(in.gcount()));
@@ -175,11 +174,10 @@ struct Importer {
     Assimp::Importer reader;  // owns `ai`, read back from the child process that imported the file
 
     ImportedModel run() {
-        std::error_code ec;
-        if (!fs::exists(path, ec)) throw Error(path.string(), "file not found");
-        if (!fs::is_regular_file(path, ec)) throw Error(path.string(), "not a regular file");
-        if (fs::file_size(path, ec) > limits().maxFileBytes) throw Error(path.string(), "file larger than the limit");
-        rejectKnownHangs();
+        {
+            std::ifstream in = openForRead(path);  // exists, a regular file, within the size limit
+            rejectKnownHangs(in);
+        }
         ai = importInChildProcess(reader, path,
                                   aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_GenSmoothNormals |
                                       aiProcess_CalcTangentSpace | aiProcess_SortByPType | aiProcess_ValidateDataStructure |

@@ -14,7 +14,7 @@ namespace afterglow {
 
 namespace fs = std::filesystem;
 
-static std::ifstream openForRead(const fs::path& path) {
+std::ifstream openForRead(const fs::path& path) {
     std::error_code ec;
     if (!fs::exists(path, ec)) throw Error(path.string(), "file not found");
     if (fs::is_directory(path, ec)) throw Error(path.string(), "is a directory, not a file");

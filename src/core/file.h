@@ -1,12 +1,16 @@
 #pragma once
 #include <cstdint>
 #include <filesystem>
+#include <fstream>
 #include <span>
 #include <string>
 #include <vector>
 
 namespace afterglow {
 
+// Opens a file for reading after the checks every input gets: it exists, is a regular file (not
+// a device or pipe that would never end) and is within limits().maxFileBytes. Throws Error(path, ...).
+std::ifstream openForRead(const std::filesystem::path& path);
 std::string readTextFile(const std::filesystem::path& path);
 std::vector<uint8_t> readBinaryFile(const std::filesystem::path& path);
 
