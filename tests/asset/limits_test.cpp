@@ -7,20 +7,11 @@
 #include "core/error.h"
 #include "core/limits.h"
 #include "core/sanitizer.h"
-#include "support/gpu_fixture.h"  // TempDir, containedUnderAsan
+#include "support/gpu_fixture.h"  // TempDir, containedUnderAsan, errorOf
 
 using namespace afterglow;
 
 namespace {
-
-std::string errorOf(const std::function<void()>& f) {
-    try {
-        f();
-    } catch (const Error& e) {
-        return e.what();
-    }
-    return "";
-}
 
 Json shapes(size_t n, const char* shape = "plane") {
     Json m = Json::array();
@@ -34,7 +25,7 @@ TEST(Limits, ImageSize) {
     Limits l;
     l.maxImageSize = 64;
     ScopedLimits scope(l);
-    EXPECT_EQ(errorOf([] { loadImage("/usr/share/assimp/models/OBJ/SpiderTex.jpg"); }),
+    EXPECT_EQ(test::errorOf([] { loadImage("/usr/share/assimp/models/OBJ/SpiderTex.jpg"); }),
               "/usr/share/assimp/models/OBJ/SpiderTex.jpg: image is 249x250, larger than the limit of 64x64");
 }
 
@@ -42,8 +33,8 @@ TEST(Limits, Vertices) {
     Limits l;
     l.maxVertices = 100;
     ScopedLimits scope(l);
-    EXPECT_EQ(errorOf([] { parseScene(shapes(30), "s.json"); }), "s.json: scene has 120 vertices, more than the limit of 100");
-    EXPECT_NE(errorOf([] { Scene s; importModel(s, "/usr/share/assimp/models/Collada/duck.dae"); }).find("more than the limit of 100 vertices"),
+    EXPECT_EQ(test::errorOf([] { parseScene(shapes(30), "s.json"); }), "s.json: scene has 120 vertices, more than the limit of 100");
+    EXPECT_NE(test::errorOf([] { Scene s; importModel(s, "/usr/share/assimp/models/Collada/duck.dae"); }).find("more than the limit of 100 vertices"),
               std::string::npos);
 }
 
@@ -51,7 +42,7 @@ TEST(Limits, Indices) {
     Limits l;
     l.maxIndices = 50;
     ScopedLimits scope(l);
-    EXPECT_EQ(errorOf([] { parseScene(shapes(10), "s.json"); }), "s.json: scene has 60 indices, more than the limit of 50");
+    EXPECT_EQ(test::errorOf([] { parseScene(shapes(10), "s.json"); }), "s.json: scene has 60 indices, more than the limit of 50");
 }
 
 TEST(Limits, InstancesAndModels) {
@@ -59,9 +50,9 @@ TEST(Limits, InstancesAndModels) {
     l.maxInstances = 5;
     l.maxModels = 8;
     ScopedLimits scope(l);
-    EXPECT_EQ(errorOf([] { parseScene(shapes(6), "s.json"); }), "s.json: scene has 6 model instances, more than the limit of 5");
-    EXPECT_EQ(errorOf([] { parseScene(shapes(9), "s.json"); }), "s.json: models: more than the limit of 8 models");
-    EXPECT_NE(errorOf([] { Scene s; importModel(s, "/usr/share/assimp/models/glTF2/2CylinderEngine-glTF-Binary/2CylinderEngine.glb"); })
+    EXPECT_EQ(test::errorOf([] { parseScene(shapes(6), "s.json"); }), "s.json: scene has 6 model instances, more than the limit of 5");
+    EXPECT_EQ(test::errorOf([] { parseScene(shapes(9), "s.json"); }), "s.json: models: more than the limit of 8 models");
+    EXPECT_NE(test::errorOf([] { Scene s; importModel(s, "/usr/share/assimp/models/glTF2/2CylinderEngine-glTF-Binary/2CylinderEngine.glb"); })
                   .find("more than the limit of 5 mesh instances"),
               std::string::npos);
 }
@@ -73,7 +64,7 @@ TEST(Limits, ModelImportTime) {
     l.maxImportSeconds = 0.001;
     ScopedLimits scope(l);
     const char* glb = "/usr/share/assimp/models/glTF2/2CylinderEngine-glTF-Binary/2CylinderEngine.glb";
-    EXPECT_EQ(errorOf([&] { Scene s; importModel(s, glb); }),
+    EXPECT_EQ(test::errorOf([&] { Scene s; importModel(s, glb); }),
               std::string(glb) + ": cannot import model: assimp did not finish within the limit of 0.001 s");
 }
 
@@ -84,7 +75,7 @@ TEST(Limits, ModelImportMemory) {
     l.maxImportSeconds = 10;  // see containedUnderAsan
     ScopedLimits scope(l);
     const char* glb = "/usr/share/assimp/models/glTF2/2CylinderEngine-glTF-Binary/2CylinderEngine.glb";
-    std::string e = errorOf([&] { Scene s; importModel(s, glb); });
+    std::string e = test::errorOf([&] { Scene s; importModel(s, glb); });
     if (AFTERGLOW_ASAN && test::containedUnderAsan(e)) return;
     EXPECT_EQ(e, std::string(glb) + ": cannot import model: assimp ran out of memory (the import may use 1 MiB)");
 }
@@ -94,7 +85,7 @@ TEST(Limits, Lights) {
     l.maxLights = 2;
     ScopedLimits scope(l);
     Json doc = {{"lights", {{{"type", "point"}}, {{"type", "point"}}, {{"type", "point"}}}}};
-    EXPECT_EQ(errorOf([&] { parseScene(doc, "s.json"); }), "s.json: lights: more than the limit of 2 lights");
+    EXPECT_EQ(test::errorOf([&] { parseScene(doc, "s.json"); }), "s.json: lights: more than the limit of 2 lights");
 }
 
 TEST(Limits, OutputSizeFromTheCommandLine) {

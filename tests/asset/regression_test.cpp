@@ -7,7 +7,7 @@
 #include "core/file.h"
 #include "core/limits.h"
 #include "core/sanitizer.h"
-#include "support/gpu_fixture.h"  // containedUnderAsan
+#include "support/gpu_fixture.h"  // containedUnderAsan, errorOf
 
 using namespace afterglow;
 
@@ -15,37 +15,27 @@ static std::filesystem::path regression(const char* name) {
     return std::filesystem::path(AFTERGLOW_SOURCE_DIR) / "tests/regression" / name;
 }
 
+// Decodes a regression input as the image `name`; returns the error message ("" if accepted).
+static std::string imageError(const char* file, const char* name) {
+    std::vector<uint8_t> bytes = readBinaryFile(regression(file));
+    return test::errorOf([&] { loadImageFromMemory(bytes, name); });
+}
+
 TEST(Regression, StbJpegHuffmanOverflowIsRejected) {
     // stb_image 2.27 wrote past its Huffman size list for this file (UBSan: index 257 out of bounds).
     // The second one declares a segment too short for its tables; stb reads them anyway.
     for (const char* f : {"image-stb-huffman-overflow.bin", "image-stb-huffman-overflow-2.bin"}) {
-        std::vector<uint8_t> bytes = readBinaryFile(regression(f));
-        try {
-            loadImageFromMemory(bytes, "x.jpg");
-            FAIL() << f << " accepted";
-        } catch (const Error& e) {
-            EXPECT_NE(std::string(e.what()).find("x.jpg: cannot decode image"), std::string::npos) << e.what();
-        }
+        std::string e = imageError(f, "x.jpg");
+        EXPECT_NE(e.find("x.jpg: cannot decode image"), std::string::npos) << f << ": " << (e.empty() ? "accepted" : e);
     }
 }
 
 TEST(Regression, StbHdrRunLengthHangIsRejected) {
     // stb_image 2.27 looped forever on a zero run length in an RLE scanline (libFuzzer timeout).
-    std::vector<uint8_t> bytes = readBinaryFile(regression("image-stb-hdr-rle-hang.bin"));
-    try {
-        loadImageFromMemory(bytes, "x.hdr");
-        FAIL() << "accepted";
-    } catch (const Error& e) {
-        EXPECT_EQ(std::string(e.what()), "x.hdr: cannot decode image: corrupt Radiance HDR (bad run length)");
-    }
+    EXPECT_EQ(imageError("image-stb-hdr-rle-hang.bin", "x.hdr"), "x.hdr: cannot decode image: corrupt Radiance HDR (bad run length)");
     // The header ends at a line that starts with NUL, as in stb: found as a second hang.
-    bytes = readBinaryFile(regression("image-stb-hdr-nul-header-line-hang.bin"));
-    try {
-        loadImageFromMemory(bytes, "y.hdr");
-        FAIL() << "accepted";
-    } catch (const Error& e) {
-        EXPECT_EQ(std::string(e.what()), "y.hdr: cannot decode image: corrupt Radiance HDR (bad run length)");
-    }
+    EXPECT_EQ(imageError("image-stb-hdr-nul-header-line-hang.bin", "y.hdr"),
+              "y.hdr: cannot decode image: corrupt Radiance HDR (bad run length)");
     // A valid RLE HDR still loads (the guard walks the same scanlines).
     Image ok = loadImage(std::filesystem::path(AFTERGLOW_SOURCE_DIR) / "fuzz/corpus/image/tiny.hdr");
     EXPECT_EQ(ok.width, 8);
@@ -77,13 +67,8 @@ TEST(Regression, ExrDataWindowOverflowIsRejected) {
 TEST(Regression, PnmIsNotDecoded) {
     // stb's PNM header reader overflowed int on a long width (UBSan); PNM is not a format we take,
     // so its decoder is compiled out.
-    std::vector<uint8_t> bytes = readBinaryFile(regression("image-stb-pnm-size-overflow.bin"));
-    try {
-        loadImageFromMemory(bytes, "x.ppm");
-        FAIL() << "accepted";
-    } catch (const Error& e) {
-        EXPECT_EQ(std::string(e.what()).rfind("x.ppm: cannot decode image: ", 0), 0u) << e.what();
-    }
+    std::string e = imageError("image-stb-pnm-size-overflow.bin", "x.ppm");
+    EXPECT_EQ(e.rfind("x.ppm: cannot decode image: ", 0), 0u) << (e.empty() ? "accepted" : e);
 }
 
 TEST(Regression, ExrSeekPastTheEndIsAnError) {
@@ -94,18 +79,12 @@ TEST(Regression, ExrSeekPastTheEndIsAnError) {
 }
 
 namespace {
-// Imports a fuzzer input (its first byte selected the format, here `ext`); returns the error message ("" if none).
+// Imports a fuzzer input (its first byte selected the format, here `ext`); returns the error message ("" if accepted).
 std::string importFuzzedModel(const char* name, const char* ext) {
     std::vector<uint8_t> bytes = readBinaryFile(regression(name));
     std::filesystem::path f = std::filesystem::temp_directory_path() / (std::string("afterglow-regression") + ext);
     writeFileAtomic(f, std::span<const uint8_t>(bytes.data() + 1, bytes.size() - 1));
-    std::string message;
-    try {
-        Scene s;
-        importModel(s, f);
-    } catch (const Error& e) {
-        message = e.what();
-    }
+    std::string message = test::errorOf([&] { Scene s; importModel(s, f); });
     std::filesystem::remove(f);
     return message;
 }

@@ -4,9 +4,11 @@
 // as JSON. Every test checks that no validation message appeared while it ran.
 #include <gtest/gtest.h>
 
+#include <functional>
 #include <memory>
 
 #include "asset/scene.h"
+#include "core/error.h"
 #include "gpu/context.h"
 #include "gpu/shader.h"
 #include "render/renderer.h"
@@ -42,6 +44,16 @@ protected:
 private:
     uint32_t before_ = 0;
 };
+
+// The message of the Error that `f` throws; "" when it throws none.
+inline std::string errorOf(const std::function<void()>& f) {
+    try {
+        f();
+    } catch (const Error& e) {
+        return e.what();
+    }
+    return "";
+}
 
 // Under ASan a model import's child process that reaches its memory limit cannot always fail
 // cleanly: the sanitizer's own allocator dies when it cannot map memory, and its report can
