@@ -34,14 +34,21 @@ TEST(Bench, FloorIsBytesOverMeasuredBandwidth) {
     EXPECT_DOUBLE_EQ(bench::reportPasses(passes, 0)[0].xFloor, 0.0) << "no bandwidth, no floor";
 }
 
-TEST(Bench, ShortRunReportsEveryPass) {
+namespace {
+// Runs `afterglow bench demo ARGS` and reads the report it writes.
+void runBench(const std::string& args, Json& report) {
     test::TempDir dir;
     std::string out = (dir.path / "bench.json").string();
-    std::string cmd = std::string(AFTERGLOW_EXE) + " bench demo --resolutions 64x36,96x54 --frames 2 --warmup 1 --validate -o " + out +
-                      " >/dev/null 2>&1";
-    ASSERT_EQ(std::system(cmd.c_str()), 0);
+    std::string cmd = std::string(AFTERGLOW_EXE) + " bench demo " + args + " -o " + out + " >/dev/null 2>&1";
+    ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
     std::ifstream in(out);
-    Json j = Json::parse(in);
+    report = Json::parse(in);
+}
+}  // namespace
+
+TEST(Bench, ShortRunReportsEveryPass) {
+    Json j;
+    ASSERT_NO_FATAL_FAILURE(runBench("--resolutions 64x36,96x54 --frames 2 --warmup 1 --validate", j));
     for (const char* k : {"date", "device", "driver", "timing", "settings", "resolutions", "variants", "scaling", "host_peak_rss_bytes"})
         EXPECT_TRUE(j.contains(k)) << k;
     ASSERT_EQ(j["resolutions"].size(), 2u);
@@ -72,13 +79,8 @@ TEST(Bench, SoakKeepsMemoryFlat) {
     // part of some frames, so any one sample may or may not include it (that made the check of
     // two single samples flaky). RSS is recorded but swings ±10 MiB as the allocator keeps and
     // returns pages. Device memory must not grow at all.
-    test::TempDir dir;
-    std::string out = (dir.path / "soak.json").string();
-    std::string cmd = std::string(AFTERGLOW_EXE) + " bench demo --resolutions 32x18 --frames 500 --warmup 5 --no-variants --no-scaling -o " + out +
-                      " >/dev/null 2>&1";
-    ASSERT_EQ(std::system(cmd.c_str()), 0);
-    std::ifstream in(out);
-    Json j = Json::parse(in);
+    Json j;
+    ASSERT_NO_FATAL_FAILURE(runBench("--resolutions 32x18 --frames 500 --warmup 5 --no-variants --no-scaling", j));
     const Json& s = j["resolutions"][0]["soak"];
     ASSERT_EQ(s["heap_sample_every_frames"], 10);
     std::vector<double> heap = s["heap_in_use_samples_bytes"].get<std::vector<double>>();
