@@ -12,9 +12,13 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 rm -rf .gpu && mkdir -p .gpu/bin .gpu/lib .gpu/layer .gpu/assets
 cp build/release/afterglow build/release/afterglow_tests .gpu/bin/
-# Libraries from Debian's -dev packages; glibc, libstdc++ and the Vulkan loader come from the machine / .gl.
-ldd build/release/afterglow build/release/afterglow_tests | awk '/=> \//{print $3}' | sort -u |
-  grep -vE '/(libc|libm|libstdc\+\+|libgcc_s|libvulkan|ld-linux)[.-]' | xargs -I{} cp -L {} .gpu/lib/
+# The shared libraries the executables $@ need, from Debian's -dev packages; glibc, libstdc++ and
+# the Vulkan loader come from the machine / .gl.
+copy_libs() {
+  ldd "$@" | awk '/=> \//{print $3}' | sort -u |
+    grep -vE '/(libc|libm|libstdc\+\+|libgcc_s|libvulkan|ld-linux)[.-]' | xargs -I{} cp -L {} .gpu/lib/
+}
+copy_libs build/release/afterglow build/release/afterglow_tests
 cp /usr/lib/x86_64-linux-gnu/libVkLayer_khronos_validation.so .gpu/layer/
 sed 's|"library_path": *"[^"]*"|"library_path": "./libVkLayer_khronos_validation.so"|' \
   /usr/share/vulkan/explicit_layer.d/VkLayer_khronos_validation.json > .gpu/layer/VkLayer_khronos_validation.json
@@ -30,8 +34,7 @@ strip .gpu/bin/*
 if [ "${1:-}" = "--fuzz" ]; then
   mkdir -p .gpu/fuzz
   cp build/fuzz/fuzz_model build/fuzz/fuzz_image .gpu/fuzz/
-  ldd build/fuzz/fuzz_model build/fuzz/fuzz_image | awk '/=> \//{print $3}' | sort -u |
-    grep -vE '/(libc|libm|libstdc\+\+|libgcc_s|libvulkan|ld-linux)[.-]' | xargs -I{} cp -Ln {} .gpu/lib/
+  copy_libs build/fuzz/fuzz_model build/fuzz/fuzz_image
   cp -r fuzz/corpus .gpu/fuzz/seeds
   [ -d build/fuzz/corpus ] && cp -r build/fuzz/corpus .gpu/fuzz/grown
 fi
