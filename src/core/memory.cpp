@@ -1,10 +1,17 @@
 #include "core/memory.h"
 
+#include "core/sanitizer.h"
+
 #include <malloc.h>
 #include <sys/resource.h>
 #include <unistd.h>
 
 #include <cstdio>
+
+#if AFTERGLOW_ASAN
+// In the sanitizer runtime (GCC's and Clang's); GCC 12 ships no header declaring it.
+extern "C" size_t __sanitizer_get_current_allocated_bytes();
+#endif
 
 namespace afterglow {
 
@@ -24,8 +31,14 @@ uint64_t peakRssBytes() {
 }
 
 uint64_t heapInUseBytes() {
+#if AFTERGLOW_ASAN
+    // ASan's allocator replaces glibc's (mallinfo2 then reports zeros); it counts what it has
+    // handed out and not had back, quarantine excluded.
+    return uint64_t(__sanitizer_get_current_allocated_bytes());
+#else
     struct mallinfo2 m = mallinfo2();
     return uint64_t(m.uordblks) + uint64_t(m.hblkhd);
+#endif
 }
 
 }  // namespace afterglow

@@ -73,12 +73,15 @@ TEST(Bench, ShortRunReportsEveryPass) {
 }
 
 TEST(Bench, SoakKeepsMemoryFlat) {
-    // 500 frames, the heap in use sampled every 10. Its floor (the least of a run of samples) must
-    // not rise by more than 64 KiB from frames 125-250 to frames 375-500: a leak of 256 bytes a
-    // frame would. The floor, not single samples: lavapipe's threads hold a 25.45 MiB block for
-    // part of some frames, so any one sample may or may not include it (that made the check of
-    // two single samples flaky). RSS is recorded but swings ±10 MiB as the allocator keeps and
-    // returns pages. Device memory must not grow at all.
+    // 500 frames, the heap in use sampled every 10. Its floor (the least of a run of samples) is
+    // taken over frames 125-250, 250-375 and 375-500; a leak raises it in both intervals, so the
+    // check fails only when both rises reach 32 KiB, as a leak of 256 bytes a frame would. The
+    // floor, not single samples: lavapipe holds a 22-26 MiB block across some frames (in about a
+    // third of the samples on dev), so any one sample may or may not include it (that made the
+    // check of two single samples flaky); and two rises, not one, because the block can also stay
+    // for a whole run of samples (it did for 8 frames at a checkpoint of the viewer's resize soak
+    // in CI). RSS is recorded but swings ±10 MiB as the allocator keeps and returns pages. Device
+    // memory must not grow at all.
     Json j;
     ASSERT_NO_FATAL_FAILURE(runBench("--resolutions 32x18 --frames 500 --warmup 5 --no-variants --no-scaling", j));
     const Json& s = j["resolutions"][0]["soak"];
@@ -86,8 +89,9 @@ TEST(Bench, SoakKeepsMemoryFlat) {
     std::vector<double> heap = s["heap_in_use_samples_bytes"].get<std::vector<double>>();
     ASSERT_EQ(heap.size(), 51u);
     auto floorOf = [&](size_t from, size_t to) { return *std::min_element(heap.begin() + long(from), heap.begin() + long(to)); };
-    double growth = floorOf(38, 51) - floorOf(13, 26);
-    RecordProperty("heap_floor_growth_bytes", std::to_string(growth));
-    EXPECT_LT(growth, 64.0 * 1024.0) << "the heap's floor rose by " << growth / 1024.0 << " KiB over 250 frames";
+    double first = floorOf(25, 38) - floorOf(13, 25), second = floorOf(38, 51) - floorOf(25, 38);
+    RecordProperty("heap_floor_rises_bytes", std::to_string(first) + " " + std::to_string(second));
+    EXPECT_LT(std::min(first, second), 32.0 * 1024.0)
+        << "the heap's floor rose by " << first / 1024.0 << " KiB and then by " << second / 1024.0 << " KiB per 125 frames";
     EXPECT_EQ(s["device_bytes_end"], s["device_bytes_start"]) << "device memory grew";
 }

@@ -75,11 +75,14 @@ TEST(Viewer, SurvivesResizeAndMinimise) {
 }
 
 TEST(Viewer, ThreeHundredResizesLeaveMemoryFlat) {
-    // 300 resizes, one a frame, through 10 window sizes. At two checkpoints (after 100 and after
+    // 300 resizes, one a frame, through 10 window sizes. At three checkpoints (after 100, 200 and
     // 300 resizes) the window goes back to 96x64 and memory is sampled over 8 frames. Device memory
-    // must be the same at both, and the heap's floor (the least of the 8 samples: lavapipe's
-    // threads hold a large block for part of some frames) must not rise by more than 256 KiB: a
-    // leak of 1.3 KB a resize would.
+    // must be the same at all three. The heap is judged by its floor at each checkpoint (the least
+    // of its 8 samples): a leak raises the floor in both intervals, so the check fails only when
+    // both rises reach 128 KiB, as a leak of 1.4 KB a resize would. lavapipe sometimes holds a
+    // 22-26 MiB block across frames for a while (once for all 8 frames of a checkpoint, in CI):
+    // that raises one floor, never both in a row. On dev the floor rises by 30-60 KiB per 100
+    // resizes here (containers growing to their working size) and by 7 KiB per 200 after 600.
     test::TempDir dir;
     std::string mem = (dir.path / "memory.json").string();
     std::string events;
@@ -94,27 +97,29 @@ TEST(Viewer, ThreeHundredResizesLeaveMemoryFlat) {
         frame += 4;
         for (int i = 0; i < 8; ++i) add(frame++, "\"memory\": \"" + mem + "\"");
     };
-    resizeFor(100);
-    checkpoint();
-    resizeFor(200);
-    checkpoint();
+    for (int c = 0; c < 3; ++c) {
+        resizeFor(100);
+        checkpoint();
+    }
     add(frame, "\"quit\": true");
     events.resize(events.size() - 2);  // the last ",\n"
     ASSERT_EQ(runViewer(dir.path, "{\"events\": [\n" + events + "]}", "--set render.aa=none"), 0) << log(dir.path);
     std::ifstream in(mem);
     Json samples = Json::parse(in);
-    ASSERT_EQ(samples.size(), 16u);
-    auto floorOf = [&](size_t from) {
+    ASSERT_EQ(samples.size(), 24u);
+    auto floorOf = [&](size_t checkpoint) {
         double m = 1e300;
-        for (size_t i = from; i < from + 8; ++i) m = std::min(m, samples[i]["heap_in_use_bytes"].get<double>());
+        for (size_t i = 8 * checkpoint; i < 8 * checkpoint + 8; ++i) m = std::min(m, samples[i]["heap_in_use_bytes"].get<double>());
         return m;
     };
-    double growth = floorOf(8) - floorOf(0);
-    RecordProperty("heap_floor_growth_bytes", std::to_string(growth));
-    EXPECT_LT(growth, 256.0 * 1024.0) << "the heap's floor rose by " << growth / 1024.0 << " KiB over 200 resizes";
-    EXPECT_EQ(samples[15]["device_bytes"], samples[7]["device_bytes"]) << "device memory grew over 200 resizes";
+    double first = floorOf(1) - floorOf(0), second = floorOf(2) - floorOf(1);
+    RecordProperty("heap_floor_rises_bytes", fmt::format("{} {}", first, second));
+    EXPECT_LT(std::min(first, second), 128.0 * 1024.0)
+        << "the heap's floor rose by " << first / 1024.0 << " KiB and then by " << second / 1024.0 << " KiB per 100 resizes; samples: " << samples.dump();
+    EXPECT_EQ(samples[15]["device_bytes"], samples[7]["device_bytes"]) << "device memory grew over 100 resizes";
+    EXPECT_EQ(samples[23]["device_bytes"], samples[7]["device_bytes"]) << "device memory grew over 200 resizes";
     EXPECT_EQ(resizes, 300);
-    EXPECT_NE(log(dir.path).find("; 302 swapchain rebuilds"), std::string::npos) << "every resize rebuilt the swapchain: " << log(dir.path);
+    EXPECT_NE(log(dir.path).find("; 303 swapchain rebuilds"), std::string::npos) << "every resize rebuilt the swapchain: " << log(dir.path);
 }
 
 TEST(Viewer, BadScriptIsOneLineError) {
