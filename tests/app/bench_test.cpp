@@ -88,8 +88,8 @@ TEST(Bench, SoakKeepsMemoryFlat) {
     ASSERT_EQ(s["heap_sample_every_frames"], 10);
     std::vector<double> heap = s["heap_in_use_samples_bytes"].get<std::vector<double>>();
     ASSERT_EQ(heap.size(), 51u);
-    auto floorOf = [&](size_t from, size_t to) { return *std::min_element(heap.begin() + long(from), heap.begin() + long(to)); };
-    double first = floorOf(25, 38) - floorOf(13, 25), second = floorOf(38, 51) - floorOf(25, 38);
+    std::vector<double> rises = test::floorRises(heap, {13, 25, 38, 51});
+    double first = rises[0], second = rises[1];
     RecordProperty("heap_floor_rises_bytes", std::to_string(first) + " " + std::to_string(second));
     EXPECT_LT(std::min(first, second), 32.0 * 1024.0)
         << "the heap's floor rose by " << first / 1024.0 << " KiB and then by " << second / 1024.0 << " KiB per 125 frames";

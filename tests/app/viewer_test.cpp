@@ -10,7 +10,7 @@
 
 #include "analysis/metrics.h"
 #include "gpu/shader.h"
-#include "support/gpu_fixture.h"  // TempDir
+#include "support/gpu_fixture.h"  // TempDir, floorRises
 
 using namespace afterglow;
 namespace fs = std::filesystem;
@@ -107,12 +107,10 @@ TEST(Viewer, ThreeHundredResizesLeaveMemoryFlat) {
     std::ifstream in(mem);
     Json samples = Json::parse(in);
     ASSERT_EQ(samples.size(), 24u);
-    auto floorOf = [&](size_t checkpoint) {
-        double m = 1e300;
-        for (size_t i = 8 * checkpoint; i < 8 * checkpoint + 8; ++i) m = std::min(m, samples[i]["heap_in_use_bytes"].get<double>());
-        return m;
-    };
-    double first = floorOf(1) - floorOf(0), second = floorOf(2) - floorOf(1);
+    std::vector<double> heap;
+    for (const Json& m : samples) heap.push_back(m["heap_in_use_bytes"].get<double>());
+    std::vector<double> rises = test::floorRises(heap, {0, 8, 16, 24});
+    double first = rises[0], second = rises[1];
     RecordProperty("heap_floor_rises_bytes", fmt::format("{} {}", first, second));
     EXPECT_LT(std::min(first, second), 128.0 * 1024.0)
         << "the heap's floor rose by " << first / 1024.0 << " KiB and then by " << second / 1024.0 << " KiB per 100 resizes; samples: " << samples.dump();

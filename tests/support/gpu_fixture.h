@@ -4,8 +4,10 @@
 // as JSON. Every test checks that no validation message appeared while it ran.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <functional>
 #include <memory>
+#include <vector>
 
 #include "asset/scene.h"
 #include "core/error.h"
@@ -62,6 +64,17 @@ inline std::string errorOf(const std::function<void()>& f) {
 inline bool containedUnderAsan(const std::string& error) {
     return error.find("assimp crashed on it (signal") != std::string::npos ||
            error.find("assimp did not finish within the limit") != std::string::npos;
+}
+
+// The soak tests' leak measure: the floor (least value) of the samples in each run
+// [bounds[k], bounds[k+1]), and how much each floor rose over the one before. A leak raises every
+// floor; a block a driver holds for a while (lavapipe's 22-26 MiB one) raises one at most.
+inline std::vector<double> floorRises(const std::vector<double>& samples, const std::vector<size_t>& bounds) {
+    std::vector<double> floors, rises;
+    for (size_t k = 0; k + 1 < bounds.size(); ++k)
+        floors.push_back(*std::min_element(samples.begin() + long(bounds[k]), samples.begin() + long(bounds[k + 1])));
+    for (size_t k = 1; k < floors.size(); ++k) rises.push_back(floors[k] - floors[k - 1]);
+    return rises;
 }
 
 // A temporary directory, removed at destruction.
