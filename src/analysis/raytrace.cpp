@@ -86,6 +86,8 @@ public:
         sh_ = render::projectSH(s.environment.image, glm::radians(s.environment.rotation));
         if (s.environment.image.empty()) sh_[0] = s.environment.color * float(4.0 * glm::pi<double>() * 0.282095);
     }
+    Tracer(const Tracer&) = delete;  // owns the Embree scene and device: a copy would release them twice
+    Tracer& operator=(const Tracer&) = delete;
     ~Tracer() {
         rtcReleaseScene(scene_);
         rtcReleaseDevice(device_);

@@ -44,6 +44,8 @@ struct Swapchain {
     VkPresentModeKHR mode = VK_PRESENT_MODE_FIFO_KHR;
 
     explicit Swapchain(gpu::Context& c) : ctx(c) {}
+    Swapchain(const Swapchain&) = delete;  // owns Vulkan handles
+    Swapchain& operator=(const Swapchain&) = delete;
     ~Swapchain() {
         destroyImages();
         if (handle) vkDestroySwapchainKHR(ctx.device(), handle, nullptr);

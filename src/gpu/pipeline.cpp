@@ -3,23 +3,32 @@
 #include <fmt/format.h>
 
 #include <cstddef>
+#include <utility>
 
 #include "asset/scene.h"
 #include "core/error.h"
 
 namespace afterglow::gpu {
 
+// Releases what this pipeline holds, then takes o's handles. release(), not this->~Pipeline():
+// calling the destructor ends the members' lifetimes, and assigning into the destroyed
+// bindings_ vector afterwards freed its buffer twice (the hot-reload crash).
 Pipeline& Pipeline::operator=(Pipeline&& o) noexcept {
     if (this != &o) {
-        this->~Pipeline();
-        ctx_ = o.ctx_; pipeline_ = o.pipeline_; layout_ = o.layout_; setLayout_ = o.setLayout_;
-        bindPoint_ = o.bindPoint_; bindings_ = std::move(o.bindings_);
-        o.pipeline_ = VK_NULL_HANDLE; o.layout_ = VK_NULL_HANDLE; o.setLayout_ = VK_NULL_HANDLE;
+        release();
+        ctx_ = o.ctx_;
+        pipeline_ = std::exchange(o.pipeline_, VK_NULL_HANDLE);
+        layout_ = std::exchange(o.layout_, VK_NULL_HANDLE);
+        setLayout_ = std::exchange(o.setLayout_, VK_NULL_HANDLE);
+        bindPoint_ = o.bindPoint_;
+        bindings_ = std::move(o.bindings_);
     }
     return *this;
 }
 
-Pipeline::~Pipeline() {
+Pipeline::~Pipeline() { release(); }
+
+void Pipeline::release() {
     if (!ctx_) return;
     VkDevice d = ctx_->device();
     if (pipeline_) vkDestroyPipeline(d, pipeline_, nullptr);

@@ -44,6 +44,7 @@ public:
     static Pipeline graphics(Context& ctx, ShaderCompiler& sc, const GraphicsDesc& desc);
 
 private:
+    void release();
     void createLayout(const std::vector<VkDescriptorType>& bindings, VkShaderStageFlags stages);
     Context* ctx_ = nullptr;
     VkPipeline pipeline_ = VK_NULL_HANDLE;

@@ -9,6 +9,7 @@
 #include <fstream>
 
 #include "analysis/metrics.h"
+#include "core/file.h"
 #include "gpu/shader.h"
 #include "support/gpu_fixture.h"  // TempDir, floorRises
 
@@ -126,37 +127,70 @@ TEST(Viewer, BadScriptIsOneLineError) {
     EXPECT_NE(log(dir.path).find("events[0]"), std::string::npos) << log(dir.path);
 }
 
-TEST(Viewer, BrokenShaderDuringHotReloadKeepsTheLastGoodPipeline) {
+TEST(Viewer, SuccessfulShaderReloadsKeepRendering) {
+    // Every successful reload used to crash (double free in Pipeline's move assignment).
+    test::TempDir dir;
+    std::string d = dir.path.string() + "/";
+    ASSERT_EQ(runViewer(dir.path, R"({"events": [
+        {"frame": 2, "screenshot": ")" + d + R"(a.png"},
+        {"frame": 3, "reload_shaders": true},
+        {"frame": 5, "reload_shaders": true},
+        {"frame": 7, "screenshot": ")" + d + R"(b.png"},
+        {"frame": 8, "quit": true}]})", "--set render.aa=none"), 0) << log(dir.path);
+    EXPECT_NE(log(dir.path).find("shaders reloaded"), std::string::npos) << log(dir.path);
+    EXPECT_GT(analysis::psnr(loadImage(d + "a.png"), loadImage(d + "b.png")), 40.0) << "the same shaders, the same image";
+}
+
+TEST(Viewer, HotReloadEditBreakAndFixEachApply) {
+    // Edit the tone mapper (the image darkens), break it (the last good pipeline stays), fix it
+    // (the original applies again), each step once the viewer has printed the line before it.
+    // The screenshots are far apart in frames (the watcher looks every 500 ms of wall time and a
+    // frame here takes 10-50 ms), so each step has long finished before the next screenshot.
     test::TempDir dir;
     fs::path shaders = dir.path / "shaders";
     fs::copy(gpu::ShaderCompiler::defaultRoot(), shaders, fs::copy_options::recursive);
+    const fs::path tonemap = shaders / "post/tonemap.hlsl";
+    const std::string original = readTextFile(tonemap), store = "ldr[id.xy] = float4(c, 1.0);";
+    ASSERT_NE(original.find(store), std::string::npos);
+    std::string dark = original;
+    dark.replace(dark.find(store), store.size(), "ldr[id.xy] = float4(c * 0.5, 1.0);");
     std::string d = dir.path.string() + "/";
     std::ofstream(dir.path / "script.json") << R"({"events": [
         {"frame": 2, "screenshot": ")" + d + R"(a.png"},
-        {"frame": 120, "screenshot": ")" + d + R"(b.png"},
-        {"frame": 121, "quit": true}]})";
+        {"frame": 200, "screenshot": ")" + d + R"(b.png"},
+        {"frame": 500, "screenshot": ")" + d + R"(c.png"},
+        {"frame": 501, "quit": true}]})";
     std::string cmd = "AFTERGLOW_SHADERS=" + shaders.string() + " AFTERGLOW_SHADER_CACHE=" + (dir.path / "cache").string() +
                       " xvfb-run -a -s '-screen 0 1024x768x24' " + std::string(AFTERGLOW_EXE) +
                       " view demo --width 96 --height 64 --validate --set render.aa=none --script " + (dir.path / "script.json").string() + " 2>&1";
     FILE* p = popen(cmd.c_str(), "r");
     ASSERT_NE(p, nullptr);
-    // Break the tone mapper once the first frame is out; the viewer notices within a second.
+    // Each step: the line to wait for, and the source to write when it comes.
+    const std::vector<std::pair<std::string, std::string>> steps = {
+        {"screenshot " + d + "a.png", dark}, {"screenshot " + d + "b.png", "this is not HLSL;\n"},
+        {"shader reload failed: post/tonemap.hlsl", original}};
     std::string out;
     char line[4096];
-    bool broke = false;
+    size_t step = 0;
     while (std::fgets(line, sizeof(line), p)) {
         out += line;
-        if (!broke && out.find("screenshot " + d + "a.png") != std::string::npos) {
-            std::ofstream(shaders / "post/tonemap.hlsl", std::ios::app) << "\nthis is not HLSL;\n";
-            broke = true;
+        if (step < steps.size() && std::string(line).find(steps[step].first) != std::string::npos) {
+            std::ofstream(tonemap, std::ios::trunc) << steps[step].second;
+            ++step;
         }
     }
     int rc = pclose(p);
-    EXPECT_TRUE(WIFEXITED(rc) && WEXITSTATUS(rc) == 0) << out;
-    EXPECT_TRUE(broke) << out;
-    EXPECT_NE(out.find("shader reload failed: post/tonemap.hlsl"), std::string::npos) << out;
-    Image a = loadImage(d + "a.png"), b = loadImage(d + "b.png");
-    EXPECT_GT(analysis::psnr(a, b), 40.0) << "the image stays";
+    ASSERT_TRUE(WIFEXITED(rc) && WEXITSTATUS(rc) == 0) << out;
+    EXPECT_EQ(step, steps.size()) << out;
+    size_t reloads = 0;
+    for (size_t at = out.find("shaders reloaded"); at != std::string::npos; at = out.find("shaders reloaded", at + 1)) ++reloads;
+    EXPECT_EQ(reloads, 2u) << "the edit and the fix: " << out;
+    EXPECT_LT(out.find("shaders reloaded"), out.find("screenshot " + d + "b.png")) << "the edit applied before b: " << out;
+    Image a = loadImage(d + "a.png"), b = loadImage(d + "b.png"), c = loadImage(d + "c.png");
+    double meanA = 0, meanB = 0;
+    for (size_t i = 0; i < a.u8.size(); i += 4) meanA += a.u8[i + 1], meanB += b.u8[i + 1];
+    EXPECT_LT(meanB, 0.6 * meanA) << "the darkening edit applied: " << out;
+    EXPECT_GT(analysis::psnr(a, c), 40.0) << "the fix brought the original back";
 }
 
 TEST(Viewer, RecordsACameraPathThatRenderReplaysToFrames) {
