@@ -1,5 +1,6 @@
 // Shows one graph resource full screen (the viewer's debug view), mapped for display by MODE:
-//  0 HDR colour (Reinhard, sRGB)   1 display values as they are   2 reversed-Z depth
+//  0 HDR colour (scaled by the exposure, then Reinhard, sRGB)   1 display values as they are
+//  2 reversed-Z depth
 //  3 octahedral normal (n*0.5+0.5)   4 alpha channel (e.g. SSR confidence)
 #include "common/frame.hlsli"
 
@@ -7,7 +8,7 @@ BIND(0) Texture2D<float4> source;
 BIND(1) SamplerState pointClamp;
 BIND(2) RWTexture2D<float4> output;
 
-struct Push { uint2 size; uint mode; float depthScale; };
+struct Push { uint2 size; uint mode; float depthScale; float exposure; };
 [[vk::push_constant]] ConstantBuffer<Push> pc;
 
 [numthreads(8, 8, 1)]
@@ -18,7 +19,10 @@ void main(uint3 id : SV_DispatchThreadID) {
     int2 p = int2((float2(id.xy) + 0.5) / float2(pc.size) * float2(w, h));  // nearest: any size, any format
     float4 v = source.Load(int3(p, 0));
     float3 c;
-    if (pc.mode == 0) c = srgbEncode(v.rgb / (1.0 + v.rgb));
+    if (pc.mode == 0) {
+        float3 e = max(v.rgb, 0.0) * pc.exposure;
+        c = srgbEncode(e / (1.0 + e));
+    }
     else if (pc.mode == 1) c = v.rgb;
     else if (pc.mode == 2) c = v.r > 0.0 ? saturate(v.r * pc.depthScale) : float3(0.0, 0.0, 0.1);  // sky tinted
     else if (pc.mode == 3) c = decodeNormal(v.rg) * 0.5 + 0.5;

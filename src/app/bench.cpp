@@ -119,6 +119,15 @@ struct FrameSeries {
     // a driver's one-time pool allocation in one.
     int heapEvery = 1;
     std::vector<uint64_t> heapSamples;
+    // What afterglow itself holds (core/memory.h), sampled with the heap: the leak measure.
+    std::vector<uint64_t> ownedBytes, ownedBlocks;
+    int64_t objectsStart = 0, objectsEnd = 0;  // live GPU objects of the wrappers
+    void sample() {
+        heapSamples.push_back(heapInUseBytes());
+        OwnedHeap o = ownedHeap();
+        ownedBytes.push_back(o.bytes);
+        ownedBlocks.push_back(o.blocks);
+    }
 };
 
 FrameSeries measure(render::Renderer& r, uint32_t w, uint32_t h, int warmup, int frames, bool serial, gpu::Context& ctx) {
@@ -135,11 +144,12 @@ FrameSeries measure(render::Renderer& r, uint32_t w, uint32_t h, int warmup, int
     for (auto& t : s.last.timings) s.passes.push_back({t.name, t.bytes, {}});
     for (auto& p : s.passes) p.ms.reserve(size_t(frames));
     s.heapEvery = std::max(1, frames / 50);
-    s.heapSamples.reserve(size_t(frames / s.heapEvery + 2));
+    for (auto* v : {&s.heapSamples, &s.ownedBytes, &s.ownedBlocks}) v->reserve(size_t(frames / s.heapEvery + 2));
+    s.objectsStart = ctx.liveObjects();
     s.rssStart = currentRssBytes();
     s.deviceStart = ctx.allocatedBytes();
     for (int i = 0; i < frames; ++i) {
-        if (i % s.heapEvery == 0) s.heapSamples.push_back(heapInUseBytes());
+        if (i % s.heapEvery == 0) s.sample();
         if (i == frames / 2) {
             s.rssHalf = currentRssBytes();
             s.heapHalf = heapInUseBytes();
@@ -155,7 +165,8 @@ FrameSeries measure(render::Renderer& r, uint32_t w, uint32_t h, int warmup, int
     }
     s.rssEnd = currentRssBytes();
     s.heapEnd = heapInUseBytes();
-    s.heapSamples.push_back(s.heapEnd);
+    s.sample();
+    s.objectsEnd = ctx.liveObjects();
     s.deviceEnd = ctx.allocatedBytes();
     return s;
 }
@@ -250,7 +261,10 @@ int run(const Options& o) {
             rj["soak"] = {{"frames", o.frames}, {"host_rss_start_bytes", s.rssStart}, {"host_rss_half_bytes", s.rssHalf}, {"host_rss_end_bytes", s.rssEnd},
                           {"heap_in_use_half_bytes", s.heapHalf}, {"heap_in_use_end_bytes", s.heapEnd},
                           {"heap_sample_every_frames", s.heapEvery}, {"heap_in_use_samples_bytes", s.heapSamples},
-                          {"device_bytes_start", s.deviceStart}, {"device_bytes_end", s.deviceEnd}};
+                          {"device_bytes_start", s.deviceStart}, {"device_bytes_end", s.deviceEnd},
+                          {"owned_heap_counted", ownedHeapCounted()}, {"owned_heap_samples_bytes", s.ownedBytes},
+                          {"owned_heap_blocks_samples", s.ownedBlocks}, {"gpu_objects_start", s.objectsStart},
+                          {"gpu_objects_end", s.objectsEnd}};
             rj["post_stack"] = {{"median_ms", postMs}, {"floor_ms", postFloor}, {"x_floor", postFloor > 0 ? postMs / postFloor : 0.0}};
             rj["memory"] = {{"transient_bytes", s.last.transientBytes},
                             {"transient_bytes_without_aliasing", s.last.transientBytesWithoutAliasing},

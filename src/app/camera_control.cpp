@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "core/math.h"
 
@@ -52,6 +53,36 @@ void CameraControl::update(const CameraInput& in, float dt) {
     if (in.up) move.y += 1.0f;
     if (in.down) move.y -= 1.0f;
     if (glm::dot(move, move) > 0) pos_ += glm::normalize(move) * v;
+}
+
+namespace {
+
+struct Box {
+    glm::vec3 lo{1e30f}, hi{-1e30f};
+    void add(glm::vec3 p) { lo = glm::min(lo, p), hi = glm::max(hi, p); }
+    void add(const Box& b) { add(b.lo), add(b.hi); }
+    bool empty() const { return lo.x > hi.x; }
+    float horizontal() const { return glm::length(glm::vec2(hi.x - lo.x, hi.z - lo.z)); }
+};
+
+}  // namespace
+
+void framingBounds(const Scene& scene, glm::vec3& lo, glm::vec3& hi) {
+    std::vector<Box> boxes;
+    Box all, objects;
+    for (const Instance& inst : scene.instances) {
+        Box b;
+        for (const Vertex& v : scene.meshes[inst.mesh].vertices) b.add(glm::vec3(inst.transform * glm::vec4(v.position, 1)));
+        boxes.push_back(b);
+        all.add(b);
+    }
+    for (const Box& b : boxes) {
+        bool flat = b.hi.y - b.lo.y <= 0.02f * b.horizontal();
+        if (!(flat && b.horizontal() >= 0.5f * all.horizontal())) objects.add(b);
+    }
+    const Box& use = objects.empty() ? all : objects;
+    lo = use.empty() ? glm::vec3(0) : use.lo;
+    hi = use.empty() ? glm::vec3(0) : use.hi;
 }
 
 Camera CameraControl::camera() const {

@@ -38,4 +38,9 @@ private:
     bool orbit_ = false;
 };
 
+// What F frames: the scene's bounds without its ground (flat, horizontal instances at least half
+// as wide as the whole scene), so the objects fill the view rather than the floor. Everything
+// when nothing else is left.
+void framingBounds(const Scene& scene, glm::vec3& lo, glm::vec3& hi);
+
 }  // namespace afterglow::view

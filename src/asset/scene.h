@@ -106,8 +106,8 @@ struct RenderSettings {
     template <class V>
     void visit(V& v) {
         v.choice("aa", aa, {"none", "ssaa", "msaa"});
-        v.field("msaa_samples", msaaSamples, 1, 8);
-        v.field("ssaa_factor", ssaaFactor, 1, 4);
+        if (v.when(aa == "msaa")) v.field("msaa_samples", msaaSamples, 1, 8);
+        if (v.when(aa == "ssaa")) v.field("ssaa_factor", ssaaFactor, 1, 4);
         v.field("ambient", ambient, 0.0f, 10.0f);
         v.field("shadow_map_size", shadowMapSize, 64, 8192);
         v.field("shadow_bias", shadowBias, 0.0f, 1.0f);

@@ -13,4 +13,13 @@ uint64_t peakRssBytes();
 // leak of a few bytes per frame.
 uint64_t heapInUseBytes();
 
+// What afterglow's own code holds through operator new (core/owned_heap.cpp says how it is told
+// apart from the driver's and other libraries' allocations, which share the heap): the measure
+// for leak checks, since the process heap moves by tens of MiB with the driver's work.
+struct OwnedHeap {
+    uint64_t bytes = 0, blocks = 0;
+};
+OwnedHeap ownedHeap();
+bool ownedHeapCounted();  // false in sanitizer builds (ASan keeps its own operator new)
+
 }  // namespace afterglow

@@ -41,8 +41,12 @@ private:
 };
 
 // Visitors for Settings structs: `s.visit(v)` calls v.field / v.choice for each member.
+// `if (v.when(variant == "x")) v.field(...)` marks a field that only the variant (or mode) "x"
+// uses: JSON reads and writes every field whatever `when` says; the viewer's panel shows only
+// the ones that apply.
 struct JsonReadVisitor {
     JsonObject& obj;
+    bool when(bool) { return true; }
     void field(const char* k, float& x, float lo = -1e30f, float hi = 1e30f) { obj.read(k, x, lo, hi); }
     void field(const char* k, int& x, int lo = -(1 << 30), int hi = 1 << 30) { obj.read(k, x, lo, hi); }
     void field(const char* k, bool& x) { obj.read(k, x); }
@@ -52,6 +56,7 @@ struct JsonReadVisitor {
 
 struct JsonWriteVisitor {
     Json& out;
+    bool when(bool) { return true; }
     void field(const char* k, float& x, float = 0, float = 0) { out[k] = x; }
     void field(const char* k, int& x, int = 0, int = 0) { out[k] = x; }
     void field(const char* k, bool& x) { out[k] = x; }

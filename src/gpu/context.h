@@ -56,6 +56,10 @@ public:
     void free(VkDeviceMemory mem, VkDeviceSize size);
     uint64_t allocatedBytes() const { return allocated_; }
     uint64_t peakAllocatedBytes() const { return peak_; }
+    // Live buffers, images, samplers and pipelines of the RAII wrappers (gpu/resources.h,
+    // gpu/pipeline.h): a leak check that nothing else on the machine can move.
+    void countObjects(int64_t delta) { liveObjects_ += delta; }
+    int64_t liveObjects() const { return liveObjects_.load(); }
 
     // Records commands into a fresh command buffer, submits and waits (timeline semaphore).
     void submitAndWait(const std::function<void(VkCommandBuffer)>& record);
@@ -83,6 +87,7 @@ private:
     bool validate_ = false, anisotropy_ = false, timestamps_ = false;
     uint64_t budget_ = 0, allocated_ = 0, peak_ = 0;
     std::atomic<uint32_t> validationMessages_{0};
+    std::atomic<int64_t> liveObjects_{0};
 };
 
 }  // namespace afterglow::gpu

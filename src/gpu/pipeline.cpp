@@ -31,7 +31,10 @@ Pipeline::~Pipeline() { release(); }
 void Pipeline::release() {
     if (!ctx_) return;
     VkDevice d = ctx_->device();
-    if (pipeline_) vkDestroyPipeline(d, pipeline_, nullptr);
+    if (pipeline_) {
+        vkDestroyPipeline(d, pipeline_, nullptr);
+        ctx_->countObjects(-1);
+    }
     if (layout_) vkDestroyPipelineLayout(d, layout_, nullptr);
     if (setLayout_) vkDestroyDescriptorSetLayout(d, setLayout_, nullptr);
     pipeline_ = VK_NULL_HANDLE; layout_ = VK_NULL_HANDLE; setLayout_ = VK_NULL_HANDLE;
@@ -78,6 +81,7 @@ Pipeline Pipeline::compute(Context& ctx, ShaderCompiler& sc, const ShaderSource&
     VkResult r = vkCreateComputePipelines(ctx.device(), VK_NULL_HANDLE, 1, &ci, nullptr, &p.pipeline_);
     vkDestroyShaderModule(ctx.device(), m, nullptr);
     check(r, fmt::format("vkCreateComputePipelines({})", src.file).c_str());
+    ctx.countObjects(1);
     return p;
 }
 
@@ -165,6 +169,7 @@ Pipeline Pipeline::graphics(Context& ctx, ShaderCompiler& sc, const GraphicsDesc
     VkResult r = vkCreateGraphicsPipelines(ctx.device(), VK_NULL_HANDLE, 1, &ci, nullptr, &p.pipeline_);
     for (auto m : modules) vkDestroyShaderModule(ctx.device(), m, nullptr);
     check(r, fmt::format("vkCreateGraphicsPipelines({})", d.vertex.file).c_str());
+    ctx.countObjects(1);
     return p;
 }
 

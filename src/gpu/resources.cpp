@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstring>
+#include <utility>
 
 #include "core/error.h"
 
@@ -13,6 +14,7 @@ Buffer::Buffer(Context& ctx, VkDeviceSize size, VkBufferUsageFlags usage, bool h
     ci.size = std::max<VkDeviceSize>(size, 16);
     ci.usage = usage;
     check(vkCreateBuffer(ctx.device(), &ci, nullptr, &buffer_), "vkCreateBuffer");
+    ctx.countObjects(1);
     VkMemoryRequirements req;
     vkGetBufferMemoryRequirements(ctx.device(), buffer_, &req);
     try {
@@ -20,6 +22,7 @@ Buffer::Buffer(Context& ctx, VkDeviceSize size, VkBufferUsageFlags usage, bool h
                                                 : VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT);
     } catch (...) {
         vkDestroyBuffer(ctx.device(), buffer_, nullptr);
+        ctx.countObjects(-1);
         buffer_ = VK_NULL_HANDLE;
         throw;
     }
@@ -41,7 +44,10 @@ Buffer::~Buffer() { release(); }
 
 void Buffer::release() {
     if (!ctx_) return;
-    if (buffer_) vkDestroyBuffer(ctx_->device(), buffer_, nullptr);
+    if (buffer_) {
+        vkDestroyBuffer(ctx_->device(), buffer_, nullptr);
+        ctx_->countObjects(-1);
+    }
     if (memory_) ctx_->free(memory_, allocSize_);
     buffer_ = VK_NULL_HANDLE;
     memory_ = VK_NULL_HANDLE;
@@ -101,6 +107,7 @@ Image::Image(Context& ctx, const ImageDesc& desc, bool) : ctx_(&ctx), desc_(desc
     ci.usage = desc.usage;
     ci.initialLayout = VK_IMAGE_LAYOUT_UNDEFINED;
     check(vkCreateImage(ctx.device(), &ci, nullptr, &image_), "vkCreateImage");
+    ctx.countObjects(1);
 }
 
 VkMemoryRequirements Image::memoryRequirements() const {
@@ -154,7 +161,10 @@ void Image::release() {
     if (desc_.mips > 1) for (VkImageView v : mipViews_) vkDestroyImageView(d, v, nullptr);
     mipViews_.clear();
     if (view_) vkDestroyImageView(d, view_, nullptr);
-    if (image_) vkDestroyImage(d, image_, nullptr);
+    if (image_) {
+        vkDestroyImage(d, image_, nullptr);
+        ctx_->countObjects(-1);
+    }
     if (memory_) ctx_->free(memory_, allocSize_);
     view_ = VK_NULL_HANDLE; image_ = VK_NULL_HANDLE; memory_ = VK_NULL_HANDLE;
 }
@@ -162,15 +172,23 @@ void Image::release() {
 // --------------------------------------------------------------------------------------- Sampler
 Sampler::Sampler(Context& ctx, const VkSamplerCreateInfo& ci) : ctx_(&ctx) {
     check(vkCreateSampler(ctx.device(), &ci, nullptr, &sampler_), "vkCreateSampler");
+    ctx.countObjects(1);
 }
 Sampler& Sampler::operator=(Sampler&& o) noexcept {
     if (this != &o) {
-        if (ctx_ && sampler_) vkDestroySampler(ctx_->device(), sampler_, nullptr);
-        ctx_ = o.ctx_; sampler_ = o.sampler_; o.sampler_ = VK_NULL_HANDLE;
+        release();
+        ctx_ = o.ctx_;
+        sampler_ = std::exchange(o.sampler_, VK_NULL_HANDLE);
     }
     return *this;
 }
-Sampler::~Sampler() { if (ctx_ && sampler_) vkDestroySampler(ctx_->device(), sampler_, nullptr); }
+Sampler::~Sampler() { release(); }
+void Sampler::release() {
+    if (!ctx_ || !sampler_) return;
+    vkDestroySampler(ctx_->device(), sampler_, nullptr);
+    ctx_->countObjects(-1);
+    sampler_ = VK_NULL_HANDLE;
+}
 
 static VkSamplerCreateInfo samplerInfo(VkFilter filter, VkSamplerAddressMode u, VkSamplerAddressMode v) {
     VkSamplerCreateInfo ci{VK_STRUCTURE_TYPE_SAMPLER_CREATE_INFO};

@@ -87,6 +87,7 @@ public:
     VkSampler handle() const { return sampler_; }
 
 private:
+    void release();
     Context* ctx_ = nullptr;
     VkSampler sampler_ = VK_NULL_HANDLE;
 };

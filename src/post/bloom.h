@@ -22,11 +22,11 @@ struct BloomSettings {
         v.field("enabled", enabled);
         v.choice("variant", variant, {"gaussian", "pyramid"});
         v.field("threshold", threshold, 0.0f, 1e4f);
-        v.field("knee", knee, 0.0f, 1e4f);
+        if (v.when(variant == "pyramid")) v.field("knee", knee, 0.0f, 1e4f);
         v.field("intensity", intensity, 0.0f, 100.0f);
-        v.field("levels", levels, 1, 12);
+        if (v.when(variant == "pyramid")) v.field("levels", levels, 1, 12);
         v.field("radius", radius, 0.0f, 16.0f);
-        v.field("iterations", iterations, 1, 64);
+        if (v.when(variant == "gaussian")) v.field("iterations", iterations, 1, 64);
     }
 };
 

@@ -26,9 +26,9 @@ struct LensFlareSettings {
         v.field("ghosts", ghosts, 0, 16);
         v.field("step", step, 0.0f, 4.0f);
         v.field("size", size, 0.0f, 1.0f);
-        v.field("threshold", threshold, 0.0f, 1e4f);
-        v.field("distortion", distortion, 0.0f, 64.0f);
-        v.field("occlusion_bias", occlusionBias, 0.0f, 1e4f);
+        if (v.when(variant == "screen")) v.field("threshold", threshold, 0.0f, 1e4f);
+        if (v.when(variant == "screen")) v.field("distortion", distortion, 0.0f, 64.0f);
+        if (v.when(variant == "sprites")) v.field("occlusion_bias", occlusionBias, 0.0f, 1e4f);
     }
 };
 

@@ -26,8 +26,8 @@ struct SsrSettings {
         v.field("stride", stride, 0.01f, 64.0f);
         v.field("thickness", thickness, 0.0f, 100.0f);
         v.field("max_distance", maxDistance, 0.01f, 1e5f);
-        v.field("jitter", jitter, 0.0f, 1.0f);
-        v.field("refine", refine, 0, 16);
+        if (v.when(variant == "dda")) v.field("jitter", jitter, 0.0f, 1.0f);
+        if (v.when(variant == "dda")) v.field("refine", refine, 0, 16);
         v.field("strength", strength, 0.0f, 1.0f);
     }
 };

@@ -30,16 +30,18 @@ struct TonemapSettings {
         v.choice("operator", op, kOperators);
         v.choice("exposure_mode", exposureMode, {"manual", "auto"});
         v.field("exposure", exposure, -20.0f, 20.0f);
-        v.field("key", key, 0.001f, 10.0f);
-        v.field("adaptation_speed", adaptationSpeed, 0.0f, 1000.0f);
-        v.field("min_ev", minEv, -30.0f, 30.0f);
-        v.field("max_ev", maxEv, -30.0f, 30.0f);
-        v.field("low_percent", lowPercent, 0.0f, 49.0f);
-        v.field("high_percent", highPercent, 0.0f, 49.0f);
-        v.field("k", k, 0.001f, 100.0f);
-        v.field("white", white, 0.01f, 1e4f);
+        if (v.when(exposureMode == "auto")) {
+            v.field("key", key, 0.001f, 10.0f);
+            v.field("adaptation_speed", adaptationSpeed, 0.0f, 1000.0f);
+            v.field("min_ev", minEv, -30.0f, 30.0f);
+            v.field("max_ev", maxEv, -30.0f, 30.0f);
+            v.field("low_percent", lowPercent, 0.0f, 49.0f);
+            v.field("high_percent", highPercent, 0.0f, 49.0f);
+        }
+        if (v.when(op == "exponential")) v.field("k", k, 0.001f, 100.0f);
+        if (v.when(op == "reinhard_extended")) v.field("white", white, 0.01f, 1e4f);
         v.choice("encoding", encoding, {"srgb", "gamma"});
-        v.field("gamma", gamma, 0.1f, 10.0f);
+        if (v.when(encoding == "gamma")) v.field("gamma", gamma, 0.1f, 10.0f);
     }
 };
 

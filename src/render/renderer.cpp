@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
+
 #include <cstring>
 #include <glm/gtc/packing.hpp>
 
@@ -543,17 +545,20 @@ void Renderer::buildGraph(const FrameRequest& req) {
                                                                                                           : 0u;
         const gpu::Pipeline& pipe = pipelines_.compute({"render/debug_view.hlsl", "main", VK_SHADER_STAGE_COMPUTE_BIT, {}},
                                                        {VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE, VK_DESCRIPTOR_TYPE_SAMPLER, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE});
-        struct {
+        struct Push {
             uint32_t size[2];
             uint32_t mode;
             float depthScale;
-        } push{{w, h}, mode, 50.0f};
+            float exposure;  // linear scale for HDR colour
+        };
+        const float* ev = &debugExposure_;  // numeric: read when the pass runs, never a graph rebuild
         VkSampler point = samplers_.pointClamp.handle();
         ResourceId view = -1;
         gr.addPass("debug_view", PassKind::Compute, [&](graph::PassBuilder& b) {
               b.read(src);
               view = b.create("debug_view", w, h, VK_FORMAT_R8G8B8A8_UNORM, Usage::StorageWrite);
           }).execute([=, &pipe](graph::PassContext& p) {
+            Push push{{w, h}, mode, 50.0f, std::exp2(*ev)};
             gpu::bindPipeline(p.cmd, pipe);
             gpu::Descriptors().sampled(0, p.image(src).view()).sampler(1, point).storage(2, p.image(view).view()).push(*ctx, p.cmd, pipe);
             gpu::pushConstants(p.cmd, pipe, &push, sizeof(push));
@@ -644,6 +649,7 @@ FrameResult Renderer::render(const FrameRequest& req) {
     std::string key = fmt::format("{}x{}|{}|{}|{}|{}|{}|{}|{}", req.width, req.height, rs.aa, rs.msaaSamples, rs.ssaaFactor,
                                   rs.shadowMapSize, req.readLdr, req.readHdr, post::writeChainSettings(post_).dump() + req.readResource + "|" + req.debugView);
     updateFrameData(req);
+    debugExposure_ = req.debugExposure;
     if (!graph_ || key != graphKey_) {
         graph_.reset();
         buildGraph(req);

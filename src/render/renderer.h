@@ -29,6 +29,8 @@ struct FrameRequest {
     std::string readResource;
     // Show this graph resource instead of the final image (mapped for display by its kind).
     std::string debugView;
+    // Exposure (EV) for HDR debug views, before their display mapping (a slider in the viewer).
+    float debugExposure = 0.0f;
 };
 
 struct FrameResult {
@@ -82,6 +84,7 @@ private:
     post::FrameInputs frameInputs_;
     std::unique_ptr<post::PostState> postState_;
     uint32_t frameIndex_ = 0;
+    float debugExposure_ = 0.0f;  // this frame's FrameRequest::debugExposure, read when passes run
 };
 
 }  // namespace afterglow::render

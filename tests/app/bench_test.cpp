@@ -73,25 +73,25 @@ TEST(Bench, ShortRunReportsEveryPass) {
 }
 
 TEST(Bench, SoakKeepsMemoryFlat) {
-    // 500 frames, the heap in use sampled every 10. Its floor (the least of a run of samples) is
-    // taken over frames 125-250, 250-375 and 375-500; a leak raises it in both intervals, so the
-    // check fails only when both rises reach 32 KiB, as a leak of 256 bytes a frame would. The
-    // floor, not single samples: lavapipe holds a 22-26 MiB block across some frames (in about a
-    // third of the samples on dev), so any one sample may or may not include it (that made the
-    // check of two single samples flaky); and two rises, not one, because the block can also stay
-    // for a whole run of samples (it did for 8 frames at a checkpoint of the viewer's resize soak
-    // in CI). RSS is recorded but swings ±10 MiB as the allocator keeps and returns pages. Device
-    // memory must not grow at all.
+    // 500 frames. Judged on what afterglow owns, never the process heap, which lavapipe shares
+    // (it holds 22-26 MiB blocks across some frames, and more under load: heap-based versions of
+    // this check were flaky): live GPU objects and device memory must not grow at all; the heap
+    // afterglow's own code holds (core/memory.h), sampled every 10 frames, has its floor taken over
+    // frames 125-250, 250-375 and 375-500, and fails when it rises by 8 KiB in both intervals, as
+    // a leak of 64 bytes a frame would make it (one rise alone is a container reaching its size).
+    // On dev both rises are 0.
     Json j;
     ASSERT_NO_FATAL_FAILURE(runBench("--resolutions 32x18 --frames 500 --warmup 5 --no-variants --no-scaling", j));
     const Json& s = j["resolutions"][0]["soak"];
-    ASSERT_EQ(s["heap_sample_every_frames"], 10);
-    std::vector<double> heap = s["heap_in_use_samples_bytes"].get<std::vector<double>>();
-    ASSERT_EQ(heap.size(), 51u);
-    std::vector<double> rises = test::floorRises(heap, {13, 25, 38, 51});
-    double first = rises[0], second = rises[1];
-    RecordProperty("heap_floor_rises_bytes", std::to_string(first) + " " + std::to_string(second));
-    EXPECT_LT(std::min(first, second), 32.0 * 1024.0)
-        << "the heap's floor rose by " << first / 1024.0 << " KiB and then by " << second / 1024.0 << " KiB per 125 frames";
     EXPECT_EQ(s["device_bytes_end"], s["device_bytes_start"]) << "device memory grew";
+    EXPECT_EQ(s["gpu_objects_end"], s["gpu_objects_start"]) << "GPU objects leaked";
+    EXPECT_GT(s["gpu_objects_start"].get<int>(), 10);
+    ASSERT_EQ(s["heap_sample_every_frames"], 10);
+    if (!s["owned_heap_counted"].get<bool>()) return;  // sanitizer builds: LeakSanitizer judges leaks
+    std::vector<double> owned = s["owned_heap_samples_bytes"].get<std::vector<double>>();
+    ASSERT_EQ(owned.size(), 51u);
+    std::vector<double> rises = test::floorRises(owned, {13, 25, 38, 51});
+    RecordProperty("owned_heap_floor_rises_bytes", std::to_string(rises[0]) + " " + std::to_string(rises[1]));
+    EXPECT_LT(std::min(rises[0], rises[1]), 8.0 * 1024.0)
+        << "afterglow's heap floor rose by " << rises[0] / 1024.0 << " KiB and then by " << rises[1] / 1024.0 << " KiB per 125 frames";
 }

@@ -77,13 +77,14 @@ TEST(Viewer, SurvivesResizeAndMinimise) {
 
 TEST(Viewer, ThreeHundredResizesLeaveMemoryFlat) {
     // 300 resizes, one a frame, through 10 window sizes. At three checkpoints (after 100, 200 and
-    // 300 resizes) the window goes back to 96x64 and memory is sampled over 8 frames. Device memory
-    // must be the same at all three. The heap is judged by its floor at each checkpoint (the least
-    // of its 8 samples): a leak raises the floor in both intervals, so the check fails only when
-    // both rises reach 128 KiB, as a leak of 1.4 KB a resize would. lavapipe sometimes holds a
-    // 22-26 MiB block across frames for a while (once for all 8 frames of a checkpoint, in CI):
-    // that raises one floor, never both in a row. On dev the floor rises by 30-60 KiB per 100
-    // resizes here (containers growing to their working size) and by 7 KiB per 200 after 600.
+    // 300 resizes) the window goes back to 96x64 and memory is sampled over 8 frames. What
+    // afterglow owns is judged, never the process heap, which the driver shares (lavapipe's JIT and
+    // threads move it by tens of MiB, more on a loaded machine: that made this test flaky):
+    //  - live GPU objects of the wrappers and device memory: the same at all three checkpoints;
+    //  - the heap afterglow's own code holds (core/memory.h): its floor at each checkpoint (the least
+    //    of 8 samples) may rise once (a container reaching its working size) but not in both
+    //    intervals by 16 KiB, as a leak of 164 bytes a resize would make it. On dev it rises by
+    //    about 0.5 KiB per interval (the frame-time history filling up to its 240 entries).
     test::TempDir dir;
     std::string mem = (dir.path / "memory.json").string();
     std::string events;
@@ -108,15 +109,20 @@ TEST(Viewer, ThreeHundredResizesLeaveMemoryFlat) {
     std::ifstream in(mem);
     Json samples = Json::parse(in);
     ASSERT_EQ(samples.size(), 24u);
-    std::vector<double> heap;
-    for (const Json& m : samples) heap.push_back(m["heap_in_use_bytes"].get<double>());
-    std::vector<double> rises = test::floorRises(heap, {0, 8, 16, 24});
-    double first = rises[0], second = rises[1];
-    RecordProperty("heap_floor_rises_bytes", fmt::format("{} {}", first, second));
-    EXPECT_LT(std::min(first, second), 128.0 * 1024.0)
-        << "the heap's floor rose by " << first / 1024.0 << " KiB and then by " << second / 1024.0 << " KiB per 100 resizes; samples: " << samples.dump();
-    EXPECT_EQ(samples[15]["device_bytes"], samples[7]["device_bytes"]) << "device memory grew over 100 resizes";
-    EXPECT_EQ(samples[23]["device_bytes"], samples[7]["device_bytes"]) << "device memory grew over 200 resizes";
+    for (size_t k : {15u, 23u}) {
+        EXPECT_EQ(samples[k]["device_bytes"], samples[7]["device_bytes"]) << "device memory grew by sample " << k;
+        EXPECT_EQ(samples[k]["gpu_objects"], samples[7]["gpu_objects"]) << "GPU objects leaked by sample " << k;
+    }
+    EXPECT_GT(samples[7]["gpu_objects"].get<int>(), 10) << "the wrappers count what they create";
+    if (samples[0]["owned_heap_counted"].get<bool>()) {
+        std::vector<double> owned;
+        for (const Json& m : samples) owned.push_back(m["owned_heap_bytes"].get<double>());
+        std::vector<double> rises = test::floorRises(owned, {0, 8, 16, 24});
+        RecordProperty("owned_heap_floor_rises_bytes", fmt::format("{} {}", rises[0], rises[1]));
+        EXPECT_LT(std::min(rises[0], rises[1]), 16.0 * 1024.0)
+            << "afterglow's heap floor rose by " << rises[0] / 1024.0 << " KiB and then by " << rises[1] / 1024.0 << " KiB per 100 resizes";
+        EXPECT_GT(owned[0], 100e3) << "the count sees afterglow's allocations";
+    }
     EXPECT_EQ(resizes, 300);
     EXPECT_NE(log(dir.path).find("; 303 swapchain rebuilds"), std::string::npos) << "every resize rebuilt the swapchain: " << log(dir.path);
 }
