@@ -2,7 +2,7 @@
 // Dear ImGui widgets generated from the same `visit` lists the scene file uses: no second list of
 // settings to keep in sync. Only the fields that apply to the current variant or mode are shown
 // (`when` in core/settings.h), and the widgets are narrowed so the longest label of the struct
-// fits beside them, whatever the panel's width.
+// fits beside them, or in a narrow panel the labels go above them.
 #include <imgui.h>
 
 #include <algorithm>
@@ -25,28 +25,29 @@ struct LabelWidthVisitor {
 
 struct UiVisitor {
     bool changed = false;
+    bool stacked = false;              // each label on its own line above its widget (narrow panels)
     std::vector<std::string> clipped;  // labels drawn past the window's right edge (tests read this)
     bool when(bool active) { return active; }
     void field(const char* k, float& x, float lo = -1e30f, float hi = 1e30f) {
         float speed = std::max(0.001f, std::abs(x) * 0.01f);
-        changed |= ImGui::DragFloat(k, &x, speed, lo, hi, "%.4g", ImGuiSliderFlags_AlwaysClamp);
+        changed |= ImGui::DragFloat(label(k), &x, speed, lo, hi, "%.4g", ImGuiSliderFlags_AlwaysClamp);
         checkFits(k);
     }
     void field(const char* k, int& x, int lo = -(1 << 30), int hi = 1 << 30) {
-        if (hi - lo <= 64) changed |= ImGui::SliderInt(k, &x, lo, hi);
-        else changed |= ImGui::DragInt(k, &x, 1.0f, lo, hi, "%d", ImGuiSliderFlags_AlwaysClamp);
+        if (hi - lo <= 64) changed |= ImGui::SliderInt(label(k), &x, lo, hi);
+        else changed |= ImGui::DragInt(label(k), &x, 1.0f, lo, hi, "%d", ImGuiSliderFlags_AlwaysClamp);
         checkFits(k);
     }
     void field(const char* k, bool& x) {
-        changed |= ImGui::Checkbox(k, &x);
+        changed |= ImGui::Checkbox(k, &x);  // a checkbox is narrow: its label stays beside it
         checkFits(k);
     }
     void field(const char* k, glm::vec3& x) {
-        changed |= ImGui::DragFloat3(k, &x.x, 0.01f);
+        changed |= ImGui::DragFloat3(label(k), &x.x, 0.01f);
         checkFits(k);
     }
     void choice(const char* k, std::string& x, const std::vector<std::string>& options) {
-        if (ImGui::BeginCombo(k, x.c_str())) {
+        if (ImGui::BeginCombo(label(k), x.c_str())) {
             for (const std::string& o : options)
                 if (ImGui::Selectable(o.c_str(), o == x)) {
                     changed |= o != x;
@@ -58,6 +59,15 @@ struct UiVisitor {
     }
 
 private:
+    std::string id_;
+    // Beside the widget: the label itself. Stacked: the label as text, the widget with a hidden one.
+    const char* label(const char* k) {
+        if (!stacked) return k;
+        ImGui::TextUnformatted(k);
+        checkFits(k);
+        id_ = std::string("##") + k;
+        return id_.c_str();
+    }
     void checkFits(const char* k) {
         float right = ImGui::GetWindowPos().x + ImGui::GetWindowContentRegionMax().x;
         if (ImGui::GetItemRectMax().x > right + 0.5f) clipped.push_back(k);
@@ -73,9 +83,12 @@ bool settingsUi(const char* label, S& s, std::vector<std::string>* clipped = nul
         ImGui::PushID(label);
         LabelWidthVisitor widths;
         s.visit(widths);
+        // Widgets narrowed so the widest label fits beside them; when that would leave a widget
+        // narrower than four characters, labels go above their widgets instead.
         const ImGuiStyle& style = ImGui::GetStyle();
-        float width = ImGui::GetContentRegionAvail().x - widths.widest - style.ItemInnerSpacing.x - 1.0f;
-        ImGui::PushItemWidth(std::max(width, 4.0f * ImGui::GetFontSize()));
+        float avail = ImGui::GetContentRegionAvail().x, width = avail - widths.widest - style.ItemInnerSpacing.x - 1.0f;
+        v.stacked = width < 4.0f * ImGui::GetFontSize();
+        ImGui::PushItemWidth(v.stacked ? -1.0f : width);
         s.visit(v);
         ImGui::PopItemWidth();
         ImGui::PopID();

@@ -141,6 +141,11 @@ Scene parseScene(const Json& doc, const std::filesystem::path& file);
 // The JSON document of a scene file or built-in scene, before parsing.
 Json sceneDocument(const std::string& fileOrBuiltin);
 Json demoSceneDocument();
+// A model path in place of a scene (asset/model_scene.cpp): anything not ending in .json.
+bool isModelPath(const std::string& fileOrBuiltin);
+Json modelSceneDocument(const std::string& model);
+void frameModel(Scene& s);  // camera in front of the scene's bounds
+void warnIfUnlit(const Scene& s, const std::string& file);
 
 // Models: appends meshes, materials and textures to `scene`, returns the mesh indices, with
 // the node transforms of the file applied through the returned local transforms.

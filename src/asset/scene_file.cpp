@@ -2,6 +2,7 @@
 // Every field is documented in docs/scene-format.md.
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "asset/scene.h"
@@ -268,6 +269,7 @@ Scene parseScene(const Json& doc, const fs::path& file) {
 
 Json sceneDocument(const std::string& fileOrBuiltin) {
     if (fileOrBuiltin == "demo") return demoSceneDocument();
+    if (isModelPath(fileOrBuiltin)) return modelSceneDocument(fileOrBuiltin);
     std::string text = readTextFile(fileOrBuiltin);
     Json doc = Json::parse(text, nullptr, false);
     if (doc.is_discarded()) {
@@ -286,6 +288,9 @@ Scene loadScene(const std::string& fileOrBuiltin, const std::vector<std::string>
     bool builtin = fileOrBuiltin == "demo";
     Scene s = parseScene(doc, builtin ? fs::path() : fs::path(fileOrBuiltin));
     if (builtin) s.name = fileOrBuiltin;
+    bool cameraSet = std::any_of(overrides.begin(), overrides.end(), [](const std::string& o) { return o.rfind("camera.", 0) == 0; });
+    if (isModelPath(fileOrBuiltin) && !cameraSet) frameModel(s);
+    warnIfUnlit(s, fileOrBuiltin);
     return s;
 }
 

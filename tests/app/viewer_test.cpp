@@ -18,9 +18,9 @@ namespace fs = std::filesystem;
 
 namespace {
 
-int runViewer(const fs::path& dir, const std::string& script, const std::string& extra = "") {
+int runViewer(const fs::path& dir, const std::string& script, const std::string& extra = "", const std::string& size = "--width 160 --height 96") {
     std::ofstream(dir / "script.json") << script;
-    std::string cmd = "xvfb-run -a -s '-screen 0 1024x768x24' " + std::string(AFTERGLOW_EXE) + " view demo --width 160 --height 96 --validate --script " +
+    std::string cmd = "xvfb-run -a -s '-screen 0 1024x768x24' " + std::string(AFTERGLOW_EXE) + " view demo " + size + " --validate --script " +
                       (dir / "script.json").string() + " " + extra + " > " + (dir / "viewer.log").string() + " 2>&1";
     int rc = std::system(cmd.c_str());
     return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
@@ -222,6 +222,75 @@ TEST(Viewer, RecordsACameraPathThatRenderReplaysToFrames) {
     EXPECT_EQ(frames, 16) << "0.5 s at 30 fps, both ends";
     Image first = loadImage(d + "frames/frame_00000.png"), last = loadImage(d + "frames/frame_00015.png");
     EXPECT_LT(analysis::psnr(first, last), 35.0) << "the path moves";
+}
+
+TEST(Viewer, PathTimesCountFromTheFirstKeyframe) {
+    // The first key comes half a second in: its time is 0, the next one's 0.5 (it was 1.0).
+    test::TempDir dir;
+    std::string d = dir.path.string() + "/";
+    ASSERT_EQ(runViewer(dir.path, R"({"events": [
+        {"frame": 30, "add_keyframe": true},
+        {"frame": 30, "key": "d", "down": true},
+        {"frame": 60, "add_keyframe": true},
+        {"frame": 61, "save_path": ")" + d + R"(path.json"},
+        {"frame": 62, "quit": true}]})"), 0) << log(dir.path);
+    std::ifstream in(dir.path / "path.json");
+    Json p = Json::parse(in);
+    ASSERT_EQ(p["keyframes"].size(), 2u);
+    EXPECT_FLOAT_EQ(p["keyframes"][0]["time"].get<float>(), 0.0f);
+    EXPECT_NEAR(p["keyframes"][1]["time"].get<double>(), 0.5, 1e-3);
+}
+
+TEST(Viewer, PerPassTimingsAreSerialOnCpuDevicesAndAddUp) {
+    // On lavapipe, GPU timestamps put every post pass at 0.01-0.05 ms (ssr.trace 0.03 ms of a
+    // 200 ms frame); timed serially, as render and bench do, ssr.trace is about 4% of the frame.
+    test::TempDir dir;
+    ASSERT_EQ(runViewer(dir.path, R"({"events": [{"frame": 4, "print_timings": true}, {"frame": 5, "quit": true}]})"), 0) << log(dir.path);
+    std::string out = log(dir.path);
+    size_t at = out.find("{\"timings\"");
+    ASSERT_NE(at, std::string::npos) << out;
+    Json t = Json::parse(out.substr(at, out.find('\n', at) - at))["timings"];
+    EXPECT_EQ(t["mode"], "serial");
+    double total = t["total_ms"].get<double>(), render = t["render_ms"].get<double>();
+    EXPECT_GT(total, 0.5 * render) << "the passes make up the render call";
+    EXPECT_LE(total, render * 1.001);
+    EXPECT_GT(t["passes"]["ssr.trace"].get<double>(), 0.005 * total) << t.dump();
+}
+
+TEST(Viewer, SplitStartsAsACopyOfAWithADividerLine) {
+    // A's tone mapping off, then split: B must match A (it started from defaults), and a light
+    // line marks the boundary. 480x270: the panel stays left of the divider at x = 240.
+    test::TempDir dir;
+    std::string d = dir.path.string() + "/";
+    ASSERT_EQ(runViewer(dir.path, R"({"events": [
+        {"frame": 2, "toggle": "tonemap"},
+        {"frame": 3, "split": true},
+        {"frame": 5, "screenshot": ")" + d + R"(a.png"},
+        {"frame": 5, "window_screenshot": ")" + d + R"(w.png"},
+        {"frame": 6, "quit": true}]})", "--set render.aa=none", "--width 480 --height 270"), 0) << log(dir.path);
+    Image a = loadImage(d + "a.png"), w = loadImage(d + "w.png");
+    ASSERT_EQ(a.width, w.width);
+    ASSERT_EQ(a.height, w.height);
+    auto crop = [](const Image& img, int x0, int x1) {
+        Image c;
+        c.width = x1 - x0;
+        c.height = img.height;
+        for (int y = 0; y < img.height; ++y)
+            c.u8.insert(c.u8.end(), img.u8.begin() + (size_t(y) * img.width + x0) * 4, img.u8.begin() + (size_t(y) * img.width + x1) * 4);
+        return c;
+    };
+    int cut = w.width / 2;
+    EXPECT_GT(analysis::psnr(crop(w, cut + 4, w.width), crop(a, cut + 4, a.width)), 40.0) << "B shows A's settings";
+    auto columnMean = [](const Image& img, int x) {
+        double sum = 0;
+        for (int y = 0; y < img.height; ++y)
+            for (int c = 0; c < 3; ++c) sum += img.u8[(size_t(y) * img.width + x) * 4 + c];
+        return sum / (3.0 * img.height);
+    };
+    double line = 0, frame = 0;
+    for (int x = cut - 2; x <= cut + 1; ++x) line = std::max(line, columnMean(w, x)), frame = std::max(frame, columnMean(a, x));
+    EXPECT_GT(line, 200.0) << "a light divider line";
+    EXPECT_LT(frame, 200.0) << "the frame itself has no light column there";
 }
 
 TEST(Viewer, DebugViewShowsGraphResources) {
