@@ -5,8 +5,11 @@
 //    scaled by the light's visibility measured from the depth buffer around it (occluded or off
 //    screen: no flare).
 //  screen (Chapman 2017, "Pseudo Lens Flare"): threshold a downsampled image, sample it at ghost
-//    positions mirrored through the centre with chromatic aberration, add a halo ring, then
-//    modulate by a procedural starburst and add to the image.
+//    positions mirrored through the centre with chromatic aberration, add a halo ring, blur the
+//    result (Chapman blurs it too: unblurred ghosts are hard-edged copies of every bright shape,
+//    split into red, green and blue by the aberration), then modulate by a procedural starburst
+//    and add to the image. Unlike Chapman's sketch, ghost and halo samples do not wrap around
+//    the screen edges (frac() there made blocks from the opposite side of the frame).
 #include "common/frame.hlsli"
 
 BIND(0) Texture2D<float4> inputA;
@@ -30,6 +33,7 @@ struct Push {
     float pad0;         // keeps projZ 8-byte aligned, as on the C++ side
     float2 projZ;       // P[2][2], P[3][2]: reversed-Z depth -> view z
     float occlusionBias; // geometry this close in front of the light (its own lamp) does not hide it
+    float blurX, blurY;  // screen: the blur pass's direction (one texel along x or y)
 };
 [[vk::push_constant]] ConstantBuffer<Push> pc;
 
@@ -108,13 +112,22 @@ void bright(uint3 id : SV_DispatchThreadID) {
     for (int y = 0; y < 2; ++y)
         for (int x = 0; x < 2; ++x) c += inputA.SampleLevel(linearClamp, uv + (float2(x, y) - 0.5) * t * 0.5, 0).rgb;
     c *= 0.25;
-    output[id.xy] = float4(max(c - pc.threshold, 0.0), 1.0);
+    // Threshold on luminance, keeping the colour's hue (a per-channel threshold shifts hues toward
+    // the brightest channel, which the aberration then splits into saturated fringes).
+    float l = dot(c, float3(0.2126, 0.7152, 0.0722));
+    output[id.xy] = float4(c * (max(l - pc.threshold, 0.0) / max(l, 1e-4)), 1.0);
 }
 
 float3 sampleAberrated(float2 uv, float2 dir) {
     float2 o = dir * pc.distortion / float2(pc.outSize);
     return float3(inputA.SampleLevel(linearClamp, uv + o, 0).r, inputA.SampleLevel(linearClamp, uv, 0).g,
                   inputA.SampleLevel(linearClamp, uv - o, 0).b);
+}
+
+// 1 inside the screen, fading to 0 over the outer 5% (no sample from beyond an edge).
+float insideScreen(float2 uv) {
+    float2 edge = min(uv, 1.0 - uv);
+    return saturate(min(edge.x, edge.y) / 0.05);
 }
 
 [numthreads(8, 8, 1)]
@@ -126,15 +139,29 @@ void features(uint3 id : SV_DispatchThreadID) {
     float2 dir = normalize(ghostVec + 1e-6);
     float3 result = 0.0;
     for (uint i = 0; i < pc.ghosts; ++i) {
-        float2 o = frac(uv + ghostVec * float(i));
+        float2 o = uv + ghostVec * float(i);
         float w = pow(1.0 - saturate(length(0.5 - o) / 0.70710678), 10.0);  // ghosts from the centre only
-        result += sampleAberrated(o, dir) * w;
+        result += sampleAberrated(o, dir) * w * insideScreen(o);
     }
-    float2 haloVec = dir * pc.size;
-    float2 ho = frac(uv + haloVec);
+    float2 ho = uv + dir * pc.size;
     float hw = pow(1.0 - saturate(length(0.5 - ho) / 0.70710678), 5.0);
-    result += sampleAberrated(ho, dir) * hw;
+    result += sampleAberrated(ho, dir) * hw * insideScreen(ho);
     output[id.xy] = float4(result, 1.0);
+}
+
+// Separable Gaussian (sigma 3 texels, 13 taps) along (blurX, blurY), on the features.
+[numthreads(8, 8, 1)]
+void blur(uint3 id : SV_DispatchThreadID) {
+    if (any(id.xy >= pc.outSize)) return;
+    float2 uv = uvOf(id.xy), texel = float2(pc.blurX, pc.blurY) / float2(pc.outSize);
+    float3 sum = 0.0;
+    float total = 0.0;
+    for (int i = -6; i <= 6; ++i) {
+        float w = exp(-float(i * i) / (2.0 * 9.0));
+        sum += inputA.SampleLevel(linearClamp, uv + texel * float(i), 0).rgb * w;
+        total += w;
+    }
+    output[id.xy] = float4(sum / total, 1.0);
 }
 
 [numthreads(8, 8, 1)]

@@ -13,10 +13,11 @@ graph::ResourceId addLensFlare(PostContext& pc, graph::ResourceId hdr, const Len
         float pad0;  // HLSL aligns the float2 that follows to 8 bytes
         float projZ[2];
         float occlusionBias;
+        float blurX, blurY;
     };
     // The light moves on screen every frame: push constants are built when the pass is recorded.
     const FrameInputs* fp = &pc.frame;
-    auto makePush = [fp, s](uint32_t w, uint32_t h) {
+    auto makePush = [fp, s](uint32_t w, uint32_t h, glm::vec2 blur) {
     const FrameInputs& f = *fp;
     Push push{};
     push.outSize[0] = w;
@@ -39,6 +40,8 @@ graph::ResourceId addLensFlare(PostContext& pc, graph::ResourceId hdr, const Len
     push.projZ[0] = f.proj[2][2];
     push.projZ[1] = f.proj[3][2];
     push.occlusionBias = s.occlusionBias;
+    push.blurX = blur.x;
+    push.blurY = blur.y;
     return push;
     };
     const FrameInputs& f = pc.frame;
@@ -46,10 +49,10 @@ graph::ResourceId addLensFlare(PostContext& pc, graph::ResourceId hdr, const Len
         return pc.pipelines.compute({"post/lens_flare.hlsl", entry, VK_SHADER_STAGE_COMPUTE_BIT, {}}, fullscreenBindings(2));
     };
     auto pass = [&](const std::string& name, const char* entry, graph::ResourceId a, graph::ResourceId b, uint32_t w,
-                    uint32_t h) {
+                    uint32_t h, glm::vec2 blur = {}) {
         return addFullscreenPass(pc, "lens_flare." + name, pipe(entry), {a, b}, "lens_flare." + name, w, h,
-                                 VK_FORMAT_R16G16B16A16_SFLOAT, [makePush, w, h](uint8_t* dst) {
-                                     Push p = makePush(w, h);
+                                 VK_FORMAT_R16G16B16A16_SFLOAT, [makePush, w, h, blur](uint8_t* dst) {
+                                     Push p = makePush(w, h, blur);
                                      std::memcpy(dst, &p, sizeof(p));
                                      return uint32_t(sizeof(p));
                                  });
@@ -61,7 +64,9 @@ graph::ResourceId addLensFlare(PostContext& pc, graph::ResourceId hdr, const Len
     uint32_t w = std::max(1u, f.width / 4), h = std::max(1u, f.height / 4);
     graph::ResourceId b = pass("bright", "bright", hdr, hdr, w, h);
     graph::ResourceId feat = pass("features", "features", b, b, w, h);
-    return pass("composite", "composite", hdr, feat, f.width, f.height);
+    graph::ResourceId blurH = pass("blur_h", "blur", feat, feat, w, h, {1, 0});
+    graph::ResourceId blurV = pass("blur_v", "blur", blurH, blurH, w, h, {0, 1});
+    return pass("composite", "composite", hdr, blurV, f.width, f.height);
 }
 
 }  // namespace afterglow::post
