@@ -6,7 +6,9 @@
 //  3 reinhard_extended  c (1 + c / W²) / (1 + c)             (ibid., eq. 4; W = white point)
 //  4 aces_fitted        Hill's fit of the ACES RRT+ODT (BakingLab, ACES.hlsl)
 //  5 hable              Uncharted 2 filmic curve (Hable 2010), exposure bias 2, W = 11.2
-//  6 agx                AgX base (Sobotka), polynomial fit of its contrast curve
+//  6 agx                Wrensch's minimal AgX (2023): inset matrix, log2 range, polynomial
+//                       contrast fit, outset matrix. Not Sobotka's original AgX base
+//                       transform (a 3D LUT); it approximates that look.
 //  7 pbr_neutral        Khronos PBR Neutral (2024)
 // Encoding: sRGB (IEC 61966-2-1) or a plain power 1/gamma (the seed used 1/1.8).
 #include "common/frame.hlsli"

@@ -22,6 +22,9 @@ float3 hableCurve(float3 x) {
     return ((x * (A * x + C * B) + D * E) / (x * (A * x + B) + D * F)) - E / F;
 }
 
+// Benjamin Wrensch, "Minimal AgX Implementation" (iolite engine blog, 2023), with its outset
+// matrix (the "punchy"-free default look). Sobotka's AgX (github.com/sobotka/AgX) defines the
+// original base transform as a LUT; this is Wrensch's fit of it, and named agx for short.
 float3 agx(float3 c) {
     // Inset matrix, log2 encoding over [-12.47393, 4.026069] EV, 6th-order polynomial contrast
     // approximation, outset matrix, then the 2.2 power back to linear.

@@ -18,7 +18,13 @@ BIND(5) Texture2D<float4> metalRoughTex;   // glTF: g roughness, b metallic
 BIND(6) Texture2D<float4> occlusionTex;    // r
 BIND(7) Texture2D<float4> emissiveTex;
 BIND(8) Texture2D<float4> specularTex;     // Blinn-Phong specular map (r)
-BIND(9) SamplerState materialSampler;
+// Each texture's own sampler: glTF gives every texture its wrap and filter modes.
+BIND(9) SamplerState baseColorSampler;
+BIND(10) SamplerState normalSampler;
+BIND(11) SamplerState metalRoughSampler;
+BIND(12) SamplerState occlusionSampler;
+BIND(13) SamplerState emissiveSampler;
+BIND(14) SamplerState specularSampler;
 
 struct Push { uint instance; uint material; };
 [[vk::push_constant]] ConstantBuffer<Push> pc;
@@ -42,7 +48,8 @@ VSOut vsMain(VSIn i) {
     VSOut o;
     o.clip = mul(inst.modelViewProj, float4(i.position, 1.0));
     o.normal = mul((float3x3)inst.normalView, i.normal);
-    o.tangent = float4(mul((float3x3)inst.modelView, i.tangent.xyz), i.tangent.w);
+    // normalView[3][3] is -1 for a mirroring instance, whose bitangent flips with it.
+    o.tangent = float4(mul((float3x3)inst.modelView, i.tangent.xyz), i.tangent.w * inst.normalView[3][3]);
     o.uv = i.uv;
     return o;
 }
@@ -57,13 +64,13 @@ struct PSOut {
 PSOut psMain(VSOut i, bool front : SV_IsFrontFace) {
     MaterialData m = materials[pc.material];
     uint flags = uint(m.params2.z);
-    float4 base = m.baseColor * baseColorTex.Sample(materialSampler, i.uv);
+    float4 base = m.baseColor * baseColorTex.Sample(baseColorSampler, i.uv);
     if ((flags & MAT_ALPHA_MASK) != 0 && base.a < m.params2.y) discard;
 
     float3 n = normalize(i.normal);
     float3 t = i.tangent.xyz - n * dot(n, i.tangent.xyz);
     float tl = length(t);
-    float3 ts = normalTex.Sample(materialSampler, i.uv).xyz * 2.0 - 1.0;  // flat map = (0,0,1)
+    float3 ts = normalTex.Sample(normalSampler, i.uv).xyz * 2.0 - 1.0;  // flat map = (0,0,1)
     if (tl > 1e-6) {
         t /= tl;
         float3 b = cross(n, t) * i.tangent.w;
@@ -71,16 +78,16 @@ PSOut psMain(VSOut i, bool front : SV_IsFrontFace) {
     }
     if (!front) n = -n;  // double-sided: the back face's normal faces the viewer
 
-    float4 mr = metalRoughTex.Sample(materialSampler, i.uv);
-    float ao = occlusionTex.Sample(materialSampler, i.uv).r;
+    float4 mr = metalRoughTex.Sample(metalRoughSampler, i.uv);
+    float ao = occlusionTex.Sample(occlusionSampler, i.uv).r;
     bool phong = (flags & MAT_BLINN_PHONG) != 0;
     float roughness = phong ? sqrt(2.0 / (m.params.w + 2.0)) : m.params.x * mr.g;
-    float second = phong ? m.params.z * specularTex.Sample(materialSampler, i.uv).r / 4.0 : m.params.y * mr.b;
+    float second = phong ? m.params.z * specularTex.Sample(specularSampler, i.uv).r / 4.0 : m.params.y * mr.b;
 
     PSOut o;
     o.albedo = float4(base.rgb, ao);
     o.normal = encodeNormal(n);
     o.material = float4(saturate(roughness), saturate(second), m.params2.x, phong ? 1.0 : 0.0);
-    o.emissive = float4(m.emissive.rgb * emissiveTex.Sample(materialSampler, i.uv).rgb, 1.0);
+    o.emissive = float4(m.emissive.rgb * emissiveTex.Sample(emissiveSampler, i.uv).rgb, 1.0);
     return o;
 }

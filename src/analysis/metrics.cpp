@@ -186,13 +186,20 @@ double ssim(const Image& a, const Image& b) {
     auto mx = convolve(x, w, h, g, g), my = convolve(y, w, h, g, g);
     auto sxx = convolve(xx, w, h, g, g), syy = convolve(yy, w, h, g, g), sxy = convolve(xy, w, h, g, g);
     const double c1 = 0.01 * 0.01, c2 = 0.03 * 0.03;
+    // The mean over the windows that lie wholly inside the image: Wang et al.'s ssim_index.m
+    // ('valid' filtering) and scikit-image's structural_similarity (which crops (win - 1) / 2 = 5
+    // pixels each side) both drop that border band. An image under 11 pixels a side has no such
+    // window: there the whole map (borders replicated) is averaged.
+    const int band = (w >= 11 && h >= 11) ? 5 : 0;
     double sum = 0;
-    for (size_t i = 0; i < x.size(); ++i) {
-        double ux = mx[i], uy = my[i];
-        double vx = std::max(0.0, sxx[i] - ux * ux), vy = std::max(0.0, syy[i] - uy * uy), cxy = sxy[i] - ux * uy;
-        sum += ((2 * ux * uy + c1) * (2 * cxy + c2)) / ((ux * ux + uy * uy + c1) * (vx + vy + c2));
-    }
-    return sum / double(x.size());
+    for (int j = band; j < h - band; ++j)
+        for (int k = band; k < w - band; ++k) {
+            size_t i = size_t(j) * w + k;
+            double ux = mx[i], uy = my[i];
+            double vx = std::max(0.0, sxx[i] - ux * ux), vy = std::max(0.0, syy[i] - uy * uy), cxy = sxy[i] - ux * uy;
+            sum += ((2 * ux * uy + c1) * (2 * cxy + c2)) / ((ux * ux + uy * uy + c1) * (vx + vy + c2));
+        }
+    return sum / (double(w - 2 * band) * double(h - 2 * band));
 }
 
 FlipResult flip(const Image& reference, const Image& test, double ppd) {

@@ -14,8 +14,10 @@ namespace afterglow::analysis {
 double psnr(const Image& a, const Image& b);
 
 // SSIM (Wang, Bovik, Sheikh & Simoncelli 2004): on luma (Rec. 709 weights of the encoded
-// values), 11×11 Gaussian window with sigma 1.5, C1 = (0.01)², C2 = (0.03)², borders replicated;
-// the mean of the SSIM map.
+// values), 11×11 Gaussian window with sigma 1.5, C1 = (0.01)², C2 = (0.03)²; the mean of the
+// SSIM map over the windows wholly inside the image (the 5-pixel border band dropped), the
+// convention of Wang et al.'s reference code and scikit-image (gaussian_weights=True,
+// use_sample_covariance=False). Images under 11 pixels a side average the whole map.
 double ssim(const Image& a, const Image& b);
 
 // LDR-FLIP (Andersson et al. 2020, "FLIP: A Difference Evaluator for Alternating Images"), with

@@ -3,6 +3,7 @@
 #include <embree3/rtcore.h>
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <glm/gtc/constants.hpp>
 
@@ -23,15 +24,25 @@ glm::vec3 srgbDecode(glm::vec3 c) {
     return {f(c.r), f(c.g), f(c.b)};
 }
 
-// Bilinear, repeating: what the GPU's sampler does at the finest mip.
+// A texel index folded into [0, n) by the texture's wrap mode (Vulkan spec, "Wrapping Operation").
+int wrapTexel(int i, int n, TextureSampler::Wrap w) {
+    if (w == TextureSampler::Wrap::Clamp) return std::clamp(i, 0, n - 1);
+    if (w == TextureSampler::Wrap::Repeat) return ((i % n) + n) % n;
+    int m = ((i % (2 * n)) + 2 * n) % (2 * n);  // mirrored repeat: period 2n, the second half reversed
+    return m < n ? m : 2 * n - 1 - m;
+}
+
+// Bilinear (or nearest, as the sampler says), wrapped by the texture's modes: what the GPU's
+// sampler does at the finest mip.
 glm::vec4 sampleTexture(const Texture& t, glm::vec2 uv) {
     const Image& img = t.image;
     float x = uv.x * img.width - 0.5f, y = uv.y * img.height - 0.5f;
+    if (t.sampler.nearestMag) x = std::floor(x + 0.5f), y = std::floor(y + 0.5f);
     int x0 = int(std::floor(x)), y0 = int(std::floor(y));
     float fx = x - x0, fy = y - y0;
     auto at = [&](int xi, int yi) {
-        xi = ((xi % img.width) + img.width) % img.width;
-        yi = ((yi % img.height) + img.height) % img.height;
+        xi = wrapTexel(xi, img.width, t.sampler.wrapU);
+        yi = wrapTexel(yi, img.height, t.sampler.wrapV);
         const uint8_t* p = &img.u8[(size_t(yi) * img.width + xi) * 4];
         glm::vec4 c = glm::vec4(p[0], p[1], p[2], p[3]) / 255.0f;
         if (t.srgb) c = glm::vec4(srgbDecode(glm::vec3(c)), c.a);

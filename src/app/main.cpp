@@ -2,7 +2,9 @@
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 
@@ -10,16 +12,38 @@
 #include "app/commands.h"
 #include "app/study.h"
 #include "app/viewer.h"
+#include "asset/scene.h"
 #include "core/error.h"
 #include "core/log.h"
+
+static bool strictInputs = false;
 
 // The options every scene-rendering subcommand shares.
 static void addSceneOptions(CLI::App* cmd, std::string& scene, std::vector<std::string>& overrides,
                             afterglow::gpu::ContextOptions& gpu) {
     cmd->add_option("scene", scene, "scene file (JSON) or built-in name (demo)")->required();
+    cmd->add_flag("--strict", strictInputs, "treat every warning about an input (a texture not found) as an error");
     cmd->add_option("--set", overrides, "override a setting: path=value (e.g. render.aa=msaa, bloom.variant=gaussian)");
     cmd->add_flag("--validate", gpu.validate, "enable the Khronos validation layer; any message fails the run");
     cmd->add_option("--device", gpu.device, "pick the GPU whose name contains this");
+}
+
+// --width or --height alone keeps the default size's aspect (16:9 for 1280×720), rather than
+// pairing the given side with the other's default.
+static void keepAspect(const CLI::Option* w, const CLI::Option* h, int& width, int& height, int defaultW, int defaultH) {
+    if (w->count() && !h->count()) height = std::max(1, int(std::lround(double(width) * defaultH / defaultW)));
+    if (h->count() && !w->count()) width = std::max(1, int(std::lround(double(height) * defaultW / defaultH)));
+}
+
+// The error's line: settings the post chain validates after the scene loads (post.*) may
+// still come from a --set, and then the message names it.
+static std::string describe(const afterglow::Error& e, const std::string& scene, const std::vector<std::string>& overrides) {
+    if (const auto* je = dynamic_cast<const afterglow::JsonError*>(&e)) try {
+            afterglow::rethrowAsOverride(*je, scene, overrides);
+        } catch (const afterglow::Error& fromSet) {
+            return fromSet.what();
+        }
+    return e.what();
 }
 
 int main(int argc, char** argv) {
@@ -32,17 +56,17 @@ int main(int argc, char** argv) {
     RenderOptions ro;
     CLI::App* render = app.add_subcommand("render", "render a scene headless to PNG / EXR");
     addSceneOptions(render, ro.scene, ro.overrides, ro.gpu);
-    render->add_option("-o,--output", ro.png, "PNG output (display-referred, tone mapped)");
+    render->add_option("-o,--output", ro.png, "image output, .png or .jpg (display-referred, tone mapped)");
     render->add_option("--exr", ro.exr, "EXR output (linear HDR)");
-    render->add_option("--width", ro.width, "output width in pixels")->check(CLI::Range(1, 16384));
-    render->add_option("--height", ro.height, "output height in pixels")->check(CLI::Range(1, 16384));
+    CLI::Option* renderW = render->add_option("--width", ro.width, "output width in pixels (alone: height follows at 16:9)")->check(CLI::Range(1, 16384));
+    CLI::Option* renderH = render->add_option("--height", ro.height, "output height in pixels (alone: width follows at 16:9)")->check(CLI::Range(1, 16384));
     render->add_option("--timings", ro.timings, "per-pass GPU timings as JSON");
     render->add_flag("--print-timings", ro.printTimings, "print per-pass GPU timings");
     render->add_option("--effects", ro.effects, "post effects to run: all, none, or a list (ssr,bloom,lens_flare,tonemap,fxaa)");
     render->add_option("--camera-path", ro.cameraPath, "render this camera path (JSON keyframes) to --frames-dir");
     render->add_option("--frames-dir", ro.framesDir, "folder for the path's frames (frame_00000.png …)");
     render->add_option("--video", ro.video, "also encode the frames to this MP4 with ffmpeg");
-    render->add_option("--debug-view", ro.debugView, "output this graph resource instead (e.g. lighting.depth, lighting.normal, ssr.reflection, bloom.down2)");
+    render->add_option("--debug-view", ro.debugView, "output this graph resource instead (e.g. gbuffer.depth, gbuffer.normal, ssr.reflection, bloom.down2; a wrong name lists them)");
     render->add_option("--graph", ro.graphDot, "write the render graph as Graphviz dot");
     render->add_option("--frames", ro.frames, "frames to render (timings are the last frame's)")->check(CLI::Range(1, 100000));
     render->add_option("--max-gpu-memory", ro.maxGpuMemoryMiB, "fail cleanly beyond this much device memory (MiB)");
@@ -65,16 +89,16 @@ int main(int argc, char** argv) {
     CLI::App* studyCmd = app.add_subcommand("study", "what each effect changes (PSNR/SSIM/FLIP vs references) and costs, as an HTML report");
     addSceneOptions(studyCmd, so.scene, so.overrides, so.gpu);
     studyCmd->add_option("-o,--output", so.output, "output folder (index.html, results.json, results.csv)");
-    studyCmd->add_option("--width", so.width, "image width")->check(CLI::Range(16, 8192));
-    studyCmd->add_option("--height", so.height, "image height")->check(CLI::Range(16, 8192));
+    CLI::Option* studyW = studyCmd->add_option("--width", so.width, "image width")->check(CLI::Range(16, 8192));
+    CLI::Option* studyH = studyCmd->add_option("--height", so.height, "image height")->check(CLI::Range(16, 8192));
     studyCmd->add_option("--cameras", so.cameras, "cameras: the scene's, then orbits about its target")->check(CLI::Range(1, 16));
     studyCmd->add_option("--ppd", so.pixelsPerDegree, "FLIP viewing condition, pixels per degree")->check(CLI::Range(1.0, 1000.0));
 
     view::Options vo;
     CLI::App* viewCmd = app.add_subcommand("view", "interactive viewer: free camera, live effect panel, GPU timings, A/B split");
     addSceneOptions(viewCmd, vo.scene, vo.overrides, vo.gpu);
-    viewCmd->add_option("--width", vo.width, "window width")->check(CLI::Range(64, 16384));
-    viewCmd->add_option("--height", vo.height, "window height")->check(CLI::Range(64, 16384));
+    CLI::Option* viewW = viewCmd->add_option("--width", vo.width, "window width")->check(CLI::Range(64, 16384));
+    CLI::Option* viewH = viewCmd->add_option("--height", vo.height, "window height")->check(CLI::Range(64, 16384));
     viewCmd->add_flag("!--no-vsync", vo.vsync, "present with mailbox/immediate instead of FIFO");
     viewCmd->add_option("--script", vo.script, "JSON file of events by frame (keys, mouse, screenshot, toggle, set, resize, quit)");
     viewCmd->add_option("--screenshot-dir", vo.screenshotDir, "where F12 screenshots go");
@@ -93,6 +117,13 @@ int main(int argc, char** argv) {
         return e.get_exit_code() ? e.get_exit_code() : 2;
     }
     log::setVerbose(verbose);
+    log::setStrict(strictInputs);
+    keepAspect(renderW, renderH, ro.width, ro.height, RenderOptions{}.width, RenderOptions{}.height);
+    keepAspect(studyW, studyH, so.width, so.height, study::Options{}.width, study::Options{}.height);
+    keepAspect(viewW, viewH, vo.width, vo.height, view::Options{}.width, view::Options{}.height);
+    const bool any = *render || *viewCmd || *studyCmd || *benchCmd;
+    const std::string& sceneArg = *render ? ro.scene : *viewCmd ? vo.scene : *studyCmd ? so.scene : bo.scene;
+    const std::vector<std::string>& overrides = *render ? ro.overrides : *viewCmd ? vo.overrides : *studyCmd ? so.overrides : bo.overrides;
     try {
         if (*render) return runRender(ro);
         if (*devices) return runDevices();
@@ -114,7 +145,7 @@ int main(int argc, char** argv) {
             return bench::run(bo);
         }
     } catch (const Error& e) {
-        std::fprintf(stderr, "error: %s\n", e.what());
+        std::fprintf(stderr, "error: %s\n", any ? describe(e, sceneArg, overrides).c_str() : e.what());
         return 1;
     } catch (const std::exception& e) {
         std::fprintf(stderr, "error: %s\n", e.what());

@@ -43,7 +43,9 @@ static int renderCameraPath(const RenderOptions& o, render::Renderer& renderer, 
         throw Error("validation", fmt::format("{} validation message(s); see the log above", ctx.validationMessages()));
     if (!o.video.empty()) {
         if (std::system("command -v ffmpeg >/dev/null 2>&1") != 0) throw Error(o.video, "ffmpeg not found (Debian: apt-get install ffmpeg)");
-        fs::path tmp = o.video + ".tmp.mp4";
+        fs::path target = checkOutputPath(o.video);
+        fs::path tmp = target;
+        tmp += ".tmp.mp4";
         std::string cmd = fmt::format("ffmpeg -loglevel error -y -framerate {} -i '{}/frame_%05d.png' -c:v libx264 -pix_fmt yuv420p '{}'",
                                       path.fps, o.framesDir, tmp.string());
         if (std::system(cmd.c_str()) != 0) {
@@ -51,7 +53,7 @@ static int renderCameraPath(const RenderOptions& o, render::Renderer& renderer, 
             fs::remove(tmp, ec);
             throw Error(o.video, "ffmpeg failed to encode the frames");
         }
-        fs::rename(tmp, o.video);
+        fs::rename(tmp, target);
     }
     std::printf("rendered %d frames to %s%s\n", frames, o.framesDir.c_str(), o.video.empty() ? "" : (" and " + o.video).c_str());
     return 0;
@@ -69,9 +71,13 @@ int runRender(const RenderOptions& o) {
     }
     if (o.png.empty() && o.exr.empty() && o.timings.empty() && !o.printTimings && o.graphDot.empty())
         throw Error("render", "nothing to write: give -o PNG, --exr EXR, --timings JSON or --print-timings");
+    if (!o.png.empty()) checkImageExtension(o.png);
     auto t0 = std::chrono::steady_clock::now();
     Scene scene = loadScene(o.scene, o.overrides);
     auto t1 = std::chrono::steady_clock::now();
+    // Refuse unsafe outputs (an input, a device) before spending the GPU time; the writers check again.
+    for (const std::string& out : {o.png, o.exr, o.timings, o.graphDot})
+        if (!out.empty()) (void)checkOutputPath(out);
 
     gpu::Context ctx(contextOptions(o));
     gpu::ShaderCompiler compiler(gpu::ShaderCompiler::defaultRoot(), gpu::ShaderCompiler::defaultCacheDir());
@@ -93,7 +99,7 @@ int runRender(const RenderOptions& o) {
     if (ctx.validationEnabled() && ctx.validationMessages() > 0)
         throw Error("validation", fmt::format("{} validation message(s); see the log above", ctx.validationMessages()));
 
-    if (!o.png.empty()) writePng(o.png, result.ldr);
+    if (!o.png.empty()) writeImage(o.png, result.ldr);
     if (!o.exr.empty()) writeExr(o.exr, result.hdr);
     if (!o.graphDot.empty()) writeFileAtomic(o.graphDot, renderer.graphDot());
     using ms = std::chrono::duration<double, std::milli>;

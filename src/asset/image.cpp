@@ -11,6 +11,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -236,28 +237,66 @@ void writePng(const fs::path& path, const Image& img) {
     writeFileAtomic(path, encodePng(img));
 }
 
+// OpenEXR writes through this stream so the bytes go out through writeFileAtomic like every
+// other output.
+class MemoryOStream : public Imf::OStream {
+public:
+    explicit MemoryOStream(const std::string& name) : Imf::OStream(name.c_str()) {}
+    void write(const char c[], int n) override {
+        if (pos_ + uint64_t(n) > bytes.size()) bytes.resize(pos_ + uint64_t(n));
+        std::memcpy(bytes.data() + pos_, c, size_t(n));
+        pos_ += uint64_t(n);
+    }
+    uint64_t tellp() override { return pos_; }
+    void seekp(uint64_t p) override { pos_ = p; }
+    std::vector<uint8_t> bytes;
+
+private:
+    uint64_t pos_ = 0;
+};
+
 void writeExr(const fs::path& path, const Image& img) {
     if (img.type != Image::Type::F32) throw Error(path.string(), "EXR output needs a float image");
     std::vector<Imf::Rgba> px(size_t(img.width) * img.height);
     for (size_t i = 0; i < px.size(); ++i)
         px[i] = Imf::Rgba(img.f32[i * 4], img.f32[i * 4 + 1], img.f32[i * 4 + 2], img.f32[i * 4 + 3]);
-    fs::path tmp = path;
-    tmp += ".tmp-exr";
-    std::error_code ec;
-    if (path.has_parent_path()) fs::create_directories(path.parent_path(), ec);
+    MemoryOStream stream(path.string());
     try {
-        Imf::RgbaOutputFile file(tmp.c_str(), img.width, img.height, Imf::WRITE_RGBA);
+        Imf::RgbaOutputFile file(stream, Imf::Header(img.width, img.height), Imf::WRITE_RGBA);
         file.setFrameBuffer(px.data(), 1, size_t(img.width));
         file.writePixels(img.height);
     } catch (const std::exception& e) {
-        fs::remove(tmp, ec);
         throw Error(path.string(), fmt::format("cannot write EXR: {}", e.what()));
     }
-    fs::rename(tmp, path, ec);
-    if (ec) {
-        fs::remove(tmp, ec);
-        throw Error(path.string(), "cannot rename temporary file into place");
-    }
+    writeFileAtomic(path, stream.bytes);
+}
+
+static std::string lowerExtension(const fs::path& path) {
+    std::string ext = path.extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+    return ext;
+}
+
+void checkImageExtension(const fs::path& path) {
+    std::string ext = lowerExtension(path);
+    if (ext != ".png" && ext != ".jpg" && ext != ".jpeg")
+        throw Error(path.string(), fmt::format("cannot write images as '{}': use .png or .jpg", ext.empty() ? "(no extension)" : ext));
+}
+
+static void appendBytes(void* context, void* data, int size) {
+    auto* out = static_cast<std::vector<uint8_t>*>(context);
+    out->insert(out->end(), static_cast<uint8_t*>(data), static_cast<uint8_t*>(data) + size);
+}
+
+void writeImage(const fs::path& path, const Image& img) {
+    checkImageExtension(path);
+    if (lowerExtension(path) == ".png") return writePng(path, img);
+    if (img.type != Image::Type::U8) throw Error(path.string(), "JPEG output needs an 8-bit image");
+    std::vector<uint8_t> bytes;
+    // stb_image_write's baseline JPEG; 4 components in, the alpha channel is ignored.
+    if (!stbi_write_jpg_to_func(appendBytes, &bytes, img.width, img.height, 4, img.u8.data(), 95))
+        throw Error(path.string(), "JPEG encoding failed");
+    writeFileAtomic(path, bytes);
 }
 
 }  // namespace afterglow

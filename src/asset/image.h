@@ -24,9 +24,15 @@ Image loadImage(const std::filesystem::path& path);
 // Decodes an image held in memory (e.g. embedded in a .glb); `name` is for error messages.
 Image loadImageFromMemory(std::span<const uint8_t> bytes, const std::string& name);
 
-// PNG of an 8-bit image; EXR (half float RGBA) of a float image. Both written atomically.
+// PNG of an 8-bit image; EXR (half float RGBA) of a float image. All written through
+// writeFileAtomic, so the output rules of docs/robustness.md hold for every image written.
 void writePng(const std::filesystem::path& path, const Image& img);
 std::vector<uint8_t> encodePng(const Image& img);
 void writeExr(const std::filesystem::path& path, const Image& img);
+// A display image in the format its extension names: .png, or .jpg / .jpeg (quality 95, alpha
+// dropped). Any other extension is refused rather than written as PNG under a wrong name.
+void writeImage(const std::filesystem::path& path, const Image& img);
+// Throws Error(path, ...) when writeImage would refuse the extension (checked before rendering).
+void checkImageExtension(const std::filesystem::path& path);
 
 }  // namespace afterglow

@@ -10,10 +10,13 @@
 #include <assimp/Importer.hpp>
 #include <cctype>
 #include <cmath>
+#include <cstring>
 #include <fstream>
+#include <optional>
 
 #include "asset/assimp_import.h"
 #include "asset/scene.h"
+#include "asset/texture_lookup.h"
 #include "core/error.h"
 #include "core/file.h"
 #include "core/log.h"
@@ -41,6 +44,28 @@ bool looksLikeNormalMap(const Image& img) {
     return b > 0.7 && std::abs(r - 0.5) < 0.15 && std::abs(g - 0.5) < 0.15;
 }
 
+// glTF 2.0 sampler filters (the spec's "Samplers" section: 9728 NEAREST, 9729 LINEAR, 9984..9987
+// NEAREST/LINEAR_MIPMAP_NEAREST/LINEAR) and assimp's wrap modes, as the renderer's sampler.
+TextureSampler samplerOf(const aiMaterial* m, aiTextureType type, const aiTextureMapMode modes[2]) {
+    auto wrap = [](aiTextureMapMode mode) {
+        return mode == aiTextureMapMode_Mirror                                    ? TextureSampler::Wrap::MirroredRepeat
+               : mode == aiTextureMapMode_Clamp || mode == aiTextureMapMode_Decal ? TextureSampler::Wrap::Clamp
+                                                                                  : TextureSampler::Wrap::Repeat;
+    };
+    TextureSampler s;
+    s.wrapU = wrap(modes[0]);
+    s.wrapV = wrap(modes[1]);
+    int f = 0;
+    if (m->Get(AI_MATKEY_GLTF_MAPPINGFILTER_MAG(type, 0), f) == AI_SUCCESS) s.nearestMag = f == 9728;
+    if (m->Get(AI_MATKEY_GLTF_MAPPINGFILTER_MIN(type, 0), f) == AI_SUCCESS) {
+        s.nearestMin = f == 9728 || f == 9984 || f == 9986;
+        s.mip = f == 9728 || f == 9729 ? TextureSampler::Mip::None
+                : f == 9984 || f == 9985 ? TextureSampler::Mip::Nearest
+                                         : TextureSampler::Mip::Linear;
+    }
+    return s;
+}
+
 Image heightToNormal(const Image& h, float strength = 4.0f) {
     Image n = h;
     auto height = [&](int x, int y) {
@@ -66,33 +91,56 @@ struct Importer {
     const aiScene* ai = nullptr;
     std::vector<int> meshIndex;  // assimp mesh → scene mesh (-1 if skipped)
 
-    int texture(const aiMaterial* m, aiTextureType type, bool srgb, bool asNormal = false) {
+    // An 8-bit image from assimp's embedded texture: compressed file bytes (mHeight 0) or texels.
+    Image embeddedImage(const aiTexture* emb, const std::string& name) {
+        if (emb->mHeight == 0) return loadImageFromMemory({reinterpret_cast<const uint8_t*>(emb->pcData), emb->mWidth}, name);
+        Image img;
+        img.width = int(emb->mWidth); img.height = int(emb->mHeight);
+        img.u8.resize(size_t(emb->mWidth) * emb->mHeight * 4);
+        for (size_t i = 0; i < size_t(emb->mWidth) * emb->mHeight; ++i) {
+            const aiTexel& x = emb->pcData[i];
+            img.u8[i * 4] = x.r; img.u8[i * 4 + 1] = x.g; img.u8[i * 4 + 2] = x.b; img.u8[i * 4 + 3] = x.a;
+        }
+        return img;
+    }
+
+    // The file a texture reference names (texture_lookup.h), with a warning when it was found
+    // by its name rather than where the path says; nullopt, and a warning (an error with
+    // --strict), when it is nowhere: the material then renders without it.
+    std::optional<fs::path> textureFile(const std::string& ref, bool gltf) {
+        TextureLookup found = findTexture(path.parent_path(), ref, gltf);
+        if (found.file.empty()) {
+            log::problem(path.string(), fmt::format("texture '{}' not found (also looked for '{}' next to the model and in "
+                                                    "textures/); the material renders without it", ref, found.name));
+            return std::nullopt;
+        }
+        if (found.byName) log::warn("{}: texture '{}' not found where the path says; using {}", path.string(), ref, found.file.string());
+        return found.file;
+    }
+
+    int texture(const aiMaterial* m, aiTextureType type, bool srgb, bool gltf, bool asNormal = false) {
         aiString p;
-        if (m->GetTexture(type, 0, &p) != AI_SUCCESS) return -1;
+        aiTextureMapMode modes[3] = {aiTextureMapMode_Wrap, aiTextureMapMode_Wrap, aiTextureMapMode_Wrap};
+        if (m->GetTexture(type, 0, &p, nullptr, nullptr, nullptr, nullptr, modes) != AI_SUCCESS) return -1;
         std::string s = p.C_Str();
         Texture t;
         t.srgb = srgb;
+        t.sampler = samplerOf(m, type, modes);
+        auto known = [&] {
+            for (size_t i = 0; i < scene.textures.size(); ++i)
+                if (scene.textures[i].key == t.key && scene.textures[i].srgb == srgb && scene.textures[i].sampler == t.sampler) return int(i);
+            return -1;
+        };
         if (const aiTexture* emb = ai->GetEmbeddedTexture(s.c_str())) {
             t.key = fmt::format("{}#{}", path.string(), s);
-            for (size_t i = 0; i < scene.textures.size(); ++i)
-                if (scene.textures[i].key == t.key && scene.textures[i].srgb == srgb) return int(i);
-            if (emb->mHeight == 0) {
-                t.image = loadImageFromMemory({reinterpret_cast<const uint8_t*>(emb->pcData), emb->mWidth}, t.key);
-            } else {
-                t.image.width = int(emb->mWidth); t.image.height = int(emb->mHeight);
-                t.image.u8.resize(size_t(emb->mWidth) * emb->mHeight * 4);
-                for (size_t i = 0; i < size_t(emb->mWidth) * emb->mHeight; ++i) {
-                    const aiTexel& x = emb->pcData[i];
-                    t.image.u8[i * 4] = x.r; t.image.u8[i * 4 + 1] = x.g; t.image.u8[i * 4 + 2] = x.b; t.image.u8[i * 4 + 3] = x.a;
-                }
-            }
+            if (int i = known(); i >= 0) return i;
+            t.image = embeddedImage(emb, t.key);
         } else {
-            for (char& c : s) if (c == '\\') c = '/';  // OBJ files from Windows
-            fs::path file = path.parent_path() / s;
-            t.key = file.lexically_normal().string();
-            for (size_t i = 0; i < scene.textures.size(); ++i)
-                if (scene.textures[i].key == t.key && scene.textures[i].srgb == srgb) return int(i);
-            t.image = loadImage(file);
+            std::optional<fs::path> file = textureFile(s, gltf);
+            if (!file) return -1;
+            t.key = file->lexically_normal().string();
+            if (int i = known(); i >= 0) return i;
+            t.image = loadImage(*file);
         }
         if (t.image.type != Image::Type::U8) throw Error(t.key, "HDR images are not supported as material textures");
         if (asNormal && !looksLikeNormalMap(t.image)) t.image = heightToNormal(t.image);
@@ -111,10 +159,10 @@ struct Importer {
             else if (m->Get(AI_MATKEY_COLOR_DIFFUSE, c) == AI_SUCCESS) out.baseColor = {c.r, c.g, c.b, c.a};
             if (m->Get(AI_MATKEY_METALLIC_FACTOR, f) == AI_SUCCESS) out.metallic = f;
             if (m->Get(AI_MATKEY_ROUGHNESS_FACTOR, f) == AI_SUCCESS) out.roughness = f;
-            out.baseColorTex = texture(m, aiTextureType_BASE_COLOR, true);
-            if (out.baseColorTex < 0) out.baseColorTex = texture(m, aiTextureType_DIFFUSE, true);
-            out.metalRoughTex = texture(m, aiTextureType_UNKNOWN, false);  // glTF metallicRoughness
-            out.occlusionTex = texture(m, aiTextureType_LIGHTMAP, false);
+            out.baseColorTex = texture(m, aiTextureType_BASE_COLOR, true, gltf);
+            if (out.baseColorTex < 0) out.baseColorTex = texture(m, aiTextureType_DIFFUSE, true, gltf);
+            out.metalRoughTex = texture(m, aiTextureType_UNKNOWN, false, gltf);  // glTF metallicRoughness
+            out.occlusionTex = texture(m, aiTextureType_LIGHTMAP, false, gltf);
             aiString mode;
             if (m->Get(AI_MATKEY_GLTF_ALPHAMODE, mode) == AI_SUCCESS && std::string(mode.C_Str()) == "MASK") {
                 out.alphaMask = true;
@@ -127,14 +175,14 @@ struct Importer {
             if (m->Get(AI_MATKEY_COLOR_SPECULAR, c) == AI_SUCCESS)
                 out.specular = 0.2126f * c.r + 0.7152f * c.g + 0.0722f * c.b;
             if (m->Get(AI_MATKEY_SHININESS, f) == AI_SUCCESS && f >= 1.0f) out.shininess = f;
-            out.baseColorTex = texture(m, aiTextureType_DIFFUSE, true);
-            out.specularTex = texture(m, aiTextureType_SPECULAR, false);
+            out.baseColorTex = texture(m, aiTextureType_DIFFUSE, true, gltf);
+            out.specularTex = texture(m, aiTextureType_SPECULAR, false, gltf);
         }
-        out.normalTex = texture(m, aiTextureType_NORMALS, false, false);
-        if (out.normalTex < 0) out.normalTex = texture(m, aiTextureType_HEIGHT, false, true);
+        out.normalTex = texture(m, aiTextureType_NORMALS, false, gltf, false);
+        if (out.normalTex < 0) out.normalTex = texture(m, aiTextureType_HEIGHT, false, gltf, true);
         if (m->Get(AI_MATKEY_COLOR_EMISSIVE, c) == AI_SUCCESS) out.emissive = {c.r, c.g, c.b};
         if (m->Get(AI_MATKEY_EMISSIVE_INTENSITY, f) == AI_SUCCESS) out.emissive *= f;
-        out.emissiveTex = texture(m, aiTextureType_EMISSIVE, true);
+        out.emissiveTex = texture(m, aiTextureType_EMISSIVE, true, gltf);
         if (out.emissiveTex >= 0 && out.emissive == glm::vec3(0)) out.emissive = glm::vec3(1);
         int twoSided = 0;
         if (m->Get(AI_MATKEY_TWOSIDED, twoSided) == AI_SUCCESS) out.doubleSided = twoSided != 0;
@@ -171,12 +219,36 @@ struct Importer {
             throw Error(path.string(), "cannot import model: PLY end_header is not a line of its own");
     }
 
+    // assimp answers a GLB cut short with "No suitable reader found". The GLB header (glTF 2.0
+    // spec, "Binary glTF Layout": magic "glTF", version, total length, then chunks of length +
+    // type) says how long the file must be: say it is truncated.
+    void rejectTruncatedGlb(std::ifstream& in) {
+        in.clear();
+        in.seekg(0, std::ios::end);
+        uint64_t size = uint64_t(in.tellg());
+        in.seekg(0);
+        uint32_t h[5] = {};
+        in.read(reinterpret_cast<char*>(h), sizeof h);
+        uint64_t got = uint64_t(in.gcount());
+        bool glb = got >= 4 && std::memcmp(h, "glTF", 4) == 0;
+        if (!glb) {
+            std::string ext = path.extension().string();
+            if (ext != ".glb" && ext != ".GLB") return;
+            throw Error(path.string(), size < 12 ? "truncated GLB: shorter than its 12-byte header" : "not a GLB file: it does not start with \"glTF\"");
+        }
+        if (got < 12) throw Error(path.string(), "truncated GLB: shorter than its 12-byte header");
+        if (h[2] > size) throw Error(path.string(), fmt::format("truncated GLB: the header says {} bytes, the file has {}", h[2], size));
+        if (got < 20 || 20 + uint64_t(h[3]) > size)
+            throw Error(path.string(), fmt::format("truncated GLB: its JSON chunk runs past the end of the file ({} bytes)", size));
+    }
+
     Assimp::Importer reader;  // owns `ai`, read back from the child process that imported the file
 
     ImportedModel run() {
         {
             std::ifstream in = openForRead(path);  // exists, a regular file, within the size limit
             rejectKnownHangs(in);
+            rejectTruncatedGlb(in);
         }
         ai = importInChildProcess(reader, path,
                                   aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_GenSmoothNormals |

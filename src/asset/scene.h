@@ -28,12 +28,24 @@ struct Mesh {
     std::string name;
 };
 
+// How a texture is sampled: glTF's sampler (wrapS/wrapT, magFilter/minFilter), or what another
+// format's importer reports (assimp's mapping modes). The default is glTF's: repeat, trilinear.
+struct TextureSampler {
+    enum class Wrap { Repeat, MirroredRepeat, Clamp };
+    enum class Mip { Linear, Nearest, None };  // None: glTF's NEAREST / LINEAR minification, base level only
+    Wrap wrapU = Wrap::Repeat, wrapV = Wrap::Repeat;
+    bool nearestMag = false, nearestMin = false;
+    Mip mip = Mip::Linear;
+    bool operator==(const TextureSampler&) const = default;
+};
+
 // A texture and the colour space its role implies (base colour and emissive are sRGB, data maps
 // such as normals or roughness are linear).
 struct Texture {
     std::string key;  // file path or "<model>#embedded:N", used to share textures
     Image image;
     bool srgb = true;
+    TextureSampler sampler;
 };
 
 enum class ShadingModel { BlinnPhong = 0, MetallicRoughness = 1 };
@@ -138,6 +150,9 @@ struct Scene {
 // Scene file (JSON) or built-in name. Overrides are "--set path=value" strings.
 Scene loadScene(const std::string& fileOrBuiltin, const std::vector<std::string>& overrides = {});
 Scene parseScene(const Json& doc, const std::filesystem::path& file);
+// When `e` is about a value that a --set override wrote, throws it again as an error naming
+// --set and the assignment (not the scene file); returns otherwise.
+void rethrowAsOverride(const JsonError& e, const std::string& fileOrBuiltin, const std::vector<std::string>& overrides);
 // The JSON document of a scene file or built-in scene, before parsing.
 Json sceneDocument(const std::string& fileOrBuiltin);
 Json demoSceneDocument();

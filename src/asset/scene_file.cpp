@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <map>
 
 #include "asset/scene.h"
 #include "core/file.h"
@@ -15,7 +16,7 @@ namespace fs = std::filesystem;
 
 int Scene::addTexture(Texture t) {
     for (size_t i = 0; i < textures.size(); ++i)
-        if (textures[i].key == t.key && textures[i].srgb == t.srgb) return int(i);
+        if (textures[i].key == t.key && textures[i].srgb == t.srgb && textures[i].sampler == t.sampler) return int(i);
     textures.push_back(std::move(t));
     return int(textures.size() - 1);
 }
@@ -94,6 +95,57 @@ struct Parser {
         if ((t = loadTexture(o, "specular_texture", false)) >= 0) m.specularTex = t;
     }
 
+    // A model file (and node selection) imported once, however many entries name it: each entry
+    // is an instance of the same meshes (1000 entries of one file load in one import).
+    struct Import {
+        ImportedModel model;
+        std::vector<Material> materials;  // as imported, before any entry's override
+        int firstMaterial = 0;
+        std::map<std::string, std::vector<std::pair<int, glm::mat4>>> variants;  // override JSON → parts
+    };
+    std::map<std::string, Import> imports;
+
+    Import& import(const fs::path& file, const std::string& node) {
+        std::string key = fs::absolute(file).lexically_normal().string() + '\n' + node;
+        auto it = imports.find(key);
+        if (it != imports.end()) return it->second;
+        Import im;
+        im.firstMaterial = int(scene.materials.size());
+        im.model = importModel(scene, file, node);
+        im.materials.assign(scene.materials.begin() + im.firstMaterial, scene.materials.end());
+        return imports.emplace(key, std::move(im)).first->second;
+    }
+
+    // The parts of an imported model with this entry's material override applied. The first
+    // entry (of each distinct override) gets the imported meshes; an entry with a different
+    // override gets copies of them pointing at its own copies of the materials.
+    std::vector<std::pair<int, glm::mat4>> partsWithMaterial(Import& im, JsonObject& o, const Json* mat) {
+        std::string variant = mat ? mat->dump() : std::string();
+        if (auto v = im.variants.find(variant); v != im.variants.end()) return v->second;
+        bool first = im.variants.empty();
+        int base = first ? im.firstMaterial : int(scene.materials.size());
+        if (!first) scene.materials.insert(scene.materials.end(), im.materials.begin(), im.materials.end());
+        for (size_t i = 0; mat && i < im.materials.size(); ++i) {
+            JsonObject mo(*mat, o.pathOf("material"), fname());
+            readMaterial(mo, scene.materials[size_t(base) + i]);
+            mo.finish();
+        }
+        std::vector<std::pair<int, glm::mat4>> parts = im.model.parts;
+        if (!first) {
+            std::map<int, int> copies;  // imported mesh → its copy for this variant
+            for (auto& [mesh, local] : parts) {
+                auto [c, added] = copies.try_emplace(mesh, int(scene.meshes.size()));
+                if (added) {
+                    Mesh m = scene.meshes[size_t(mesh)];
+                    m.material = base + (m.material - im.firstMaterial);
+                    scene.meshes.push_back(std::move(m));
+                }
+                mesh = c->second;
+            }
+        }
+        return im.variants.emplace(variant, std::move(parts)).first->second;
+    }
+
     void readModel(const Json& j, const std::string& path) {
         JsonObject o(j, path, fname());
         std::string modelPath, shape;
@@ -104,10 +156,9 @@ struct Parser {
         o.read("position", pos);
         o.read("rotation", rot);
         if (const Json* s = o.find("scale")) {
-            if (s->is_number()) scale = glm::vec3(s->get<float>());
+            if (s->is_number()) scale = glm::vec3(toFloatInRange(s->get<double>(), [&](const std::string& why) { o.fail("scale", why); }));
             else o.read("scale", scale);
-            if (scale.x == 0 || scale.y == 0 || scale.z == 0 || !std::isfinite(scale.x * scale.y * scale.z))
-                o.fail("scale", "must be finite and non-zero");
+            if (scale.x == 0 || scale.y == 0 || scale.z == 0) o.fail("scale", "must be non-zero");
         }
         int segments = 64;
         o.read("segments", segments, 3, 1024);
@@ -128,24 +179,16 @@ struct Parser {
             scene.meshes.push_back(std::move(mesh));
             scene.instances.push_back({int(scene.meshes.size() - 1), world});
         } else {
-            size_t firstMaterial = scene.materials.size();
             std::string node, origin = "file";
             o.read("node", node);
             o.readChoice("origin", origin, {"file", "bottom_center"});
-            ImportedModel im = importModel(scene, resolvePath(dir, modelPath), node);
+            Import& im = import(resolvePath(dir, modelPath), node);
             if (origin == "bottom_center") {
                 // Move the model so the centre of its bounds' bottom face sits at its position.
-                glm::vec3 c = (im.boundsMin + im.boundsMax) * 0.5f;
-                world = world * glm::translate(glm::mat4(1.0f), -glm::vec3(c.x, im.boundsMin.y, c.z));
+                glm::vec3 c = (im.model.boundsMin + im.model.boundsMax) * 0.5f;
+                world = world * glm::translate(glm::mat4(1.0f), -glm::vec3(c.x, im.model.boundsMin.y, c.z));
             }
-            if (mat) {
-                for (size_t i = firstMaterial; i < scene.materials.size(); ++i) {
-                    JsonObject mo(*mat, o.pathOf("material"), fname());
-                    readMaterial(mo, scene.materials[i]);
-                    mo.finish();
-                }
-            }
-            for (auto& [mesh, local] : im.parts) scene.instances.push_back({mesh, world * local});
+            for (auto& [mesh, local] : partsWithMaterial(im, o, mat)) scene.instances.push_back({mesh, world * local});
         }
         o.finish();
     }
@@ -269,24 +312,38 @@ Scene parseScene(const Json& doc, const fs::path& file) {
 Json sceneDocument(const std::string& fileOrBuiltin) {
     if (fileOrBuiltin == "demo") return demoSceneDocument();
     std::string text = readTextFile(fileOrBuiltin);
-    Json doc = Json::parse(text, nullptr, false);
-    if (doc.is_discarded()) {
-        // Re-parse with exceptions for the position of the first error.
-        try { Json unused = Json::parse(text); (void)unused; } catch (const Json::parse_error& e) {
-            throw Error(fileOrBuiltin, fmt::format("malformed JSON at byte {}", e.byte));
-        }
-        throw Error(fileOrBuiltin, "malformed JSON");
+    try {
+        return Json::parse(text);
+    } catch (const Json::parse_error& e) {
+        throw Error(fileOrBuiltin, fmt::format("malformed JSON at byte {}", e.byte));
+    } catch (const Json::out_of_range& e) {
+        // nlohmann's "number overflow parsing '1e999'", without its "[json.exception…]" prefix
+        std::string what = e.what();
+        throw Error(fileOrBuiltin, fmt::format("malformed JSON: {}", what.substr(what.find(']') + 2)));
+    } catch (const Json::exception& e) {
+        throw Error(fileOrBuiltin, fmt::format("malformed JSON: {}", e.what()));
     }
-    return doc;
+}
+
+void rethrowAsOverride(const JsonError& e, const std::string& fileOrBuiltin, const std::vector<std::string>& overrides) {
+    std::string fname = fileOrBuiltin == "demo" ? "(built-in scene)" : fileOrBuiltin;
+    if (e.where() != fname || e.jsonPath().empty()) return;
+    std::string assignment = overrideAt(e.jsonPath(), overrides, "post", kTopLevel);
+    if (!assignment.empty()) throw Error("--set", fmt::format("'{}': {}: {}", assignment, e.jsonPath(), e.reason()));
 }
 
 Scene loadScene(const std::string& fileOrBuiltin, const std::vector<std::string>& overrides) {
     Json doc = sceneDocument(fileOrBuiltin);
     for (const std::string& o : overrides) applyOverride(doc, o, "post", kTopLevel);
     bool builtin = fileOrBuiltin == "demo";
-    Scene s = parseScene(doc, builtin ? fs::path() : fs::path(fileOrBuiltin));
-    if (builtin) s.name = fileOrBuiltin;
-    return s;
+    try {
+        Scene s = parseScene(doc, builtin ? fs::path() : fs::path(fileOrBuiltin));
+        if (builtin) s.name = fileOrBuiltin;
+        return s;
+    } catch (const JsonError& e) {
+        rethrowAsOverride(e, fileOrBuiltin, overrides);
+        throw;
+    }
 }
 
 }  // namespace afterglow

@@ -1,22 +1,51 @@
 #include "core/file.h"
 
-#include <cstdio>
-#include <fstream>
-#include <sstream>
+#include <fcntl.h>
+#include <sys/stat.h>
 #include <unistd.h>
+
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <utility>
 
 #include <fmt/format.h>
 
 #include "core/error.h"
 #include "core/limits.h"
+#include "core/log.h"
 
 namespace afterglow {
 
 namespace fs = std::filesystem;
 
+namespace {
+
+// The inputs of this run, by device and inode: an output may not replace any of them, whatever
+// path (link, "..", hard link) names it.
+std::set<std::pair<dev_t, ino_t>>& inputs() {
+    static std::set<std::pair<dev_t, ino_t>> s;
+    return s;
+}
+
+// What is wrong with a path that does not name an existing file: a symlink loop, a dangling
+// link, or nothing there at all.
+std::string whyMissing(const fs::path& path, const std::error_code& ec) {
+    if (ec.value() == ELOOP) return "symlink loop (too many levels of symbolic links)";
+    std::error_code lec;
+    if (fs::is_symlink(fs::symlink_status(path, lec)))
+        return fmt::format("symlink to a missing file ({})", fs::read_symlink(path, lec).string());
+    return "file not found";
+}
+
+}  // namespace
+
 std::ifstream openForRead(const fs::path& path) {
     std::error_code ec;
-    if (!fs::exists(path, ec)) throw Error(path.string(), "file not found");
+    if (!fs::exists(path, ec)) throw Error(path.string(), whyMissing(path, ec));
     if (fs::is_directory(path, ec)) throw Error(path.string(), "is a directory, not a file");
     // Devices and pipes (/dev/zero, a FIFO) would never end: only regular files are read.
     if (!fs::is_regular_file(path, ec)) throw Error(path.string(), "not a regular file");
@@ -25,6 +54,8 @@ std::ifstream openForRead(const fs::path& path) {
         throw Error(path.string(), fmt::format("file is {} MiB, more than the limit of {} MiB", size >> 20, limits().maxFileBytes >> 20));
     std::ifstream in(path, std::ios::binary);
     if (!in) throw Error(path.string(), "cannot open for reading");
+    struct stat st;
+    if (::stat(path.c_str(), &st) == 0) inputs().insert({st.st_dev, st.st_ino});
     return in;
 }
 
@@ -40,23 +71,68 @@ std::vector<uint8_t> readBinaryFile(const fs::path& path) {
     return {s.begin(), s.end()};
 }
 
-void writeFileAtomic(const fs::path& path, std::span<const uint8_t> bytes) {
-    std::error_code ec;
-    if (path.has_parent_path()) fs::create_directories(path.parent_path(), ec);
-    fs::path tmp = path;
-    tmp += ".tmp-" + std::to_string(::getpid());
-    {
-        std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-        if (!out) throw Error(path.string(), "cannot open for writing");
-        out.write(reinterpret_cast<const char*>(bytes.data()), std::streamsize(bytes.size()));
-        out.flush();
-        if (!out) {
-            out.close();
-            fs::remove(tmp, ec);
-            throw Error(path.string(), "write failed");
-        }
+// The end of a chain of symlinks (relative links resolve against their own folder).
+static fs::path followLinks(const fs::path& path) {
+    fs::path p = path;
+    for (int hops = 0; hops < 40; ++hops) {  // Linux's own limit (MAXSYMLINKS)
+        std::error_code ec;
+        if (!fs::is_symlink(fs::symlink_status(p, ec))) return p;
+        fs::path to = fs::read_symlink(p, ec);
+        if (ec) throw Error(path.string(), fmt::format("cannot read symlink: {}", ec.message()));
+        p = to.is_absolute() ? to : p.parent_path() / to;
     }
-    fs::rename(tmp, path, ec);
+    throw Error(path.string(), "symlink loop (more than 40 links): not writing through it");
+}
+
+fs::path checkOutputPath(const fs::path& path) {
+    fs::path target = followLinks(path);
+    struct stat st;
+    if (::stat(target.c_str(), &st) != 0) return target;  // nothing there yet
+    if (!S_ISREG(st.st_mode))
+        throw Error(path.string(), S_ISDIR(st.st_mode) ? "is a folder: not replacing it with an output file"
+                                                       : "exists and is not a regular file (a device or pipe): not replacing it");
+    if (inputs().count({st.st_dev, st.st_ino}))
+        throw Error(path.string(), "is an input of this run: not writing an output over it");
+    return target;
+}
+
+// Creates the folder an output goes into, saying so: a typo in -o should not pass unnoticed.
+static void createOutputFolder(const fs::path& target) {
+    fs::path dir = target.parent_path();
+    std::error_code ec;
+    if (dir.empty() || fs::exists(dir, ec)) return;
+    fs::create_directories(dir, ec);
+    if (ec) throw Error(target.string(), fmt::format("cannot create folder {}: {}", dir.string(), ec.message()));
+    log::warn("created folder {} for {}", dir.string(), target.filename().string());
+}
+
+static bool writeAll(int fd, std::span<const uint8_t> bytes) {
+    size_t done = 0;
+    while (done < bytes.size()) {
+        ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
+        if (n < 0 && errno == EINTR) continue;
+        if (n <= 0) return false;
+        done += size_t(n);
+    }
+    return true;
+}
+
+void writeFileAtomic(const fs::path& path, std::span<const uint8_t> bytes) {
+    fs::path target = checkOutputPath(path);
+    createOutputFolder(target);
+    fs::path tmp = target;
+    tmp += ".tmp-" + std::to_string(::getpid());
+    // O_EXCL: never write through whatever might already sit at the temporary name.
+    int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+    if (fd < 0) throw Error(path.string(), fmt::format("cannot open for writing: {}", std::strerror(errno)));
+    bool ok = writeAll(fd, bytes);
+    ok = ::close(fd) == 0 && ok;
+    std::error_code ec;
+    if (!ok) {
+        fs::remove(tmp, ec);
+        throw Error(path.string(), "write failed");
+    }
+    fs::rename(tmp, target, ec);
     if (ec) {
         fs::remove(tmp, ec);
         throw Error(path.string(), "cannot rename temporary file into place");

@@ -10,12 +10,21 @@ namespace afterglow {
 
 // Opens a file for reading after the checks every input gets: it exists, is a regular file (not
 // a device or pipe that would never end) and is within limits().maxFileBytes. Throws Error(path, ...).
+// Every file opened here is remembered as an input of the run, which no output may replace.
 std::ifstream openForRead(const std::filesystem::path& path);
 std::string readTextFile(const std::filesystem::path& path);
 std::vector<uint8_t> readBinaryFile(const std::filesystem::path& path);
 
-// Writes to a temporary name beside `path` and renames it into place when complete, so a failed
-// run never leaves a half-written output.
+// The file an output named `path` is written to, after the rules every output follows
+// (docs/robustness.md, "Writing outputs"): a symlink is followed and its target written (the link
+// stays); an existing target that is not a regular file (a device, folder, pipe) is refused, and
+// so is any input of this run (the same file by device and inode, whatever the path says).
+// Throws Error(path, ...); creates nothing.
+std::filesystem::path checkOutputPath(const std::filesystem::path& path);
+
+// Writes to a temporary name beside checkOutputPath(path) and renames it into place when
+// complete, so a failed run never leaves a half-written output. A missing folder is created,
+// with a warning saying so.
 void writeFileAtomic(const std::filesystem::path& path, std::span<const uint8_t> bytes);
 void writeFileAtomic(const std::filesystem::path& path, const std::string& text);
 

@@ -2,6 +2,8 @@
 
 #include <spdlog/sinks/stdout_color_sinks.h>
 
+#include "core/error.h"
+
 namespace afterglow::log {
 void setVerbose(bool verbose) {
     static bool once = [] {
@@ -12,5 +14,15 @@ void setVerbose(bool verbose) {
     }();
     (void)once;
     spdlog::set_level(verbose ? spdlog::level::debug : spdlog::level::warn);
+}
+
+static bool strictMode = false;
+
+void setStrict(bool s) { strictMode = s; }
+bool strict() { return strictMode; }
+
+void problem(const std::string& where, const std::string& what) {
+    if (strictMode) throw Error(where, what + " (an error with --strict)");
+    spdlog::warn("{}: {}", where, what);
 }
 }  // namespace afterglow::log

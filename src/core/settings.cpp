@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <limits>
 #include <optional>
 #include <fmt/format.h>
 
@@ -10,7 +11,7 @@ namespace afterglow {
 
 JsonObject::JsonObject(const Json& j, std::string path, std::string file)
     : j_(j), path_(std::move(path)), file_(std::move(file)) {
-    if (!j_.is_object()) throw Error(file_, fmt::format("{}: expected an object", path_.empty() ? "(root)" : path_));
+    if (!j_.is_object()) throw JsonError(file_, path_, "expected an object");
 }
 
 std::string JsonObject::pathOf(const std::string& key) const {
@@ -24,7 +25,7 @@ const Json* JsonObject::find(const std::string& key) {
 }
 
 void JsonObject::fail(const std::string& key, const std::string& what) const {
-    throw Error(file_, fmt::format("{}: {}", pathOf(key), what));
+    throw JsonError(file_, pathOf(key), what);
 }
 
 void JsonObject::finish() const {
@@ -39,7 +40,7 @@ bool JsonObject::read(const std::string& key, float& out, float lo, float hi) {
     if (!v->is_number()) fail(key, "expected a number");
     double d = v->get<double>();
     if (!std::isfinite(d) || d < lo || d > hi) fail(key, fmt::format("{} is out of range [{}, {}]", d, lo, hi));
-    out = float(d);
+    out = toFloatInRange(d, [&](const std::string& why) { fail(key, why); });
     return true;
 }
 
@@ -75,9 +76,7 @@ bool JsonObject::read(const std::string& key, glm::vec3& out) {
     if (!v->is_array() || v->size() != 3) fail(key, "expected an array of 3 numbers");
     for (int i = 0; i < 3; ++i) {
         if (!(*v)[i].is_number()) fail(key, "expected an array of 3 numbers");
-        double d = (*v)[i].get<double>();
-        if (!std::isfinite(d)) fail(key, "expected finite numbers");
-        out[i] = float(d);
+        out[i] = toFloatInRange((*v)[i].get<double>(), [&](const std::string& why) { fail(key, why); });
     }
     return true;
 }
@@ -91,18 +90,26 @@ bool JsonObject::readChoice(const std::string& key, std::string& out, const std:
     return true;
 }
 
+float toFloatInRange(double d, const std::function<void(const std::string&)>& fail) {
+    constexpr double kMax = std::numeric_limits<float>::max();
+    if (!std::isfinite(d) || std::abs(d) > kMax) fail(fmt::format("{} is out of range (a float holds at most ±{:.6g})", d, kMax));
+    return float(d);
+}
+
 // An array index, or nullopt if `s` is not a plain decimal number.
 static std::optional<size_t> parseIndex(const std::string& s) {
     if (s.empty() || s.size() > 9 || !std::all_of(s.begin(), s.end(), ::isdigit)) return std::nullopt;
     return size_t(std::stoul(s));
 }
 
-void applyOverride(Json& doc, const std::string& assignment, const std::string& fallbackRoot,
-                   const std::vector<std::string>& topLevelKeys) {
+// The components of an override's path, with `fallbackRoot` in front when the first is not a
+// top-level key ("bloom.intensity" → post, bloom, intensity).
+static std::vector<std::string> overrideParts(const std::string& assignment, const std::string& fallbackRoot,
+                                              const std::vector<std::string>& topLevelKeys) {
     auto eq = assignment.find('=');
     if (eq == std::string::npos || eq == 0)
         throw Error("--set", fmt::format("'{}': expected path=value", assignment));
-    std::string path = assignment.substr(0, eq), value = assignment.substr(eq + 1);
+    std::string path = assignment.substr(0, eq);
     std::vector<std::string> parts;
     for (size_t start = 0;;) {
         size_t dot = path.find('.', start);
@@ -114,10 +121,45 @@ void applyOverride(Json& doc, const std::string& assignment, const std::string& 
         if (p.empty()) throw Error("--set", fmt::format("'{}': empty path component", assignment));
     if (std::find(topLevelKeys.begin(), topLevelKeys.end(), parts[0]) == topLevelKeys.end())
         parts.insert(parts.begin(), fallbackRoot);
+    return parts;
+}
 
-    Json parsed = Json::parse(value, nullptr, false);
-    if (parsed.is_discarded()) parsed = value;
+// An override's value: JSON where it parses (numbers, booleans, arrays), else the text itself.
+static Json overrideValue(const std::string& assignment, const std::string& value) {
+    try {
+        return Json::parse(value);
+    } catch (const Json::out_of_range&) {
+        throw Error("--set", fmt::format("'{}': {} is out of range", assignment, value));
+    } catch (const Json::exception&) {
+        return value;
+    }
+}
 
+std::string overrideAt(const std::string& jsonPath, const std::vector<std::string>& overrides, const std::string& fallbackRoot,
+                       const std::vector<std::string>& topLevelKeys) {
+    if (jsonPath.empty()) return {};
+    // "models[0].position" → "models.0.position", the override's spelling.
+    std::string path;
+    for (char c : jsonPath)
+        if (c == '[') path += '.';
+        else if (c != ']') path += c;
+    auto within = [](const std::string& a, const std::string& b) {  // a is b or lies under it
+        return a.rfind(b, 0) == 0 && (a.size() == b.size() || a[b.size()] == '.');
+    };
+    for (auto it = overrides.rbegin(); it != overrides.rend(); ++it) {  // the last one wins
+        std::vector<std::string> parts;
+        try { parts = overrideParts(*it, fallbackRoot, topLevelKeys); } catch (const Error&) { continue; }
+        std::string joined = fmt::format("{}", fmt::join(parts, "."));
+        if (within(path, joined) || within(joined, path)) return *it;
+    }
+    return {};
+}
+
+void applyOverride(Json& doc, const std::string& assignment, const std::string& fallbackRoot,
+                   const std::vector<std::string>& topLevelKeys) {
+    std::vector<std::string> parts = overrideParts(assignment, fallbackRoot, topLevelKeys);
+    std::string value = assignment.substr(assignment.find('=') + 1);
+    Json parsed = overrideValue(assignment, value);
     Json* node = &doc;
     for (size_t i = 0; i + 1 < parts.size(); ++i) {
         const std::string& p = parts[i];

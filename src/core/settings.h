@@ -3,6 +3,7 @@
 // same list drives JSON reading (strict: unknown keys and wrong types are errors naming the JSON
 // path), JSON writing and, later, UI generation.
 #include <glm/glm.hpp>
+#include <functional>
 #include <initializer_list>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -13,6 +14,19 @@
 namespace afterglow {
 
 using Json = nlohmann::json;
+
+// An error at one place of a JSON document: the file, the JSON path ("models[0].position") and
+// the reason, so a caller can tell which --set override put the value there.
+class JsonError : public Error {
+public:
+    JsonError(const std::string& file, std::string jsonPath, std::string reason)
+        : Error(file, (jsonPath.empty() ? "(root)" : jsonPath) + ": " + reason), path_(std::move(jsonPath)), reason_(std::move(reason)) {}
+    const std::string& jsonPath() const { return path_; }
+    const std::string& reason() const { return reason_; }
+
+private:
+    std::string path_, reason_;
+};
 
 // A strict view of one JSON object: every key must be consumed before finish().
 class JsonObject {
@@ -80,5 +94,12 @@ Json writeSettings(S s) {
 // of `doc` is looked up under `fallbackRoot` (so "bloom.intensity" means "post.bloom.intensity").
 void applyOverride(Json& doc, const std::string& assignment, const std::string& fallbackRoot,
                    const std::vector<std::string>& topLevelKeys);
+// The assignment among `overrides` that wrote the value at `jsonPath` or above or below it
+// (same rules as applyOverride), or "" when the value came from the document itself.
+std::string overrideAt(const std::string& jsonPath, const std::vector<std::string>& overrides, const std::string& fallbackRoot,
+                       const std::vector<std::string>& topLevelKeys);
+// Reads a number, guarding what float cannot hold: a finite double beyond float's range (1e39)
+// is "out of range", naming the limit, not silently infinite.
+float toFloatInRange(double d, const std::function<void(const std::string&)>& fail);
 
 }  // namespace afterglow

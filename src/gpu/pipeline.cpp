@@ -132,6 +132,7 @@ Pipeline Pipeline::graphics(Context& ctx, ShaderCompiler& sc, const GraphicsDesc
     cb.pAttachments = blends.data();
     std::vector<VkDynamicState> dyn = {VK_DYNAMIC_STATE_VIEWPORT, VK_DYNAMIC_STATE_SCISSOR};
     if (d.depthBias) dyn.push_back(VK_DYNAMIC_STATE_DEPTH_BIAS);
+    if (d.dynamicFrontFace) dyn.push_back(VK_DYNAMIC_STATE_FRONT_FACE);  // core in Vulkan 1.3
     VkPipelineDynamicStateCreateInfo dy{VK_STRUCTURE_TYPE_PIPELINE_DYNAMIC_STATE_CREATE_INFO};
     dy.dynamicStateCount = uint32_t(dyn.size());
     dy.pDynamicStates = dyn.data();

@@ -39,6 +39,7 @@ public:
         bool depthBias = false;
         bool meshVertices = true;  // the scene's Vertex layout; false = no vertex input
         bool positionOnly = false;  // only the position attribute (depth-only passes)
+        bool dynamicFrontFace = false;  // vkCmdSetFrontFace per draw (mirrored instances flip it)
         std::vector<VkDescriptorType> bindings;
     };
     static Pipeline graphics(Context& ctx, ShaderCompiler& sc, const GraphicsDesc& desc);

@@ -74,6 +74,7 @@ public:
     std::vector<PassTiming> timings() const;
 
     const ResourceDecl& resource(ResourceId r) const { return resources_[size_t(r)]; }
+    size_t resourceCount() const { return resources_.size(); }
     gpu::Image& image(ResourceId r);
     ResourceId find(const std::string& name) const;  // -1 if absent
     const Plan& plan() const { return plan_; }

@@ -61,6 +61,36 @@ gpu::Image solidTexture(gpu::Context& ctx, uint8_t r, uint8_t g, uint8_t b, uint
 
 }  // namespace
 
+// The material anisotropy: the scene's, or 16× on GPUs and off on CPU devices (where lavapipe's
+// anisotropic sampling costs ~15×), capped by the device.
+float materialAnisotropy(gpu::Context& ctx, const Scene& scene) {
+    float a = scene.render.anisotropy > 0 ? float(scene.render.anisotropy) : ctx.info().type == "cpu" ? 1.0f : 16.0f;
+    return std::min(a, ctx.maxAnisotropy());
+}
+
+// A texture's sampler as Vulkan's: glTF's wrap and filter modes map one to one (glTF 2.0 spec,
+// "Samplers"); "no mipmaps" samples the base level only (maxLod 0).
+VkSamplerCreateInfo samplerCreateInfo(const TextureSampler& s, float anisotropy) {
+    auto wrap = [](TextureSampler::Wrap w) {
+        return w == TextureSampler::Wrap::MirroredRepeat ? VK_SAMPLER_ADDRESS_MODE_MIRRORED_REPEAT
+               : w == TextureSampler::Wrap::Clamp        ? VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE
+                                                         : VK_SAMPLER_ADDRESS_MODE_REPEAT;
+    };
+    VkSamplerCreateInfo ci{VK_STRUCTURE_TYPE_SAMPLER_CREATE_INFO};
+    ci.magFilter = s.nearestMag ? VK_FILTER_NEAREST : VK_FILTER_LINEAR;
+    ci.minFilter = s.nearestMin ? VK_FILTER_NEAREST : VK_FILTER_LINEAR;
+    ci.mipmapMode = s.mip == TextureSampler::Mip::Nearest ? VK_SAMPLER_MIPMAP_MODE_NEAREST : VK_SAMPLER_MIPMAP_MODE_LINEAR;
+    ci.addressModeU = wrap(s.wrapU);
+    ci.addressModeV = ci.addressModeW = wrap(s.wrapV);
+    ci.maxLod = s.mip == TextureSampler::Mip::None ? 0.0f : VK_LOD_CLAMP_NONE;
+    // Anisotropy only where the texture is filtered linearly through its mips, as it was asked.
+    if (anisotropy > 1.0f && !s.nearestMin && s.mip == TextureSampler::Mip::Linear) {
+        ci.anisotropyEnable = VK_TRUE;
+        ci.maxAnisotropy = anisotropy;
+    }
+    return ci;
+}
+
 struct Renderer::SceneGpu {
     gpu::Buffer vertices, indices, materials;
     struct MeshRange {
@@ -69,6 +99,8 @@ struct Renderer::SceneGpu {
     };
     std::vector<MeshRange> meshes;
     std::vector<gpu::Image> textures;
+    std::vector<std::pair<TextureSampler, gpu::Sampler>> samplerKinds;  // one per distinct sampler
+    std::vector<VkSampler> textureSamplers;                             // per texture
     gpu::Image white, flatNormal, black, blackHdr;
     gpu::Image env;
     uint32_t envMips = 1;
@@ -80,11 +112,19 @@ struct Renderer::SceneGpu {
     glm::vec3 boundsMin{0}, boundsMax{0};
 };
 
+// The sampler of a texture, shared by every texture with the same description.
+static VkSampler materialSampler(gpu::Context& ctx, Renderer::SceneGpu& g, const TextureSampler& s, float anisotropy) {
+    for (auto& [desc, sampler] : g.samplerKinds)
+        if (desc == s) return sampler.handle();
+    g.samplerKinds.emplace_back(s, gpu::Sampler(ctx, samplerCreateInfo(s, anisotropy)));
+    return g.samplerKinds.back().second.handle();
+}
+
 Renderer::Renderer(gpu::Context& ctx, gpu::ShaderCompiler& sc, const Scene& scene)
     : ctx_(ctx),
       scene_(scene),
       pipelines_(ctx, sc),
-      samplers_(ctx, scene.render.anisotropy > 0 ? float(scene.render.anisotropy) : ctx.info().type == "cpu" ? 1.0f : 16.0f),
+      samplers_(ctx, materialAnisotropy(ctx, scene)),
       gpu_(std::make_unique<SceneGpu>()) {
     post_ = post::readChainSettings(scene.post, scene.file.empty() ? "(built-in scene)" : scene.file.string());
     postState_ = std::make_unique<post::PostState>(ctx);
@@ -115,6 +155,7 @@ Renderer::Renderer(gpu::Context& ctx, gpu::ShaderCompiler& sc, const Scene& scen
         d.usage = VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT;
         g.textures.emplace_back(ctx, d);
         gpu::uploadImage(ctx, g.textures.back(), t.image.u8);
+        g.textureSamplers.push_back(materialSampler(ctx, g, t.sampler, materialAnisotropy(ctx, scene)));
     }
     g.white = solidTexture(ctx, 255, 255, 255, 255, VK_FORMAT_R8G8B8A8_UNORM);
     g.flatNormal = solidTexture(ctx, 128, 128, 255, 255, VK_FORMAT_R8G8B8A8_UNORM);
@@ -226,7 +267,10 @@ void Renderer::updateFrameData(const FrameRequest& req) {
     std::vector<InstanceData> inst;
     for (const Instance& i : scene_.instances) {
         glm::mat4 mv = f.view * i.transform;
-        inst.push_back({mv, glm::mat4(normalMatrix(mv)), f.proj * mv});
+        glm::mat4 nv = glm::mat4(normalMatrix(mv));
+        // A mirror reverses the bitangent's handedness too: the shader multiplies tangent.w by this.
+        nv[3][3] = glm::determinant(glm::mat3(i.transform)) < 0.0f ? -1.0f : 1.0f;
+        inst.push_back({mv, nv, f.proj * mv});
     }
     if (!inst.empty()) g.instances.write(inst.data(), inst.size() * sizeof(InstanceData));
 
@@ -355,8 +399,8 @@ void Renderer::buildGraph(const FrameRequest& req) {
     std::vector<VkDescriptorType> gbufBindings = {
         VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
         VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE,  VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE,  VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE,
-        VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE,  VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE,  VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE,
-        VK_DESCRIPTOR_TYPE_SAMPLER};
+        VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE,  VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE,  VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE};
+    gbufBindings.insert(gbufBindings.end(), 6, VK_DESCRIPTOR_TYPE_SAMPLER);  // each texture's own sampler
     const gpu::Pipeline* gbufPipes[2];
     for (int twoSided = 0; twoSided < 2; ++twoSided) {
         gpu::Pipeline::GraphicsDesc d;
@@ -366,12 +410,13 @@ void Renderer::buildGraph(const FrameRequest& req) {
         d.depthFormat = kDepthFormat;
         d.samples = samples;
         d.cull = twoSided ? VK_CULL_MODE_NONE : VK_CULL_MODE_BACK_BIT;
+        d.dynamicFrontFace = true;
         d.bindings = gbufBindings;
         gbufPipes[twoSided] = &pipelines_.graphics(fmt::format("gbuffer:{}:{}", int(samples), twoSided), d);
     }
     const gpu::Pipeline* gp0 = gbufPipes[0];
     const gpu::Pipeline* gp1 = gbufPipes[1];
-    VkSampler matSampler = samplers_.linearRepeat.handle();
+    VkSampler matSampler = samplers_.linearRepeat.handle();  // for the 1×1 stand-ins of absent textures
     gr.addPass(
         "gbuffer", PassKind::Graphics,
         [&](graph::PassBuilder& b) {
@@ -425,6 +470,7 @@ void Renderer::buildGraph(const FrameRequest& req) {
                 auto tex = [&](int t, const gpu::Image& fallback) {
                     return t >= 0 ? sg->textures[size_t(t)].view() : fallback.view();
                 };
+                auto smp = [&](int t) { return t >= 0 ? sg->textureSamplers[size_t(t)] : matSampler; };
                 gpu::Descriptors()
                     .uniform(0, sg->frameUbo.handle())
                     .buffer(1, sg->instances.handle())
@@ -435,8 +481,17 @@ void Renderer::buildGraph(const FrameRequest& req) {
                     .sampled(6, tex(m.occlusionTex, sg->white))
                     .sampled(7, tex(m.emissiveTex, sg->white))
                     .sampled(8, tex(m.specularTex, sg->white))
-                    .sampler(9, matSampler)
+                    .sampler(9, smp(m.baseColorTex))
+                    .sampler(10, smp(m.normalTex))
+                    .sampler(11, smp(m.metalRoughTex))
+                    .sampler(12, smp(m.occlusionTex))
+                    .sampler(13, smp(m.emissiveTex))
+                    .sampler(14, smp(m.specularTex))
                     .push(*ctx, p.cmd, *pipe);
+                // A mirroring transform (negative determinant) turns counter-clockwise triangles
+                // clockwise on screen: flip the front face so culling keeps the outside.
+                bool mirrored = glm::determinant(glm::mat3(inst.transform)) < 0.0f;
+                vkCmdSetFrontFace(p.cmd, mirrored ? VK_FRONT_FACE_CLOCKWISE : VK_FRONT_FACE_COUNTER_CLOCKWISE);
                 uint32_t pushData[2] = {uint32_t(i), uint32_t(mesh.material)};
                 gpu::pushConstants(p.cmd, *pipe, pushData, sizeof(pushData));
                 const auto& r = sg->meshes[size_t(inst.mesh)];
@@ -533,9 +588,16 @@ void Renderer::buildGraph(const FrameRequest& req) {
     // ---- debug view: any single-sample image, mapped for display, in place of the final image
     if (!req.debugView.empty()) {
         ResourceId src = gr.find(req.debugView);
-        if (src < 0) throw Error("debug view", fmt::format("no resource named '{}' in this frame", req.debugView));
+        if (src < 0 || gr.resource(src).samples != VK_SAMPLE_COUNT_1_BIT) {
+            // Say which names this frame has: they depend on the scene (MSAA, shadows) and the effects.
+            std::vector<std::string> names;
+            for (size_t r = 0; r < gr.resourceCount(); ++r)
+                if (gr.resource(ResourceId(r)).samples == VK_SAMPLE_COUNT_1_BIT) names.push_back(gr.resource(ResourceId(r)).name);
+            throw Error("--debug-view", fmt::format("{} '{}' in this frame; the single-sample images are: {}",
+                                                    src < 0 ? "no resource named" : "cannot show the multisampled", req.debugView,
+                                                    fmt::join(names, ", ")));
+        }
         const graph::ResourceDecl& d = gr.resource(src);
-        if (d.samples != VK_SAMPLE_COUNT_1_BIT) throw Error("debug view", fmt::format("'{}' is multisampled", req.debugView));
         uint32_t mode = d.format == VK_FORMAT_R8G8B8A8_UNORM || d.format == VK_FORMAT_R8G8B8A8_SRGB ? 1u
                         : d.format == VK_FORMAT_D32_SFLOAT || d.format == VK_FORMAT_R32_SFLOAT           ? 2u
                         : d.format == VK_FORMAT_R16G16_SFLOAT                                             ? 3u
