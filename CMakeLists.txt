@@ -50,7 +50,7 @@ if(AFTERGLOW_FUZZ)
   target_include_directories(fuzz_parsers SYSTEM PUBLIC /usr/include/stb)
   target_compile_options(fuzz_parsers PUBLIC ${FUZZ_FLAGS} -fsanitize=fuzzer-no-link)
   target_compile_definitions(fuzz_parsers PUBLIC GLM_FORCE_DEPTH_ZERO_TO_ONE GLM_FORCE_RADIANS GLM_ENABLE_EXPERIMENTAL)
-  target_link_libraries(fuzz_parsers PUBLIC assimp::assimp OpenEXR::OpenEXR nlohmann_json::nlohmann_json spdlog::spdlog glm::glm)
+  target_link_libraries(fuzz_parsers PUBLIC assimp::assimp OpenEXR::OpenEXR nlohmann_json::nlohmann_json spdlog::spdlog glm::glm minizip)
   foreach(t scene_json model image text_formats)
     add_executable(fuzz_${t} fuzz/${t}.cpp)
     target_compile_options(fuzz_${t} PRIVATE ${FUZZ_FLAGS} -fsanitize=fuzzer)
@@ -73,7 +73,7 @@ target_compile_definitions(afterglow_lib PUBLIC
   GLM_FORCE_DEPTH_ZERO_TO_ONE GLM_FORCE_RADIANS GLM_ENABLE_EXPERIMENTAL
   AFTERGLOW_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 target_link_libraries(afterglow_lib PUBLIC Vulkan::Vulkan assimp::assimp OpenEXR::OpenEXR
-  nlohmann_json::nlohmann_json spdlog::spdlog glm::glm embree imgui_backends ${SHADERC_LIBS})
+  nlohmann_json::nlohmann_json spdlog::spdlog glm::glm embree imgui_backends minizip ${SHADERC_LIBS})
 
 add_executable(afterglow src/app/main.cpp $<TARGET_OBJECTS:imgui_stb>)
 target_compile_options(afterglow PRIVATE ${WARNINGS})

@@ -5,6 +5,7 @@
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
 #include <fmt/format.h>
+#include <minizip/unzip.h>
 
 #include <algorithm>
 #include <assimp/Importer.hpp>
@@ -12,6 +13,7 @@
 #include <cmath>
 #include <cstring>
 #include <fstream>
+#include <memory>
 #include <optional>
 
 #include "asset/assimp_import.h"
@@ -118,6 +120,29 @@ struct Importer {
         return found.file;
     }
 
+    // A texture inside a .zae (a zip archive of the .dae and its images; COLLADA 1.5, "ZAE"),
+    // named relative to the archive's root as the .dae inside refers to it.
+    std::optional<std::vector<uint8_t>> archiveTexture(const std::string& ref) {
+        std::string ext = path.extension().string();
+        std::transform(ext.begin(), ext.end(), ext.begin(), ::tolower);
+        if (ext != ".zae") return std::nullopt;
+        std::string name = normaliseReference(ref, false);
+        while (name.rfind("./", 0) == 0) name = name.substr(2);
+        // minizip, the library assimp's own ZAE reader uses; 2 = match the name in any case.
+        std::unique_ptr<void, int (*)(unzFile)> zip(unzOpen64(path.c_str()), unzClose);
+        if (!zip || unzLocateFile(zip.get(), name.c_str(), 2) != UNZ_OK) return std::nullopt;
+        unz_file_info64 info;
+        if (unzGetCurrentFileInfo64(zip.get(), &info, nullptr, 0, nullptr, 0, nullptr, 0) != UNZ_OK) return std::nullopt;
+        if (info.uncompressed_size > limits().maxFileBytes)
+            throw Error(path.string(), fmt::format("texture '{}' in the archive is larger than the file size limit", name));
+        std::vector<uint8_t> bytes(size_t(info.uncompressed_size));
+        bool ok = unzOpenCurrentFile(zip.get()) == UNZ_OK;
+        ok = ok && (bytes.empty() || unzReadCurrentFile(zip.get(), bytes.data(), unsigned(bytes.size())) == int(bytes.size()));
+        ok = unzCloseCurrentFile(zip.get()) == UNZ_OK && ok;  // checks the CRC
+        if (!ok) throw Error(path.string(), fmt::format("cannot read texture '{}' from the archive", name));
+        return bytes;
+    }
+
     int texture(const aiMaterial* m, aiTextureType type, bool srgb, bool gltf, bool asNormal = false) {
         aiString p;
         aiTextureMapMode modes[3] = {aiTextureMapMode_Wrap, aiTextureMapMode_Wrap, aiTextureMapMode_Wrap};
@@ -135,6 +160,10 @@ struct Importer {
             t.key = fmt::format("{}#{}", path.string(), s);
             if (int i = known(); i >= 0) return i;
             t.image = embeddedImage(emb, t.key);
+        } else if (std::optional<std::vector<uint8_t>> bytes = archiveTexture(s)) {
+            t.key = fmt::format("{}#{}", path.string(), s);
+            if (int i = known(); i >= 0) return i;
+            t.image = loadImageFromMemory(*bytes, t.key);
         } else {
             std::optional<fs::path> file = textureFile(s, gltf);
             if (!file) return -1;

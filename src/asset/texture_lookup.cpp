@@ -43,18 +43,17 @@ fs::path inFolder(const fs::path& folder, const std::string& name) {
     return {};
 }
 
-// The reference as a path, the way its writer meant it: forward slashes, no "file://".
-std::string normalise(std::string ref, bool percentEncoded) {
+}  // namespace
+
+std::string normaliseReference(std::string ref, bool percentEncoded) {
     if (percentEncoded) ref = percentDecode(ref);
     std::replace(ref.begin(), ref.end(), '\\', '/');
     if (ref.rfind("file://", 0) == 0) ref = ref.substr(7);
     return ref;
 }
 
-}  // namespace
-
 TextureLookup findTexture(const fs::path& modelDir, const std::string& reference, bool percentEncoded) {
-    std::string ref = normalise(reference, percentEncoded);
+    std::string ref = normaliseReference(reference, percentEncoded);
     TextureLookup out;
     out.name = fs::path(ref).filename().string();
     std::vector<fs::path> asWritten;
@@ -63,12 +62,18 @@ TextureLookup findTexture(const fs::path& modelDir, const std::string& reference
     // "\..\textures\x.jpg": relative to the model, though the leading slash says otherwise.
     if (ref.rfind("/..", 0) == 0) asWritten.push_back(modelDir / ref.substr(1));
     for (const fs::path& c : asWritten)
-        if (isFile(c)) {
-            out.file = c;
+        if (fs::path f = inFolder(c.parent_path(), c.filename().string()); !f.empty()) {
+            out.file = f;
+            out.byName = f != c;  // the name's case differs
             return out;
         }
     if (out.name.empty()) return out;
-    for (const fs::path& folder : {modelDir, modelDir / "textures", modelDir / "Textures"})
+    // Beside the model, in textures/, and in the folder the path names beside the model's own
+    // ("D:/work/models/OBJ/wood.jpg" from models/FBX/x.fbx: models/OBJ/wood.jpg).
+    std::vector<fs::path> folders = {modelDir, modelDir / "textures", modelDir / "Textures"};
+    fs::path named = fs::path(ref).parent_path().filename();
+    if (!named.empty() && named != ".." && named != ".") folders.push_back(modelDir.parent_path() / named);
+    for (const fs::path& folder : folders)
         if (fs::path f = inFolder(folder, out.name); !f.empty()) {
             out.file = f;
             out.byName = true;
