@@ -66,7 +66,7 @@ int main(int argc, char** argv) {
     render->add_option("--camera-path", ro.cameraPath, "render this camera path (JSON keyframes) to --frames-dir");
     render->add_option("--frames-dir", ro.framesDir, "folder for the path's frames (frame_00000.png …)");
     render->add_option("--video", ro.video, "also encode the frames to this MP4 with ffmpeg");
-    render->add_option("--debug-view", ro.debugView, "output this graph resource instead (e.g. gbuffer.depth, gbuffer.normal, ssr.reflection, bloom.down2; a wrong name lists them)");
+    render->add_option("--debug-view", ro.debugView, "output this graph resource instead (e.g. lighting.depth, lighting.normal, ssr.reflection, bloom.down2; a wrong name lists the frame's)");
     render->add_option("--graph", ro.graphDot, "write the render graph as Graphviz dot");
     render->add_option("--frames", ro.frames, "frames to render (timings are the last frame's)")->check(CLI::Range(1, 100000));
     render->add_option("--max-gpu-memory", ro.maxGpuMemoryMiB, "fail cleanly beyond this much device memory (MiB)");

@@ -112,6 +112,20 @@ struct Renderer::SceneGpu {
     glm::vec3 boundsMin{0}, boundsMax{0};
 };
 
+// The image --debug-view names. lighting.depth/normal/material (the single-sample copies MSAA
+// resolves for lighting) and gbuffer.depth/normal/material are the same images without MSAA, so
+// either name shows them whatever the scene's anti-aliasing.
+static graph::ResourceId debugViewSource(const graph::RenderGraph& gr, const std::string& name) {
+    graph::ResourceId id = gr.find(name);
+    if (id >= 0 && gr.resource(id).samples == VK_SAMPLE_COUNT_1_BIT) return id;
+    for (auto [from, to] : {std::pair{"lighting.", "gbuffer."}, std::pair{"gbuffer.", "lighting."}})
+        if (name.rfind(from, 0) == 0) {
+            graph::ResourceId alias = gr.find(to + name.substr(std::strlen(from)));
+            if (alias >= 0 && gr.resource(alias).samples == VK_SAMPLE_COUNT_1_BIT) return alias;
+        }
+    return id;
+}
+
 // The sampler of a texture, shared by every texture with the same description.
 static VkSampler materialSampler(gpu::Context& ctx, Renderer::SceneGpu& g, const TextureSampler& s, float anisotropy) {
     for (auto& [desc, sampler] : g.samplerKinds)
@@ -587,7 +601,7 @@ void Renderer::buildGraph(const FrameRequest& req) {
     post::ChainOutputs out = post::addPostChain(pc, post_);
     // ---- debug view: any single-sample image, mapped for display, in place of the final image
     if (!req.debugView.empty()) {
-        ResourceId src = gr.find(req.debugView);
+        ResourceId src = debugViewSource(gr, req.debugView);
         if (src < 0 || gr.resource(src).samples != VK_SAMPLE_COUNT_1_BIT) {
             // Say which names this frame has: they depend on the scene (MSAA, shadows) and the effects.
             std::vector<std::string> names;

@@ -1,6 +1,7 @@
 // Bad input at the command line: one-line error naming the file and the problem, non-zero exit,
 // no output file written.
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 
 #include <algorithm>
@@ -67,7 +68,7 @@ TEST(Cli, BadInputsFailCleanly) {
     expectCleanFailure(run("render demo --width 8192 --height 8192 --set render.aa=ssaa --set render.ssaa_factor=4" + o),
                        "render: render size", out);
     expectCleanFailure(run("render demo --set render.aa=fxaa" + o),
-                       "(built-in scene): render.aa: 'fxaa' is not one of", out);
+                       "--set: 'render.aa=fxaa': render.aa: 'fxaa' is not one of", out);
     expectCleanFailure(run("render demo --set nonsense" + o), "--set: 'nonsense': expected path=value", out);
 }
 
@@ -99,4 +100,90 @@ TEST(Cli, RendersPngExrTimingsAndGraph) {
     std::string json((std::istreambuf_iterator<char>(t)), {});
     for (const char* pass : {"\"shadow\"", "\"gbuffer\"", "\"lighting\"", "\"tonemap\"", "\"device\""})
         EXPECT_NE(json.find(pass), std::string::npos) << pass;
+}
+
+namespace {
+
+std::string fileText(const fs::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    return std::string((std::istreambuf_iterator<char>(in)), {});
+}
+
+// Width and height from a PNG's IHDR chunk (big-endian, bytes 16..23).
+std::pair<int, int> pngSize(const fs::path& p) {
+    std::string b = fileText(p);
+    auto be = [&](size_t at) { return (uint8_t(b[at]) << 24) | (uint8_t(b[at + 1]) << 16) | (uint8_t(b[at + 2]) << 8) | uint8_t(b[at + 3]); };
+    return b.size() < 24 ? std::pair{0, 0} : std::pair{int(be(16)), int(be(20))};
+}
+
+}  // namespace
+
+TEST(Cli, OutputsNeverReplaceInputsOrDevices) {
+    afterglow::test::TempDir dir;
+    std::string d = dir.path.string() + "/";
+    fs::path scene = dir.path / "scene.json";
+    std::ofstream(scene) << R"({"models": [{"shape": "box"}]})";
+    const std::string before = fileText(scene);
+    ASSERT_EQ(::mkfifo((dir.path / "fifo").c_str(), 0600), 0);  // stands in for /dev/null
+    fs::create_symlink(dir.path / "fifo", dir.path / "fifo.png");
+    std::string r = "render " + d + "scene.json --width 16 --height 9 ";
+    for (const std::string& opts : {"-o " + d + "fifo.png", "--exr " + d + "fifo", "--timings " + d + "fifo",
+                                    "--graph " + d + "fifo"}) {
+        Result res = run(r + opts);
+        EXPECT_NE(res.code, 0) << opts;
+        EXPECT_NE(res.err.find("not a regular file"), std::string::npos) << opts << ": " << res.err;
+    }
+    for (const std::string& opts : {"--timings " + d + "scene.json", "--exr " + d + "scene.json"}) {
+        Result res = run(r + opts);
+        EXPECT_EQ(res.err, "error: " + d + "scene.json: is an input of this run: not writing an output over it\n") << opts;
+    }
+    EXPECT_EQ(fileText(scene), before);
+    EXPECT_TRUE(fs::is_fifo(dir.path / "fifo"));
+    Result jpg = run(r + "-o " + d + "x.jpeg");
+    ASSERT_EQ(jpg.code, 0) << jpg.err;
+    EXPECT_EQ(fileText(dir.path / "x.jpeg").substr(0, 2), "\xFF\xD8") << "JPEG bytes under a JPEG name";
+    expectCleanFailure(run(r + "-o " + d + "x.tiff"), d + "x.tiff: cannot write images as '.tiff': use .png or .jpg", dir.path / "x.tiff");
+    Result made = run(r + "-o " + d + "new/dir/x.png");
+    EXPECT_EQ(made.code, 0) << made.err;
+    EXPECT_NE(made.err.find("created folder " + d + "new/dir"), std::string::npos) << made.err;
+}
+
+TEST(Cli, OneSideKeepsTheDefaultAspect) {
+    afterglow::test::TempDir dir;
+    ASSERT_EQ(run("render demo --width 64 -o " + (dir.path / "w.png").string()).code, 0);
+    EXPECT_EQ(pngSize(dir.path / "w.png"), std::pair(64, 36));
+    ASSERT_EQ(run("render demo --height 18 -o " + (dir.path / "h.png").string()).code, 0);
+    EXPECT_EQ(pngSize(dir.path / "h.png"), std::pair(32, 18));
+}
+
+TEST(Cli, MessagesSayWhatIsActuallyWrong) {
+    afterglow::test::TempDir dir;
+    std::string d = dir.path.string() + "/";
+    fs::path out = dir.path / "out.png";
+    std::string o = " --width 16 --height 9 -o " + out.string();
+    // A GLB cut short: assimp says "No suitable reader found".
+    std::string glb = fileText("/usr/share/assimp/models/glTF2/BoxTextured-glTF-Binary/BoxTextured.glb");
+    std::ofstream(dir.path / "cut.glb", std::ios::binary) << glb.substr(0, glb.size() / 2);
+    std::ofstream(dir.path / "cut.json") << R"({"models": [{"path": "cut.glb"}]})";
+    expectCleanFailure(run("render " + d + "cut.json" + o),
+                       d + "cut.glb: truncated GLB: the header says " + std::to_string(glb.size()) + " bytes, the file has " +
+                           std::to_string(glb.size() / 2), out);
+    fs::create_symlink("loop2.json", dir.path / "loop1.json");
+    fs::create_symlink("loop1.json", dir.path / "loop2.json");
+    expectCleanFailure(run("render " + d + "loop1.json" + o), d + "loop1.json: symlink loop", out);
+    std::ofstream(dir.path / "big.json") << R"({"camera": {"position": [0, 0, 1e999]}})";
+    expectCleanFailure(run("render " + d + "big.json" + o), d + "big.json: malformed JSON: number overflow parsing '1e999'", out);
+    expectCleanFailure(run("render demo --set camera.position=[0,0,1e39]" + o),
+                       "--set: 'camera.position=[0,0,1e39]': camera.position: 1e+39 is out of range", out);
+    expectCleanFailure(run("render demo --set bloom.intensity=x" + o), "--set: 'bloom.intensity=x': post.bloom.intensity: expected a number", out);
+    // The help's example names exist with MSAA (the demo's) and without, and a wrong name lists
+    // the names this frame has.
+    for (const char* aa : {"msaa", "none"}) {
+        Result named = run(std::string("render demo --debug-view lighting.depth --set render.aa=") + aa + o);
+        EXPECT_EQ(named.code, 0) << aa << ": " << named.err;
+        fs::remove(out);
+    }
+    Result wrong = run("render demo --debug-view lighting.dept" + o);
+    expectCleanFailure(wrong, "--debug-view: no resource named 'lighting.dept' in this frame; the single-sample images are: ", out);
+    EXPECT_NE(wrong.err.find("lighting.normal"), std::string::npos) << wrong.err;
 }

@@ -9,6 +9,7 @@
 #include "support/gpu_fixture.h"  // TempDir
 
 using namespace afterglow;
+namespace fs = std::filesystem;
 
 namespace {
 
@@ -62,7 +63,7 @@ TEST(SceneFile, WrongTypesAndRangesAreErrors) {
     EXPECT_EQ(errorOf({{"camera", {{"position", {1, 2}}}}}), "scene.json: camera.position: expected an array of 3 numbers");
     EXPECT_EQ(errorOf({{"render", {{"aa", "fxaa"}}}}), "scene.json: render.aa: 'fxaa' is not one of: none, ssaa, msaa");
     EXPECT_EQ(errorOf({{"render", {{"msaa_samples", 2.5}}}}), "scene.json: render.msaa_samples: expected an integer");
-    EXPECT_EQ(errorOf({{"models", {{{"shape", "box"}, {"scale", 0}}}}}), "scene.json: models[0].scale: must be finite and non-zero");
+    EXPECT_EQ(errorOf({{"models", {{{"shape", "box"}, {"scale", 0}}}}}), "scene.json: models[0].scale: must be non-zero");
     EXPECT_EQ(errorOf({{"models", {{{"shape", "box"}, {"path", "x.obj"}}}}}),
               "scene.json: models[0].path: a model needs exactly one of \"path\" or \"shape\"");
     EXPECT_EQ(errorOf({{"lights", {{{"type", "point"}, {"shadow", true}}}}}),
@@ -107,4 +108,66 @@ TEST(SceneFile, DemoDocumentLoads) {
     EXPECT_GT(s.instances.size(), 10u);
     EXPECT_FALSE(s.environment.image.empty());
     EXPECT_GE(s.lights.size(), 2u);
+}
+
+TEST(SceneFile, ValuesBeyondFloatRangeAreOutOfRange) {
+    // 1e39 is a finite double but no float: it used to become infinity and an empty image.
+    EXPECT_EQ(errorOf({{"models", {{{"shape", "box"}, {"position", {1e39, 0, 0}}}}}}),
+              "scene.json: models[0].position: 1e+39 is out of range (a float holds at most ±3.40282e+38)");
+    EXPECT_EQ(errorOf({{"models", {{{"shape", "box"}, {"rotation", {0, -1e39, 0}}}}}}),
+              "scene.json: models[0].rotation: -1e+39 is out of range (a float holds at most ±3.40282e+38)");
+    EXPECT_EQ(errorOf({{"models", {{{"shape", "box"}, {"scale", 1e300}}}}}),
+              "scene.json: models[0].scale: 1e+300 is out of range (a float holds at most ±3.40282e+38)");
+    EXPECT_EQ(errorOf({{"models", {{{"shape", "box"}, {"scale", {1, 1e300, 1}}}}}}),
+              "scene.json: models[0].scale: 1e+300 is out of range (a float holds at most ±3.40282e+38)");
+    EXPECT_EQ(errorOf({{"camera", {{"position", {0, 0, 1e39}}}}}),
+              "scene.json: camera.position: 1e+39 is out of range (a float holds at most ±3.40282e+38)");
+    EXPECT_EQ(errorOf({{"lights", {{{"position", {0, 0, 1e39}}}}}}),
+              "scene.json: lights[0].position: 1e+39 is out of range (a float holds at most ±3.40282e+38)");
+}
+
+TEST(SceneFile, NumberLiteralTooLargeForADoubleNamesTheFile) {
+    test::TempDir dir;
+    std::ofstream(dir.path / "big.json") << R"({"camera": {"fov": 1e999}})";
+    std::string err = test::errorOf([&] { loadScene((dir.path / "big.json").string()); });
+    EXPECT_EQ(err, (dir.path / "big.json").string() + ": malformed JSON: number overflow parsing '1e999'");
+}
+
+TEST(SceneFile, SetErrorsNameTheOverrideNotTheFile) {
+    test::TempDir dir;
+    fs::path file = dir.path / "s.json";
+    std::ofstream(file) << R"({"models": [{"shape": "box"}], "render": {"aa": "none"}})";
+    auto err = [&](const std::string& set) { return test::errorOf([&] { loadScene(file.string(), {set}); }); };
+    EXPECT_EQ(err("render.aa=fxaa"), "--set: 'render.aa=fxaa': render.aa: 'fxaa' is not one of: none, ssaa, msaa");
+    EXPECT_EQ(err("models.0.position=[1e39,0,0]"),
+              "--set: 'models.0.position=[1e39,0,0]': models[0].position: 1e+39 is out of range (a float holds at most ±3.40282e+38)");
+    EXPECT_EQ(err("camera={\"fov\":\"x\"}"), "--set: 'camera={\"fov\":\"x\"}': camera.fov: expected a number");
+    EXPECT_EQ(err("render.aa=1e999"), "--set: 'render.aa=1e999': 1e999 is out of range");
+    // An error elsewhere in the file is still the file's.
+    std::ofstream(file) << R"({"render": {"aa": "fxaa"}})";
+    EXPECT_EQ(err("camera.fov=50"), file.string() + ": render.aa: 'fxaa' is not one of: none, ssaa, msaa");
+    JsonError post(file.string(), "post.bloom.intensity", "expected a number");
+    EXPECT_EQ(test::errorOf([&] { rethrowAsOverride(post, file.string(), {"bloom.intensity=x"}); }),
+              "--set: 'bloom.intensity=x': post.bloom.intensity: expected a number");
+}
+
+TEST(SceneFile, EachModelFileIsImportedOnceAndInstanced) {
+    test::TempDir dir;
+    std::ofstream(dir.path / "tri.obj") << "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n";
+    Json models = Json::array();
+    for (int i = 0; i < 200; ++i) models.push_back({{"path", "tri.obj"}, {"position", {i, 0, 0}}});
+    models.push_back({{"path", "tri.obj"}, {"material", {{"base_color", {1, 0, 0}}}}});
+    models.push_back({{"path", "./tri.obj"}, {"material", {{"base_color", {1, 0, 0}}}}});
+    models.push_back({{"path", "tri.obj"}, {"material", {{"base_color", {0, 0, 1}}}}});
+    Scene s = parseScene({{"models", models}}, dir.path / "scene.json");
+    ASSERT_EQ(s.instances.size(), 203u);
+    EXPECT_EQ(s.meshes.size(), 3u) << "one import; a copy per distinct material override";
+    EXPECT_EQ(s.instances[0].mesh, s.instances[199].mesh);
+    EXPECT_EQ(s.instances[200].mesh, s.instances[201].mesh) << "the same override shares its copy";
+    EXPECT_NE(s.instances[200].mesh, s.instances[0].mesh);
+    auto color = [&](size_t i) { return s.materials[size_t(s.meshes[size_t(s.instances[i].mesh)].material)].baseColor; };
+    EXPECT_NE(color(0), glm::vec4(1, 0, 0, 1)) << "entries without an override keep the file's material";
+    EXPECT_EQ(color(200), glm::vec4(1, 0, 0, 1));
+    EXPECT_EQ(color(202), glm::vec4(0, 0, 1, 1));
+    EXPECT_FLOAT_EQ(s.instances[7].transform[3].x, 7.0f);
 }
