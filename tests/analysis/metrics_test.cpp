@@ -44,6 +44,58 @@ TEST(Metrics, SsimOfUniformImagesIsTheLuminanceTerm) {
     EXPECT_NEAR(ssim(uniform(12, 12, 102, 102, 102), uniform(12, 12, 51, 51, 51)), 0.1601 / 0.2001, 1e-6);
 }
 
+namespace {
+
+// SSIM straight from its definition (Wang et al. 2004, eqs. 13-15, with the 11×11 Gaussian
+// window, sigma 1.5, normalised), averaged over the windows that lie wholly inside the image,
+// as Wang et al.'s ssim_index.m ('valid') and scikit-image's structural_similarity
+// (gaussian_weights=True, use_sample_covariance=False: it crops 5 pixels each side) do.
+double ssimByDefinition(const Image& a, const Image& b) {
+    auto luma = [](const Image& img, int x, int y) {
+        const uint8_t* p = &img.u8[(size_t(y) * img.width + x) * 4];
+        return (0.2126 * p[0] + 0.7152 * p[1] + 0.0722 * p[2]) / 255.0;
+    };
+    double wsum = 0, wgt[11][11];
+    for (int j = 0; j < 11; ++j)
+        for (int i = 0; i < 11; ++i) wsum += wgt[j][i] = std::exp(-((i - 5) * (i - 5) + (j - 5) * (j - 5)) / (2 * 1.5 * 1.5));
+    double total = 0;
+    int count = 0;
+    for (int cy = 5; cy < a.height - 5; ++cy)
+        for (int cx = 5; cx < a.width - 5; ++cx) {
+            double mx = 0, my = 0, sxx = 0, syy = 0, sxy = 0;
+            for (int j = 0; j < 11; ++j)
+                for (int i = 0; i < 11; ++i) {
+                    double w = wgt[j][i] / wsum, x = luma(a, cx + i - 5, cy + j - 5), y = luma(b, cx + i - 5, cy + j - 5);
+                    mx += w * x, my += w * y, sxx += w * x * x, syy += w * y * y, sxy += w * x * y;
+                }
+            double vx = sxx - mx * mx, vy = syy - my * my, cxy = sxy - mx * my, c1 = 1e-4, c2 = 9e-4;
+            total += (2 * mx * my + c1) * (2 * cxy + c2) / ((mx * mx + my * my + c1) * (vx + vy + c2));
+            ++count;
+        }
+    return total / count;
+}
+
+// Deterministic texture: a gradient with a hashed speckle.
+Image textured(int w, int h, uint32_t seed) {
+    Image img = uniform(w, h, 0, 0, 0);
+    for (size_t i = 0; i < img.u8.size(); ++i)
+        if (i % 4 != 3) img.u8[i] = uint8_t((i / 4 % size_t(w)) * 7 + (((uint32_t(i) + seed * 7919u) * 2654435761u) >> 26) * 3);
+    return img;
+}
+
+}  // namespace
+
+TEST(Metrics, SsimDropsTheBorderBandLikeTheReference) {
+    // 24×20: 14×10 windows lie wholly inside; replicating borders and averaging the whole map
+    // (the convention before) gave 0.9052 here, against the reference's 0.9077.
+    Image a = textured(24, 20, 1), b = a, noise = textured(24, 20, 99);
+    for (size_t i = 0; i < b.u8.size(); ++i) b.u8[i] = uint8_t((3 * a.u8[i] + noise.u8[i]) / 4);
+    double reference = ssimByDefinition(a, b);
+    EXPECT_NEAR(ssim(a, b), reference, 1e-6);  // pixels are read in single precision
+    RecordProperty("ssim", std::to_string(reference));
+    EXPECT_LT(reference, 0.99) << "the images differ enough for the test to mean something";
+}
+
 TEST(Metrics, FlipOfUniformImagesFollowsTheColourPipeline) {
     // Uniform images have no features, so FLIP is the redistributed HyAB colour error, computed
     // by hand from the published pipeline (sRGB → linear → XYZ → Hunt-adjusted L*a*b*, qc = 0.7,
