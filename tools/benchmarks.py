@@ -67,6 +67,21 @@ for name, r in reports:
             out.append(f"| {s['instances']} | {s['triangles']} | {s['gbuffer_ms']:.3f} | {s['frame_ms']:.3f} |")
         out.append("")
 
+# Scene loading (tools/scene_load.py): many entries of one model file, imported once and instanced.
+for path in sorted(glob.glob(os.path.join(root, "bench", "load", "*.json"))):
+    with open(path) as f:
+        r = json.load(f)
+    out += [f"## Scene loading, {r['machine']} — {r['date']}", "",
+            f"- command: `tools/scene_load.py` (report `bench/load/{os.path.basename(path)}`): N entries naming "
+            f"`{r['model']}` (12 triangles), each loaded five times by `afterglow render SCENE --width 64 --height 36 "
+            "--print-timings`, whose scene load is parse + import + textures, before the GPU starts", "",
+            "| entries | scene load median ms | scene load, five runs (ms) | whole command median s |", "|---|---|---|---|"]
+    for row in r["rows"]:
+        med = lambda xs: sorted(xs)[len(xs) // 2]
+        out.append(f"| {row['entries']} | {med(row['scene_load_ms'])} | {', '.join(map(str, row['scene_load_ms']))} | "
+                   f"{med(row['command_s']):.2f} |")
+    out.append("")
+
 with open(os.path.join(root, "BENCHMARKS.md"), "w") as f:
     f.write("\n".join(out) + "\n")
 print(f"wrote BENCHMARKS.md from {len(reports)} report(s)", file=sys.stderr)
