@@ -13,6 +13,7 @@
 #include <cmath>
 #include <cstring>
 #include <fstream>
+#include <functional>
 #include <memory>
 #include <optional>
 
@@ -143,35 +144,42 @@ struct Importer {
         return bytes;
     }
 
+    // Where the image a texture reference names comes from: embedded in the file, inside the
+    // .zae archive, or a file found by textureFile. nullopt when it is nowhere.
+    struct Source {
+        std::string key;  // shares textures between materials
+        std::function<Image()> load;
+    };
+    std::optional<Source> textureSource(const std::string& s, bool gltf) {
+        std::string inModel = fmt::format("{}#{}", path.string(), s);
+        if (const aiTexture* emb = ai->GetEmbeddedTexture(s.c_str()))
+            return Source{inModel, [this, emb, inModel] { return embeddedImage(emb, inModel); }};
+        if (std::optional<std::vector<uint8_t>> bytes = archiveTexture(s))
+            return Source{inModel, [b = std::move(*bytes), inModel] { return loadImageFromMemory(b, inModel); }};
+        std::optional<fs::path> file = textureFile(s, gltf);
+        if (!file) return std::nullopt;
+        return Source{file->lexically_normal().string(), [f = *file] { return loadImage(f); }};
+    }
+
     int texture(const aiMaterial* m, aiTextureType type, bool srgb, bool gltf, bool asNormal = false) {
         aiString p;
         aiTextureMapMode modes[3] = {aiTextureMapMode_Wrap, aiTextureMapMode_Wrap, aiTextureMapMode_Wrap};
         if (m->GetTexture(type, 0, &p, nullptr, nullptr, nullptr, nullptr, modes) != AI_SUCCESS) return -1;
-        std::string s = p.C_Str();
+        std::optional<Source> src = textureSource(p.C_Str(), gltf);
+        if (!src) return -1;
         Texture t;
+        t.key = src->key;
         t.srgb = srgb;
         t.sampler = samplerOf(m, type, modes);
-        auto known = [&] {
-            for (size_t i = 0; i < scene.textures.size(); ++i)
-                if (scene.textures[i].key == t.key && scene.textures[i].srgb == srgb && scene.textures[i].sampler == t.sampler) return int(i);
-            return -1;
-        };
-        if (const aiTexture* emb = ai->GetEmbeddedTexture(s.c_str())) {
-            t.key = fmt::format("{}#{}", path.string(), s);
-            if (int i = known(); i >= 0) return i;
-            t.image = embeddedImage(emb, t.key);
-        } else if (std::optional<std::vector<uint8_t>> bytes = archiveTexture(s)) {
-            t.key = fmt::format("{}#{}", path.string(), s);
-            if (int i = known(); i >= 0) return i;
-            t.image = loadImageFromMemory(*bytes, t.key);
-        } else {
-            std::optional<fs::path> file = textureFile(s, gltf);
-            if (!file) return -1;
-            t.key = file->lexically_normal().string();
-            if (int i = known(); i >= 0) return i;
-            t.image = loadImage(*file);
+        for (size_t i = 0; i < scene.textures.size(); ++i)
+            if (scene.textures[i].key == t.key && scene.textures[i].srgb == srgb && scene.textures[i].sampler == t.sampler) return int(i);
+        try {  // errors name the model, then the texture
+            t.image = src->load();
+        } catch (const Error& e) {
+            throw Error(path.string(), fmt::format("texture {}", e.what()));
         }
-        if (t.image.type != Image::Type::U8) throw Error(t.key, "HDR images are not supported as material textures");
+        if (t.image.type != Image::Type::U8)
+            throw Error(path.string(), fmt::format("texture {}: HDR images are not supported as material textures", t.key));
         if (asNormal && !looksLikeNormalMap(t.image)) t.image = heightToNormal(t.image);
         return scene.addTexture(std::move(t));
     }

@@ -607,7 +607,7 @@ void Renderer::buildGraph(const FrameRequest& req) {
             std::vector<std::string> names;
             for (size_t r = 0; r < gr.resourceCount(); ++r)
                 if (gr.resource(ResourceId(r)).samples == VK_SAMPLE_COUNT_1_BIT) names.push_back(gr.resource(ResourceId(r)).name);
-            throw Error("--debug-view", fmt::format("{} '{}' in this frame; the single-sample images are: {}",
+            throw Error("debug view", fmt::format("{} '{}' in this frame; the single-sample images are: {}",
                                                     src < 0 ? "no resource named" : "cannot show the multisampled", req.debugView,
                                                     fmt::join(names, ", ")));
         }

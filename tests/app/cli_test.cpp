@@ -184,6 +184,6 @@ TEST(Cli, MessagesSayWhatIsActuallyWrong) {
         fs::remove(out);
     }
     Result wrong = run("render demo --debug-view lighting.dept" + o);
-    expectCleanFailure(wrong, "--debug-view: no resource named 'lighting.dept' in this frame; the single-sample images are: ", out);
+    expectCleanFailure(wrong, "debug view: no resource named 'lighting.dept' in this frame; the single-sample images are: ", out);
     EXPECT_NE(wrong.err.find("lighting.normal"), std::string::npos) << wrong.err;
 }

@@ -178,3 +178,11 @@ TEST(Textures, SameImageWithTwoSamplersIsTwoTextures) {
     EXPECT_EQ(s.addTexture(b), 1);
     EXPECT_EQ(s.addTexture(a), 0);
 }
+
+TEST(Textures, ATextureThatCannotBeDecodedNamesTheModel) {
+    test::TempDir dir;
+    std::ofstream(dir.path / "broken.png") << "\x89PNG\r\n\x1a\n not really";
+    fs::path model = objWithTexture(dir.path, "m", "broken.png");
+    std::string err = test::errorOf([&] { Scene s; importModel(s, model); });
+    EXPECT_EQ(err.rfind(model.string() + ": texture " + (dir.path / "broken.png").string() + ": cannot decode image", 0), 0u) << err;
+}
