@@ -8,6 +8,7 @@
 #include <minizip/unzip.h>
 
 #include <algorithm>
+#include <assimp/DefaultIOSystem.h>
 #include <assimp/Importer.hpp>
 #include <cctype>
 #include <cmath>
@@ -85,6 +86,20 @@ Image heightToNormal(const Image& h, float strength = 4.0f) {
         }
     return n;
 }
+
+// assimp 5.2 opens the files a glTF refers to (its .bin buffers) by the URI as written, though
+// glTF URIs are percent-encoded (glTF 2.0 spec, "URIs"): "my%20mesh.bin" is "my mesh.bin". Files
+// that are not found as named are tried decoded.
+class PercentDecodingIO : public Assimp::DefaultIOSystem {
+public:
+    bool Exists(const char* file) const override {
+        return DefaultIOSystem::Exists(file) || DefaultIOSystem::Exists(percentDecode(file).c_str());
+    }
+    Assimp::IOStream* Open(const char* file, const char* mode) override {
+        if (DefaultIOSystem::Exists(file)) return DefaultIOSystem::Open(file, mode);
+        return DefaultIOSystem::Open(percentDecode(file).c_str(), mode);
+    }
+};
 
 struct Importer {
     Scene& scene;
@@ -294,6 +309,7 @@ struct Importer {
                                   [](Assimp::Importer& imp) {
                                       // Lines and points are dropped; what remains is triangulated.
                                       imp.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
+                                      imp.SetIOHandler(new PercentDecodingIO);  // the importer owns it
                                   });
         if (ai->mFlags & AI_SCENE_FLAGS_INCOMPLETE) throw Error(path.string(), "model file is incomplete");
         std::string ext = path.extension().string();

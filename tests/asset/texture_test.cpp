@@ -31,12 +31,14 @@ void copyPng(const fs::path& to) {
     fs::copy_file(kBox / "CesiumLogoFlat.png", to, fs::copy_options::overwrite_existing);
 }
 
-// BoxTextured.gltf copied into `dir` with its sampler (and image URI) replaced.
-fs::path boxWithSampler(const fs::path& dir, const Json& sampler, const std::string& uri = "CesiumLogoFlat.png") {
+// BoxTextured.gltf copied into `dir` with its sampler (and image URI, buffer file and URI) replaced.
+fs::path boxWithSampler(const fs::path& dir, const Json& sampler, const std::string& uri = "CesiumLogoFlat.png",
+                        const std::string& bin = "BoxTextured0.bin", const std::string& binUri = "BoxTextured0.bin") {
     Json doc = Json::parse(std::ifstream(kBox / "BoxTextured.gltf"));
     doc["samplers"][0] = sampler;
     doc["images"][0]["uri"] = uri;
-    fs::copy_file(kBox / "BoxTextured0.bin", dir / "BoxTextured0.bin", fs::copy_options::overwrite_existing);
+    doc["buffers"][0]["uri"] = binUri;
+    fs::copy_file(kBox / "BoxTextured0.bin", dir / bin, fs::copy_options::overwrite_existing);
     std::ofstream(dir / "box.gltf") << doc.dump();
     return dir / "box.gltf";
 }
@@ -54,7 +56,9 @@ TEST(Textures, PercentEncodedGltfUrisAreDecoded) {
     test::TempDir dir;
     copyPng(dir.path / "Cesium Logo\xC3\xA9.png");
     Scene s;
-    importModel(s, boxWithSampler(dir.path, {{"wrapS", 10497}}, "Cesium%20Logo%C3%A9.png"));
+    // Both the image and the buffer (which assimp opens) have spaces and non-ASCII in their names.
+    importModel(s, boxWithSampler(dir.path, {{"wrapS", 10497}}, "Cesium%20Logo%C3%A9.png", "Box Textured\xC3\xA9.bin",
+                                  "Box%20Textured%C3%A9.bin"));
     ASSERT_EQ(s.textures.size(), 1u);
     EXPECT_EQ(fs::path(s.textures[0].key).filename().string(), "Cesium Logo\xC3\xA9.png");
 }
