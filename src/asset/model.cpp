@@ -126,7 +126,7 @@ struct Importer {
     // by its name rather than where the path says; nullopt, and a warning (an error with
     // --strict), when it is nowhere: the material then renders without it.
     std::optional<fs::path> textureFile(const std::string& ref, bool gltf) {
-        TextureLookup found = findTexture(path.parent_path(), ref, gltf);
+        TextureLookup found = locateTexture(path.parent_path(), ref, gltf);
         if (found.file.empty()) {
             log::problem(path.string(), fmt::format("texture '{}' not found (also looked for '{}' next to the model and in "
                                                     "textures/); the material renders without it", ref, found.name));
@@ -186,8 +186,7 @@ struct Importer {
         t.key = src->key;
         t.srgb = srgb;
         t.sampler = samplerOf(m, type, modes);
-        for (size_t i = 0; i < scene.textures.size(); ++i)
-            if (scene.textures[i].key == t.key && scene.textures[i].srgb == srgb && scene.textures[i].sampler == t.sampler) return int(i);
+        if (int i = scene.findTexture(t); i >= 0) return i;  // before decoding the image again
         try {  // errors name the model, then the texture
             t.image = src->load();
         } catch (const Error& e) {

@@ -143,6 +143,8 @@ struct Scene {
     Json post = Json::object();  // the post chain's settings, read by post/
 
     int addTexture(Texture t);  // returns the index of an existing texture with the same key
+    // The index of a texture with t's key, colour space and sampler (its image aside), or -1.
+    int findTexture(const Texture& t) const;
     glm::vec3 boundsMin() const, boundsMax() const;
 };
 

@@ -14,9 +14,14 @@ namespace afterglow {
 
 namespace fs = std::filesystem;
 
-int Scene::addTexture(Texture t) {
+int Scene::findTexture(const Texture& t) const {
     for (size_t i = 0; i < textures.size(); ++i)
         if (textures[i].key == t.key && textures[i].srgb == t.srgb && textures[i].sampler == t.sampler) return int(i);
+    return -1;
+}
+
+int Scene::addTexture(Texture t) {
+    if (int i = findTexture(t); i >= 0) return i;
     textures.push_back(std::move(t));
     return int(textures.size() - 1);
 }
@@ -59,8 +64,7 @@ struct Parser {
         Texture t;
         t.key = path.string();
         t.srgb = srgb;
-        for (size_t i = 0; i < scene.textures.size(); ++i)
-            if (scene.textures[i].key == t.key && scene.textures[i].srgb == srgb) return int(i);
+        if (int i = scene.findTexture(t); i >= 0) return i;  // before decoding the image again
         t.image = loadImage(path);
         return scene.addTexture(std::move(t));
     }

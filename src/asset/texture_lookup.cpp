@@ -52,7 +52,7 @@ std::string normaliseReference(std::string ref, bool percentEncoded) {
     return ref;
 }
 
-TextureLookup findTexture(const fs::path& modelDir, const std::string& reference, bool percentEncoded) {
+TextureLookup locateTexture(const fs::path& modelDir, const std::string& reference, bool percentEncoded) {
     std::string ref = normaliseReference(reference, percentEncoded);
     TextureLookup out;
     out.name = fs::path(ref).filename().string();

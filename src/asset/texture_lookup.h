@@ -25,6 +25,6 @@ struct TextureLookup {
 };
 
 // `percentEncoded`: the reference is a glTF URI. Looks only at regular files.
-TextureLookup findTexture(const std::filesystem::path& modelDir, const std::string& reference, bool percentEncoded);
+TextureLookup locateTexture(const std::filesystem::path& modelDir, const std::string& reference, bool percentEncoded);
 
 }  // namespace afterglow

@@ -79,17 +79,17 @@ TEST(Textures, WrongPathsAreFoundByNameNextToTheModel) {
     };
     for (const auto& [reference, expected] : cases) {
         fs::path modelDir = expected.filename() == "sibling.png" ? dir.path / "up" / "models" / "FBX" : dir.path;
-        TextureLookup found = findTexture(modelDir, reference, false);
+        TextureLookup found = locateTexture(modelDir, reference, false);
         EXPECT_EQ(found.file.lexically_normal(), expected.lexically_normal()) << reference;
         EXPECT_TRUE(found.byName) << reference;
     }
-    TextureLookup exact = findTexture(dir.path, "beside.png", false);
+    TextureLookup exact = locateTexture(dir.path, "beside.png", false);
     EXPECT_EQ(exact.file, dir.path / "beside.png");
     EXPECT_FALSE(exact.byName);
     // "\..\x" from a Windows exporter means relative to the model, though the slash says root.
     copyPng(dir.path / "sub" / "rel.png");
     fs::create_directories(dir.path / "sub" / "deeper");
-    EXPECT_EQ(findTexture(dir.path / "sub" / "deeper", "\\..\\rel.png", false).file.lexically_normal(),
+    EXPECT_EQ(locateTexture(dir.path / "sub" / "deeper", "\\..\\rel.png", false).file.lexically_normal(),
               (dir.path / "sub" / "rel.png").lexically_normal());
 
     Scene s;
