@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <fstream>
 
+#include "asset/image.h"
 #include "support/gpu_fixture.h"  // TempDir
 
 namespace fs = std::filesystem;
@@ -122,8 +123,12 @@ TEST(Cli, OutputsNeverReplaceInputsOrDevices) {
     afterglow::test::TempDir dir;
     std::string d = dir.path.string() + "/";
     fs::path scene = dir.path / "scene.json";
-    std::ofstream(scene) << R"({"models": [{"shape": "box"}]})";
-    const std::string before = fileText(scene);
+    afterglow::Image tex;
+    tex.width = tex.height = 1;
+    tex.u8 = {200, 100, 50, 255};
+    afterglow::writePng(dir.path / "tex.png", tex);
+    std::ofstream(scene) << R"({"models": [{"shape": "box", "material": {"base_color_texture": "tex.png"}}]})";
+    const std::string before = fileText(scene), texBefore = fileText(dir.path / "tex.png");
     ASSERT_EQ(::mkfifo((dir.path / "fifo").c_str(), 0600), 0);  // stands in for /dev/null
     fs::create_symlink(dir.path / "fifo", dir.path / "fifo.png");
     std::string r = "render " + d + "scene.json --width 16 --height 9 ";
@@ -133,11 +138,13 @@ TEST(Cli, OutputsNeverReplaceInputsOrDevices) {
         EXPECT_NE(res.code, 0) << opts;
         EXPECT_NE(res.err.find("not a regular file"), std::string::npos) << opts << ": " << res.err;
     }
-    for (const std::string& opts : {"--timings " + d + "scene.json", "--exr " + d + "scene.json"}) {
+    for (const std::string& opts : {"--timings " + d + "scene.json", "--exr " + d + "scene.json", "-o " + d + "tex.png"}) {
         Result res = run(r + opts);
-        EXPECT_EQ(res.err, "error: " + d + "scene.json: is an input of this run: not writing an output over it\n") << opts;
+        std::string target = opts.substr(opts.find(' ') + 1);
+        EXPECT_EQ(res.err, "error: " + target + ": is an input of this run: not writing an output over it\n") << opts;
     }
     EXPECT_EQ(fileText(scene), before);
+    EXPECT_EQ(fileText(dir.path / "tex.png"), texBefore) << "the texture the scene reads stays";
     EXPECT_TRUE(fs::is_fifo(dir.path / "fifo"));
     Result jpg = run(r + "-o " + d + "x.jpeg");
     ASSERT_EQ(jpg.code, 0) << jpg.err;
