@@ -127,7 +127,7 @@ TEST(Cli, OutputsNeverReplaceInputsOrDevices) {
     tex.width = tex.height = 1;
     tex.u8 = {200, 100, 50, 255};
     afterglow::writePng(dir.path / "tex.png", tex);
-    std::ofstream(scene) << R"({"models": [{"shape": "box", "material": {"base_color_texture": "tex.png"}}]})";
+    std::ofstream(scene) << R"({"models": [{"shape": "box", "material": {"base_color_texture": "tex.png"}}], "lights": [{"type": "directional"}]})";
     const std::string before = fileText(scene), texBefore = fileText(dir.path / "tex.png");
     ASSERT_EQ(::mkfifo((dir.path / "fifo").c_str(), 0600), 0);  // stands in for /dev/null
     fs::create_symlink(dir.path / "fifo", dir.path / "fifo.png");
