@@ -1,6 +1,13 @@
 cmake_minimum_required(VERSION 3.25)
 project(afterglow LANGUAGES CXX)
 
+# Compiler cache (./run installs ccache): a fresh clone at a path built before, and the three
+# presets ./run test builds, rebuild in seconds instead of minutes on a 2-core machine.
+find_program(CCACHE_PROGRAM ccache)
+if(CCACHE_PROGRAM AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
+endif()
+
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
