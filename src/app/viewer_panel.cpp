@@ -1,5 +1,6 @@
 #include "app/viewer_panel.h"
 
+#include <fmt/format.h>
 #include <imgui.h>
 
 #include <algorithm>
@@ -33,20 +34,18 @@ namespace {
 
 void timingsUi(const FrameStats& stats) {
     double frame = stats.medianFrameMs();
-    ImGui::Text("frame %.2f ms (%.1f FPS)", frame, frame > 0 ? 1000.0 / frame : 0.0);
+    ImGui::TextWrapped("frame %.2f ms (%.1f FPS)", frame, frame > 0 ? 1000.0 / frame : 0.0);
     std::vector<float> ft(stats.frameMs.begin(), stats.frameMs.end());
-    if (!ft.empty()) ImGui::PlotLines("frame ms", ft.data(), int(ft.size()), 0, nullptr, 0.0f, FLT_MAX, {0, 50});
+    float width = ImGui::GetContentRegionAvail().x;
+    if (!ft.empty()) ImGui::PlotLines("##frame ms", ft.data(), int(ft.size()), 0, nullptr, 0.0f, FLT_MAX, {width, 50});
     if (!ImGui::CollapsingHeader("time per pass", ImGuiTreeNodeFlags_DefaultOpen)) return;
     // The same timing as `render` and `bench`: GPU timestamps on GPUs; on CPU devices, whose
     // timestamps don't bracket the work, each pass submitted alone and timed on the host.
     ImGui::TextWrapped("%s", stats.serial ? "serial: each pass submitted alone, host wall time (CPU device)" : "GPU timestamps");
     std::vector<float> ms;
     for (auto& t : stats.passes) ms.push_back(float(t.ms));
-    if (!ms.empty()) ImGui::PlotHistogram("##passes", ms.data(), int(ms.size()), 0, nullptr, 0.0f, FLT_MAX, {0, 60});
-    for (auto& t : stats.passes) ImGui::Text("%-22s %8.3f ms", t.name.c_str(), t.ms);
-    ImGui::Separator();
-    ImGui::Text("%-22s %8.3f ms", "total of passes", stats.passTotalMs());
-    ImGui::Text("%-22s %8.3f ms", "render call", stats.renderMs);
+    if (!ms.empty()) ImGui::PlotHistogram("##passes", ms.data(), int(ms.size()), 0, nullptr, 0.0f, FLT_MAX, {width, 60});
+    passTimesUi(stats);
 }
 
 void scenePassesUi(ViewerState& st) {
@@ -106,6 +105,29 @@ void dividerLine(const ViewerState& st, glm::vec2 points, glm::uvec2 extent, flo
 }
 
 }  // namespace
+
+void passTimesUi(const FrameStats& stats, std::vector<std::string>* clipped) {
+    // Two columns: the times, at the width their widest text needs, always in full; the names
+    // take what is left (clipped by the table in a narrow panel, never the numbers).
+    if (!ImGui::BeginTable("passes", 2, ImGuiTableFlags_SizingFixedFit)) return;
+    ImGui::TableSetupColumn("pass", ImGuiTableColumnFlags_WidthStretch);
+    ImGui::TableSetupColumn("ms", ImGuiTableColumnFlags_WidthFixed, ImGui::CalcTextSize("00000.000 ms").x);
+    auto row = [&](const std::string& name, double ms) {
+        ImGui::TableNextRow();
+        ImGui::TableSetColumnIndex(0);
+        ImGui::TextUnformatted(name.c_str());
+        ImGui::TableSetColumnIndex(1);
+        std::string t = fmt::format("{:.3f} ms", ms);
+        ImGui::SetCursorPosX(ImGui::GetCursorPosX() + ImGui::GetColumnWidth() - ImGui::CalcTextSize(t.c_str()).x);
+        ImGui::TextUnformatted(t.c_str());
+        float right = ImGui::GetWindowPos().x + ImGui::GetWindowContentRegionMax().x;
+        if (clipped && ImGui::GetItemRectMax().x > right + 0.5f) clipped->push_back(name);
+    };
+    for (auto& t : stats.passes) row(t.name, t.ms);
+    row("total of passes", stats.passTotalMs());
+    row("render call", stats.renderMs);
+    ImGui::EndTable();
+}
 
 void drawPanel(ViewerState& st, glm::vec2 points, float dpi, glm::uvec2 extent, std::vector<std::string>* clipped) {
     dividerLine(st, points, extent, dpi);

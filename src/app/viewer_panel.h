@@ -21,6 +21,10 @@ PanelLayout panelLayout(glm::vec2 points, float dpi);
 // `clipped` (tests) collects setting labels that did not fit the panel.
 void drawPanel(ViewerState& st, glm::vec2 windowPoints, float dpi, glm::uvec2 extent, std::vector<std::string>* clipped = nullptr);
 
+// The per-pass times, their total and the render call's wall time; `clipped` (tests) collects
+// rows whose time did not fit the panel.
+void passTimesUi(const FrameStats& stats, std::vector<std::string>* clipped = nullptr);
+
 // Every effect's settings as tree nodes, in chain order ("B: " prefixes the split's copy).
 bool effectSettingsUi(post::ChainSettings& s, const char* prefix, std::vector<std::string>* clipped = nullptr);
 

@@ -143,6 +143,20 @@ TEST(SettingsPanel, EveryLabelFitsAtAnyPanelWidth) {
         }
 }
 
+TEST(SettingsPanel, PassTimesStayInsideThePanel) {
+    // They were "%-22s %8.3f ms" lines: in a 640-wide window the times ran past the panel's edge.
+    HeadlessUi ui;
+    FrameStats stats;
+    for (const char* name : {"shadow", "gbuffer", "lens_flare.visibility", "bloom.composite", "ssr.trace"})
+        stats.passes.push_back({name, 648.123, 0});
+    stats.renderMs = 12345.678;
+    for (glm::vec2 window : {glm::vec2(480, 270), glm::vec2(640, 360), glm::vec2(1920, 1080)}) {
+        std::vector<std::string> clipped;
+        ui.frame(window, [&] { passTimesUi(stats, &clipped); });
+        EXPECT_TRUE(clipped.empty()) << "window " << window.x << ": " << clipped.size() << " rows past the edge";
+    }
+}
+
 TEST(SettingsPanel, ShowsOnlyTheFieldsOfTheCurrentVariant) {
     post::BloomSettings bloom;
     bloom.variant = "gaussian";

@@ -175,23 +175,32 @@ TEST(Viewer, HotReloadEditBreakAndFixEachApply) {
     const std::vector<std::pair<std::string, std::string>> steps = {
         {"screenshot " + d + "a.png", dark}, {"screenshot " + d + "b.png", "this is not HLSL;\n"},
         {"shader reload failed: post/tonemap.hlsl", original}};
+    // Saved as editors save: a new file renamed over the old one. Written in place, the watcher
+    // could see the truncated file and then the finished one, and reload twice for one edit
+    // (seen under ASan on a loaded machine).
+    auto save = [&](const std::string& text) {
+        fs::path tmp = tonemap;
+        tmp += ".new";
+        std::ofstream(tmp, std::ios::trunc) << text;
+        fs::rename(tmp, tonemap);
+    };
     std::string out;
     char line[4096];
     size_t step = 0;
     while (std::fgets(line, sizeof(line), p)) {
         out += line;
-        if (step < steps.size() && std::string(line).find(steps[step].first) != std::string::npos) {
-            std::ofstream(tonemap, std::ios::trunc) << steps[step].second;
-            ++step;
-        }
+        if (step < steps.size() && std::string(line).find(steps[step].first) != std::string::npos) save(steps[step++].second);
     }
     int rc = pclose(p);
     ASSERT_TRUE(WIFEXITED(rc) && WEXITSTATUS(rc) == 0) << out;
     EXPECT_EQ(step, steps.size()) << out;
-    size_t reloads = 0;
-    for (size_t at = out.find("shaders reloaded"); at != std::string::npos; at = out.find("shaders reloaded", at + 1)) ++reloads;
-    EXPECT_EQ(reloads, 2u) << "the edit and the fix: " << out;
-    EXPECT_LT(out.find("shaders reloaded"), out.find("screenshot " + d + "b.png")) << "the edit applied before b: " << out;
+    // In order: the edit reloaded before b; the break failed after b; the fix reloaded before c.
+    size_t shotB = out.find("screenshot " + d + "b.png"), shotC = out.find("screenshot " + d + "c.png");
+    size_t failed = out.find("shader reload failed: post/tonemap.hlsl");
+    EXPECT_LT(out.find("shaders reloaded"), shotB) << "the edit applied before b: " << out;
+    ASSERT_NE(failed, std::string::npos) << out;
+    EXPECT_GT(failed, shotB) << out;
+    EXPECT_LT(out.find("shaders reloaded", failed), shotC) << "the fix applied before c: " << out;
     Image a = loadImage(d + "a.png"), b = loadImage(d + "b.png"), c = loadImage(d + "c.png");
     double meanA = 0, meanB = 0;
     for (size_t i = 0; i < a.u8.size(); i += 4) meanA += a.u8[i + 1], meanB += b.u8[i + 1];
