@@ -5,7 +5,6 @@
 
 #include <algorithm>
 #include <filesystem>
-#include <functional>
 #include <map>
 
 namespace afterglow::view {
@@ -96,36 +95,36 @@ bool handleSdlEvent(ViewerState& st, const SDL_Event& ev, CameraInput& in, const
 }
 
 void applyScriptEvent(ViewerState& st, const ScriptEvent& e, CameraInput& in, const Window& window) {
-    using Handler = std::function<void()>;
-    SDL_Window* w = window.get();
-    const std::map<std::string, Handler> handlers = {
-        {"key", [&] { setKey(st.held, e.text, e.down); }},
-        {"mouse", [&] { in.mouse += e.xy; }},
-        {"screenshot", [&] { st.pendingShot = e.text, st.shotExr = false; }},
-        {"window_screenshot", [&] { st.pendingWindowShot = e.text; }},
-        {"toggle", [&] {
+    // One table for the whole run (built on first use), not one per event.
+    using Handler = void (*)(ViewerState&, const ScriptEvent&, CameraInput&, SDL_Window*);
+    static const std::map<std::string, Handler> handlers = {
+        {"key", [](ViewerState& st, const ScriptEvent& e, CameraInput&, SDL_Window*) { setKey(st.held, e.text, e.down); }},
+        {"mouse", [](ViewerState&, const ScriptEvent& e, CameraInput& in, SDL_Window*) { in.mouse += e.xy; }},
+        {"screenshot", [](ViewerState& st, const ScriptEvent& e, CameraInput&, SDL_Window*) { st.pendingShot = e.text, st.shotExr = false; }},
+        {"window_screenshot", [](ViewerState& st, const ScriptEvent& e, CameraInput&, SDL_Window*) { st.pendingWindowShot = e.text; }},
+        {"toggle", [](ViewerState& st, const ScriptEvent& e, CameraInput&, SDL_Window*) {
              post::ChainSettings& s = st.renderer->postSettings();
              s.setEnabled(e.text, !s.enabled(e.text));
          }},
-        {"set", [&] { st.applySetting(e.text, st.options.script); }},
-        {"resize", [&] { SDL_SetWindowSize(w, int(e.xy.x), int(e.xy.y)); }},
-        {"minimize", [&] { SDL_MinimizeWindow(w); }},
-        {"restore", [&] { SDL_RestoreWindow(w); }},
-        {"split", [&] { st.setSplit(!st.split); }},
-        {"print_camera", [&] { st.printCamera(); }},
-        {"print_timings", [&] { st.printTimings(); }},
-        {"reload_shaders", [&] { st.reloadNow = true; }},
-        {"add_keyframe", [&] { st.addKeyframe(); }},
-        {"debug_view", [&] { st.debugView = e.text; }},
-        {"debug_exposure", [&] { st.debugExposure = e.value; }},
-        {"play_path", [&] { st.play(); }},
-        {"save_path", [&] { st.savePath(e.text); }},
-        {"memory", [&] { st.sampleMemory(e.text); }},
-        {"frame_scene", [&] { frameScene(st); }},
-        {"quit", [&] { st.quit = true; }},
+        {"set", [](ViewerState& st, const ScriptEvent& e, CameraInput&, SDL_Window*) { st.applySetting(e.text, st.options.script); }},
+        {"resize", [](ViewerState&, const ScriptEvent& e, CameraInput&, SDL_Window* w) { SDL_SetWindowSize(w, int(e.xy.x), int(e.xy.y)); }},
+        {"minimize", [](ViewerState&, const ScriptEvent&, CameraInput&, SDL_Window* w) { SDL_MinimizeWindow(w); }},
+        {"restore", [](ViewerState&, const ScriptEvent&, CameraInput&, SDL_Window* w) { SDL_RestoreWindow(w); }},
+        {"split", [](ViewerState& st, const ScriptEvent&, CameraInput&, SDL_Window*) { st.setSplit(!st.split); }},
+        {"print_camera", [](ViewerState& st, const ScriptEvent&, CameraInput&, SDL_Window*) { st.printCamera(); }},
+        {"print_timings", [](ViewerState& st, const ScriptEvent&, CameraInput&, SDL_Window*) { st.printTimings(); }},
+        {"reload_shaders", [](ViewerState& st, const ScriptEvent&, CameraInput&, SDL_Window*) { st.reloadNow = true; }},
+        {"add_keyframe", [](ViewerState& st, const ScriptEvent&, CameraInput&, SDL_Window*) { st.addKeyframe(); }},
+        {"debug_view", [](ViewerState& st, const ScriptEvent& e, CameraInput&, SDL_Window*) { st.debugView = e.text; }},
+        {"debug_exposure", [](ViewerState& st, const ScriptEvent& e, CameraInput&, SDL_Window*) { st.debugExposure = e.value; }},
+        {"play_path", [](ViewerState& st, const ScriptEvent&, CameraInput&, SDL_Window*) { st.play(); }},
+        {"save_path", [](ViewerState& st, const ScriptEvent& e, CameraInput&, SDL_Window*) { st.savePath(e.text); }},
+        {"memory", [](ViewerState& st, const ScriptEvent& e, CameraInput&, SDL_Window*) { st.sampleMemory(e.text); }},
+        {"frame_scene", [](ViewerState& st, const ScriptEvent&, CameraInput&, SDL_Window*) { frameScene(st); }},
+        {"quit", [](ViewerState& st, const ScriptEvent&, CameraInput&, SDL_Window*) { st.quit = true; }},
     };
     auto it = handlers.find(e.action);
-    if (it != handlers.end()) it->second();
+    if (it != handlers.end()) it->second(st, e, in, window.get());
 }
 
 }  // namespace afterglow::view
