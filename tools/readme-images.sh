@@ -5,6 +5,6 @@ cd "$(dirname "$0")/.."
 exe=build/release/afterglow
 mkdir -p docs/img
 $exe render demo --width 1280 --height 720 -o docs/img/demo.png
-for fx in none ssr bloom lens_flare tonemap fxaa all; do
+for fx in none $($exe effects --names) all; do
   $exe render demo --width 320 --height 180 --effects "$fx" -o "docs/img/fx-$fx.png"
 done

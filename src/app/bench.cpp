@@ -317,24 +317,14 @@ int run(const Options& o) {
             entry["results"] = results;
             variants.push_back(entry);
         };
-        post::BloomSettings pyramid;
-        {
-            Scene sc = sceneWith(o, {});
-            pyramid = post::readChainSettings(sc.post, o.scene).bloom;
+        // Each registered effect's methods, timed against each other in the chain's settings.
+        for (const post::Effect& e : post::effects()) {
+            if (!e.comparison.bench || e.variants().size() < 2) continue;
+            std::vector<std::pair<std::string, std::function<void(post::ChainSettings&)>>> cfgs;
+            for (const std::string& v : e.variants())
+                cfgs.push_back({v, [&e, v](post::ChainSettings& c) { post::selectVariant(e, c.at(e.name), v); }});
+            compare(e.comparison.note.empty() ? e.name : e.name + " (" + e.comparison.note + ")", e.name, cfgs, {});
         }
-        post::BloomSettings gaussian = post::matchedGaussian(pyramid);
-        compare("bloom (matched radius)", "bloom",
-                {{"pyramid", [&](post::ChainSettings& c) { c.bloom = pyramid; c.bloom.enabled = true; }},
-                 {"gaussian", [&](post::ChainSettings& c) { c.bloom = gaussian; c.bloom.enabled = true; }}},
-                {});
-        compare("ssr", "ssr",
-                {{"dda", [](post::ChainSettings& c) { c.ssr.enabled = true; c.ssr.variant = "dda"; }},
-                 {"linear", [](post::ChainSettings& c) { c.ssr.enabled = true; c.ssr.variant = "linear"; }}},
-                {});
-        compare("lens_flare", "lens_flare",
-                {{"sprites", [](post::ChainSettings& c) { c.lensFlare.enabled = true; c.lensFlare.variant = "sprites"; }},
-                 {"screen", [](post::ChainSettings& c) { c.lensFlare.enabled = true; c.lensFlare.variant = "screen"; }}},
-                {});
         std::vector<std::pair<std::string, std::function<void(post::ChainSettings&)>>> aa;
         std::vector<std::string> aaOv;
         const auto& lim = ctx.properties().limits;

@@ -10,8 +10,8 @@ struct RenderOptions {
     std::string scene;
     std::string png, exr, timings, graphDot;
     std::string effects;  // empty = as the scene says
-    std::string cameraPath, framesDir, video;
-    std::string debugView;  // a graph resource to output instead of the image  // render a camera path to frames (and an MP4)
+    std::string cameraPath, framesDir, video;  // render a camera path to frames (and an MP4)
+    std::string debugView;  // a graph resource to output instead of the image
     int width = 1280, height = 720;
     int frames = 1;
     bool printTimings = false;
@@ -22,5 +22,7 @@ struct RenderOptions {
 
 int runRender(const RenderOptions& o);
 int runDevices();
+// The effect registry as a table (name, stage, variants, what it does), or the names alone.
+int runEffects(bool namesOnly);
 
 }  // namespace afterglow

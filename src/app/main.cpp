@@ -15,6 +15,7 @@
 #include "asset/scene.h"
 #include "core/error.h"
 #include "core/log.h"
+#include "post/registry.h"
 
 static bool strictInputs = false;
 
@@ -62,7 +63,8 @@ int main(int argc, char** argv) {
     CLI::Option* renderH = render->add_option("--height", ro.height, "output height in pixels (alone: width follows at 16:9)")->check(CLI::Range(1, 16384));
     render->add_option("--timings", ro.timings, "per-pass GPU timings as JSON");
     render->add_flag("--print-timings", ro.printTimings, "print per-pass GPU timings");
-    render->add_option("--effects", ro.effects, "post effects to run: all, none, or a list (ssr,bloom,lens_flare,tonemap,fxaa)");
+    const std::string effectList = fmt::format("post effects to run: all, none, or a list ({})", fmt::join(post::effectNames(), ","));
+    render->add_option("--effects", ro.effects, effectList);
     render->add_option("--camera-path", ro.cameraPath, "render this camera path (JSON keyframes) to --frames-dir");
     render->add_option("--frames-dir", ro.framesDir, "folder for the path's frames (frame_00000.png …)");
     render->add_option("--video", ro.video, "also encode the frames to this MP4 with ffmpeg");
@@ -78,7 +80,7 @@ int main(int argc, char** argv) {
     benchCmd->add_option("--resolutions", resolutions, "comma-separated WIDTHxHEIGHT list");
     benchCmd->add_option("--frames", bo.frames, "measured frames per configuration")->check(CLI::Range(1, 100000));
     benchCmd->add_option("--warmup", bo.warmup, "discarded frames before measuring")->check(CLI::Range(0, 10000));
-    benchCmd->add_option("--effects", bo.effects, "post effects to run: all, none, or a list");
+    benchCmd->add_option("--effects", bo.effects, effectList);
     benchCmd->add_flag("!--no-variants", bo.variants, "skip the variant comparisons");
     benchCmd->add_flag("!--no-scaling", bo.scaling, "skip the triangle-count scaling");
     benchCmd->add_option("-o,--output", bo.output, "JSON report");
@@ -104,6 +106,9 @@ int main(int argc, char** argv) {
     viewCmd->add_option("--screenshot-dir", vo.screenshotDir, "where F12 screenshots go");
 
     CLI::App* devices = app.add_subcommand("devices", "list Vulkan devices");
+    bool effectNamesOnly = false;
+    CLI::App* effectsCmd = app.add_subcommand("effects", "list the post effects: name, stage, variants, what each does");
+    effectsCmd->add_flag("--names", effectNamesOnly, "only the names, space-separated, in the default order");
 
     try {
         app.parse(argc, argv);
@@ -127,6 +132,7 @@ int main(int argc, char** argv) {
     try {
         if (*render) return runRender(ro);
         if (*devices) return runDevices();
+        if (*effectsCmd) return runEffects(effectNamesOnly);
         if (*viewCmd) return view::run(vo);
         if (*studyCmd) {
             so.commandLine = "afterglow";

@@ -12,6 +12,8 @@
 
 #include <glm/glm.hpp>
 
+#include "core/settings.h"
+
 namespace afterglow::view {
 
 // Measures the widest label of a visit list.
@@ -82,14 +84,14 @@ bool settingsUi(const char* label, S& s, std::vector<std::string>* clipped = nul
     if (ImGui::TreeNode(label)) {
         ImGui::PushID(label);
         LabelWidthVisitor widths;
-        s.visit(widths);
+        visitAny(s, widths);
         // Widgets narrowed so the widest label fits beside them; when that would leave a widget
         // narrower than four characters, labels go above their widgets instead.
         const ImGuiStyle& style = ImGui::GetStyle();
         float avail = ImGui::GetContentRegionAvail().x, width = avail - widths.widest - style.ItemInnerSpacing.x - 1.0f;
         v.stacked = width < 4.0f * ImGui::GetFontSize();
         ImGui::PushItemWidth(v.stacked ? -1.0f : width);
-        s.visit(v);
+        visitAny(s, v);
         ImGui::PopItemWidth();
         ImGui::PopID();
         ImGui::TreePop();

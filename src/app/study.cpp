@@ -16,6 +16,7 @@
 #include "core/error.h"
 #include "core/file.h"
 #include "gpu/shader.h"
+#include "post/ssr.h"
 #include "render/renderer.h"
 
 namespace afterglow::study {
@@ -28,33 +29,38 @@ struct Config {
     std::function<void(post::ChainSettings&)> post;  // post-chain settings
 };
 
-std::vector<Config> configurations(const gpu::Context& ctx, const post::ChainSettings& base) {
-    std::vector<Config> c;
+// Each effect alone, all, all but each, and each effect's variants: all from the registry.
+void effectConfigurations(std::vector<Config>& c) {
     auto effects = [](const std::string& list) { return [list](post::ChainSettings& s) { post::applyEffectList(s, list); }; };
+    const std::vector<std::string> names = post::effectNames();
     c.push_back({"baseline", "baseline", "", {}, effects("none")});
-    for (const std::string& fx : post::kDefaultOrder) c.push_back({fx + " alone", "alone", "baseline", {}, effects(fx)});
+    for (const std::string& fx : names) c.push_back({fx + " alone", "alone", "baseline", {}, effects(fx)});
     c.push_back({"all", "all", "baseline", {}, effects("all")});
-    for (const std::string& fx : post::kDefaultOrder) {
+    for (const std::string& fx : names) {
         std::string list;
-        for (const std::string& o : post::kDefaultOrder)
+        for (const std::string& o : names)
             if (o != fx) list += (list.empty() ? "" : ",") + o;
         c.push_back({"all but " + fx, "all_but", "all", {}, effects(list)});
     }
-    // Variants, each in the full chain, measured against the full chain and against each other.
-    post::BloomSettings pyramid = base.bloom;
-    pyramid.variant = "pyramid";
-    post::BloomSettings gaussian = post::matchedGaussian(pyramid);
-    auto variant = [&](const std::string& name, const std::string& other, std::function<void(post::ChainSettings&)> f) {
-        c.push_back({name, "variant", other, {}, [f](post::ChainSettings& s) { post::applyEffectList(s, "all"); f(s); }});
-    };
-    variant("bloom=pyramid", "all", [=](post::ChainSettings& s) { s.bloom = pyramid; });
-    variant("bloom=gaussian", "bloom=pyramid", [=](post::ChainSettings& s) { s.bloom = gaussian; });
-    variant("ssr=dda", "all", [](post::ChainSettings& s) { s.ssr.variant = "dda"; });
-    variant("ssr=linear", "ssr=dda", [](post::ChainSettings& s) { s.ssr.variant = "linear"; });
-    variant("lens_flare=sprites", "all", [](post::ChainSettings& s) { s.lensFlare.variant = "sprites"; });
-    variant("lens_flare=screen", "lens_flare=sprites", [](post::ChainSettings& s) { s.lensFlare.variant = "screen"; });
-    for (const std::string& op : post::TonemapSettings::kOperators)
-        variant("tonemap=" + op, "all", [op](post::ChainSettings& s) { s.tonemap.op = op; });
+    // Variants, each in the full chain, measured against the full chain and (methods of one
+    // effect) against each other.
+    for (const post::Effect& e : post::effects()) {
+        std::vector<std::string> variants = e.variants();
+        for (size_t i = 0; i < variants.size(); ++i) {
+            bool previous = i > 0 && e.comparison.reference == post::VariantComparison::Reference::Previous;
+            std::string name = e.name + "=" + variants[i], v = variants[i], fx = e.name;
+            c.push_back({name, "variant", previous ? e.name + "=" + variants[i - 1] : "all", {}, [fx, v](post::ChainSettings& s) {
+                             post::applyEffectList(s, "all");
+                             post::selectVariant(*post::findEffect(fx), s.at(fx), v);
+                         }});
+        }
+    }
+}
+
+std::vector<Config> configurations(const gpu::Context& ctx) {
+    std::vector<Config> c;
+    effectConfigurations(c);
+    auto effects = [](const std::string& list) { return [list](post::ChainSettings& s) { post::applyEffectList(s, list); }; };
     // Geometric anti-aliasing against the frame supersampled 16×; tone mapping only.
     auto aa = effects("tonemap");
     c.push_back({"aa reference (ssaa 4x4)", "reference", "", {"render.aa=ssaa", "render.ssaa_factor=4"}, aa});
@@ -112,7 +118,7 @@ int run(const Options& o) {
     report.date = date;
 
     post::ChainSettings baseChain = post::readChainSettings(base.post, o.scene);
-    std::vector<Config> configs = configurations(ctx, baseChain);
+    std::vector<Config> configs = configurations(ctx);
     size_t total = (configs.size() + 3) * size_t(o.cameras), done = 0;
     for (int cam = 0; cam < o.cameras; ++cam) {
         std::string camName = fmt::format("cam{}", cam);
@@ -179,12 +185,12 @@ int run(const Options& o) {
         index[truth.name] = report.entries.size();
         report.entries.push_back(truth);
         ++done;
-        for (const char* variant : {"dda", "linear"}) {
+        for (const std::string& variant : post::findEffect("ssr")->variants()) {
             progress(done, total, camName + " ssr " + variant + " vs ray traced");
             render::Renderer& r = *renderers[""].second;
             r.postSettings() = baseChain;
             post::applyEffectList(r.postSettings(), "ssr");
-            r.postSettings().ssr.variant = variant;
+            r.postSettings().get<post::SsrSettings>().variant = variant;
             render::FrameRequest req;
             req.width = uint32_t(o.width);
             req.height = uint32_t(o.height);

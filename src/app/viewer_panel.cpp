@@ -8,6 +8,7 @@
 #include <filesystem>
 
 #include "app/settings_ui.h"
+#include "post/tonemap.h"
 
 namespace afterglow::view {
 
@@ -19,14 +20,15 @@ PanelLayout panelLayout(glm::vec2 points, float dpi) {
     return l;
 }
 
+std::vector<EffectSection> effectSections(post::ChainSettings& s, const std::string& prefix) {
+    std::vector<EffectSection> sections;
+    for (auto& [name, settings] : s.entries()) sections.push_back({prefix + name, settings.get()});
+    return sections;
+}
+
 bool effectSettingsUi(post::ChainSettings& s, const char* prefix, std::vector<std::string>* clipped) {
-    std::string p = prefix;
     bool changed = false;
-    changed |= settingsUi((p + "ssr").c_str(), s.ssr, clipped);
-    changed |= settingsUi((p + "bloom").c_str(), s.bloom, clipped);
-    changed |= settingsUi((p + "lens_flare").c_str(), s.lensFlare, clipped);
-    changed |= settingsUi((p + "tonemap").c_str(), s.tonemap, clipped);
-    changed |= settingsUi((p + "fxaa").c_str(), s.fxaa, clipped);
+    for (EffectSection& e : effectSections(s, prefix)) changed |= settingsUi(e.label.c_str(), *e.settings, clipped);
     return changed;
 }
 
@@ -72,7 +74,7 @@ void debugViewUi(ViewerState& st) {
         return;
     }
     std::vector<float> hf(hist.begin(), hist.end());
-    const post::TonemapSettings& t = st.renderer->postSettings().tonemap;
+    const post::TonemapSettings& t = st.renderer->postSettings().get<post::TonemapSettings>();
     ImGui::Text("luminance histogram, log2 from %.0f to %.0f EV", t.minEv, t.maxEv);
     ImGui::PlotHistogram("##lum", hf.data(), int(hf.size()), 0, nullptr, 0.0f, FLT_MAX, {0, 60});
 }

@@ -25,7 +25,15 @@ void drawPanel(ViewerState& st, glm::vec2 windowPoints, float dpi, glm::uvec2 ex
 // rows whose time did not fit the panel.
 void passTimesUi(const FrameStats& stats, std::vector<std::string>* clipped = nullptr);
 
-// Every effect's settings as tree nodes, in chain order ("B: " prefixes the split's copy).
+// The effect sections of the panel (A, or B with prefix "B: "): one per registered effect, in
+// registry order, each with its settings.
+struct EffectSection {
+    std::string label;
+    post::EffectSettings* settings;
+};
+std::vector<EffectSection> effectSections(post::ChainSettings& s, const std::string& prefix);
+
+// Every effect's settings as tree nodes, the sections above ("B: " prefixes the split's copy).
 bool effectSettingsUi(post::ChainSettings& s, const char* prefix, std::vector<std::string>* clipped = nullptr);
 
 }  // namespace afterglow::view

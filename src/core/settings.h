@@ -78,6 +78,51 @@ struct JsonWriteVisitor {
     void choice(const char* k, std::string& x, const std::vector<std::string>&) { out[k] = x; }
 };
 
+// The visit list seen through one virtual interface, so settings whose type is known only at run
+// time (the effect registry's, post/registry.h) can be read, written and drawn by the same
+// visitors. `visitAs(settings, visitor)` wraps any of the visitors above.
+struct SettingsVisitor {
+    virtual ~SettingsVisitor() = default;
+    virtual bool when(bool active) = 0;
+    virtual void field(const char* k, float& x, float lo = -1e30f, float hi = 1e30f) = 0;
+    virtual void field(const char* k, int& x, int lo = -(1 << 30), int hi = 1 << 30) = 0;
+    virtual void field(const char* k, bool& x) = 0;
+    virtual void field(const char* k, glm::vec3& x) = 0;
+    virtual void choice(const char* k, std::string& x, const std::vector<std::string>& options) = 0;
+};
+
+template <class V>
+struct SettingsVisitorOf final : SettingsVisitor {
+    V& v;
+    explicit SettingsVisitorOf(V& visitor) : v(visitor) {}
+    bool when(bool active) override { return v.when(active); }
+    void field(const char* k, float& x, float lo, float hi) override { v.field(k, x, lo, hi); }
+    void field(const char* k, int& x, int lo, int hi) override { v.field(k, x, lo, hi); }
+    void field(const char* k, bool& x) override { v.field(k, x); }
+    void field(const char* k, glm::vec3& x) override { v.field(k, x); }
+    void choice(const char* k, std::string& x, const std::vector<std::string>& o) override { v.choice(k, x, o); }
+};
+
+// Visits a settings struct, or settings behind the virtual interface (they have `visitWith`).
+template <class S, class V>
+void visitAny(S& s, V& v) {
+    if constexpr (requires { s.visitWith(v); }) s.visitWith(v);
+    else s.visit(v);
+}
+
+// The options and the current value of one choice of a visit list ("variant", "operator").
+struct ChoiceFinder {
+    const char* key;
+    std::string* value = nullptr;
+    std::vector<std::string> options;
+    bool when(bool) { return true; }
+    template <class T, class... Rest>
+    void field(const char*, T&, Rest...) {}
+    void choice(const char* k, std::string& x, const std::vector<std::string>& o) {
+        if (std::string(k) == key) value = &x, options = o;
+    }
+};
+
 template <class S>
 void readSettings(const Json& j, const std::string& path, const std::string& file, S& s) {
     JsonObject obj(j, path, file);

@@ -96,4 +96,17 @@ graph::ResourceId addBloom(PostContext& pc, graph::ResourceId hdr, const BloomSe
     return pass("composite", "composite", hdr, up, w, h, pcomp);
 }
 
+Effect bloomEffect() {
+    Effect e = makeEffect<BloomSettings>("bloom", Stage::Hdr, "light bleeding around bright areas", "variant", addBloom);
+    // The two methods compared at the same halo width: gaussian is made from the pyramid.
+    e.comparison.note = "matched radius";
+    e.selectVariant = [](EffectSettings& s, const std::string& v) {
+        BloomSettings& b = settingsAs<BloomSettings>(s);
+        b.variant = "pyramid";
+        if (v == "gaussian") b = matchedGaussian(b);
+        else if (v != "pyramid") throw Error("bloom", "no variant '" + v + "'");
+    };
+    return e;
+}
+
 }  // namespace afterglow::post

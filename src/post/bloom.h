@@ -4,6 +4,7 @@
 #include <string>
 
 #include "post/effect.h"
+#include "post/registry.h"
 
 namespace afterglow::post {
 
@@ -35,5 +36,8 @@ graph::ResourceId addBloom(PostContext& pc, graph::ResourceId hdr, const BloomSe
 // The `gaussian` settings whose halo has the same RMS width as `pyramid`'s, for comparing the two
 // at a matched radius (same threshold and intensity; see the constant's comment for its origin).
 BloomSettings matchedGaussian(const BloomSettings& pyramid);
+
+// The registry entry (post/registry.cpp lists it).
+Effect bloomEffect();
 
 }  // namespace afterglow::post

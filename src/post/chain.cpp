@@ -10,22 +10,64 @@ namespace afterglow::post {
 
 static bool contains(const std::vector<std::string>& v, const std::string& x) { return std::find(v.begin(), v.end(), x) != v.end(); }
 
-bool ChainSettings::enabled(const std::string& e) const {
-    if (e == "ssr") return ssr.enabled;
-    if (e == "bloom") return bloom.enabled;
-    if (e == "lens_flare") return lensFlare.enabled;
-    if (e == "tonemap") return tonemap.enabled;
-    if (e == "fxaa") return fxaa.enabled;
-    return false;
+ChainSettings::ChainSettings() : order(effectNames()) {
+    for (const Effect& e : effects()) effects_.emplace_back(e.name, e.makeSettings());
 }
 
-void ChainSettings::setEnabled(const std::string& e, bool on) {
-    if (e == "ssr") ssr.enabled = on;
-    else if (e == "bloom") bloom.enabled = on;
-    else if (e == "lens_flare") lensFlare.enabled = on;
-    else if (e == "tonemap") tonemap.enabled = on;
-    else if (e == "fxaa") fxaa.enabled = on;
-    else throw Error("--effects", fmt::format("unknown effect '{}' (have: {})", e, fmt::join(kDefaultOrder, ", ")));
+ChainSettings::ChainSettings(const ChainSettings& o) : order(o.order) {
+    for (auto& [name, s] : o.effects_) effects_.emplace_back(name, s->clone());
+}
+
+ChainSettings& ChainSettings::operator=(const ChainSettings& o) {
+    if (this == &o) return *this;
+    order = o.order;
+    bool same = effects_.size() == o.effects_.size();
+    for (size_t i = 0; same && i < effects_.size(); ++i) same = effects_[i].first == o.effects_[i].first;
+    if (same) {  // in place: what holds a reference to one effect's settings stays valid
+        for (size_t i = 0; i < effects_.size(); ++i) effects_[i].second->copyFrom(*o.effects_[i].second);
+        return *this;
+    }
+    effects_.clear();
+    for (auto& [name, s] : o.effects_) effects_.emplace_back(name, s->clone());
+    return *this;
+}
+
+const EffectSettings* ChainSettings::find(const std::string& e) const {
+    for (auto& [name, s] : effects_)
+        if (name == e) return s.get();
+    return nullptr;
+}
+
+EffectSettings* ChainSettings::find(const std::string& e) { return const_cast<EffectSettings*>(std::as_const(*this).find(e)); }
+
+const EffectSettings& ChainSettings::at(const std::string& e) const {
+    if (const EffectSettings* s = find(e)) return *s;
+    throw Error("--effects", fmt::format("unknown effect '{}' (have: {})", e, fmt::join(effectNames(), ", ")));
+}
+
+EffectSettings& ChainSettings::at(const std::string& e) { return const_cast<EffectSettings&>(std::as_const(*this).at(e)); }
+
+bool ChainSettings::enabled(const std::string& e) const {
+    const EffectSettings* s = find(e);
+    return s && s->enabled();
+}
+
+void ChainSettings::setEnabled(const std::string& e, bool on) { at(e).setEnabled(on); }
+
+// HDR effects before the tone mapper, display-space effects after it.
+static void checkOrder(JsonObject& o, const std::vector<std::string>& order) {
+    auto pos = [&](const std::string& n) { return std::find(order.begin(), order.end(), n) - order.begin(); };
+    std::string tonemapper;
+    for (const Effect& e : effects())
+        if (e.stage == Stage::Tonemap) tonemapper = e.name;
+    if (!contains(order, tonemapper)) o.fail("order", fmt::format("must contain {0} (disable it with {0}.enabled = false)", tonemapper));
+    for (const std::string& name : order) {
+        Stage st = findEffect(name)->stage;
+        if (st == Stage::Hdr && pos(name) > pos(tonemapper))
+            o.fail("order", fmt::format("'{}' works on HDR: it must come before {}", name, tonemapper));
+        if (st == Stage::Display && pos(name) < pos(tonemapper))
+            o.fail("order", fmt::format("'{}' works on display values: it must come after {}", name, tonemapper));
+    }
 }
 
 ChainSettings readChainSettings(const Json& post, const std::string& file) {
@@ -37,23 +79,19 @@ ChainSettings readChainSettings(const Json& post, const std::string& file) {
         for (const Json& e : *order) {
             if (!e.is_string()) o.fail("order", "expected an array of effect names");
             std::string name = e.get<std::string>();
-            if (!contains(kDefaultOrder, name)) o.fail("order", fmt::format("unknown effect '{}'", name));
+            if (!s.find(name)) o.fail("order", fmt::format("unknown effect '{}'", name));
             if (contains(s.order, name)) o.fail("order", fmt::format("'{}' appears twice", name));
             s.order.push_back(name);
         }
-        // HDR effects before tone mapping, display-space effects after it.
-        auto pos = [&](const std::string& n) { return std::find(s.order.begin(), s.order.end(), n) - s.order.begin(); };
-        if (!contains(s.order, "tonemap")) o.fail("order", "must contain tonemap (disable it with tonemap.enabled = false)");
-        for (const std::string& e : s.order) {
-            if (contains(kHdrEffects, e) && pos(e) > pos("tonemap")) o.fail("order", fmt::format("'{}' works on HDR: it must come before tonemap", e));
-            if (contains(kDisplayEffects, e) && pos(e) < pos("tonemap")) o.fail("order", fmt::format("'{}' works on display values: it must come after tonemap", e));
-        }
+        checkOrder(o, s.order);
     }
-    if (const Json* j = o.find("ssr")) readSettings(*j, "post.ssr", file, s.ssr);
-    if (const Json* j = o.find("bloom")) readSettings(*j, "post.bloom", file, s.bloom);
-    if (const Json* j = o.find("lens_flare")) readSettings(*j, "post.lens_flare", file, s.lensFlare);
-    if (const Json* j = o.find("tonemap")) readSettings(*j, "post.tonemap", file, s.tonemap);
-    if (const Json* j = o.find("fxaa")) readSettings(*j, "post.fxaa", file, s.fxaa);
+    for (auto& [name, settings] : s.entries())
+        if (const Json* j = o.find(name)) {
+            JsonObject obj(*j, "post." + name, file);
+            JsonReadVisitor v{obj};
+            settings->visitWith(v);
+            obj.finish();
+        }
     o.finish();
     return s;
 }
@@ -61,26 +99,22 @@ ChainSettings readChainSettings(const Json& post, const std::string& file) {
 Json writeChainSettings(const ChainSettings& s) {
     Json j = Json::object();
     j["order"] = s.order;
-    j["ssr"] = writeSettings(s.ssr);
-    j["bloom"] = writeSettings(s.bloom);
-    j["lens_flare"] = writeSettings(s.lensFlare);
-    j["tonemap"] = writeSettings(s.tonemap);
-    j["fxaa"] = writeSettings(s.fxaa);
+    for (auto& [name, settings] : s.entries()) {
+        Json e = Json::object();
+        JsonWriteVisitor v{e};
+        const_cast<EffectSettings&>(*settings).visitWith(v);  // visit lists take fields by reference; writing reads them
+        j[name] = e;
+    }
     return j;
 }
 
 void applyEffectList(ChainSettings& s, const std::string& list) {
-    if (list == "all") {
-        for (const std::string& e : kDefaultOrder) s.setEnabled(e, true);
-        return;
-    }
-    for (const std::string& e : kDefaultOrder) s.setEnabled(e, false);
-    if (list == "none" || list.empty()) return;
+    for (auto& [name, settings] : s.entries()) settings->setEnabled(list == "all");
+    if (list == "all" || list == "none" || list.empty()) return;
     size_t start = 0;
     while (start <= list.size()) {
         size_t comma = list.find(',', start);
-        std::string name = list.substr(start, comma - start);
-        s.setEnabled(name, true);
+        s.setEnabled(list.substr(start, comma - start), true);
         if (comma == std::string::npos) break;
         start = comma + 1;
     }
@@ -89,31 +123,15 @@ void applyEffectList(ChainSettings& s, const std::string& list) {
 ChainOutputs addPostChain(PostContext& pc, const ChainSettings& s) {
     ChainOutputs out;
     graph::ResourceId cur = pc.frame.hdr;
-    for (const std::string& e : s.order) {
-        if (e == "tonemap") {
-            out.hdr = cur;
-            TonemapSettings t = s.tonemap;
-            if (!t.enabled) {  // the baseline: a plain clamp and sRGB encode
-                t.op = "clamp";
-                t.exposure = 0.0f;
-                t.exposureMode = "manual";
-            }
-            cur = addTonemap(pc, cur, t);
-            continue;
-        }
-        if (!s.enabled(e)) continue;
-        if (e == "ssr") {
-            SsrOutputs r = addSsr(pc, cur, s.ssr);
-            cur = r.hdr;
-            out.ssrMask = r.mask;
-        } else if (e == "bloom") {
-            cur = addBloom(pc, cur, s.bloom);
-        } else if (e == "lens_flare") {
-            cur = addLensFlare(pc, cur, s.lensFlare);
-        } else if (e == "fxaa") {
-            cur = addFxaa(pc, cur, s.fxaa);
-        }
+    for (const std::string& name : s.order) {
+        const Effect* e = findEffect(name);
+        const EffectSettings* settings = s.find(name);
+        if (!e || !settings) throw Error("post", fmt::format("effect '{}' is not registered", name));
+        if (e->stage == Stage::Tonemap) out.hdr = cur;
+        if (!settings->enabled() && !e->runsWhenOff) continue;
+        cur = e->add(pc, cur, *settings);
     }
+    if (out.hdr < 0) out.hdr = cur;
     out.ldr = cur;
     return out;
 }

@@ -1,35 +1,51 @@
 #pragma once
-// The post chain: one unit per effect, run in a configured order. The default order is written
-// in one place (kDefaultOrder); HDR effects come first, then tone mapping turns HDR into display
-// values, then the display-space effects. The scene's "post" block may reorder or disable
-// effects and sets each effect's parameters; `--effects` picks which run.
+// The post chain: the registered effects (post/registry.h) run in a configured order. The default
+// order is the registry's: HDR effects, then the tone mapper turning HDR into display values,
+// then the display-space effects. The scene's "post" block may reorder or disable effects and
+// sets each effect's parameters; `--effects` picks which run.
+#include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/settings.h"
-#include "post/bloom.h"
-#include "post/effect.h"
-#include "post/fxaa.h"
-#include "post/lens_flare.h"
-#include "post/ssr.h"
-#include "post/tonemap.h"
+#include "post/registry.h"
 
 namespace afterglow::post {
 
-inline const std::vector<std::string> kDefaultOrder = {"ssr", "bloom", "lens_flare", "tonemap", "fxaa"};
-inline const std::vector<std::string> kHdrEffects = {"ssr", "bloom", "lens_flare"};
-inline const std::vector<std::string> kDisplayEffects = {"fxaa"};
+// Every registered effect's settings (as registered when the chain was made) and the order.
+class ChainSettings {
+public:
+    ChainSettings();
+    ChainSettings(const ChainSettings& o);
+    ChainSettings& operator=(const ChainSettings& o);  // copies values in place when the effects match
+    ChainSettings(ChainSettings&&) noexcept = default;
+    ChainSettings& operator=(ChainSettings&&) noexcept = default;
 
-struct ChainSettings {
-    std::vector<std::string> order = kDefaultOrder;
-    SsrSettings ssr;
-    BloomSettings bloom;
-    LensFlareSettings lensFlare;
-    TonemapSettings tonemap;
-    FxaaSettings fxaa;
+    std::vector<std::string> order;
 
-    bool enabled(const std::string& effect) const;
-    void setEnabled(const std::string& effect, bool on);
+    bool enabled(const std::string& effect) const;            // false for an unknown name
+    void setEnabled(const std::string& effect, bool on);      // throws naming the known effects
+    EffectSettings* find(const std::string& effect);          // nullptr if none
+    const EffectSettings* find(const std::string& effect) const;
+    EffectSettings& at(const std::string& effect);            // throws if none
+    const EffectSettings& at(const std::string& effect) const;
+    // The settings of type S (exactly one effect has it).
+    template <class S>
+    S& get() {
+        for (auto& [name, s] : effects_)
+            if (s->type() == typeid(S)) return settingsAs<S>(*s);
+        throw Error("post", std::string("no effect has settings ") + typeid(S).name());
+    }
+    template <class S>
+    const S& get() const {
+        return const_cast<ChainSettings*>(this)->get<S>();
+    }
+    // In registry order: (name, settings).
+    const std::vector<std::pair<std::string, std::unique_ptr<EffectSettings>>>& entries() const { return effects_; }
+
+private:
+    std::vector<std::pair<std::string, std::unique_ptr<EffectSettings>>> effects_;
 };
 
 // Validates and reads the "post" block (unknown fields are errors naming their path).
@@ -39,9 +55,8 @@ Json writeChainSettings(const ChainSettings& s);
 void applyEffectList(ChainSettings& s, const std::string& list);
 
 struct ChainOutputs {
-    graph::ResourceId hdr = -1;      // HDR after every HDR effect (for EXR output)
-    graph::ResourceId ldr = -1;      // display-encoded 8-bit, after the display-space effects
-    graph::ResourceId ssrMask = -1;  // SSR reflection + confidence, if SSR ran
+    graph::ResourceId hdr = -1;  // HDR after every HDR effect (for EXR output)
+    graph::ResourceId ldr = -1;  // display-encoded 8-bit, after the display-space effects
 };
 
 ChainOutputs addPostChain(PostContext& pc, const ChainSettings& s);

@@ -13,4 +13,8 @@ graph::ResourceId addFxaa(PostContext& pc, graph::ResourceId ldr, const FxaaSett
                              pushOf(push));
 }
 
+Effect fxaaEffect() {
+    return makeEffect<FxaaSettings>("fxaa", Stage::Display, "fast approximate anti-aliasing (Lottes 2009) on display values", "", addFxaa);
+}
+
 }  // namespace afterglow::post

@@ -1,6 +1,7 @@
 #pragma once
 // FXAA after tone mapping (Lottes 2009): luma-based edge detection and end-of-edge search.
 #include "post/effect.h"
+#include "post/registry.h"
 
 namespace afterglow::post {
 
@@ -22,5 +23,8 @@ struct FxaaSettings {
 };
 
 graph::ResourceId addFxaa(PostContext& pc, graph::ResourceId ldr, const FxaaSettings& s);
+
+// The registry entry (post/registry.cpp lists it).
+Effect fxaaEffect();
 
 }  // namespace afterglow::post

@@ -69,4 +69,10 @@ graph::ResourceId addLensFlare(PostContext& pc, graph::ResourceId hdr, const Len
     return pass("composite", "composite", hdr, blurV, f.width, f.height);
 }
 
+Effect lensFlareEffect() {
+    return makeEffect<LensFlareSettings>("lens_flare", Stage::Hdr,
+                                         "ghosts and halo of the brightest light (sprites) or of every bright pixel (screen)", "variant",
+                                         addLensFlare);
+}
+
 }  // namespace afterglow::post

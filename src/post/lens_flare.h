@@ -4,6 +4,7 @@
 #include <string>
 
 #include "post/effect.h"
+#include "post/registry.h"
 
 namespace afterglow::post {
 
@@ -33,5 +34,8 @@ struct LensFlareSettings {
 };
 
 graph::ResourceId addLensFlare(PostContext& pc, graph::ResourceId hdr, const LensFlareSettings& s);
+
+// The registry entry (post/registry.cpp lists it).
+Effect lensFlareEffect();
 
 }  // namespace afterglow::post

@@ -81,4 +81,10 @@ SsrOutputs addSsr(PostContext& pc, graph::ResourceId hdr, const SsrSettings& s) 
     return out;
 }
 
+static graph::ResourceId addSsrImage(PostContext& pc, graph::ResourceId hdr, const SsrSettings& s) { return addSsr(pc, hdr, s).hdr; }
+
+Effect ssrEffect() {
+    return makeEffect<SsrSettings>("ssr", Stage::Hdr, "screen-space reflections, blended by the material's reflectivity", "variant", addSsrImage);
+}
+
 }  // namespace afterglow::post

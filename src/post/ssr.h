@@ -4,6 +4,7 @@
 #include <string>
 
 #include "post/effect.h"
+#include "post/registry.h"
 
 namespace afterglow::post {
 
@@ -38,5 +39,8 @@ struct SsrOutputs {
 };
 
 SsrOutputs addSsr(PostContext& pc, graph::ResourceId hdr, const SsrSettings& s);
+
+// The registry entry (post/registry.cpp lists it).
+Effect ssrEffect();
 
 }  // namespace afterglow::post

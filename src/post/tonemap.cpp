@@ -88,4 +88,23 @@ graph::ResourceId addTonemap(PostContext& pc, graph::ResourceId hdr, const Tonem
     return out;
 }
 
+// Off, the tone mapper still runs as the baseline: a plain clamp and the display encoding.
+static graph::ResourceId addTonemapOrBaseline(PostContext& pc, graph::ResourceId hdr, const TonemapSettings& s) {
+    if (s.enabled) return addTonemap(pc, hdr, s);
+    TonemapSettings baseline = s;
+    baseline.op = "clamp";
+    baseline.exposure = 0.0f;
+    baseline.exposureMode = "manual";
+    return addTonemap(pc, hdr, baseline);
+}
+
+Effect tonemapEffect() {
+    Effect e = makeEffect<TonemapSettings>("tonemap", Stage::Tonemap, "exposure, tone mapping operator and display encoding",
+                                           "operator", addTonemapOrBaseline);
+    e.runsWhenOff = true;
+    e.comparison.reference = VariantComparison::Reference::All;  // a family of operators, each against the chain
+    e.comparison.bench = false;  // they differ by a few instructions in one pass
+    return e;
+}
+
 }  // namespace afterglow::post

@@ -4,6 +4,7 @@
 #include <string>
 
 #include "post/effect.h"
+#include "post/registry.h"
 
 namespace afterglow::post {
 
@@ -47,5 +48,8 @@ struct TonemapSettings {
 
 // Reads `hdr`, returns an RGBA8 resource holding display-encoded values.
 graph::ResourceId addTonemap(PostContext& pc, graph::ResourceId hdr, const TonemapSettings& s);
+
+// The registry entry (post/registry.cpp lists it).
+Effect tonemapEffect();
 
 }  // namespace afterglow::post

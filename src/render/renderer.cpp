@@ -1,4 +1,5 @@
 #include "render/renderer.h"
+#include "post/tonemap.h"
 
 #include <fmt/format.h>
 
@@ -695,7 +696,7 @@ std::string Renderer::graphDot() const { return graph_ ? graph_->dot() : std::st
 
 std::vector<uint32_t> Renderer::luminanceHistogram() {
     gpu::Buffer* h = postState_->find("exposure.histogram");
-    if (!h || post_.tonemap.exposureMode != "auto") return {};
+    if (!h || post_.get<post::TonemapSettings>().exposureMode != "auto") return {};
     gpu::Buffer host(ctx_, 256 * 4, VK_BUFFER_USAGE_TRANSFER_DST_BIT, true);
     ctx_.submitAndWait([&](VkCommandBuffer cmd) {
         VkBufferCopy c{0, 0, 256 * 4};

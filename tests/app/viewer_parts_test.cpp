@@ -14,7 +14,11 @@
 #include "app/settings_ui.h"
 #include "app/viewer_panel.h"
 #include "asset/scene.h"
+#include "post/bloom.h"
 #include "post/chain.h"
+#include "post/lens_flare.h"
+#include "post/ssr.h"
+#include "post/tonemap.h"
 
 using namespace afterglow;
 using namespace afterglow::view;
@@ -118,24 +122,19 @@ TEST(SettingsPanel, EveryLabelFitsAtAnyPanelWidth) {
     // The defect: fxaa's edge_threshold and edge_threshold_min both read "edge_threshol".
     HeadlessUi ui;
     post::ChainSettings defaults, others;  // every variant's fields, between the two
-    others.bloom.variant = "gaussian";
-    others.lensFlare.variant = "screen";
-    others.ssr.variant = "linear";
-    others.tonemap.exposureMode = "auto";
-    others.tonemap.encoding = "gamma";
+    others.get<post::BloomSettings>().variant = "gaussian";
+    others.get<post::LensFlareSettings>().variant = "screen";
+    others.get<post::SsrSettings>().variant = "linear";
+    others.get<post::TonemapSettings>().exposureMode = "auto";
+    others.get<post::TonemapSettings>().encoding = "gamma";
     for (post::ChainSettings* s : {&defaults, &others})
         for (glm::vec2 window : {glm::vec2(480, 270), glm::vec2(800, 450), glm::vec2(1280, 720), glm::vec2(1920, 1080)}) {
             std::vector<std::string> clipped;
             ui.frame(window, [&] {
-                auto open = [&](const char* name, auto& settings) {
+                for (EffectSection& e : effectSections(*s, "")) {  // every registered effect
                     ImGui::SetNextItemOpen(true);
-                    settingsUi(name, settings, &clipped);
-                };
-                open("ssr", s->ssr);
-                open("bloom", s->bloom);
-                open("lens_flare", s->lensFlare);
-                open("tonemap", s->tonemap);
-                open("fxaa", s->fxaa);
+                    settingsUi(e.label.c_str(), *e.settings, &clipped);
+                }
             });
             std::string names;
             for (auto& n : clipped) names += n + " ";

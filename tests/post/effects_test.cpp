@@ -160,8 +160,9 @@ TEST_F(Effects, EveryOnOffCombinationRendersCleanly) {
     render::FrameRequest req;
     req.width = 48;
     req.height = 27;
-    const std::vector<std::string> effects = {"ssr", "bloom", "lens_flare", "tonemap", "fxaa"};
-    for (int mask = 0; mask < 32; ++mask) {
+    const std::vector<std::string> effects = post::effectNames();  // every registered effect
+    ASSERT_GE(effects.size(), 5u);
+    for (int mask = 0; mask < (1 << effects.size()); ++mask) {
         for (size_t i = 0; i < effects.size(); ++i) r.postSettings().setEnabled(effects[i], mask & (1 << i));
         render::FrameResult f = r.render(req);
         size_t passes = f.timings.size();

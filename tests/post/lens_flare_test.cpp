@@ -7,6 +7,7 @@
 
 #include <fmt/format.h>
 
+#include "post/lens_flare.h"
 #include "support/gpu_fixture.h"
 
 using namespace afterglow;

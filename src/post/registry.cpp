@@ -1,0 +1,93 @@
+#include "post/registry.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+
+namespace afterglow::post {
+
+// The built-in effects, in their default order. Each unit exports its entry; adding an effect
+// adds its function to this list.
+Effect ssrEffect(), bloomEffect(), lensFlareEffect(), tonemapEffect(), fxaaEffect();
+static const std::vector<Effect (*)()> kBuiltIn = {ssrEffect, bloomEffect, lensFlareEffect, tonemapEffect, fxaaEffect};
+
+const char* stageName(Stage s) {
+    switch (s) {
+        case Stage::Hdr: return "hdr";
+        case Stage::Tonemap: return "tonemap";
+        case Stage::Display: return "display";
+    }
+    return "?";
+}
+
+std::vector<std::string> Effect::variants() const {
+    if (variantKey.empty()) return {};
+    std::unique_ptr<EffectSettings> s = makeSettings();
+    ChoiceFinder f{variantKey.c_str()};
+    s->visitWith(f);
+    return f.options;
+}
+
+static void checkEntry(const Effect& e, const std::vector<Effect>& have) {
+    auto fail = [&](const std::string& why) { throw Error("effect registry", fmt::format("effect '{}': {}", e.name, why)); };
+    bool nameOk = !e.name.empty() && std::all_of(e.name.begin(), e.name.end(), [](char c) { return (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_'; });
+    if (!nameOk) fail("a name is lower-case letters, digits and '_'");
+    if (e.name == "all" || e.name == "none" || e.name == "order") fail("the name is a keyword of --effects or the post block");
+    if (!e.makeSettings || !e.add) fail("needs its settings and its add-passes function");
+    for (const Effect& h : have) {
+        if (h.name == e.name) fail("registered twice");
+        if (h.stage == Stage::Tonemap && e.stage == Stage::Tonemap) fail(fmt::format("the chain has one tone mapper ('{}')", h.name));
+    }
+    if (!e.variantKey.empty() && e.variants().empty()) fail(fmt::format("its settings have no choice '{}'", e.variantKey));
+}
+
+static void insertByStage(std::vector<Effect>& list, Effect e) {
+    checkEntry(e, list);
+    auto after = std::find_if(list.begin(), list.end(), [&](const Effect& h) { return int(h.stage) > int(e.stage); });
+    list.insert(after, std::move(e));
+}
+
+static std::vector<Effect>& registry() {
+    static std::vector<Effect> list = [] {
+        std::vector<Effect> l;
+        for (auto make : kBuiltIn) insertByStage(l, make());
+        return l;
+    }();
+    return list;
+}
+
+const std::vector<Effect>& effects() { return registry(); }
+
+const Effect* findEffect(const std::string& name) {
+    for (const Effect& e : registry())
+        if (e.name == name) return &e;
+    return nullptr;
+}
+
+std::vector<std::string> effectNames() {
+    std::vector<std::string> names;
+    for (const Effect& e : registry()) names.push_back(e.name);
+    return names;
+}
+
+void selectVariant(const Effect& e, EffectSettings& s, const std::string& v) {
+    if (e.selectVariant) {
+        e.selectVariant(s, v);
+    } else {
+        ChoiceFinder f{e.variantKey.c_str()};
+        s.visitWith(f);
+        if (!f.value || std::find(f.options.begin(), f.options.end(), v) == f.options.end())
+            throw Error(e.name, fmt::format("no variant '{}'", v));
+        *f.value = v;
+    }
+    s.setEnabled(true);
+}
+
+void registerEffect(Effect e) { insertByStage(registry(), std::move(e)); }
+
+void unregisterEffect(const std::string& name) {
+    std::vector<Effect>& l = registry();
+    l.erase(std::remove_if(l.begin(), l.end(), [&](const Effect& e) { return e.name == name; }), l.end());
+}
+
+}  // namespace afterglow::post

@@ -1,0 +1,130 @@
+#pragma once
+// The effect registry: one entry per post effect, declaring its name, its stage, its settings
+// type, its variants and how it adds its passes. Everything that lists effects iterates it: the
+// chain (order checks, JSON, `--effects`, running), the viewer's panels, the study's groups, the
+// bench's variant comparisons, `afterglow effects` and the on/off combination test. Adding an
+// effect is its unit (post/<effect>.h/.cpp, exporting `Effect <name>Effect()`), its shaders, its
+// test, its line in registry.cpp and its docs entry (docs/effects.md).
+#include <functional>
+#include <memory>
+#include <string>
+#include <typeinfo>
+#include <vector>
+
+#include "core/error.h"
+#include "core/settings.h"
+#include "post/effect.h"
+
+namespace afterglow::post {
+
+// Where in the frame an effect works. The chain's order must keep HDR effects before the tone
+// mapper and display-space effects after it.
+enum class Stage { Hdr, Tonemap, Display };
+const char* stageName(Stage s);
+
+// One effect's settings with its type erased: the chain holds one per registered effect.
+class EffectSettings {
+public:
+    virtual ~EffectSettings() = default;
+    virtual std::unique_ptr<EffectSettings> clone() const = 0;
+    virtual void copyFrom(const EffectSettings& other) = 0;  // the same settings type
+    virtual void visit(SettingsVisitor& v) = 0;
+    virtual bool enabled() const = 0;
+    virtual void setEnabled(bool on) = 0;
+    virtual const std::type_info& type() const = 0;
+
+    template <class V>
+    void visitWith(V& v) {
+        SettingsVisitorOf<V> erased(v);
+        visit(erased);
+    }
+};
+
+// Settings structs have `bool enabled` and a `visit` list (core/settings.h).
+template <class S>
+class SettingsOf final : public EffectSettings {
+public:
+    S value;
+    explicit SettingsOf(S v = {}) : value(std::move(v)) {}
+    std::unique_ptr<EffectSettings> clone() const override { return std::make_unique<SettingsOf>(value); }
+    void copyFrom(const EffectSettings& other) override { value = dynamic_cast<const SettingsOf&>(other).value; }
+    void visit(SettingsVisitor& v) override { value.visit(v); }
+    bool enabled() const override { return value.enabled; }
+    void setEnabled(bool on) override { value.enabled = on; }
+    const std::type_info& type() const override { return typeid(S); }
+};
+
+template <class S>
+S& settingsAs(EffectSettings& e) {
+    return dynamic_cast<SettingsOf<S>&>(e).value;
+}
+template <class S>
+const S& settingsAs(const EffectSettings& e) {
+    return dynamic_cast<const SettingsOf<S>&>(e).value;
+}
+
+// How the study and the bench compare an effect's variants (the values of its `variantKey`).
+struct VariantComparison {
+    // The study measures the first variant against the full chain ("all") and, with `Previous`,
+    // each later one against the variant before it (two methods of one effect); with `All`, each
+    // against the full chain (a family such as the tone mapping operators).
+    enum class Reference { Previous, All } reference = Reference::Previous;
+    bool bench = true;  // `afterglow bench` times the variants against each other
+    std::string note;   // what the comparison holds fixed, shown in the bench's label
+};
+
+struct Effect {
+    std::string name;  // the JSON key under "post", the `--effects` name, the pass-name prefix
+    Stage stage = Stage::Hdr;
+    std::string summary;     // one line for `afterglow effects`
+    std::string variantKey;  // the choice that picks the method ("variant", "operator"), "" if one
+    VariantComparison comparison;
+    bool runsWhenOff = false;  // the tone mapper: off means the baseline (clamp + encode), still a pass
+    std::function<std::unique_ptr<EffectSettings>()> makeSettings;
+    // Adds the effect's passes reading `input`; returns the image it writes.
+    std::function<graph::ResourceId(PostContext&, graph::ResourceId input, const EffectSettings&)> add;
+    // The settings of variant `v` made from the chain's settings of this effect. Default: the
+    // choice set to `v`; bloom's gaussian also matches the pyramid's radius.
+    std::function<void(EffectSettings&, const std::string& v)> selectVariant;
+
+    std::vector<std::string> variants() const;  // the options of `variantKey`, empty if none
+};
+
+// An entry for settings type S and its add-passes function.
+template <class S>
+Effect makeEffect(std::string name, Stage stage, std::string summary, std::string variantKey,
+                  graph::ResourceId (*add)(PostContext&, graph::ResourceId, const S&)) {
+    Effect e;
+    e.name = std::move(name);
+    e.stage = stage;
+    e.summary = std::move(summary);
+    e.variantKey = std::move(variantKey);
+    e.makeSettings = [] { return std::make_unique<SettingsOf<S>>(); };
+    e.add = [add](PostContext& pc, graph::ResourceId in, const EffectSettings& s) { return add(pc, in, settingsAs<S>(s)); };
+    return e;
+}
+
+// Every registered effect in its default order: stage by stage, registration order within one.
+const std::vector<Effect>& effects();
+const Effect* findEffect(const std::string& name);  // nullptr if none
+std::vector<std::string> effectNames();             // effects()' names
+// Turns `s`, effect `e`'s settings, into variant `v` (through e.selectVariant if it has one), on.
+void selectVariant(const Effect& e, EffectSettings& s, const std::string& v);
+// Registers an effect after the built-in ones (tests and extensions); the name must be new.
+// Settings made before the call do not hold it.
+void registerEffect(Effect e);
+void unregisterEffect(const std::string& name);
+
+// Registered for one scope (tests).
+class ScopedEffect {
+public:
+    explicit ScopedEffect(Effect e) : name_(e.name) { registerEffect(std::move(e)); }
+    ~ScopedEffect() { unregisterEffect(name_); }
+    ScopedEffect(const ScopedEffect&) = delete;
+    ScopedEffect& operator=(const ScopedEffect&) = delete;
+
+private:
+    std::string name_;
+};
+
+}  // namespace afterglow::post
