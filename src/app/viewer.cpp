@@ -87,6 +87,7 @@ struct Loop {
         req.debugView = st.debugView;
         req.debugExposure = st.debugExposure;
         req.serialTiming = st.ctx.info().type == "cpu";  // as render and bench time it
+        req.frameTime = dt > 0.0 ? float(dt) : 1.0f / 60.0f;  // auto exposure adapts in real time
         return req;
     }
 

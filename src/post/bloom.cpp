@@ -41,33 +41,37 @@ graph::ResourceId addBloom(PostContext& pc, graph::ResourceId hdr, const BloomSe
         return pc.pipelines.compute({"post/bloom.hlsl", entry, VK_SHADER_STAGE_COMPUTE_BIT, {}}, fullscreenBindings(2));
     };
     const uint32_t w = pc.frame.width, h = pc.frame.height;
+    // The variant, the levels and the iterations shape the graph; the numbers are read from the
+    // live settings when each pass is recorded, so moving them never rebuilds it. `fill` sets the
+    // pass's own fields from them.
+    using Fill = void (*)(Push&, const BloomSettings&);
+    const BloomSettings* sp = &s;
     auto pass = [&](const std::string& name, const char* entry, graph::ResourceId a, graph::ResourceId b, uint32_t ow, uint32_t oh,
-                    Push p) {
-        p.outSize[0] = ow;
-        p.outSize[1] = oh;
+                    Push fixed, Fill fill) {
         const graph::ResourceDecl& in = pc.graph.resource(a);
-        p.texelA[0] = 1.0f / float(in.width);
-        p.texelA[1] = 1.0f / float(in.height);
-        return addFullscreenPass(pc, "bloom." + name, pipe(entry), {a, b}, "bloom." + name, ow, oh, kFormat, pushOf(p));
+        fixed.outSize[0] = ow;
+        fixed.outSize[1] = oh;
+        fixed.texelA[0] = 1.0f / float(in.width);
+        fixed.texelA[1] = 1.0f / float(in.height);
+        return addFullscreenPass(pc, "bloom." + name, pipe(entry), {a, b}, "bloom." + name, ow, oh, kFormat, pushWhenRecorded([sp, fixed, fill] {
+            Push p = fixed;
+            p.threshold = sp->threshold;
+            p.knee = sp->knee;
+            p.intensity = sp->intensity;
+            if (fill) fill(p, *sp);
+            return p;
+        }));
     };
-    Push base{};
-    base.threshold = s.threshold;
-    base.knee = s.knee;
-    base.intensity = s.intensity;
 
     if (s.variant == "gaussian") {
-        graph::ResourceId bright = pass("bright", "brightPass", hdr, hdr, w, h, base);
-        graph::ResourceId cur = bright;
+        graph::ResourceId cur = pass("bright", "brightPass", hdr, hdr, w, h, {}, nullptr);
         for (int i = 0; i < s.iterations; ++i) {
-            Push ph = base, pv = base;
-            ph.direction[0] = s.radius;
-            pv.direction[1] = s.radius;
-            graph::ResourceId hz = pass(fmt::format("blur{}h", i), "blur", cur, cur, w, h, ph);
-            cur = pass(fmt::format("blur{}v", i), "blur", hz, hz, w, h, pv);
+            graph::ResourceId hz = pass(fmt::format("blur{}h", i), "blur", cur, cur, w, h, {}, [](Push& p, const BloomSettings& b) { p.direction[0] = b.radius; });
+            cur = pass(fmt::format("blur{}v", i), "blur", hz, hz, w, h, {}, [](Push& p, const BloomSettings& b) { p.direction[1] = b.radius; });
         }
-        Push pcomp = base;
-        pcomp.mode = 0;
-        return pass("composite", "composite", hdr, cur, w, h, pcomp);
+        Push comp{};
+        comp.mode = 0;
+        return pass("composite", "composite", hdr, cur, w, h, comp, nullptr);
     }
 
     // pyramid
@@ -77,23 +81,21 @@ graph::ResourceId addBloom(PostContext& pc, graph::ResourceId hdr, const BloomSe
     for (int i = 0; i < s.levels; ++i) {
         lw = std::max(1u, lw / 2);
         lh = std::max(1u, lh / 2);
-        Push p = base;
+        Push p{};
         p.firstLevel = i == 0;
-        cur = pass(fmt::format("down{}", i), "downsample", cur, cur, lw, lh, p);
+        cur = pass(fmt::format("down{}", i), "downsample", cur, cur, lw, lh, p, nullptr);
         down.push_back(cur);
         if (lw == 1 && lh == 1) break;
     }
     graph::ResourceId up = down.back();
     for (int i = int(down.size()) - 2; i >= 0; --i) {
         const graph::ResourceDecl& d = pc.graph.resource(down[size_t(i)]);
-        Push p = base;
-        p.scale = s.radius;
-        up = pass(fmt::format("up{}", i), "upsample", up, down[size_t(i)], d.width, d.height, p);
+        up = pass(fmt::format("up{}", i), "upsample", up, down[size_t(i)], d.width, d.height, {}, [](Push& p, const BloomSettings& b) { p.scale = b.radius; });
     }
-    Push pcomp = base;
-    pcomp.mode = 1;
-    pcomp.scale = 1.0f / float(down.size());
-    return pass("composite", "composite", hdr, up, w, h, pcomp);
+    Push comp{};
+    comp.mode = 1;
+    comp.scale = 1.0f / float(down.size());
+    return pass("composite", "composite", hdr, up, w, h, comp, nullptr);
 }
 
 Effect bloomEffect() {

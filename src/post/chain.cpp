@@ -32,6 +32,15 @@ ChainSettings& ChainSettings::operator=(const ChainSettings& o) {
     return *this;
 }
 
+ChainSettings& ChainSettings::operator=(ChainSettings&& o) {
+    bool same = effects_.size() == o.effects_.size();
+    for (size_t i = 0; same && i < effects_.size(); ++i) same = effects_[i].first == o.effects_[i].first;
+    if (same) return *this = static_cast<const ChainSettings&>(o);
+    order = std::move(o.order);
+    effects_ = std::move(o.effects_);
+    return *this;
+}
+
 const EffectSettings* ChainSettings::find(const std::string& e) const {
     for (auto& [name, s] : effects_)
         if (name == e) return s.get();
@@ -106,6 +115,29 @@ Json writeChainSettings(const ChainSettings& s) {
         j[name] = e;
     }
     return j;
+}
+
+namespace {
+struct ShapeKeyVisitor {
+    std::string& key;
+    bool when(bool) { return true; }
+    void field(const char*, float&, float = 0, float = 0) {}
+    void field(const char*, glm::vec3&) {}
+    void field(const char* k, int& x, int = 0, int = 0) { key += fmt::format("{}={};", k, x); }
+    void field(const char* k, bool& x) { key += fmt::format("{}={};", k, x); }
+    void choice(const char* k, std::string& x, const std::vector<std::string>&) { key += fmt::format("{}={};", k, x); }
+};
+}  // namespace
+
+std::string chainShapeKey(const ChainSettings& s) {
+    std::string key = fmt::format("{}|", fmt::join(s.order, ","));
+    for (auto& [name, settings] : s.entries()) {
+        key += name + "{";
+        ShapeKeyVisitor v{key};
+        const_cast<EffectSettings&>(*settings).visitWith(v);  // reads only
+        key += "}";
+    }
+    return key;
 }
 
 void applyEffectList(ChainSettings& s, const std::string& list) {

@@ -20,7 +20,9 @@ public:
     ChainSettings(const ChainSettings& o);
     ChainSettings& operator=(const ChainSettings& o);  // copies values in place when the effects match
     ChainSettings(ChainSettings&&) noexcept = default;
-    ChainSettings& operator=(ChainSettings&&) noexcept = default;
+    // Also in place when the effects match: the renderer's recorded passes read its settings
+    // through pointers, so `renderer.postSettings() = read(...)` must keep them valid.
+    ChainSettings& operator=(ChainSettings&& o);
 
     std::vector<std::string> order;
 
@@ -51,6 +53,10 @@ private:
 // Validates and reads the "post" block (unknown fields are errors naming their path).
 ChainSettings readChainSettings(const Json& post, const std::string& file);
 Json writeChainSettings(const ChainSettings& s);
+// What of the settings shapes the render graph: the order, each effect on or off, its choices
+// (variants) and whole numbers (level and iteration counts). Real-valued settings are read when
+// passes are recorded and never change it, so moving a slider never rebuilds the graph.
+std::string chainShapeKey(const ChainSettings& s);
 // "all", "none" or a comma-separated list of effect names: enables exactly those.
 void applyEffectList(ChainSettings& s, const std::string& list);
 

@@ -20,6 +20,62 @@ gpu::Buffer* PostState::find(const std::string& name) {
     return nullptr;
 }
 
+History& PostState::history(const std::string& name, uint32_t w, uint32_t h, VkFormat format) {
+    History* hist = nullptr;
+    for (auto& [n, hp] : histories_)
+        if (n == name) hist = hp.get();
+    if (!hist) hist = histories_.emplace_back(name, std::make_unique<History>()).second.get();
+    const gpu::Image* img = hist->image.get();
+    if (img && img->desc().width == w && img->desc().height == h && img->desc().format == format) return *hist;
+    gpu::ImageDesc d;
+    d.format = format;
+    d.width = w;
+    d.height = h;
+    d.usage = VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
+    vkDeviceWaitIdle(ctx_.device());  // the old image may still be read by a frame in flight
+    hist->image = std::make_unique<gpu::Image>(ctx_, d);
+    hist->valid = false;
+    gpu::Image& fresh = *hist->image;
+    ctx_.submitAndWait([&](VkCommandBuffer cmd) {
+        gpu::imageBarrier(cmd, fresh, VK_PIPELINE_STAGE_2_NONE, 0, VK_PIPELINE_STAGE_2_CLEAR_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
+                          VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL);
+        VkClearColorValue zero{};
+        VkImageSubresourceRange all{VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
+        vkCmdClearColorImage(cmd, fresh.handle(), VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, &zero, 1, &all);
+    });
+    return *hist;
+}
+
+HistoryHandle readHistory(PostContext& pc, const std::string& name, uint32_t w, uint32_t h, VkFormat format) {
+    History& hist = pc.state.history(name, w, h, format);
+    HistoryHandle hh;
+    hh.history = &hist;
+    hh.valid = &hist.valid;
+    hh.previous = pc.graph.import(name + ".history", *hist.image, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL);
+    return hh;
+}
+
+void keepHistory(PostContext& pc, const std::string& name, const HistoryHandle& hh, graph::ResourceId current) {
+    History* hist = hh.history;
+    graph::ResourceId prev = hh.previous;
+    pc.graph
+        .addPass(name + ".keep", graph::PassKind::Transfer,
+                 [&](graph::PassBuilder& b) {
+                     b.read(current, graph::Usage::TransferSrc);
+                     b.write(prev, graph::Usage::TransferDst);
+                     b.sideEffect();
+                 })
+        .execute([=](graph::PassContext& p) {
+            const gpu::ImageDesc& d = hist->image->desc();
+            VkImageCopy c{};
+            c.srcSubresource = c.dstSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+            c.extent = {d.width, d.height, 1};
+            vkCmdCopyImage(p.cmd, p.image(current).handle(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, p.image(prev).handle(),
+                           VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &c);
+            hist->valid = true;  // from the next frame's recording on
+        });
+}
+
 std::vector<VkDescriptorType> fullscreenBindings(size_t inputs) {
     std::vector<VkDescriptorType> b(inputs, VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE);
     b.push_back(VK_DESCRIPTOR_TYPE_SAMPLER);

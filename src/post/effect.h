@@ -14,13 +14,24 @@
 
 namespace afterglow::post {
 
+// What changes every frame, the same for every pass; read when passes are recorded (never part
+// of the graph's shape). The temporal effects build on it.
+struct FrameParams {
+    uint32_t index = 0;       // frames this renderer rendered before this one
+    float dt = 1.0f / 60.0f;  // seconds since the previous frame (FrameRequest::frameTime)
+    glm::vec2 jitter{0.0f};   // sub-pixel offset of the projection, in pixels (FrameRequest::jitter)
+    glm::mat4 projUnjittered{1};        // this frame's projection without the jitter
+    glm::mat4 prevView{1}, prevProj{1};  // the previous frame's view and unjittered projection
+    bool hasPrevious = false;  // false on the first frame and when the output size changed
+};
+
 struct FrameInputs {
     graph::ResourceId hdr = -1;       // linear HDR colour (RGBA16F)
     graph::ResourceId depth = -1;     // reversed-Z depth (R of a depth or R32F image)
     graph::ResourceId normal = -1;    // view-space normal, octahedral (RG)
     graph::ResourceId material = -1;  // roughness, metallic/Ks, reflectivity, model
     uint32_t width = 0, height = 0;
-    glm::mat4 view{1}, proj{1}, invProj{1}, invView{1};
+    glm::mat4 view{1}, proj{1}, invProj{1}, invView{1};  // proj includes params.jitter
     // The environment, for reflections that leave the screen.
     VkImageView envMap = VK_NULL_HANDLE;
     float envIntensity = 1.0f, envRotation = 0.0f, envMips = 1.0f;
@@ -32,20 +43,31 @@ struct FrameInputs {
     float lightDepth = 0.0f;
     bool lightInFront = false;
     glm::vec3 lightColor{0.0f};
-    uint32_t frameIndex = 0;
+    FrameParams params;
 };
 
-// State that outlives a frame (auto exposure's adaptation, history): buffers by name, created on
-// first use and zero-filled.
+// An image that outlives the frame: an effect's output of the previous frame (post/effect.h,
+// readHistory). Between frames it rests in TRANSFER_DST_OPTIMAL, where keepHistory's copy
+// leaves it.
+struct History {
+    std::unique_ptr<gpu::Image> image;
+    bool valid = false;  // holds a previous frame's output (false when new or re-created)
+};
+
+// State that outlives a frame (auto exposure's adaptation, history): buffers and history images
+// by name, created on first use and zero-filled.
 class PostState {
 public:
     explicit PostState(gpu::Context& ctx) : ctx_(ctx) {}
     gpu::Buffer& buffer(const std::string& name, VkDeviceSize size, VkBufferUsageFlags usage);
     gpu::Buffer* find(const std::string& name);  // nullptr if no effect made it
+    // Re-created, cleared and marked invalid when its size or format differs from the last call.
+    History& history(const std::string& name, uint32_t width, uint32_t height, VkFormat format);
 
 private:
     gpu::Context& ctx_;
     std::vector<std::pair<std::string, std::unique_ptr<gpu::Buffer>>> buffers_;
+    std::vector<std::pair<std::string, std::unique_ptr<History>>> histories_;
 };
 
 struct PostContext {
@@ -60,12 +82,15 @@ struct PostContext {
 // Fills push constants when the pass is recorded (each frame, from that frame's values);
 // returns the byte count (at most gpu::kPushConstantBytes).
 using PushFn = std::function<uint32_t(uint8_t* dst)>;
-template <class T>
-PushFn pushOf(const T& value) {
-    static_assert(sizeof(T) <= gpu::kPushConstantBytes);
-    return [value](uint8_t* dst) {
-        std::memcpy(dst, &value, sizeof(T));
-        return uint32_t(sizeof(T));
+// Push constants made by `make()` each time the pass is recorded, from that frame's values and
+// the live settings: numeric settings then apply without rebuilding the graph.
+template <class F>
+PushFn pushWhenRecorded(F make) {
+    return [make](uint8_t* dst) {
+        auto value = make();
+        static_assert(sizeof(value) <= gpu::kPushConstantBytes);
+        std::memcpy(dst, &value, sizeof(value));
+        return uint32_t(sizeof(value));
     };
 }
 
@@ -74,6 +99,19 @@ PushFn pushOf(const T& value) {
 graph::ResourceId addFullscreenPass(PostContext& pc, const std::string& name, const gpu::Pipeline& pipe,
                                     const std::vector<graph::ResourceId>& inputs, const std::string& output, uint32_t w,
                                     uint32_t h, VkFormat format, PushFn push);
+
+// History: "my output of the previous frame". readHistory imports it into this frame's graph as
+// "<name>.history" (read it with Usage::Sampled); `*valid` says, when the passes are recorded,
+// whether it holds a frame (false on the first frame and after a resize or a format change: then
+// ignore it). keepHistory copies this frame's `current` into it at the end; every readHistory
+// needs its keepHistory in the same frame.
+struct HistoryHandle {
+    graph::ResourceId previous = -1;
+    History* history = nullptr;
+    const bool* valid = nullptr;
+};
+HistoryHandle readHistory(PostContext& pc, const std::string& name, uint32_t width, uint32_t height, VkFormat format);
+void keepHistory(PostContext& pc, const std::string& name, const HistoryHandle& h, graph::ResourceId current);
 
 // Bindings of such a pass: n sampled images, a sampler, one storage image.
 std::vector<VkDescriptorType> fullscreenBindings(size_t inputs);

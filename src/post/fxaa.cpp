@@ -4,13 +4,17 @@ namespace afterglow::post {
 
 graph::ResourceId addFxaa(PostContext& pc, graph::ResourceId ldr, const FxaaSettings& s) {
     const gpu::Pipeline& pipe = pc.pipelines.compute({"post/fxaa.hlsl", "main", VK_SHADER_STAGE_COMPUTE_BIT, {}}, fullscreenBindings(1));
-    struct {
+    struct Push {
         uint32_t size[2];
         float edgeThreshold, edgeThresholdMin, subpixel;
         uint32_t steps;
-    } push{{pc.frame.width, pc.frame.height}, s.edgeThreshold, s.edgeThresholdMin, s.subpixel, uint32_t(s.searchSteps)};
-    return addFullscreenPass(pc, "fxaa", pipe, {ldr}, "fxaa.ldr", pc.frame.width, pc.frame.height, VK_FORMAT_R8G8B8A8_UNORM,
-                             pushOf(push));
+    };
+    // Built when the pass is recorded: a moved slider applies without rebuilding the graph.
+    const FxaaSettings* sp = &s;
+    const uint32_t w = pc.frame.width, h = pc.frame.height;
+    return addFullscreenPass(pc, "fxaa", pipe, {ldr}, "fxaa.ldr", w, h, VK_FORMAT_R8G8B8A8_UNORM, pushWhenRecorded([sp, w, h] {
+        return Push{{w, h}, sp->edgeThreshold, sp->edgeThresholdMin, sp->subpixel, uint32_t(sp->searchSteps)};
+    }));
 }
 
 Effect fxaaEffect() {

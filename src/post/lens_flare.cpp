@@ -15,10 +15,13 @@ graph::ResourceId addLensFlare(PostContext& pc, graph::ResourceId hdr, const Len
         float occlusionBias;
         float blurX, blurY;
     };
-    // The light moves on screen every frame: push constants are built when the pass is recorded.
+    // The light moves on screen every frame and numeric settings change without a rebuild: push
+    // constants are built when the pass is recorded, from the frame's values and the live settings.
     const FrameInputs* fp = &pc.frame;
-    auto makePush = [fp, s](uint32_t w, uint32_t h, glm::vec2 blur) {
+    const LensFlareSettings* sp = &s;
+    auto makePush = [fp, sp](uint32_t w, uint32_t h, glm::vec2 blur) {
     const FrameInputs& f = *fp;
+    const LensFlareSettings& s = *sp;
     Push push{};
     push.outSize[0] = w;
     push.outSize[1] = h;
@@ -51,11 +54,7 @@ graph::ResourceId addLensFlare(PostContext& pc, graph::ResourceId hdr, const Len
     auto pass = [&](const std::string& name, const char* entry, graph::ResourceId a, graph::ResourceId b, uint32_t w,
                     uint32_t h, glm::vec2 blur = {}) {
         return addFullscreenPass(pc, "lens_flare." + name, pipe(entry), {a, b}, "lens_flare." + name, w, h,
-                                 VK_FORMAT_R16G16B16A16_SFLOAT, [makePush, w, h, blur](uint8_t* dst) {
-                                     Push p = makePush(w, h, blur);
-                                     std::memcpy(dst, &p, sizeof(p));
-                                     return uint32_t(sizeof(p));
-                                 });
+                                 VK_FORMAT_R16G16B16A16_SFLOAT, pushWhenRecorded([makePush, w, h, blur] { return makePush(w, h, blur); }));
     };
     if (s.variant == "sprites") {
         graph::ResourceId vis = pass("visibility", "visibility", hdr, f.depth, 1, 1);

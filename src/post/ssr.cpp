@@ -18,10 +18,13 @@ SsrOutputs addSsr(PostContext& pc, graph::ResourceId hdr, const SsrSettings& s) 
         uint32_t refine;
     };
     static_assert(sizeof(Push) <= gpu::kPushConstantBytes);
-    // Matrices change every frame: the push constants are built when the pass is recorded.
+    // Matrices change every frame and numeric settings whenever they are moved: the push
+    // constants are built when the pass is recorded, from the frame's values and the live settings.
     const FrameInputs* fp = &pc.frame;
-    auto makePush = [fp, s, w, h]() {
+    const SsrSettings* sp = &s;
+    auto makePush = [fp, sp, w, h]() {
     const FrameInputs& f = *fp;
+    const SsrSettings& s = *sp;
     Push push{};
     push.proj = {f.proj[0][0], f.proj[1][1], f.proj[2][2], f.proj[3][2]};
     glm::mat3 r(f.invView);  // columns; the shader wants rows
@@ -72,12 +75,12 @@ SsrOutputs addSsr(PostContext& pc, graph::ResourceId hdr, const SsrSettings& s) 
     out.mask = mask;
     const gpu::Pipeline& comp =
         pc.pipelines.compute({"post/ssr_composite.hlsl", "main", VK_SHADER_STAGE_COMPUTE_BIT, {}}, fullscreenBindings(3));
-    struct {
+    struct CompositePush {
         uint32_t size[2];
         float strength;
-    } cpush{{w, h}, s.strength};
-    out.hdr = addFullscreenPass(pc, "ssr.composite", comp, {hdr, mask, material}, "ssr.hdr", w, h,
-                                VK_FORMAT_R16G16B16A16_SFLOAT, pushOf(cpush));
+    };
+    out.hdr = addFullscreenPass(pc, "ssr.composite", comp, {hdr, mask, material}, "ssr.hdr", w, h, VK_FORMAT_R16G16B16A16_SFLOAT,
+                                pushWhenRecorded([sp, w, h] { return CompositePush{{w, h}, sp->strength}; }));
     return out;
 }
 

@@ -22,32 +22,40 @@ void computeBarrier(VkCommandBuffer cmd, VkPipelineStageFlags2 src, VkAccessFlag
 }  // namespace
 
 graph::ResourceId addTonemap(PostContext& pc, graph::ResourceId hdr, const TonemapSettings& s) {
-    int op = int(std::find(TonemapSettings::kOperators.begin(), TonemapSettings::kOperators.end(), s.op) -
+    // Off, the tone mapper is the baseline: a plain clamp, no exposure, the display encoding.
+    const std::string& opName = s.enabled ? s.op : TonemapSettings::kOperators.front();
+    int op = int(std::find(TonemapSettings::kOperators.begin(), TonemapSettings::kOperators.end(), opName) -
                  TonemapSettings::kOperators.begin());
     const uint32_t w = pc.frame.width, h = pc.frame.height;
     gpu::Context* ctx = &pc.ctx;
-    bool autoExposure = s.exposureMode == "auto";
+    bool autoExposure = s.enabled && s.exposureMode == "auto";
     // Auto exposure's state lives across frames (it adapts over time).
     gpu::Buffer& histogram = pc.state.buffer("exposure.histogram", 256 * 4,
                                              VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT |
                                                  VK_BUFFER_USAGE_TRANSFER_SRC_BIT);
     gpu::Buffer& state = pc.state.buffer("exposure.state", 16, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT);
     VkBuffer histBuf = histogram.handle(), stateBuf = state.handle();
+    // Numbers are read from the live settings and the frame when the passes are recorded: moving
+    // a slider never rebuilds the graph, and adaptation follows the real frame time.
+    const TonemapSettings* sp = &s;
+    const FrameInputs* fp = &pc.frame;
 
     if (autoExposure) {
         std::vector<VkDescriptorType> b = {VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
                                            VK_DESCRIPTOR_TYPE_STORAGE_BUFFER};
         const gpu::Pipeline& build = pc.pipelines.compute({"post/exposure.hlsl", "buildHistogram", VK_SHADER_STAGE_COMPUTE_BIT, {}}, b);
         const gpu::Pipeline& adapt = pc.pipelines.compute({"post/exposure.hlsl", "adapt", VK_SHADER_STAGE_COMPUTE_BIT, {}}, b);
-        struct {
+        struct Push {
             uint32_t size[2];
             float minEv, maxEv, low, high, key, speed, dt;
-        } push{{w, h}, s.minEv, s.maxEv, s.lowPercent / 100.0f, s.highPercent / 100.0f, s.key, s.adaptationSpeed, 1.0f / 60.0f};
+        };
         pc.graph.addPass("tonemap.histogram", graph::PassKind::Compute, [&](graph::PassBuilder& bld) {
                     bld.read(hdr);
                     bld.sideEffect();  // writes buffers the graph does not track
                 })
             .execute([=, &build, &adapt](graph::PassContext& p) {
+                const TonemapSettings& t = *sp;
+                Push push{{w, h}, t.minEv, t.maxEv, t.lowPercent / 100.0f, t.highPercent / 100.0f, t.key, t.adaptationSpeed, fp->params.dt};
                 vkCmdFillBuffer(p.cmd, histBuf, 0, VK_WHOLE_SIZE, 0);
                 computeBarrier(p.cmd, VK_PIPELINE_STAGE_2_CLEAR_BIT | VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
                                VK_ACCESS_2_TRANSFER_WRITE_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT);
@@ -68,11 +76,11 @@ graph::ResourceId addTonemap(PostContext& pc, graph::ResourceId hdr, const Tonem
         {"post/tonemap.hlsl", "main", VK_SHADER_STAGE_COMPUTE_BIT, {{"OPERATOR", std::to_string(op)}}},
         {VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER});
     graph::ResourceId out = -1;
-    struct {
+    struct Push {
         uint32_t size[2];
         float exposure, k, white, gamma;
         uint32_t srgb, autoExposure;
-    } push{{w, h}, std::exp2(s.exposure), s.k, s.white, s.gamma, s.encoding == "srgb" ? 1u : 0u, autoExposure ? 1u : 0u};
+    };
     pc.graph
         .addPass("tonemap", graph::PassKind::Compute,
                  [&](graph::PassBuilder& b) {
@@ -80,6 +88,9 @@ graph::ResourceId addTonemap(PostContext& pc, graph::ResourceId hdr, const Tonem
                      out = b.create("ldr", w, h, VK_FORMAT_R8G8B8A8_UNORM, graph::Usage::StorageWrite);
                  })
         .execute([=, &pipe](graph::PassContext& p) {
+            const TonemapSettings& t = *sp;
+            Push push{{w, h}, t.enabled ? std::exp2(t.exposure) : 1.0f, t.k, t.white, t.gamma, t.encoding == "srgb" ? 1u : 0u,
+                      autoExposure ? 1u : 0u};
             gpu::bindPipeline(p.cmd, pipe);
             gpu::Descriptors().sampled(0, p.image(hdr).view()).storage(1, p.image(out).view()).buffer(2, stateBuf).push(*ctx, p.cmd, pipe);
             gpu::pushConstants(p.cmd, pipe, &push, sizeof(push));
@@ -88,19 +99,9 @@ graph::ResourceId addTonemap(PostContext& pc, graph::ResourceId hdr, const Tonem
     return out;
 }
 
-// Off, the tone mapper still runs as the baseline: a plain clamp and the display encoding.
-static graph::ResourceId addTonemapOrBaseline(PostContext& pc, graph::ResourceId hdr, const TonemapSettings& s) {
-    if (s.enabled) return addTonemap(pc, hdr, s);
-    TonemapSettings baseline = s;
-    baseline.op = "clamp";
-    baseline.exposure = 0.0f;
-    baseline.exposureMode = "manual";
-    return addTonemap(pc, hdr, baseline);
-}
-
 Effect tonemapEffect() {
     Effect e = makeEffect<TonemapSettings>("tonemap", Stage::Tonemap, "exposure, tone mapping operator and display encoding",
-                                           "operator", addTonemapOrBaseline);
+                                           "operator", addTonemap);
     e.runsWhenOff = true;
     e.comparison.reference = VariantComparison::Reference::All;  // a family of operators, each against the chain
     e.comparison.bench = false;  // they differ by a few instructions in one pass

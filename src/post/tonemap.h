@@ -46,7 +46,8 @@ struct TonemapSettings {
     }
 };
 
-// Reads `hdr`, returns an RGBA8 resource holding display-encoded values.
+// Reads `hdr`, returns an RGBA8 resource holding display-encoded values. With `s.enabled` false,
+// the baseline: a plain clamp and the display encoding, no exposure.
 graph::ResourceId addTonemap(PostContext& pc, graph::ResourceId hdr, const TonemapSettings& s);
 
 // The registry entry (post/registry.cpp lists it).

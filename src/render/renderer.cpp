@@ -1,16 +1,17 @@
 #include "render/renderer.h"
-#include "post/tonemap.h"
 
 #include <fmt/format.h>
 
 #include <cmath>
 
 #include <cstring>
+#include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/packing.hpp>
 
 #include "core/error.h"
 #include "core/log.h"
 #include "core/math.h"
+#include "post/tonemap.h"
 #include "render/ibl.h"
 
 namespace afterglow::render {
@@ -264,7 +265,10 @@ void Renderer::updateFrameData(const FrameRequest& req) {
 
     FrameConstants f{};
     f.view = viewMatrix(cam.position, cam.target);
-    f.proj = perspectiveReversedZ(glm::radians(cam.fov), float(req.width) / float(req.height), cam.zNear, cam.zFar);
+    glm::mat4 unjittered = perspectiveReversedZ(glm::radians(cam.fov), float(req.width) / float(req.height), cam.zNear, cam.zFar);
+    // The jitter moves clip space by whole NDC units per 2 pixels; on top of the projection.
+    glm::mat4 shift = glm::translate(glm::mat4(1.0f), glm::vec3(2.0f * req.jitter.x / float(req.width), 2.0f * req.jitter.y / float(req.height), 0.0f));
+    f.proj = shift * unjittered;
     f.viewProj = f.proj * f.view;
     f.invView = glm::inverse(f.view);
     f.invProj = glm::inverse(f.proj);
@@ -302,6 +306,15 @@ void Renderer::updateFrameData(const FrameRequest& req) {
     if (!lights.empty()) g.lights.write(lights.data(), lights.size() * sizeof(LightData));
 
     post::FrameInputs& fi = frameInputs_;
+    // The previous frame's camera, before this frame's replaces it.
+    post::FrameParams& fp = fi.params;
+    fp.hasPrevious = frameIndex_ > 0 && fi.width == req.width && fi.height == req.height;
+    fp.prevView = frameIndex_ > 0 ? fi.view : f.view;
+    fp.prevProj = frameIndex_ > 0 ? fp.projUnjittered : unjittered;
+    fp.projUnjittered = unjittered;
+    fp.index = frameIndex_++;
+    fp.dt = req.frameTime;
+    fp.jitter = req.jitter;
     fi.width = req.width;
     fi.height = req.height;
     fi.view = f.view;
@@ -314,7 +327,6 @@ void Renderer::updateFrameData(const FrameRequest& req) {
     fi.envMips = float(g.envMips);
     fi.envHasMap = !env.image.empty();
     fi.envColor = env.color;
-    fi.frameIndex = frameIndex_++;
     // The lens flare follows the brightest point or spot light, else the first directional one.
     const Light* flare = nullptr;
     for (const Light& l : scene_.lights)
@@ -651,11 +663,15 @@ void Renderer::buildGraph(const FrameRequest& req) {
     if (req.readHdr) hdrReadback_ = std::make_unique<gpu::Buffer>(ctx_, size_t(w) * h * 8, VK_BUFFER_USAGE_TRANSFER_DST_BIT, true);
     resourceOut_ = -1;
     if (!req.readResource.empty()) {
+        // Loud: a name that is not in this frame, or not readable as RGBA16F at the output size,
+        // is an error naming it, never an empty result for the caller to index.
         ResourceId id = gr.find(req.readResource);
-        if (id >= 0 && gr.resource(id).format == VK_FORMAT_R16G16B16A16_SFLOAT && gr.resource(id).width == w && gr.resource(id).height == h) {
-            resourceOut_ = id;
-            resourceReadback_ = std::make_unique<gpu::Buffer>(ctx_, size_t(w) * h * 8, VK_BUFFER_USAGE_TRANSFER_DST_BIT, true);
-        }
+        if (id < 0) throw Error("read resource", fmt::format("no resource named '{}' in this frame", req.readResource));
+        const graph::ResourceDecl& d = gr.resource(id);
+        if (d.format != VK_FORMAT_R16G16B16A16_SFLOAT || d.width != w || d.height != h || d.samples != VK_SAMPLE_COUNT_1_BIT)
+            throw Error("read resource", fmt::format("'{}' is not a single-sample RGBA16F image of the output size {}x{}", req.readResource, w, h));
+        resourceOut_ = id;
+        resourceReadback_ = std::make_unique<gpu::Buffer>(ctx_, size_t(w) * h * 8, VK_BUFFER_USAGE_TRANSFER_DST_BIT, true);
     }
     ResourceId ldrId = ldrOut_, hdrId = hdrOut_, resId = resourceOut_;
     gpu::Buffer* ldrBuf = ldrReadback_.get();
@@ -721,15 +737,17 @@ FrameResult Renderer::render(const FrameRequest& req) {
     if (req.width == 0 || req.height == 0 || req.width > uint32_t(limits().maxOutputSize) || req.height > uint32_t(limits().maxOutputSize))
         throw Error("render", fmt::format("output size {}x{} is out of range (1..{})", req.width, req.height, limits().maxOutputSize));
     const RenderSettings& rs = scene_.render;
-    // The graph is rebuilt when anything that shapes it changes; per-frame data (camera, lights,
-    // the flare's light position) is re-recorded each frame from the latest values.
-    std::string key = fmt::format("{}x{}|{}|{}|{}|{}|{}|{}|{}", req.width, req.height, rs.aa, rs.msaaSamples, rs.ssaaFactor,
-                                  rs.shadowMapSize, req.readLdr, req.readHdr, post::writeChainSettings(post_).dump() + req.readResource + "|" + req.debugView);
+    // The graph is rebuilt only when its shape changes (sizes, anti-aliasing, which effects run
+    // and their variants); per-frame data (camera, lights, the flare's light) and every numeric
+    // setting are read when the passes are recorded, each frame, from the latest values.
+    std::string key = fmt::format("{}x{}|{}|{}|{}|{}|{}|{}|{}|{}|{}", req.width, req.height, rs.aa, rs.msaaSamples, rs.ssaaFactor,
+                                  rs.shadowMapSize, req.readLdr, req.readHdr, post::chainShapeKey(post_), req.readResource, req.debugView);
     updateFrameData(req);
     debugExposure_ = req.debugExposure;
     if (!graph_ || key != graphKey_) {
         graph_.reset();
         buildGraph(req);
+        ++graphBuilds_;
         graphKey_ = key;
     }
     if (spdlog::should_log(spdlog::level::debug)) log::debug("{}", graph_->text());

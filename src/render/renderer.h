@@ -31,6 +31,11 @@ struct FrameRequest {
     std::string debugView;
     // Exposure (EV) for HDR debug views, before their display mapping (a slider in the viewer).
     float debugExposure = 0.0f;
+    // Seconds since the previous frame: auto exposure adapts by it (the viewer passes real time;
+    // render, bench and study a nominal 1/60 s).
+    float frameTime = 1.0f / 60.0f;
+    // Sub-pixel offset of the projection in pixels (+x right, +y down): the image moves by it.
+    glm::vec2 jitter{0.0f};
 };
 
 struct FrameResult {
@@ -61,6 +66,11 @@ public:
     // Auto exposure's last luminance histogram (256 bins of log2 luminance over
     // [tonemap.min_ev, tonemap.max_ev]); empty when auto exposure has not run.
     std::vector<uint32_t> luminanceHistogram();
+    // How many times the render graph was built: its shape (effects on or off, variants, sizes)
+    // changed; numbers moving never build it.
+    uint32_t graphBuilds() const { return graphBuilds_; }
+    // The last frame's inputs to the post chain, its per-frame parameters among them.
+    const post::FrameInputs& frameInputs() const { return frameInputs_; }
     // Single-sample images of the last frame's graph that debugView can show.
     std::vector<std::string> viewableResources() const;
 
@@ -84,6 +94,7 @@ private:
     post::FrameInputs frameInputs_;
     std::unique_ptr<post::PostState> postState_;
     uint32_t frameIndex_ = 0;
+    uint32_t graphBuilds_ = 0;
     float debugExposure_ = 0.0f;  // this frame's FrameRequest::debugExposure, read when passes run
 };
 

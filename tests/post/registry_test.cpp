@@ -34,13 +34,40 @@ graph::ResourceId addInvert(post::PostContext& pc, graph::ResourceId ldr, const 
     struct Push {
         uint32_t size[2];
         float amount;
-    } push{{pc.frame.width, pc.frame.height}, s.amount};
-    return post::addFullscreenPass(pc, "invert_test", pipe, {ldr}, "invert_test.ldr", pc.frame.width, pc.frame.height,
-                                   VK_FORMAT_R8G8B8A8_UNORM, post::pushOf(push));
+    };
+    const uint32_t w = pc.frame.width, h = pc.frame.height;
+    const InvertSettings* sp = &s;  // read when recorded: a new amount needs no graph rebuild
+    return post::addFullscreenPass(pc, "invert_test", pipe, {ldr}, "invert_test.ldr", w, h, VK_FORMAT_R8G8B8A8_UNORM,
+                                   post::pushWhenRecorded([sp, w, h] { return Push{{w, h}, sp->amount}; }));
 }
 
 post::Effect invertEffect() {
     return post::makeEffect<InvertSettings>("invert_test", post::Stage::Display, "inverts display values (a test)", "", addInvert);
+}
+
+// A temporal effect: half this frame, half its own output of the previous frame.
+struct EchoSettings {
+    bool enabled = true;
+    template <class V>
+    void visit(V& v) {
+        v.field("enabled", enabled);
+    }
+};
+
+graph::ResourceId addEcho(post::PostContext& pc, graph::ResourceId ldr, const EchoSettings&) {
+    const gpu::Pipeline& pipe = pc.pipelines.compute(
+        {std::string(AFTERGLOW_SOURCE_DIR) + "/tests/post/echo_test.hlsl", "main", VK_SHADER_STAGE_COMPUTE_BIT, {}}, post::fullscreenBindings(2));
+    const uint32_t w = pc.frame.width, h = pc.frame.height;
+    post::HistoryHandle history = post::readHistory(pc, "echo_test", w, h, VK_FORMAT_R8G8B8A8_UNORM);
+    struct Push {
+        uint32_t size[2];
+        float mix;
+    };
+    const bool* valid = history.valid;
+    graph::ResourceId out = post::addFullscreenPass(pc, "echo_test", pipe, {ldr, history.previous}, "echo_test.ldr", w, h, VK_FORMAT_R8G8B8A8_UNORM,
+                                                    post::pushWhenRecorded([valid, w, h] { return Push{{w, h}, *valid ? 0.5f : 0.0f}; }));
+    post::keepHistory(pc, "echo_test", history, out);
+    return out;
 }
 
 bool has(const std::vector<std::string>& v, const std::string& x) { return std::find(v.begin(), v.end(), x) != v.end(); }
@@ -113,4 +140,47 @@ TEST_F(EffectRegistryGpu, TheChainRunsARegisteredEffectAndItsPixelsShowIt) {
     r.postSettings().get<InvertSettings>().amount = 0.0f;
     render::FrameResult none = r.render(req);
     EXPECT_EQ(none.ldr.u8, plain.ldr.u8) << "amount 0 leaves the image";
+}
+
+TEST_F(EffectRegistryGpu, HistoryHoldsTheEffectsOutputOfThePreviousFrame) {
+    Scene scene = parseScene(demoSceneDocument(), "");
+    Camera a = scene.camera, b = scene.camera;
+    b.position += glm::vec3(1.0f, 0.5f, 0.0f);
+    render::FrameRequest req;
+    req.width = 48;
+    req.height = 27;
+    // The two frames without the effect.
+    render::Renderer plain(context(), compiler(), scene);
+    post::applyEffectList(plain.postSettings(), "tonemap");
+    req.camera = a;
+    Image imgA = plain.render(req).ldr;
+    req.camera = b;
+    Image imgB = plain.render(req).ldr;
+
+    post::ScopedEffect echo(post::makeEffect<EchoSettings>("echo_test", post::Stage::Display, "mixes in its previous output (a test)", "", addEcho));
+    render::Renderer r(context(), compiler(), scene);
+    post::applyEffectList(r.postSettings(), "tonemap,echo_test");
+    req.camera = a;
+    Image first = r.render(req).ldr;
+    req.camera = b;
+    Image second = r.render(req).ldr;
+    int worstFirst = 0, worstSecond = 0;
+    double moved = 0;
+    for (size_t i = 0; i < imgA.u8.size(); ++i) {
+        if (i % 4 == 3) continue;
+        worstFirst = std::max(worstFirst, std::abs(int(first.u8[i]) - int(imgA.u8[i])));
+        worstSecond = std::max(worstSecond, std::abs(2 * int(second.u8[i]) - int(imgA.u8[i]) - int(imgB.u8[i])));
+        moved += std::abs(int(imgA.u8[i]) - int(imgB.u8[i]));
+    }
+    EXPECT_LE(worstFirst, 1) << "the first frame has no history: the image as it is";
+    EXPECT_LE(worstSecond, 2) << "the second frame is half this frame, half the first";
+    EXPECT_GT(moved / double(imgA.u8.size()), 2.0) << "the two cameras see different images";
+    // A new size: the history is re-created and holds nothing yet.
+    req.width = 40;
+    render::FrameResult resized = r.render(req);
+    plain.postSettings().setEnabled("tonemap", true);
+    Image plainResized = plain.render(req).ldr;
+    int worstResized = 0;
+    for (size_t i = 0; i < plainResized.u8.size(); ++i) worstResized = std::max(worstResized, std::abs(int(resized.ldr.u8[i]) - int(plainResized.u8[i])));
+    EXPECT_LE(worstResized, 1) << "after a resize the history is invalid and ignored";
 }
