@@ -32,9 +32,9 @@ Stats stats(std::vector<double> v) {
     return s;
 }
 
-bool isPostPass(const std::string& n) {
-    return !(n == "shadow" || n == "gbuffer" || n == "lighting" || n == "ssaa.resolve" || n == "readback");
-}
+// A pass of the post stack: its name is a registered effect's, or starts with one and a dot
+// (post/registry.h names passes so), whatever the scene passes are called.
+bool isPostPass(const std::string& n) { return post::findEffect(n.substr(0, n.find('.'))) != nullptr; }
 
 std::vector<PassReport> reportPasses(const std::vector<PassSamples>& passes, double bytesPerSecond) {
     std::vector<PassReport> out;
@@ -203,145 +203,137 @@ Scene sceneWith(const Options& o, std::vector<std::string> extra) {
     return loadScene(o.scene, ov);
 }
 
-}  // namespace
+// One bench run's machine, options and timing mode, and its steps.
+struct BenchRun {
+    const Options& o;
+    gpu::Context& ctx;
+    gpu::ShaderCompiler& compiler;
+    gpu::PipelineCache& benchPipes;
+    bool serial;
 
-int run(const Options& o) {
-    std::vector<std::pair<uint32_t, uint32_t>> sizes;
-    for (const std::string& r : o.resolutions) sizes.push_back(parseResolution(r));
-    if (sizes.empty()) throw Error("--resolutions", "no resolution given");
-    Scene scene = sceneWith(o, {});
-    gpu::Context ctx(o.gpu);
-    if (!ctx.timestampsSupported()) throw Error("vulkan", fmt::format("{} has no GPU timestamps", ctx.info().name));
-    gpu::ShaderCompiler compiler(gpu::ShaderCompiler::defaultRoot(), gpu::ShaderCompiler::defaultCacheDir());
-    gpu::PipelineCache benchPipes(ctx, compiler);
-    bool serial = o.timing == "serial" || (o.timing == "auto" && ctx.info().type == "cpu");
+    using Config = std::pair<std::string, std::function<void(post::ChainSettings&)>>;
 
-    Json report;
-    std::time_t now = std::time(nullptr);
-    char date[32];
-    std::strftime(date, sizeof(date), "%Y-%m-%d %H:%M UTC", std::gmtime(&now));
-    report["date"] = date;
-    report["device"] = ctx.info().name;
-    report["driver"] = ctx.info().driver;
-    report["device_type"] = ctx.info().type;
-    report["scene"] = o.scene;
-    report["command"] = o.commandLine;
-    report["frames"] = o.frames;
-    report["warmup"] = o.warmup;
-    report["overrides"] = o.overrides;
-    report["effects"] = o.effects.empty() ? "scene" : o.effects;
-    report["timing"] = serial ? "serial wall time per pass (each pass submitted alone)" : "GPU timestamps";
-
-    std::printf("afterglow bench: %s on %s (%s); timing: %s\n", o.scene.c_str(), ctx.info().name.c_str(),
-                ctx.info().driver.c_str(), serial ? "serial wall time per pass" : "GPU timestamps");
-    Json resolutions = Json::array();
-    {
-        render::Renderer renderer(ctx, compiler, scene);
-        if (!o.effects.empty()) post::applyEffectList(renderer.postSettings(), o.effects);
-        report["settings"] = {{"render", writeSettings(scene.render)}, {"post", post::writeChainSettings(renderer.postSettings())}};
-        for (auto [w, h] : sizes) {
-            auto [copyMs, bps] = measureBandwidth(ctx, benchPipes, w, h, o.frames, serial);
-            FrameSeries s = measure(renderer, w, h, o.warmup, o.frames, serial, ctx);
-            std::vector<PassReport> passes = reportPasses(s.passes, bps);
-            double postMs = 0, postFloor = 0;
-            Json pj = Json::array();
-            for (const PassReport& p : passes) {
-                pj.push_back(toJson(p));
-                if (isPostPass(p.name)) {
-                    postMs += p.ms.median;
-                    postFloor += p.floorMs;
-                }
-            }
-            Json rj;
-            rj["width"] = w;
-            rj["height"] = h;
-            rj["bandwidth"] = {{"copy_ms", copyMs}, {"bytes_per_s", bps}};
-            rj["frame"] = {{"gpu_ms", toJson(stats(s.gpuMs))}, {"wall_ms", toJson(stats(s.wallMs))}};
-            rj["passes"] = pj;
-            rj["soak"] = {{"frames", o.frames}, {"host_rss_start_bytes", s.rssStart}, {"host_rss_half_bytes", s.rssHalf}, {"host_rss_end_bytes", s.rssEnd},
-                          {"heap_in_use_half_bytes", s.heapHalf}, {"heap_in_use_end_bytes", s.heapEnd},
-                          {"heap_sample_every_frames", s.heapEvery}, {"heap_in_use_samples_bytes", s.heapSamples},
-                          {"device_bytes_start", s.deviceStart}, {"device_bytes_end", s.deviceEnd},
-                          {"owned_heap_counted", ownedHeapCounted()}, {"owned_heap_samples_bytes", s.ownedBytes},
-                          {"owned_heap_blocks_samples", s.ownedBlocks}, {"gpu_objects_start", s.objectsStart},
-                          {"gpu_objects_end", s.objectsEnd}};
-            rj["post_stack"] = {{"median_ms", postMs}, {"floor_ms", postFloor}, {"x_floor", postFloor > 0 ? postMs / postFloor : 0.0}};
-            rj["memory"] = {{"transient_bytes", s.last.transientBytes},
-                            {"transient_bytes_without_aliasing", s.last.transientBytesWithoutAliasing},
-                            {"persistent_bytes", s.last.persistentBytes},
-                            {"device_total_bytes", s.last.transientBytes + s.last.persistentBytes},
-                            {"host_peak_rss_bytes", peakRssBytes()}};
-            resolutions.push_back(rj);
-            Stats fs = stats(s.gpuMs), ws = stats(s.wallMs);
-            std::printf("\n%ux%u  frame GPU %.3f ms (p10 %.3f, p90 %.3f), wall %.3f ms; copy floor %.1f GB/s\n", w, h, fs.median, fs.p10,
-                        fs.p90, ws.median, bps / 1e9);
-            std::printf("  %-22s %10s %10s %10s %10s %8s\n", "pass", "median ms", "p10", "p90", "floor ms", "x floor");
-            for (const PassReport& p : passes)
-                std::printf("  %-22s %10.3f %10.3f %10.3f %10.4f %8.1f\n", p.name.c_str(), p.ms.median, p.ms.p10, p.ms.p90, p.floorMs, p.xFloor);
-            std::printf("  post stack %.3f ms = %.1f x its floor (%.4f ms); device memory %.1f MiB (transient %.1f, %.1f without aliasing)\n",
-                        postMs, postFloor > 0 ? postMs / postFloor : 0.0, postFloor,
-                        (s.last.transientBytes + s.last.persistentBytes) / 1048576.0, s.last.transientBytes / 1048576.0,
-                        s.last.transientBytesWithoutAliasing / 1048576.0);
-        }
+    Json header() const {
+        Json report;
+        std::time_t now = std::time(nullptr);
+        char date[32];
+        std::strftime(date, sizeof(date), "%Y-%m-%d %H:%M UTC", std::gmtime(&now));
+        report["date"] = date;
+        report["device"] = ctx.info().name;
+        report["driver"] = ctx.info().driver;
+        report["device_type"] = ctx.info().type;
+        report["scene"] = o.scene;
+        report["command"] = o.commandLine;
+        report["frames"] = o.frames;
+        report["warmup"] = o.warmup;
+        report["overrides"] = o.overrides;
+        report["effects"] = o.effects.empty() ? "scene" : o.effects;
+        report["timing"] = serial ? "serial wall time per pass (each pass submitted alone)" : "GPU timestamps";
+        return report;
     }
-    report["resolutions"] = resolutions;
 
-    auto [w0, h0] = sizes.front();
-    if (o.variants) {
-        Json variants = Json::array();
-        std::printf("\nvariants at %ux%u (median GPU ms of the effect's passes)\n", w0, h0);
-        auto compare = [&](const std::string& what, const std::string& prefix, const std::vector<std::pair<std::string, std::function<void(post::ChainSettings&)>>>& cfgs,
-                           const std::vector<std::string>& renderOverrides) {
-            Json entry{{"comparison", what}, {"passes", prefix + "*"}};
-            Json results = Json::array();
-            double first = 0;
-            for (size_t i = 0; i < cfgs.size(); ++i) {
-                std::vector<std::string> ov;  // space-separated assignments
-                if (!renderOverrides.empty())
-                    for (size_t a = 0, b; a < renderOverrides[i].size(); a = b + 1) {
-                        b = renderOverrides[i].find(' ', a);
-                        if (b == std::string::npos) b = renderOverrides[i].size();
-                        ov.push_back(renderOverrides[i].substr(a, b - a));
-                    }
-                Scene sc = sceneWith(o, ov);
-                render::Renderer r(ctx, compiler, sc);
-                if (!o.effects.empty()) post::applyEffectList(r.postSettings(), o.effects);
-                cfgs[i].second(r.postSettings());
-                FrameSeries s = measure(r, w0, h0, o.warmup, o.frames, serial, ctx);
-                double ms = medianOf(s, prefix), frame = stats(s.gpuMs).median;
-                if (i == 0) first = ms;
-                results.push_back({{"variant", cfgs[i].first}, {"ms", ms}, {"frame_ms", frame}, {"ratio_to_first", first > 0 ? ms / first : 0.0}});
-                std::printf("  %-28s %-10s %9.3f ms  (x%.2f)  frame %.3f ms\n", what.c_str(), cfgs[i].first.c_str(), ms,
-                            first > 0 ? ms / first : 0.0, frame);
-            }
-            entry["results"] = results;
-            variants.push_back(entry);
-        };
-        // Each registered effect's methods, timed against each other in the chain's settings.
+    // Every pass at one resolution, its floor, the post stack's sum and the soak's memory samples.
+    Json resolution(render::Renderer& renderer, uint32_t w, uint32_t h) {
+        auto [copyMs, bps] = measureBandwidth(ctx, benchPipes, w, h, o.frames, serial);
+        FrameSeries s = measure(renderer, w, h, o.warmup, o.frames, serial, ctx);
+        std::vector<PassReport> passes = reportPasses(s.passes, bps);
+        double postMs = 0, postFloor = 0;
+        Json pj = Json::array();
+        for (const PassReport& p : passes) {
+            pj.push_back(toJson(p));
+            if (isPostPass(p.name)) postMs += p.ms.median, postFloor += p.floorMs;
+        }
+        Json rj;
+        rj["width"] = w;
+        rj["height"] = h;
+        rj["bandwidth"] = {{"copy_ms", copyMs}, {"bytes_per_s", bps}};
+        rj["frame"] = {{"gpu_ms", toJson(stats(s.gpuMs))}, {"wall_ms", toJson(stats(s.wallMs))}};
+        rj["passes"] = pj;
+        rj["soak"] = {{"frames", o.frames}, {"host_rss_start_bytes", s.rssStart}, {"host_rss_half_bytes", s.rssHalf}, {"host_rss_end_bytes", s.rssEnd},
+                      {"heap_in_use_half_bytes", s.heapHalf}, {"heap_in_use_end_bytes", s.heapEnd},
+                      {"heap_sample_every_frames", s.heapEvery}, {"heap_in_use_samples_bytes", s.heapSamples},
+                      {"device_bytes_start", s.deviceStart}, {"device_bytes_end", s.deviceEnd},
+                      {"owned_heap_counted", ownedHeapCounted()}, {"owned_heap_samples_bytes", s.ownedBytes},
+                      {"owned_heap_blocks_samples", s.ownedBlocks}, {"gpu_objects_start", s.objectsStart},
+                      {"gpu_objects_end", s.objectsEnd}};
+        rj["post_stack"] = {{"median_ms", postMs}, {"floor_ms", postFloor}, {"x_floor", postFloor > 0 ? postMs / postFloor : 0.0}};
+        rj["memory"] = {{"transient_bytes", s.last.transientBytes},
+                        {"transient_bytes_without_aliasing", s.last.transientBytesWithoutAliasing},
+                        {"persistent_bytes", s.last.persistentBytes},
+                        {"device_total_bytes", s.last.transientBytes + s.last.persistentBytes},
+                        {"host_peak_rss_bytes", peakRssBytes()}};
+        printResolution(w, h, s, passes, bps, postMs, postFloor);
+        return rj;
+    }
+
+    static void printResolution(uint32_t w, uint32_t h, const FrameSeries& s, const std::vector<PassReport>& passes, double bps,
+                                double postMs, double postFloor) {
+        Stats fs = stats(s.gpuMs), ws = stats(s.wallMs);
+        std::printf("\n%ux%u  frame GPU %.3f ms (p10 %.3f, p90 %.3f), wall %.3f ms; copy floor %.1f GB/s\n", w, h, fs.median, fs.p10,
+                    fs.p90, ws.median, bps / 1e9);
+        std::printf("  %-22s %10s %10s %10s %10s %8s\n", "pass", "median ms", "p10", "p90", "floor ms", "x floor");
+        for (const PassReport& p : passes)
+            std::printf("  %-22s %10.3f %10.3f %10.3f %10.4f %8.1f\n", p.name.c_str(), p.ms.median, p.ms.p10, p.ms.p90, p.floorMs, p.xFloor);
+        std::printf("  post stack %.3f ms = %.1f x its floor (%.4f ms); device memory %.1f MiB (transient %.1f, %.1f without aliasing)\n",
+                    postMs, postFloor > 0 ? postMs / postFloor : 0.0, postFloor, (s.last.transientBytes + s.last.persistentBytes) / 1048576.0,
+                    s.last.transientBytes / 1048576.0, s.last.transientBytesWithoutAliasing / 1048576.0);
+    }
+
+    // One comparison: each configuration in its own renderer, the time of the passes `prefix`
+    // names. `renderOverrides[i]`: space-separated scene assignments for configuration i.
+    Json compare(const std::string& what, const std::string& prefix, const std::vector<Config>& cfgs,
+                 const std::vector<std::string>& renderOverrides, uint32_t w, uint32_t h) {
+        Json results = Json::array();
+        double first = 0;
+        for (size_t i = 0; i < cfgs.size(); ++i) {
+            std::vector<std::string> ov;
+            if (!renderOverrides.empty())
+                for (size_t a = 0, b; a < renderOverrides[i].size(); a = b + 1) {
+                    b = renderOverrides[i].find(' ', a);
+                    if (b == std::string::npos) b = renderOverrides[i].size();
+                    ov.push_back(renderOverrides[i].substr(a, b - a));
+                }
+            Scene sc = sceneWith(o, ov);
+            render::Renderer r(ctx, compiler, sc);
+            if (!o.effects.empty()) post::applyEffectList(r.postSettings(), o.effects);
+            cfgs[i].second(r.postSettings());
+            FrameSeries s = measure(r, w, h, o.warmup, o.frames, serial, ctx);
+            double ms = medianOf(s, prefix), frame = stats(s.gpuMs).median;
+            if (i == 0) first = ms;
+            results.push_back({{"variant", cfgs[i].first}, {"ms", ms}, {"frame_ms", frame}, {"ratio_to_first", first > 0 ? ms / first : 0.0}});
+            std::printf("  %-28s %-10s %9.3f ms  (x%.2f)  frame %.3f ms\n", what.c_str(), cfgs[i].first.c_str(), ms, first > 0 ? ms / first : 0.0,
+                        frame);
+        }
+        return {{"comparison", what}, {"passes", prefix + "*"}, {"results", results}};
+    }
+
+    // Each registered effect's methods against each other, then the geometry passes by MSAA.
+    Json variants(uint32_t w, uint32_t h) {
+        Json out = Json::array();
+        std::printf("\nvariants at %ux%u (median GPU ms of the effect's passes)\n", w, h);
         for (const post::Effect& e : post::effects()) {
             if (!e.comparison.bench || e.variants().size() < 2) continue;
-            std::vector<std::pair<std::string, std::function<void(post::ChainSettings&)>>> cfgs;
+            std::vector<Config> cfgs;
             for (const std::string& v : e.variants())
                 cfgs.push_back({v, [&e, v](post::ChainSettings& c) { post::selectVariant(e, c.at(e.name), v); }});
-            compare(e.comparison.note.empty() ? e.name : e.name + " (" + e.comparison.note + ")", e.name, cfgs, {});
+            out.push_back(compare(e.comparison.note.empty() ? e.name : e.name + " (" + e.comparison.note + ")", e.name, cfgs, {}, w, h));
         }
-        std::vector<std::pair<std::string, std::function<void(post::ChainSettings&)>>> aa;
-        std::vector<std::string> aaOv;
+        std::vector<Config> aa{{"none", [](post::ChainSettings&) {}}};
+        std::vector<std::string> aaOv{"render.aa=none"};
         const auto& lim = ctx.properties().limits;
         VkSampleCountFlags counts = lim.framebufferColorSampleCounts & lim.framebufferDepthSampleCounts;
-        aa.push_back({"none", [](post::ChainSettings&) {}});
-        aaOv.push_back("render.aa=none");
         for (int n : {2, 4, 8})
             if (counts & VkSampleCountFlags(n)) {
                 aa.push_back({fmt::format("msaa{}", n), [](post::ChainSettings&) {}});
                 aaOv.push_back(fmt::format("render.aa=msaa render.msaa_samples={}", n));
             }
-        compare("geometry (gbuffer+lighting)", "gbuffer|lighting", aa, aaOv);
-        report["variants"] = variants;
+        out.push_back(compare("geometry (gbuffer+lighting)", "gbuffer|lighting", aa, aaOv, w, h));
+        return out;
     }
 
-    if (o.scaling) {
-        std::printf("\nscaling with triangles at %ux%u\n", w0, h0);
+    // The G-buffer's time as the triangle count grows: 1, 8 and 64 teapots over the scene.
+    Json scaling(uint32_t w, uint32_t h) {
+        std::printf("\nscaling with triangles at %ux%u\n", w, h);
         Json sc = Json::array();
         for (int n : {1, 8, 64}) {
             Json doc = sceneDocument(o.scene);
@@ -359,13 +351,42 @@ int run(const Options& o) {
             for (const Instance& in : s.instances) tris += s.meshes[size_t(in.mesh)].indices.size() / 3;
             render::Renderer r(ctx, compiler, s);
             if (!o.effects.empty()) post::applyEffectList(r.postSettings(), o.effects);
-            FrameSeries fs = measure(r, w0, h0, o.warmup, o.frames, serial, ctx);
+            FrameSeries fs = measure(r, w, h, o.warmup, o.frames, serial, ctx);
             double g = medianOf(fs, "gbuffer"), frame = stats(fs.gpuMs).median;
             sc.push_back({{"instances", n}, {"triangles", tris}, {"gbuffer_ms", g}, {"frame_ms", frame}});
             std::printf("  %3d teapots, %8zu triangles: gbuffer %8.3f ms, frame %8.3f ms\n", n, tris, g, frame);
         }
-        report["scaling"] = sc;
+        return sc;
     }
+};
+
+}  // namespace
+
+int run(const Options& o) {
+    std::vector<std::pair<uint32_t, uint32_t>> sizes;
+    for (const std::string& r : o.resolutions) sizes.push_back(parseResolution(r));
+    if (sizes.empty()) throw Error("--resolutions", "no resolution given");
+    Scene scene = sceneWith(o, {});
+    gpu::Context ctx(o.gpu);
+    if (!ctx.timestampsSupported()) throw Error("vulkan", fmt::format("{} has no GPU timestamps", ctx.info().name));
+    gpu::ShaderCompiler compiler(gpu::ShaderCompiler::defaultRoot(), gpu::ShaderCompiler::defaultCacheDir());
+    gpu::PipelineCache benchPipes(ctx, compiler);
+    BenchRun b{o, ctx, compiler, benchPipes, o.timing == "serial" || (o.timing == "auto" && ctx.info().type == "cpu")};
+
+    Json report = b.header();
+    std::printf("afterglow bench: %s on %s (%s); timing: %s\n", o.scene.c_str(), ctx.info().name.c_str(), ctx.info().driver.c_str(),
+                b.serial ? "serial wall time per pass" : "GPU timestamps");
+    Json resolutions = Json::array();
+    {
+        render::Renderer renderer(ctx, compiler, scene);
+        if (!o.effects.empty()) post::applyEffectList(renderer.postSettings(), o.effects);
+        report["settings"] = {{"render", writeSettings(scene.render)}, {"post", post::writeChainSettings(renderer.postSettings())}};
+        for (auto [w, h] : sizes) resolutions.push_back(b.resolution(renderer, w, h));
+    }
+    report["resolutions"] = resolutions;
+    auto [w0, h0] = sizes.front();
+    if (o.variants) report["variants"] = b.variants(w0, h0);
+    if (o.scaling) report["scaling"] = b.scaling(w0, h0);
     report["host_peak_rss_bytes"] = peakRssBytes();
     report["device_peak_bytes"] = ctx.peakAllocatedBytes();
     if (ctx.validationEnabled() && ctx.validationMessages() > 0)

@@ -92,60 +92,76 @@ void progress(size_t done, size_t total, const std::string& what) {
     if (done == total) std::fprintf(stderr, "\n");
 }
 
-}  // namespace
-
-int run(const Options& o) {
-    if (o.width < 16 || o.height < 16 || o.width > 8192 || o.height > 8192)
-        throw Error("study", fmt::format("size {}x{} out of range (16..8192)", o.width, o.height));
-    if (o.cameras < 1 || o.cameras > 16) throw Error("--cameras", "1..16");
-    Scene base = loadScene(o.scene, o.overrides);  // validates everything before the GPU starts
-    gpu::Context ctx(o.gpu);
-    gpu::ShaderCompiler compiler(gpu::ShaderCompiler::defaultRoot(), gpu::ShaderCompiler::defaultCacheDir());
-    bool serial = ctx.info().type == "cpu";
-
+// One study run: its machine, the base scene and chain, the report it fills, and its steps.
+struct StudyRun {
+    const Options& o;
+    const Scene& base;
+    gpu::Context& ctx;
+    gpu::ShaderCompiler& compiler;
+    bool serial;
+    post::ChainSettings baseChain;
     analysis::StudyReport report;
-    report.scene = o.scene;
-    report.device = ctx.info().name;
-    report.driver = ctx.info().driver;
-    report.commandLine = o.commandLine;
-    report.width = o.width;
-    report.height = o.height;
-    report.pixelsPerDegree = o.pixelsPerDegree;
-    report.timing = serial ? "serial wall time per pass (CPU device)" : "GPU timestamps";
-    std::time_t now = std::time(nullptr);
-    char date[32];
-    std::strftime(date, sizeof(date), "%Y-%m-%d %H:%M UTC", std::gmtime(&now));
-    report.date = date;
+    size_t done = 0, total = 0;
+    // One renderer per distinct scene-level setting, reused across post configurations.
+    std::map<std::string, std::pair<std::unique_ptr<Scene>, std::unique_ptr<render::Renderer>>> renderers;
 
-    post::ChainSettings baseChain = post::readChainSettings(base.post, o.scene);
-    std::vector<Config> configs = configurations(ctx);
-    size_t total = (configs.size() + 3) * size_t(o.cameras), done = 0;
-    for (int cam = 0; cam < o.cameras; ++cam) {
-        std::string camName = fmt::format("cam{}", cam);
-        Camera camera = orbit(base.camera, cam);
-        std::map<std::string, size_t> index;
-        // One renderer per distinct scene-level setting, reused across post configurations.
-        std::map<std::string, std::pair<std::unique_ptr<Scene>, std::unique_ptr<render::Renderer>>> renderers;
+    void header() {
+        report.scene = o.scene;
+        report.device = ctx.info().name;
+        report.driver = ctx.info().driver;
+        report.commandLine = o.commandLine;
+        report.width = o.width;
+        report.height = o.height;
+        report.pixelsPerDegree = o.pixelsPerDegree;
+        report.timing = serial ? "serial wall time per pass (CPU device)" : "GPU timestamps";
+        std::time_t now = std::time(nullptr);
+        char date[32];
+        std::strftime(date, sizeof(date), "%Y-%m-%d %H:%M UTC", std::gmtime(&now));
+        report.date = date;
+    }
+
+    std::pair<std::unique_ptr<Scene>, std::unique_ptr<render::Renderer>>& rendererFor(const std::vector<std::string>& renderOverrides) {
+        auto& slot = renderers[fmt::format("{}", fmt::join(renderOverrides, " "))];
+        if (!slot.second) {
+            std::vector<std::string> ov = o.overrides;
+            ov.insert(ov.end(), renderOverrides.begin(), renderOverrides.end());
+            slot.first = std::make_unique<Scene>(loadScene(o.scene, ov));
+            slot.second = std::make_unique<render::Renderer>(ctx, compiler, *slot.first);
+        }
+        return slot;
+    }
+
+    // The second of two frames: the first builds pipelines and settles auto exposure one step.
+    render::FrameResult renderTwice(render::Renderer& r, const Camera& camera, const std::string& readResource = "") {
+        render::FrameRequest req;
+        req.width = uint32_t(o.width);
+        req.height = uint32_t(o.height);
+        req.camera = camera;
+        req.serialTiming = serial;
+        req.readResource = readResource;
+        r.render(req);
+        return r.render(req);
+    }
+
+    static void compare(analysis::StudyEntry& e, const analysis::StudyEntry& ref, double ppd, int w, int h) {
+        e.psnr = analysis::psnr(e.image, ref.image);
+        e.ssim = analysis::ssim(e.image, ref.image);
+        analysis::FlipResult fl = analysis::flip(ref.image, e.image, ppd);
+        e.flip = fl.mean;
+        e.flipMap = analysis::colourMap(fl.map, w, h);
+        e.diffMap = analysis::differenceHeatmap(e.image, ref.image);
+    }
+
+    // Every configuration from one camera, each against its reference.
+    void configurationsFrom(const std::string& camName, const Camera& camera, const std::vector<Config>& configs,
+                            std::map<std::string, size_t>& index) {
         for (const Config& c : configs) {
             progress(done, total, camName + " " + c.name);
-            std::string key = fmt::format("{}", fmt::join(c.renderOverrides, " "));
-            auto& slot = renderers[key];
-            if (!slot.second) {
-                std::vector<std::string> ov = o.overrides;
-                ov.insert(ov.end(), c.renderOverrides.begin(), c.renderOverrides.end());
-                slot.first = std::make_unique<Scene>(loadScene(o.scene, ov));
-                slot.second = std::make_unique<render::Renderer>(ctx, compiler, *slot.first);
-            }
+            auto& slot = rendererFor(c.renderOverrides);
             render::Renderer& r = *slot.second;
             r.postSettings() = baseChain;
             c.post(r.postSettings());
-            render::FrameRequest req;
-            req.width = uint32_t(o.width);
-            req.height = uint32_t(o.height);
-            req.camera = camera;
-            req.serialTiming = serial;
-            r.render(req);  // warm-up: pipelines built, auto exposure settled one step
-            render::FrameResult f = r.render(req);
+            render::FrameResult f = renderTwice(r, camera);
             analysis::StudyEntry e;
             e.camera = camName;
             e.name = c.name;
@@ -155,22 +171,16 @@ int run(const Options& o) {
             e.gpuMs = f.gpuMs;
             for (auto& t : f.timings) e.passes.push_back({t.name, t.ms});
             e.settings = {{"render", writeSettings(slot.first->render)}, {"post", post::writeChainSettings(r.postSettings())}};
-            if (!c.reference.empty()) {
-                const analysis::StudyEntry& ref = report.entries.at(index.at(c.reference));
-                e.psnr = analysis::psnr(e.image, ref.image);
-                e.ssim = analysis::ssim(e.image, ref.image);
-                analysis::FlipResult fl = analysis::flip(ref.image, e.image, o.pixelsPerDegree);
-                e.flip = fl.mean;
-                e.flipMap = analysis::colourMap(fl.map, o.width, o.height);
-                e.diffMap = analysis::differenceHeatmap(e.image, ref.image);
-            }
+            if (!c.reference.empty()) compare(e, report.entries.at(index.at(c.reference)), o.pixelsPerDegree, o.width, o.height);
             index[c.name] = report.entries.size();
             report.entries.push_back(std::move(e));
             ++done;
         }
+    }
 
-        // Reflections: each SSR variant's reflection against the ray-traced one (Embree), on the
-        // reflective pixels only.
+    // Reflections: each SSR variant's reflection against the ray-traced one (Embree), on the
+    // reflective pixels only.
+    void reflectionsFrom(const std::string& camName, const Camera& camera) {
         progress(done, total, camName + " ray-traced reflections");
         auto rtStart = std::chrono::steady_clock::now();
         analysis::ReflectionReference rt = analysis::traceReflections(base, camera, o.width, o.height);
@@ -182,23 +192,15 @@ int run(const Options& o) {
         truth.image = analysis::displayEncode(rt.reflection);
         truth.settings = {{"method", "Embree 3 ray tracing on the CPU: mirror reflection of each reflective pixel's camera ray, shaded with the renderer's lighting model and ray-traced shadows"},
                           {"cpu_ms", rtMs}};
-        index[truth.name] = report.entries.size();
         report.entries.push_back(truth);
         ++done;
         for (const std::string& variant : post::findEffect("ssr")->variants()) {
             progress(done, total, camName + " ssr " + variant + " vs ray traced");
-            render::Renderer& r = *renderers[""].second;
+            render::Renderer& r = *rendererFor({}).second;
             r.postSettings() = baseChain;
             post::applyEffectList(r.postSettings(), "ssr");
             r.postSettings().get<post::SsrSettings>().variant = variant;
-            render::FrameRequest req;
-            req.width = uint32_t(o.width);
-            req.height = uint32_t(o.height);
-            req.camera = camera;
-            req.serialTiming = serial;
-            req.readResource = "ssr.reflection";
-            r.render(req);
-            render::FrameResult f = r.render(req);
+            render::FrameResult f = renderTwice(r, camera, "ssr.reflection");
             Image refl = f.resource;
             size_t missed = 0, reflective = 0;
             for (size_t i = 0; i < rt.reflectivity.size(); ++i) {
@@ -212,13 +214,13 @@ int run(const Options& o) {
             e.group = "ssr_vs_ray_traced";
             e.reference = truth.name;
             e.image = analysis::displayEncode(refl);
-            const analysis::StudyEntry& ref = report.entries[index[truth.name]];
-            e.psnr = analysis::psnrMasked(e.image, ref.image, rt.reflectivity);
-            e.ssim = analysis::ssim(e.image, ref.image);
-            analysis::FlipResult fl = analysis::flip(ref.image, e.image, o.pixelsPerDegree);
+            // PSNR and FLIP over the reflective pixels only.
+            e.psnr = analysis::psnrMasked(e.image, truth.image, rt.reflectivity);
+            e.ssim = analysis::ssim(e.image, truth.image);
+            analysis::FlipResult fl = analysis::flip(truth.image, e.image, o.pixelsPerDegree);
             e.flip = analysis::maskedMean(fl.map, rt.reflectivity);
             e.flipMap = analysis::colourMap(fl.map, o.width, o.height);
-            e.diffMap = analysis::differenceHeatmap(e.image, ref.image);
+            e.diffMap = analysis::differenceHeatmap(e.image, truth.image);
             e.gpuMs = f.gpuMs;
             for (auto& t : f.timings) e.passes.push_back({t.name, t.ms});
             e.settings = {{"post", post::writeChainSettings(r.postSettings())},
@@ -228,14 +230,40 @@ int run(const Options& o) {
             ++done;
         }
     }
-    progress(done, total, "writing report");
-    if (ctx.validationEnabled() && ctx.validationMessages() > 0)
-        throw Error("validation", fmt::format("{} validation message(s); see the log above", ctx.validationMessages()));
-    std::filesystem::path dir(o.output);
-    writeFileAtomic(dir / "results.json", analysis::toJson(report).dump(2) + "\n");
-    writeFileAtomic(dir / "results.csv", analysis::toCsv(report));
-    writeFileAtomic(dir / "index.html", analysis::toHtml(report));
-    std::printf("wrote %s/index.html, results.json, results.csv (%zu configurations)\n", o.output.c_str(), report.entries.size());
+
+    void write() {
+        progress(done, total, "writing report");
+        if (ctx.validationEnabled() && ctx.validationMessages() > 0)
+            throw Error("validation", fmt::format("{} validation message(s); see the log above", ctx.validationMessages()));
+        std::filesystem::path dir(o.output);
+        writeFileAtomic(dir / "results.json", analysis::toJson(report).dump(2) + "\n");
+        writeFileAtomic(dir / "results.csv", analysis::toCsv(report));
+        writeFileAtomic(dir / "index.html", analysis::toHtml(report));
+        std::printf("wrote %s/index.html, results.json, results.csv (%zu configurations)\n", o.output.c_str(), report.entries.size());
+    }
+};
+
+}  // namespace
+
+int run(const Options& o) {
+    if (o.width < 16 || o.height < 16 || o.width > 8192 || o.height > 8192)
+        throw Error("study", fmt::format("size {}x{} out of range (16..8192)", o.width, o.height));
+    if (o.cameras < 1 || o.cameras > 16) throw Error("--cameras", "1..16");
+    Scene base = loadScene(o.scene, o.overrides);  // validates everything before the GPU starts
+    gpu::Context ctx(o.gpu);
+    gpu::ShaderCompiler compiler(gpu::ShaderCompiler::defaultRoot(), gpu::ShaderCompiler::defaultCacheDir());
+    StudyRun s{o, base, ctx, compiler, ctx.info().type == "cpu", post::readChainSettings(base.post, o.scene), {}};
+    s.header();
+    std::vector<Config> configs = configurations(ctx);
+    s.total = (configs.size() + 3) * size_t(o.cameras);
+    for (int cam = 0; cam < o.cameras; ++cam) {
+        std::string camName = fmt::format("cam{}", cam);
+        Camera camera = orbit(base.camera, cam);
+        std::map<std::string, size_t> index;
+        s.configurationsFrom(camName, camera, configs, index);
+        s.reflectionsFrom(camName, camera);
+    }
+    s.write();
     return 0;
 }
 

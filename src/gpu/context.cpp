@@ -141,6 +141,20 @@ void pinLoadedLibrariesForLeakReports() {
 }  // namespace
 
 Context::Context(const ContextOptions& options) : validate_(options.validate), budget_(options.maxDeviceMemory) {
+    try {
+        setUpInstance(options);
+        pickPhysicalDevice(options);
+        pickQueueFamily();
+        createDevice();
+    } catch (...) {
+        release();  // no destructor runs for a constructor that throws: the instance would leak
+        throw;
+    }
+    pinLoadedLibrariesForLeakReports();
+    log::info("device: {} ({}, {})", info_.name, info_.type, info_.driver);
+}
+
+void Context::setUpInstance(const ContextOptions& options) {
     bool debugUtils = false;
     instance_ = createInstance(validate_, &debugUtils, options.instanceExtensions);
     if (debugUtils) {
@@ -157,6 +171,9 @@ Context::Context(const ContextOptions& options) : validate_(options.validate), b
 
     if (options.createSurface) surface_ = options.createSurface(instance_);
 
+}
+
+void Context::pickPhysicalDevice(const ContextOptions& options) {
     // Pick: the named device, else discrete > integrated > virtual > cpu, among those with 1.3.
     auto rank = [](const DeviceInfo& i) {
         return i.type == "discrete" ? 0 : i.type == "integrated" ? 1 : i.type == "virtual" ? 2 : 3;
@@ -187,6 +204,9 @@ Context::Context(const ContextOptions& options) : validate_(options.validate), b
     vkGetPhysicalDeviceProperties(phys_, &props_);
     vkGetPhysicalDeviceMemoryProperties(phys_, &memProps_);
 
+}
+
+void Context::pickQueueFamily() {
     uint32_t nq = 0;
     vkGetPhysicalDeviceQueueFamilyProperties(phys_, &nq, nullptr);
     std::vector<VkQueueFamilyProperties> qf(nq);
@@ -204,6 +224,9 @@ Context::Context(const ContextOptions& options) : validate_(options.validate), b
     }
     if (!foundQueue) throw Error("vulkan", fmt::format("{}: no graphics+compute queue", info_.name));
 
+}
+
+void Context::createDevice() {
     VkPhysicalDeviceFeatures supported{};
     vkGetPhysicalDeviceFeatures(phys_, &supported);
     if (!supported.shaderStorageImageWriteWithoutFormat)
@@ -252,11 +275,11 @@ Context::Context(const ContextOptions& options) : validate_(options.validate), b
     VkSemaphoreCreateInfo sci{VK_STRUCTURE_TYPE_SEMAPHORE_CREATE_INFO};
     sci.pNext = &sti;
     check(vkCreateSemaphore(device_, &sci, nullptr, &timeline_), "vkCreateSemaphore");
-    pinLoadedLibrariesForLeakReports();
-    log::info("device: {} ({}, {})", info_.name, info_.type, info_.driver);
 }
 
-Context::~Context() {
+Context::~Context() { release(); }
+
+void Context::release() {
     if (device_) {
         vkDeviceWaitIdle(device_);
         vkDestroySemaphore(device_, timeline_, nullptr);
@@ -270,6 +293,7 @@ Context::~Context() {
         if (destroy) destroy(instance_, messenger_, nullptr);
     }
     if (instance_) vkDestroyInstance(instance_, nullptr);
+    device_ = VK_NULL_HANDLE, surface_ = VK_NULL_HANDLE, messenger_ = VK_NULL_HANDLE, instance_ = VK_NULL_HANDLE;
 }
 
 uint32_t Context::findMemoryType(uint32_t typeBits, VkMemoryPropertyFlags props) const {

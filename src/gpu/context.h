@@ -69,6 +69,12 @@ public:
     static std::vector<DeviceInfo> listDevices();
 
 private:
+    // The constructor's steps. A constructor that throws runs no destructor: it calls release().
+    void setUpInstance(const ContextOptions& options);
+    void pickPhysicalDevice(const ContextOptions& options);
+    void pickQueueFamily();
+    void createDevice();
+    void release();
     static VkBool32 VKAPI_PTR debugCallback(VkDebugUtilsMessageSeverityFlagBitsEXT, VkDebugUtilsMessageTypeFlagsEXT,
                                              const VkDebugUtilsMessengerCallbackDataEXT*, void*);
     VkInstance instance_ = VK_NULL_HANDLE;

@@ -30,6 +30,8 @@ void PassBuilder::read(ResourceId r, Usage u) { g_.passes_[size_t(pass_)].access
 void PassBuilder::write(ResourceId r, Usage u) { g_.passes_[size_t(pass_)].accesses.push_back({r, u}); }
 void PassBuilder::sideEffect() { g_.passes_[size_t(pass_)].sideEffect = true; }
 
+void PassBuilder::viewAs(ResourceId r, ViewAs v) { g_.resources_[size_t(r)].viewAs = v; }
+
 gpu::Image& PassContext::image(ResourceId r) const { return graph.image(r); }
 
 RenderGraph::~RenderGraph() {

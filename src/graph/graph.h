@@ -25,6 +25,8 @@ public:
     void read(ResourceId r, Usage u = Usage::Sampled);
     void write(ResourceId r, Usage u);
     void sideEffect();  // never culled (readback, present)
+    // How debug views show `r` when its format alone does not say (e.g. a confidence in alpha).
+    void viewAs(ResourceId r, ViewAs v);
 
 private:
     friend class RenderGraph;

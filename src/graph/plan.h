@@ -28,8 +28,13 @@ struct Access {
     Usage usage;
 };
 
+// How a debug view shows an image. Auto decides by format: 8-bit as display values, depth and
+// R32F as depth, RG16F as an octahedral normal, the rest as HDR colour.
+enum class ViewAs { Auto, HdrColor, Display, Depth, Normal, Alpha };
+
 struct ResourceDecl {
     std::string name;
+    ViewAs viewAs = ViewAs::Auto;  // declared by the pass that creates it
     VkFormat format = VK_FORMAT_UNDEFINED;
     uint32_t width = 0, height = 0, mips = 1;
     VkSampleCountFlagBits samples = VK_SAMPLE_COUNT_1_BIT;

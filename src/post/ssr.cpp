@@ -55,6 +55,7 @@ SsrOutputs addSsr(PostContext& pc, graph::ResourceId hdr, const SsrSettings& s) 
                  [&](graph::PassBuilder& b) {
                      for (graph::ResourceId r : {hdr, depth, normal, material}) b.read(r);
                      mask = b.create("ssr.reflection", w, h, VK_FORMAT_R16G16B16A16_SFLOAT, graph::Usage::StorageWrite);
+                     b.viewAs(mask, graph::ViewAs::Alpha);  // the debug view shows where the trace hit
                  })
         .execute([=, &trace](graph::PassContext& p) {
             gpu::bindPipeline(p.cmd, trace);

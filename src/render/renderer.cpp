@@ -13,6 +13,8 @@
 #include "core/math.h"
 #include "post/tonemap.h"
 #include "render/ibl.h"
+#include "render/scene_gpu.h"
+#include "render/scene_passes.h"
 
 namespace afterglow::render {
 
@@ -45,13 +47,6 @@ struct LightData {
 
 constexpr uint32_t kMatBlinnPhong = 1, kMatAlphaMask = 2, kMatDoubleSided = 4;
 constexpr uint32_t kEnvBackground = 1, kEnvIbl = 2, kEnvHasMap = 4;
-
-constexpr VkFormat kAlbedoFormat = VK_FORMAT_R8G8B8A8_SRGB;
-constexpr VkFormat kNormalFormat = VK_FORMAT_R16G16_SFLOAT;
-constexpr VkFormat kMaterialFormat = VK_FORMAT_R8G8B8A8_UNORM;
-constexpr VkFormat kEmissiveFormat = VK_FORMAT_B10G11R11_UFLOAT_PACK32;
-constexpr VkFormat kDepthFormat = VK_FORMAT_D32_SFLOAT;
-constexpr VkFormat kHdrFormat = VK_FORMAT_R16G16B16A16_SFLOAT;
 
 gpu::Image solidTexture(gpu::Context& ctx, uint8_t r, uint8_t g, uint8_t b, uint8_t a, VkFormat fmt) {
     gpu::ImageDesc d;
@@ -95,27 +90,6 @@ VkSamplerCreateInfo samplerCreateInfo(const TextureSampler& s, float anisotropy)
     return ci;
 }
 
-struct Renderer::SceneGpu {
-    gpu::Buffer vertices, indices, materials;
-    struct MeshRange {
-        uint32_t firstIndex, indexCount;
-        int32_t vertexOffset;
-    };
-    std::vector<MeshRange> meshes;
-    std::vector<gpu::Image> textures;
-    std::vector<std::pair<TextureSampler, gpu::Sampler>> samplerKinds;  // one per distinct sampler
-    std::vector<VkSampler> textureSamplers;                             // per texture
-    gpu::Image white, flatNormal, black, blackHdr;
-    gpu::Image env;
-    uint32_t envMips = 1;
-    std::array<glm::vec3, 9> sh{};
-    gpu::Image noShadow;  // 1×1 depth 0 (= far, reversed Z): everything lit
-    gpu::Buffer frameUbo, instances, lights;
-    bool hasShadow = false;
-    int shadowLight = -1;
-    glm::vec3 boundsMin{0}, boundsMax{0};
-};
-
 // The image --debug-view names. lighting.depth/normal/material (the single-sample copies MSAA
 // resolves for lighting) and gbuffer.depth/normal/material are the same images without MSAA, so
 // either name shows them whatever the scene's anti-aliasing.
@@ -131,7 +105,7 @@ static graph::ResourceId debugViewSource(const graph::RenderGraph& gr, const std
 }
 
 // The sampler of a texture, shared by every texture with the same description.
-static VkSampler materialSampler(gpu::Context& ctx, Renderer::SceneGpu& g, const TextureSampler& s, float anisotropy) {
+static VkSampler materialSampler(gpu::Context& ctx, SceneGpu& g, const TextureSampler& s, float anisotropy) {
     for (auto& [desc, sampler] : g.samplerKinds)
         if (desc == s) return sampler.handle();
     g.samplerKinds.emplace_back(s, gpu::Sampler(ctx, samplerCreateInfo(s, anisotropy)));
@@ -248,7 +222,7 @@ Renderer::Renderer(gpu::Context& ctx, gpu::ShaderCompiler& sc, const Scene& scen
 
 Renderer::~Renderer() { vkDeviceWaitIdle(ctx_.device()); }
 
-static glm::mat4 shadowViewProj(const Renderer::SceneGpu& g, const Light& l) {
+glm::mat4 shadowViewProj(const SceneGpu& g, const Light& l) {
     glm::vec3 c = (g.boundsMin + g.boundsMax) * 0.5f;
     float r = std::max(0.5f * glm::length(g.boundsMax - g.boundsMin), 1e-3f);
     glm::vec3 eye = c - l.direction * (2.0f * r);
@@ -352,313 +326,80 @@ void Renderer::updateFrameData(const FrameRequest& req) {
 }
 
 void Renderer::buildGraph(const FrameRequest& req) {
-    SceneGpu& g = *gpu_;
-    const RenderSettings& rs = scene_.render;
-    bool msaa = rs.aa == "msaa" && rs.msaaSamples > 1, ssaa = rs.aa == "ssaa" && rs.ssaaFactor > 1;
-    if (msaa && rs.msaaSamples != 2 && rs.msaaSamples != 4 && rs.msaaSamples != 8)
-        throw Error("render.msaa_samples", fmt::format("{} is not one of 2, 4, 8", rs.msaaSamples));
-    VkSampleCountFlagBits samples = msaa ? VkSampleCountFlagBits(rs.msaaSamples) : VK_SAMPLE_COUNT_1_BIT;
-    if (msaa) {
-        VkSampleCountFlags supported = ctx_.properties().limits.framebufferColorSampleCounts &
-                                       ctx_.properties().limits.framebufferDepthSampleCounts &
-                                       ctx_.properties().limits.sampledImageColorSampleCounts;
-        if (!(supported & samples))
-            throw Error("render.msaa_samples", fmt::format("{}× MSAA is not supported by {}", rs.msaaSamples, ctx_.info().name));
-    }
-    uint32_t k = ssaa ? uint32_t(rs.ssaaFactor) : 1u;
-    uint32_t w = req.width, h = req.height, rw = w * k, rh = h * k;
-    if (rw > uint32_t(limits().maxOutputSize) || rh > uint32_t(limits().maxOutputSize))
-        throw Error("render", fmt::format("render size {}x{} (with SSAA {}×) exceeds the limit of {}", rw, rh, k, limits().maxOutputSize));
-
+    FrameShape shape = frameShape(ctx_, scene_.render, req.width, req.height);
     graph_ = std::make_unique<graph::RenderGraph>(ctx_);
+    ScenePassContext sp{ctx_, pipelines_, samplers_, *graph_, *gpu_, scene_};
+    ResourceId shadow = addShadowPass(sp, uint32_t(scene_.render.shadowMapSize));
+    GBuffer gbuffer = addGBufferPass(sp, shape);
+    LitFrame lit = addLightingPass(sp, shape, gbuffer, shadow);
+    if (shape.ssaa()) lit = addSsaaResolvePass(sp, shape, gbuffer, lit);
+    frameInputs_.hdr = lit.hdr;
+    frameInputs_.depth = lit.depth;
+    frameInputs_.normal = lit.normal;
+    frameInputs_.material = lit.material;
+    frameInputs_.width = shape.width;
+    frameInputs_.height = shape.height;
+    post::PostContext pc{ctx_, *postState_, pipelines_, samplers_, *graph_, frameInputs_};
+    post::ChainOutputs out = post::addPostChain(pc, post_);
+    if (!req.debugView.empty()) out.ldr = addDebugView(req.debugView, shape.width, shape.height);
+    addReadback(req, out);
+    graph_->compile();
+}
+
+// ---- debug view: any single-sample image, mapped for display, in place of the final image
+ResourceId Renderer::addDebugView(const std::string& name, uint32_t w, uint32_t h) {
     graph::RenderGraph& gr = *graph_;
     gpu::Context* ctx = &ctx_;
-    SceneGpu* sg = gpu_.get();
-    const Scene* scene = &scene_;
-
-    // ---- shadow map
-    ResourceId shadow = -1;
-    if (g.hasShadow) {
-        uint32_t size = uint32_t(rs.shadowMapSize);
-        gpu::Pipeline::GraphicsDesc d;
-        d.vertex = {"render/shadow.hlsl", "vsMain", VK_SHADER_STAGE_VERTEX_BIT, {}};
-        d.depthFormat = kDepthFormat;
-        d.cull = VK_CULL_MODE_NONE;
-        d.positionOnly = true;
-        const gpu::Pipeline& pipe = pipelines_.graphics("shadow", d);
-        glm::mat4 lightVP = shadowViewProj(g, scene_.lights[size_t(g.shadowLight)]);
-        gr.addPass(
-            "shadow", PassKind::Graphics,
-            [&](graph::PassBuilder& b) { shadow = b.create("shadow.map", size, size, kDepthFormat, Usage::DepthAttachment); })
-            .execute([=, &pipe](graph::PassContext& p) {
-                VkRenderingAttachmentInfo da{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
-                da.imageView = p.image(shadow).view();
-                da.imageLayout = VK_IMAGE_LAYOUT_ATTACHMENT_OPTIMAL;
-                da.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
-                da.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
-                da.clearValue.depthStencil = {0.0f, 0};
-                VkRenderingInfo ri{VK_STRUCTURE_TYPE_RENDERING_INFO};
-                ri.renderArea = {{0, 0}, {size, size}};
-                ri.layerCount = 1;
-                ri.pDepthAttachment = &da;
-                vkCmdBeginRendering(p.cmd, &ri);
-                VkViewport vp{0, 0, float(size), float(size), 0, 1};
-                VkRect2D sc{{0, 0}, {size, size}};
-                vkCmdSetViewport(p.cmd, 0, 1, &vp);
-                vkCmdSetScissor(p.cmd, 0, 1, &sc);
-                gpu::bindPipeline(p.cmd, pipe);
-                VkDeviceSize off = 0;
-                VkBuffer vb = sg->vertices.handle();
-                vkCmdBindVertexBuffers(p.cmd, 0, 1, &vb, &off);
-                vkCmdBindIndexBuffer(p.cmd, sg->indices.handle(), 0, VK_INDEX_TYPE_UINT32);
-                for (const Instance& inst : scene->instances) {
-                    glm::mat4 m = lightVP * inst.transform;
-                    gpu::pushConstants(p.cmd, pipe, &m, sizeof(m));
-                    const auto& r = sg->meshes[size_t(inst.mesh)];
-                    vkCmdDrawIndexed(p.cmd, r.indexCount, 1, r.firstIndex, r.vertexOffset, 0);
-                }
-                vkCmdEndRendering(p.cmd);
-            });
-    } else {
-        shadow = gr.import("shadow.none", g.noShadow, VK_IMAGE_LAYOUT_READ_ONLY_OPTIMAL);
+    ResourceId src = debugViewSource(gr, name);
+    if (src < 0 || gr.resource(src).samples != VK_SAMPLE_COUNT_1_BIT) {
+        // Say which names this frame has: they depend on the scene (MSAA, shadows) and the effects.
+        std::vector<std::string> names;
+        for (size_t r = 0; r < gr.resourceCount(); ++r)
+            if (gr.resource(ResourceId(r)).samples == VK_SAMPLE_COUNT_1_BIT) names.push_back(gr.resource(ResourceId(r)).name);
+        throw Error("debug view", fmt::format("{} '{}' in this frame; the single-sample images are: {}",
+                                                src < 0 ? "no resource named" : "cannot show the multisampled", name,
+                                                fmt::join(names, ", ")));
     }
+    // The shader's modes: 0 HDR colour, 1 display values, 2 depth, 3 normal, 4 alpha.
+    const graph::ResourceDecl& d = gr.resource(src);
+    graph::ViewAs as = d.viewAs;
+    if (as == graph::ViewAs::Auto)
+        as = d.format == VK_FORMAT_R8G8B8A8_UNORM || d.format == VK_FORMAT_R8G8B8A8_SRGB ? graph::ViewAs::Display
+             : d.format == VK_FORMAT_D32_SFLOAT || d.format == VK_FORMAT_R32_SFLOAT       ? graph::ViewAs::Depth
+             : d.format == VK_FORMAT_R16G16_SFLOAT                                         ? graph::ViewAs::Normal
+                                                                                          : graph::ViewAs::HdrColor;
+    const uint32_t mode = as == graph::ViewAs::Display ? 1u : as == graph::ViewAs::Depth ? 2u : as == graph::ViewAs::Normal ? 3u
+                          : as == graph::ViewAs::Alpha ? 4u : 0u;
+    const gpu::Pipeline& pipe = pipelines_.compute({"render/debug_view.hlsl", "main", VK_SHADER_STAGE_COMPUTE_BIT, {}},
+                                                   {VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE, VK_DESCRIPTOR_TYPE_SAMPLER, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE});
+    struct Push {
+        uint32_t size[2];
+        uint32_t mode;
+        float depthScale;
+        float exposure;  // linear scale for HDR colour
+    };
+    const float* ev = &debugExposure_;  // numeric: read when the pass runs, never a graph rebuild
+    VkSampler point = samplers_.pointClamp.handle();
+    ResourceId view = -1;
+    gr.addPass("debug_view", PassKind::Compute, [&](graph::PassBuilder& b) {
+          b.read(src);
+          view = b.create("debug_view", w, h, VK_FORMAT_R8G8B8A8_UNORM, Usage::StorageWrite);
+      }).execute([=, &pipe](graph::PassContext& p) {
+        Push push{{w, h}, mode, 50.0f, std::exp2(*ev)};
+        gpu::bindPipeline(p.cmd, pipe);
+        gpu::Descriptors().sampled(0, p.image(src).view()).sampler(1, point).storage(2, p.image(view).view()).push(*ctx, p.cmd, pipe);
+        gpu::pushConstants(p.cmd, pipe, &push, sizeof(push));
+        gpu::dispatch2D(p.cmd, w, h);
+    });
+    return view;
+}
 
-    // ---- G-buffer
-    ResourceId gAlbedo, gNormal, gMaterial, gEmissive, gDepth;
-    std::vector<VkDescriptorType> gbufBindings = {
-        VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
-        VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE,  VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE,  VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE,
-        VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE,  VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE,  VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE};
-    gbufBindings.insert(gbufBindings.end(), 6, VK_DESCRIPTOR_TYPE_SAMPLER);  // each texture's own sampler
-    const gpu::Pipeline* gbufPipes[2];
-    for (int twoSided = 0; twoSided < 2; ++twoSided) {
-        gpu::Pipeline::GraphicsDesc d;
-        d.vertex = {"render/gbuffer.hlsl", "vsMain", VK_SHADER_STAGE_VERTEX_BIT, {}};
-        d.fragment = {"render/gbuffer.hlsl", "psMain", VK_SHADER_STAGE_FRAGMENT_BIT, {}};
-        d.colorFormats = {kAlbedoFormat, kNormalFormat, kMaterialFormat, kEmissiveFormat};
-        d.depthFormat = kDepthFormat;
-        d.samples = samples;
-        d.cull = twoSided ? VK_CULL_MODE_NONE : VK_CULL_MODE_BACK_BIT;
-        d.dynamicFrontFace = true;
-        d.bindings = gbufBindings;
-        gbufPipes[twoSided] = &pipelines_.graphics(fmt::format("gbuffer:{}:{}", int(samples), twoSided), d);
-    }
-    const gpu::Pipeline* gp0 = gbufPipes[0];
-    const gpu::Pipeline* gp1 = gbufPipes[1];
-    VkSampler matSampler = samplers_.linearRepeat.handle();  // for the 1×1 stand-ins of absent textures
-    gr.addPass(
-        "gbuffer", PassKind::Graphics,
-        [&](graph::PassBuilder& b) {
-            gAlbedo = b.create("gbuffer.albedo", rw, rh, kAlbedoFormat, Usage::ColorAttachment, 1, samples);
-            gNormal = b.create("gbuffer.normal", rw, rh, kNormalFormat, Usage::ColorAttachment, 1, samples);
-            gMaterial = b.create("gbuffer.material", rw, rh, kMaterialFormat, Usage::ColorAttachment, 1, samples);
-            gEmissive = b.create("gbuffer.emissive", rw, rh, kEmissiveFormat, Usage::ColorAttachment, 1, samples);
-            gDepth = b.create("gbuffer.depth", rw, rh, kDepthFormat, Usage::DepthAttachment, 1, samples);
-        }).execute([=](graph::PassContext& p) {
-            VkRenderingAttachmentInfo ca[4];
-            ResourceId ids[4] = {gAlbedo, gNormal, gMaterial, gEmissive};
-            for (int i = 0; i < 4; ++i) {
-                ca[i] = {VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
-                ca[i].imageView = p.image(ids[i]).view();
-                ca[i].imageLayout = VK_IMAGE_LAYOUT_ATTACHMENT_OPTIMAL;
-                ca[i].loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
-                ca[i].storeOp = VK_ATTACHMENT_STORE_OP_STORE;
-                ca[i].clearValue.color = {{0, 0, 0, 0}};
-            }
-            VkRenderingAttachmentInfo da{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
-            da.imageView = p.image(gDepth).view();
-            da.imageLayout = VK_IMAGE_LAYOUT_ATTACHMENT_OPTIMAL;
-            da.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
-            da.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
-            da.clearValue.depthStencil = {0.0f, 0};
-            VkRenderingInfo ri{VK_STRUCTURE_TYPE_RENDERING_INFO};
-            ri.renderArea = {{0, 0}, {rw, rh}};
-            ri.layerCount = 1;
-            ri.colorAttachmentCount = 4;
-            ri.pColorAttachments = ca;
-            ri.pDepthAttachment = &da;
-            vkCmdBeginRendering(p.cmd, &ri);
-            VkViewport vp{0, 0, float(rw), float(rh), 0, 1};
-            VkRect2D sc{{0, 0}, {rw, rh}};
-            vkCmdSetViewport(p.cmd, 0, 1, &vp);
-            vkCmdSetScissor(p.cmd, 0, 1, &sc);
-            VkDeviceSize off = 0;
-            VkBuffer vb = sg->vertices.handle();
-            vkCmdBindVertexBuffers(p.cmd, 0, 1, &vb, &off);
-            vkCmdBindIndexBuffer(p.cmd, sg->indices.handle(), 0, VK_INDEX_TYPE_UINT32);
-            const gpu::Pipeline* bound = nullptr;
-            for (size_t i = 0; i < scene->instances.size(); ++i) {
-                const Instance& inst = scene->instances[i];
-                const Mesh& mesh = scene->meshes[size_t(inst.mesh)];
-                const Material& m = scene->materials[size_t(mesh.material)];
-                const gpu::Pipeline* pipe = m.doubleSided ? gp1 : gp0;
-                if (pipe != bound) {
-                    gpu::bindPipeline(p.cmd, *pipe);
-                    bound = pipe;
-                }
-                auto tex = [&](int t, const gpu::Image& fallback) {
-                    return t >= 0 ? sg->textures[size_t(t)].view() : fallback.view();
-                };
-                auto smp = [&](int t) { return t >= 0 ? sg->textureSamplers[size_t(t)] : matSampler; };
-                gpu::Descriptors()
-                    .uniform(0, sg->frameUbo.handle())
-                    .buffer(1, sg->instances.handle())
-                    .buffer(2, sg->materials.handle())
-                    .sampled(3, tex(m.baseColorTex, sg->white))
-                    .sampled(4, tex(m.normalTex, sg->flatNormal))
-                    .sampled(5, tex(m.metalRoughTex, sg->white))
-                    .sampled(6, tex(m.occlusionTex, sg->white))
-                    .sampled(7, tex(m.emissiveTex, sg->white))
-                    .sampled(8, tex(m.specularTex, sg->white))
-                    .sampler(9, smp(m.baseColorTex))
-                    .sampler(10, smp(m.normalTex))
-                    .sampler(11, smp(m.metalRoughTex))
-                    .sampler(12, smp(m.occlusionTex))
-                    .sampler(13, smp(m.emissiveTex))
-                    .sampler(14, smp(m.specularTex))
-                    .push(*ctx, p.cmd, *pipe);
-                // A mirroring transform (negative determinant) turns counter-clockwise triangles
-                // clockwise on screen: flip the front face so culling keeps the outside.
-                bool mirrored = glm::determinant(glm::mat3(inst.transform)) < 0.0f;
-                vkCmdSetFrontFace(p.cmd, mirrored ? VK_FRONT_FACE_CLOCKWISE : VK_FRONT_FACE_COUNTER_CLOCKWISE);
-                uint32_t pushData[2] = {uint32_t(i), uint32_t(mesh.material)};
-                gpu::pushConstants(p.cmd, *pipe, pushData, sizeof(pushData));
-                const auto& r = sg->meshes[size_t(inst.mesh)];
-                vkCmdDrawIndexed(p.cmd, r.indexCount, 1, r.firstIndex, r.vertexOffset, 0);
-            }
-            vkCmdEndRendering(p.cmd);
-        });
-
-    // ---- lighting
-    std::vector<VkDescriptorType> lightBindings = {
-        VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE,
-        VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE,  VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE,  VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE,
-        VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE,  VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE,  VK_DESCRIPTOR_TYPE_SAMPLER,
-        VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE,  VK_DESCRIPTOR_TYPE_SAMPLER,        VK_DESCRIPTOR_TYPE_STORAGE_IMAGE};
-    if (msaa) lightBindings.insert(lightBindings.end(), 3, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE);
-    const gpu::Pipeline& lightPipe = pipelines_.compute(
-        {"render/lighting.hlsl", "main", VK_SHADER_STAGE_COMPUTE_BIT, {{"MSAA_SAMPLES", std::to_string(int(samples))}}},
-        lightBindings);
-    ResourceId hdr = -1, rDepth = gDepth, rNormal = gNormal, rMaterial = gMaterial;
-    VkSampler shadowSampler = samplers_.shadowCompare.handle(), envSampler = samplers_.linearWrapU.handle();
-    gr.addPass(
-        "lighting", PassKind::Compute,
-        [&](graph::PassBuilder& b) {
-            for (ResourceId r : {gAlbedo, gNormal, gMaterial, gEmissive, gDepth, shadow}) b.read(r);
-            hdr = b.create(ssaa ? "lighting.hdr_hires" : "lighting.hdr", rw, rh, kHdrFormat, Usage::StorageWrite);
-            if (msaa) {
-                rDepth = b.create("lighting.depth", w, h, VK_FORMAT_R32_SFLOAT, Usage::StorageWrite);
-                rNormal = b.create("lighting.normal", w, h, kNormalFormat, Usage::StorageWrite);
-                rMaterial = b.create("lighting.material", w, h, kMaterialFormat, Usage::StorageWrite);
-            }
-        }).execute([=, &lightPipe](graph::PassContext& p) {
-            gpu::bindPipeline(p.cmd, lightPipe);
-            gpu::Descriptors d;
-            d.uniform(0, sg->frameUbo.handle())
-                .buffer(1, sg->lights.handle())
-                .sampled(2, p.image(gAlbedo).view())
-                .sampled(3, p.image(gNormal).view())
-                .sampled(4, p.image(gMaterial).view())
-                .sampled(5, p.image(gEmissive).view())
-                .sampled(6, p.image(gDepth).view())
-                .sampled(7, p.image(shadow).view())
-                .sampler(8, shadowSampler)
-                .sampled(9, sg->env.view())
-                .sampler(10, envSampler)
-                .storage(11, p.image(hdr).view());
-            if (msaa) d.storage(12, p.image(rDepth).view()).storage(13, p.image(rNormal).view()).storage(14, p.image(rMaterial).view());
-            d.push(*ctx, p.cmd, lightPipe);
-            gpu::dispatch2D(p.cmd, rw, rh);
-        });
-
-    // ---- SSAA: filter down to the output size
-    if (ssaa) {
-        const gpu::Pipeline& pipe = pipelines_.compute(
-            {"render/ssaa_resolve.hlsl", "main", VK_SHADER_STAGE_COMPUTE_BIT, {}},
-            {VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE, VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE, VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE,
-             VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE,
-             VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE});
-        ResourceId hiColor = hdr;
-        gr.addPass(
-            "ssaa.resolve", PassKind::Compute,
-            [&](graph::PassBuilder& b) {
-                for (ResourceId r : {hiColor, gDepth, gNormal, gMaterial}) b.read(r);
-                hdr = b.create("ssaa.hdr", w, h, kHdrFormat, Usage::StorageWrite);
-                rDepth = b.create("ssaa.depth", w, h, VK_FORMAT_R32_SFLOAT, Usage::StorageWrite);
-                rNormal = b.create("ssaa.normal", w, h, kNormalFormat, Usage::StorageWrite);
-                rMaterial = b.create("ssaa.material", w, h, kMaterialFormat, Usage::StorageWrite);
-            }).execute([=, &pipe](graph::PassContext& p) {
-                gpu::bindPipeline(p.cmd, pipe);
-                gpu::Descriptors()
-                    .sampled(0, p.image(hiColor).view())
-                    .sampled(1, p.image(gDepth).view())
-                    .sampled(2, p.image(gNormal).view())
-                    .sampled(3, p.image(gMaterial).view())
-                    .storage(4, p.image(hdr).view())
-                    .storage(5, p.image(rDepth).view())
-                    .storage(6, p.image(rNormal).view())
-                    .storage(7, p.image(rMaterial).view())
-                    .push(*ctx, p.cmd, pipe);
-                uint32_t push[3] = {w, h, k};
-                gpu::pushConstants(p.cmd, pipe, push, sizeof(push));
-                gpu::dispatch2D(p.cmd, w, h);
-            });
-    }
-
-    // ---- post chain
-    frameInputs_.hdr = hdr;
-    frameInputs_.depth = rDepth;
-    frameInputs_.normal = rNormal;
-    frameInputs_.material = rMaterial;
-    frameInputs_.width = w;
-    frameInputs_.height = h;
-    post::PostContext pc{ctx_, *postState_, pipelines_, samplers_, gr, frameInputs_};
-    post::ChainOutputs out = post::addPostChain(pc, post_);
-    // ---- debug view: any single-sample image, mapped for display, in place of the final image
-    if (!req.debugView.empty()) {
-        ResourceId src = debugViewSource(gr, req.debugView);
-        if (src < 0 || gr.resource(src).samples != VK_SAMPLE_COUNT_1_BIT) {
-            // Say which names this frame has: they depend on the scene (MSAA, shadows) and the effects.
-            std::vector<std::string> names;
-            for (size_t r = 0; r < gr.resourceCount(); ++r)
-                if (gr.resource(ResourceId(r)).samples == VK_SAMPLE_COUNT_1_BIT) names.push_back(gr.resource(ResourceId(r)).name);
-            throw Error("debug view", fmt::format("{} '{}' in this frame; the single-sample images are: {}",
-                                                    src < 0 ? "no resource named" : "cannot show the multisampled", req.debugView,
-                                                    fmt::join(names, ", ")));
-        }
-        const graph::ResourceDecl& d = gr.resource(src);
-        uint32_t mode = d.format == VK_FORMAT_R8G8B8A8_UNORM || d.format == VK_FORMAT_R8G8B8A8_SRGB ? 1u
-                        : d.format == VK_FORMAT_D32_SFLOAT || d.format == VK_FORMAT_R32_SFLOAT           ? 2u
-                        : d.format == VK_FORMAT_R16G16_SFLOAT                                             ? 3u
-                        : req.debugView.find("reflection") != std::string::npos                           ? 4u
-                                                                                                          : 0u;
-        const gpu::Pipeline& pipe = pipelines_.compute({"render/debug_view.hlsl", "main", VK_SHADER_STAGE_COMPUTE_BIT, {}},
-                                                       {VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE, VK_DESCRIPTOR_TYPE_SAMPLER, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE});
-        struct Push {
-            uint32_t size[2];
-            uint32_t mode;
-            float depthScale;
-            float exposure;  // linear scale for HDR colour
-        };
-        const float* ev = &debugExposure_;  // numeric: read when the pass runs, never a graph rebuild
-        VkSampler point = samplers_.pointClamp.handle();
-        ResourceId view = -1;
-        gr.addPass("debug_view", PassKind::Compute, [&](graph::PassBuilder& b) {
-              b.read(src);
-              view = b.create("debug_view", w, h, VK_FORMAT_R8G8B8A8_UNORM, Usage::StorageWrite);
-          }).execute([=, &pipe](graph::PassContext& p) {
-            Push push{{w, h}, mode, 50.0f, std::exp2(*ev)};
-            gpu::bindPipeline(p.cmd, pipe);
-            gpu::Descriptors().sampled(0, p.image(src).view()).sampler(1, point).storage(2, p.image(view).view()).push(*ctx, p.cmd, pipe);
-            gpu::pushConstants(p.cmd, pipe, &push, sizeof(push));
-            gpu::dispatch2D(p.cmd, w, h);
-        });
-        out.ldr = view;
-    }
+// ---- readback: the images the request asks for, copied to host-visible buffers
+void Renderer::addReadback(const FrameRequest& req, const post::ChainOutputs& out) {
+    graph::RenderGraph& gr = *graph_;
+    const uint32_t w = req.width, h = req.height;
     ldrOut_ = req.readLdr ? out.ldr : -1;
     hdrOut_ = req.readHdr ? out.hdr : -1;
-
-    // ---- readback
     if (req.readLdr) ldrReadback_ = std::make_unique<gpu::Buffer>(ctx_, size_t(w) * h * 4, VK_BUFFER_USAGE_TRANSFER_DST_BIT, true);
     if (req.readHdr) hdrReadback_ = std::make_unique<gpu::Buffer>(ctx_, size_t(w) * h * 8, VK_BUFFER_USAGE_TRANSFER_DST_BIT, true);
     resourceOut_ = -1;
@@ -704,7 +445,6 @@ void Renderer::buildGraph(const FrameRequest& req) {
             dep.pMemoryBarriers = &mb;
             vkCmdPipelineBarrier2(p.cmd, &dep);
         });
-    gr.compile();
 }
 
 std::string Renderer::graphText() const { return graph_ ? graph_->text() : std::string(); }

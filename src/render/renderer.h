@@ -1,7 +1,10 @@
 #pragma once
 // The frame: the scene uploaded once, then per frame a render graph of
 //   shadow map (raster, depth only) → G-buffer (raster; MSAA or SSAA per settings)
-//   → lighting (compute) → [SSAA resolve] → post chain → readback.
+//   → lighting (compute) → [SSAA resolve] → post chain → [debug view] → readback.
+// The scene passes are functions of render/scene_passes.h; buildGraph is the list of calls. The
+// graph is built again only when its shape changes (chainShapeKey); everything numeric and
+// per-frame is read when the passes are recorded.
 #include <array>
 #include <memory>
 #include <optional>
@@ -16,6 +19,8 @@
 #include "post/chain.h"
 
 namespace afterglow::render {
+
+struct SceneGpu;  // render/scene_gpu.h
 
 struct FrameRequest {
     uint32_t width = 1280, height = 720;
@@ -74,10 +79,10 @@ public:
     // Single-sample images of the last frame's graph that debugView can show.
     std::vector<std::string> viewableResources() const;
 
-    struct SceneGpu;
-
 private:
     void buildGraph(const FrameRequest& req);
+    graph::ResourceId addDebugView(const std::string& name, uint32_t width, uint32_t height);
+    void addReadback(const FrameRequest& req, const post::ChainOutputs& out);
     void updateFrameData(const FrameRequest& req);
 
     gpu::Context& ctx_;

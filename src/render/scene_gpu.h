@@ -1,0 +1,46 @@
+#pragma once
+// The scene as uploaded to the GPU once (geometry, textures, environment, per-frame buffers),
+// and the formats of the scene passes' images: what the renderer and its passes share.
+#include <array>
+#include <utility>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "asset/scene.h"
+#include "gpu/resources.h"
+
+namespace afterglow::render {
+
+inline constexpr VkFormat kAlbedoFormat = VK_FORMAT_R8G8B8A8_SRGB;
+inline constexpr VkFormat kNormalFormat = VK_FORMAT_R16G16_SFLOAT;
+inline constexpr VkFormat kMaterialFormat = VK_FORMAT_R8G8B8A8_UNORM;
+inline constexpr VkFormat kEmissiveFormat = VK_FORMAT_B10G11R11_UFLOAT_PACK32;
+inline constexpr VkFormat kDepthFormat = VK_FORMAT_D32_SFLOAT;
+inline constexpr VkFormat kHdrFormat = VK_FORMAT_R16G16B16A16_SFLOAT;
+
+struct SceneGpu {
+    gpu::Buffer vertices, indices, materials;
+    struct MeshRange {
+        uint32_t firstIndex, indexCount;
+        int32_t vertexOffset;
+    };
+    std::vector<MeshRange> meshes;
+    std::vector<gpu::Image> textures;
+    std::vector<std::pair<TextureSampler, gpu::Sampler>> samplerKinds;  // one per distinct sampler
+    std::vector<VkSampler> textureSamplers;                             // per texture
+    gpu::Image white, flatNormal, black, blackHdr;
+    gpu::Image env;
+    uint32_t envMips = 1;
+    std::array<glm::vec3, 9> sh{};
+    gpu::Image noShadow;  // 1×1 depth 0 (= far, reversed Z): everything lit
+    gpu::Buffer frameUbo, instances, lights;
+    bool hasShadow = false;
+    int shadowLight = -1;
+    glm::vec3 boundsMin{0}, boundsMax{0};
+};
+
+// The shadow-casting light's view-projection: an orthographic box around the scene's bounds.
+glm::mat4 shadowViewProj(const SceneGpu& g, const Light& l);
+
+}  // namespace afterglow::render

@@ -1,0 +1,281 @@
+#include "render/scene_passes.h"
+
+#include <fmt/format.h>
+
+#include "core/error.h"
+#include "core/limits.h"
+#include "core/math.h"
+
+namespace afterglow::render {
+
+using graph::PassKind;
+using graph::ResourceId;
+using graph::Usage;
+
+FrameShape frameShape(const gpu::Context& ctx, const RenderSettings& rs, uint32_t width, uint32_t height) {
+    bool msaa = rs.aa == "msaa" && rs.msaaSamples > 1, ssaa = rs.aa == "ssaa" && rs.ssaaFactor > 1;
+    if (msaa && rs.msaaSamples != 2 && rs.msaaSamples != 4 && rs.msaaSamples != 8)
+        throw Error("render.msaa_samples", fmt::format("{} is not one of 2, 4, 8", rs.msaaSamples));
+    FrameShape f;
+    f.samples = msaa ? VkSampleCountFlagBits(rs.msaaSamples) : VK_SAMPLE_COUNT_1_BIT;
+    if (msaa) {
+        const VkPhysicalDeviceLimits& lim = ctx.properties().limits;
+        VkSampleCountFlags supported = lim.framebufferColorSampleCounts & lim.framebufferDepthSampleCounts & lim.sampledImageColorSampleCounts;
+        if (!(supported & f.samples))
+            throw Error("render.msaa_samples", fmt::format("{}× MSAA is not supported by {}", rs.msaaSamples, ctx.info().name));
+    }
+    f.k = ssaa ? uint32_t(rs.ssaaFactor) : 1u;
+    f.width = width;
+    f.height = height;
+    f.renderWidth = width * f.k;
+    f.renderHeight = height * f.k;
+    if (f.renderWidth > uint32_t(limits().maxOutputSize) || f.renderHeight > uint32_t(limits().maxOutputSize))
+        throw Error("render", fmt::format("render size {}x{} (with SSAA {}×) exceeds the limit of {}", f.renderWidth, f.renderHeight, f.k,
+                                          limits().maxOutputSize));
+    return f;
+}
+
+void beginRendering(VkCommandBuffer cmd, const std::vector<VkImageView>& colors, VkImageView depth, uint32_t w, uint32_t h) {
+    std::vector<VkRenderingAttachmentInfo> ca(colors.size(), {VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO});
+    for (size_t i = 0; i < colors.size(); ++i) {
+        ca[i].imageView = colors[i];
+        ca[i].imageLayout = VK_IMAGE_LAYOUT_ATTACHMENT_OPTIMAL;
+        ca[i].loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
+        ca[i].storeOp = VK_ATTACHMENT_STORE_OP_STORE;
+        ca[i].clearValue.color = {{0, 0, 0, 0}};
+    }
+    VkRenderingAttachmentInfo da{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
+    da.imageView = depth;
+    da.imageLayout = VK_IMAGE_LAYOUT_ATTACHMENT_OPTIMAL;
+    da.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
+    da.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
+    da.clearValue.depthStencil = {0.0f, 0};  // reversed Z: 0 is far
+    VkRenderingInfo ri{VK_STRUCTURE_TYPE_RENDERING_INFO};
+    ri.renderArea = {{0, 0}, {w, h}};
+    ri.layerCount = 1;
+    ri.colorAttachmentCount = uint32_t(ca.size());
+    ri.pColorAttachments = ca.data();
+    ri.pDepthAttachment = depth ? &da : nullptr;
+    vkCmdBeginRendering(cmd, &ri);
+    VkViewport vp{0, 0, float(w), float(h), 0, 1};
+    VkRect2D sc{{0, 0}, {w, h}};
+    vkCmdSetViewport(cmd, 0, 1, &vp);
+    vkCmdSetScissor(cmd, 0, 1, &sc);
+}
+
+static void bindSceneGeometry(VkCommandBuffer cmd, const SceneGpu& g) {
+    VkDeviceSize off = 0;
+    VkBuffer vb = g.vertices.handle();
+    vkCmdBindVertexBuffers(cmd, 0, 1, &vb, &off);
+    vkCmdBindIndexBuffer(cmd, g.indices.handle(), 0, VK_INDEX_TYPE_UINT32);
+}
+
+ResourceId addShadowPass(ScenePassContext& sp, uint32_t size) {
+    SceneGpu& g = sp.gpu;
+    if (!g.hasShadow) return sp.graph.import("shadow.none", g.noShadow, VK_IMAGE_LAYOUT_READ_ONLY_OPTIMAL);
+    gpu::Pipeline::GraphicsDesc d;
+    d.vertex = {"render/shadow.hlsl", "vsMain", VK_SHADER_STAGE_VERTEX_BIT, {}};
+    d.depthFormat = kDepthFormat;
+    d.cull = VK_CULL_MODE_NONE;
+    d.positionOnly = true;
+    const gpu::Pipeline& pipe = sp.pipelines.graphics("shadow", d);
+    glm::mat4 lightVP = shadowViewProj(g, sp.scene.lights[size_t(g.shadowLight)]);
+    const SceneGpu* sg = &g;
+    const Scene* scene = &sp.scene;
+    ResourceId shadow = -1;
+    sp.graph
+        .addPass("shadow", PassKind::Graphics,
+                 [&](graph::PassBuilder& b) { shadow = b.create("shadow.map", size, size, kDepthFormat, Usage::DepthAttachment); })
+        .execute([=, &pipe](graph::PassContext& p) {
+            beginRendering(p.cmd, {}, p.image(shadow).view(), size, size);
+            gpu::bindPipeline(p.cmd, pipe);
+            bindSceneGeometry(p.cmd, *sg);
+            for (const Instance& inst : scene->instances) {
+                glm::mat4 m = lightVP * inst.transform;
+                gpu::pushConstants(p.cmd, pipe, &m, sizeof(m));
+                const auto& r = sg->meshes[size_t(inst.mesh)];
+                vkCmdDrawIndexed(p.cmd, r.indexCount, 1, r.firstIndex, r.vertexOffset, 0);
+            }
+            vkCmdEndRendering(p.cmd);
+        });
+    return shadow;
+}
+
+// The G-buffer pipelines: one-sided (back faces culled) and two-sided materials.
+static std::array<const gpu::Pipeline*, 2> gbufferPipelines(gpu::PipelineCache& pipelines, VkSampleCountFlagBits samples) {
+    std::vector<VkDescriptorType> bindings = {
+        VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
+        VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE,  VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE,  VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE,
+        VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE,  VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE,  VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE};
+    bindings.insert(bindings.end(), 6, VK_DESCRIPTOR_TYPE_SAMPLER);  // each texture's own sampler
+    std::array<const gpu::Pipeline*, 2> pipes{};
+    for (int twoSided = 0; twoSided < 2; ++twoSided) {
+        gpu::Pipeline::GraphicsDesc d;
+        d.vertex = {"render/gbuffer.hlsl", "vsMain", VK_SHADER_STAGE_VERTEX_BIT, {}};
+        d.fragment = {"render/gbuffer.hlsl", "psMain", VK_SHADER_STAGE_FRAGMENT_BIT, {}};
+        d.colorFormats = {kAlbedoFormat, kNormalFormat, kMaterialFormat, kEmissiveFormat};
+        d.depthFormat = kDepthFormat;
+        d.samples = samples;
+        d.cull = twoSided ? VK_CULL_MODE_NONE : VK_CULL_MODE_BACK_BIT;
+        d.dynamicFrontFace = true;
+        d.bindings = bindings;
+        pipes[size_t(twoSided)] = &pipelines.graphics(fmt::format("gbuffer:{}:{}", int(samples), twoSided), d);
+    }
+    return pipes;
+}
+
+// One instance's material textures and samplers, its front face and its draw.
+static void drawInstance(VkCommandBuffer cmd, gpu::Context& ctx, const SceneGpu& sg, const Scene& scene, size_t i,
+                         const gpu::Pipeline& pipe, VkSampler fallbackSampler) {
+    const Instance& inst = scene.instances[i];
+    const Mesh& mesh = scene.meshes[size_t(inst.mesh)];
+    const Material& m = scene.materials[size_t(mesh.material)];
+    auto tex = [&](int t, const gpu::Image& fallback) { return t >= 0 ? sg.textures[size_t(t)].view() : fallback.view(); };
+    auto smp = [&](int t) { return t >= 0 ? sg.textureSamplers[size_t(t)] : fallbackSampler; };
+    gpu::Descriptors()
+        .uniform(0, sg.frameUbo.handle())
+        .buffer(1, sg.instances.handle())
+        .buffer(2, sg.materials.handle())
+        .sampled(3, tex(m.baseColorTex, sg.white))
+        .sampled(4, tex(m.normalTex, sg.flatNormal))
+        .sampled(5, tex(m.metalRoughTex, sg.white))
+        .sampled(6, tex(m.occlusionTex, sg.white))
+        .sampled(7, tex(m.emissiveTex, sg.white))
+        .sampled(8, tex(m.specularTex, sg.white))
+        .sampler(9, smp(m.baseColorTex))
+        .sampler(10, smp(m.normalTex))
+        .sampler(11, smp(m.metalRoughTex))
+        .sampler(12, smp(m.occlusionTex))
+        .sampler(13, smp(m.emissiveTex))
+        .sampler(14, smp(m.specularTex))
+        .push(ctx, cmd, pipe);
+    // A mirroring transform (negative determinant) turns counter-clockwise triangles clockwise
+    // on screen: flip the front face so culling keeps the outside.
+    bool mirrored = glm::determinant(glm::mat3(inst.transform)) < 0.0f;
+    vkCmdSetFrontFace(cmd, mirrored ? VK_FRONT_FACE_CLOCKWISE : VK_FRONT_FACE_COUNTER_CLOCKWISE);
+    uint32_t pushData[2] = {uint32_t(i), uint32_t(mesh.material)};
+    gpu::pushConstants(cmd, pipe, pushData, sizeof(pushData));
+    const auto& r = sg.meshes[size_t(inst.mesh)];
+    vkCmdDrawIndexed(cmd, r.indexCount, 1, r.firstIndex, r.vertexOffset, 0);
+}
+
+GBuffer addGBufferPass(ScenePassContext& sp, const FrameShape& f) {
+    std::array<const gpu::Pipeline*, 2> pipes = gbufferPipelines(sp.pipelines, f.samples);
+    VkSampler matSampler = sp.samplers.linearRepeat.handle();  // for the 1×1 stand-ins of absent textures
+    gpu::Context* ctx = &sp.ctx;
+    const SceneGpu* sg = &sp.gpu;
+    const Scene* scene = &sp.scene;
+    const uint32_t rw = f.renderWidth, rh = f.renderHeight;
+    GBuffer g;
+    sp.graph
+        .addPass("gbuffer", PassKind::Graphics,
+                 [&](graph::PassBuilder& b) {
+                     g.albedo = b.create("gbuffer.albedo", rw, rh, kAlbedoFormat, Usage::ColorAttachment, 1, f.samples);
+                     g.normal = b.create("gbuffer.normal", rw, rh, kNormalFormat, Usage::ColorAttachment, 1, f.samples);
+                     g.material = b.create("gbuffer.material", rw, rh, kMaterialFormat, Usage::ColorAttachment, 1, f.samples);
+                     g.emissive = b.create("gbuffer.emissive", rw, rh, kEmissiveFormat, Usage::ColorAttachment, 1, f.samples);
+                     g.depth = b.create("gbuffer.depth", rw, rh, kDepthFormat, Usage::DepthAttachment, 1, f.samples);
+                 })
+        .execute([=](graph::PassContext& p) {
+            beginRendering(p.cmd, {p.image(g.albedo).view(), p.image(g.normal).view(), p.image(g.material).view(), p.image(g.emissive).view()},
+                           p.image(g.depth).view(), rw, rh);
+            bindSceneGeometry(p.cmd, *sg);
+            const gpu::Pipeline* bound = nullptr;
+            for (size_t i = 0; i < scene->instances.size(); ++i) {
+                const Mesh& mesh = scene->meshes[size_t(scene->instances[i].mesh)];
+                const gpu::Pipeline* pipe = pipes[scene->materials[size_t(mesh.material)].doubleSided ? 1 : 0];
+                if (pipe != bound) gpu::bindPipeline(p.cmd, *pipe), bound = pipe;
+                drawInstance(p.cmd, *ctx, *sg, *scene, i, *pipe, matSampler);
+            }
+            vkCmdEndRendering(p.cmd);
+        });
+    return g;
+}
+
+LitFrame addLightingPass(ScenePassContext& sp, const FrameShape& f, const GBuffer& g, ResourceId shadow) {
+    const bool msaa = f.msaa();
+    std::vector<VkDescriptorType> bindings = {
+        VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE,
+        VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE,  VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE,  VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE,
+        VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE,  VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE,  VK_DESCRIPTOR_TYPE_SAMPLER,
+        VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE,  VK_DESCRIPTOR_TYPE_SAMPLER,        VK_DESCRIPTOR_TYPE_STORAGE_IMAGE};
+    if (msaa) bindings.insert(bindings.end(), 3, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE);
+    const gpu::Pipeline& pipe = sp.pipelines.compute(
+        {"render/lighting.hlsl", "main", VK_SHADER_STAGE_COMPUTE_BIT, {{"MSAA_SAMPLES", std::to_string(int(f.samples))}}}, bindings);
+    LitFrame lit{-1, g.depth, g.normal, g.material};
+    VkSampler shadowSampler = sp.samplers.shadowCompare.handle(), envSampler = sp.samplers.linearWrapU.handle();
+    gpu::Context* ctx = &sp.ctx;
+    const SceneGpu* sg = &sp.gpu;
+    const uint32_t w = f.width, h = f.height, rw = f.renderWidth, rh = f.renderHeight;
+    sp.graph
+        .addPass("lighting", PassKind::Compute,
+                 [&](graph::PassBuilder& b) {
+                     for (ResourceId r : {g.albedo, g.normal, g.material, g.emissive, g.depth, shadow}) b.read(r);
+                     lit.hdr = b.create(f.ssaa() ? "lighting.hdr_hires" : "lighting.hdr", rw, rh, kHdrFormat, Usage::StorageWrite);
+                     if (msaa) {
+                         lit.depth = b.create("lighting.depth", w, h, VK_FORMAT_R32_SFLOAT, Usage::StorageWrite);
+                         lit.normal = b.create("lighting.normal", w, h, kNormalFormat, Usage::StorageWrite);
+                         lit.material = b.create("lighting.material", w, h, kMaterialFormat, Usage::StorageWrite);
+                     }
+                 })
+        .execute([=, &pipe](graph::PassContext& p) {
+            gpu::bindPipeline(p.cmd, pipe);
+            gpu::Descriptors d;
+            d.uniform(0, sg->frameUbo.handle())
+                .buffer(1, sg->lights.handle())
+                .sampled(2, p.image(g.albedo).view())
+                .sampled(3, p.image(g.normal).view())
+                .sampled(4, p.image(g.material).view())
+                .sampled(5, p.image(g.emissive).view())
+                .sampled(6, p.image(g.depth).view())
+                .sampled(7, p.image(shadow).view())
+                .sampler(8, shadowSampler)
+                .sampled(9, sg->env.view())
+                .sampler(10, envSampler)
+                .storage(11, p.image(lit.hdr).view());
+            if (msaa) d.storage(12, p.image(lit.depth).view()).storage(13, p.image(lit.normal).view()).storage(14, p.image(lit.material).view());
+            d.push(*ctx, p.cmd, pipe);
+            gpu::dispatch2D(p.cmd, rw, rh);
+        });
+    return lit;
+}
+
+LitFrame addSsaaResolvePass(ScenePassContext& sp, const FrameShape& f, const GBuffer& g, const LitFrame& hires) {
+    const gpu::Pipeline& pipe = sp.pipelines.compute(
+        {"render/ssaa_resolve.hlsl", "main", VK_SHADER_STAGE_COMPUTE_BIT, {}},
+        {VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE, VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE, VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE,
+         VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE,
+         VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE});
+    LitFrame out;
+    gpu::Context* ctx = &sp.ctx;
+    const uint32_t w = f.width, h = f.height, k = f.k;
+    const ResourceId hiColor = hires.hdr, depth = g.depth, normal = g.normal, material = g.material;
+    sp.graph
+        .addPass("ssaa.resolve", PassKind::Compute,
+                 [&](graph::PassBuilder& b) {
+                     for (ResourceId r : {hiColor, depth, normal, material}) b.read(r);
+                     out.hdr = b.create("ssaa.hdr", w, h, kHdrFormat, Usage::StorageWrite);
+                     out.depth = b.create("ssaa.depth", w, h, VK_FORMAT_R32_SFLOAT, Usage::StorageWrite);
+                     out.normal = b.create("ssaa.normal", w, h, kNormalFormat, Usage::StorageWrite);
+                     out.material = b.create("ssaa.material", w, h, kMaterialFormat, Usage::StorageWrite);
+                 })
+        .execute([=, &pipe](graph::PassContext& p) {
+            gpu::bindPipeline(p.cmd, pipe);
+            gpu::Descriptors()
+                .sampled(0, p.image(hiColor).view())
+                .sampled(1, p.image(depth).view())
+                .sampled(2, p.image(normal).view())
+                .sampled(3, p.image(material).view())
+                .storage(4, p.image(out.hdr).view())
+                .storage(5, p.image(out.depth).view())
+                .storage(6, p.image(out.normal).view())
+                .storage(7, p.image(out.material).view())
+                .push(*ctx, p.cmd, pipe);
+            uint32_t push[3] = {w, h, k};
+            gpu::pushConstants(p.cmd, pipe, push, sizeof(push));
+            gpu::dispatch2D(p.cmd, w, h);
+        });
+    return out;
+}
+
+}  // namespace afterglow::render

@@ -1,0 +1,59 @@
+#pragma once
+// The scene passes, one function each, as the post effects are: shadow map, G-buffer, lighting
+// and the SSAA resolve. Each declares what it reads and writes in the graph and returns the
+// images it made; Renderer::buildGraph is the list of calls.
+#include <vector>
+
+#include "asset/scene.h"
+#include "gpu/context.h"
+#include "gpu/pipeline.h"
+#include "graph/graph.h"
+#include "render/scene_gpu.h"
+
+namespace afterglow::render {
+
+struct ScenePassContext {
+    gpu::Context& ctx;
+    gpu::PipelineCache& pipelines;
+    gpu::Samplers& samplers;
+    graph::RenderGraph& graph;
+    SceneGpu& gpu;
+    const Scene& scene;
+};
+
+// The sizes and sample count of this frame's scene passes.
+struct FrameShape {
+    uint32_t width = 0, height = 0;              // the output
+    uint32_t k = 1;                              // SSAA factor (1 without SSAA)
+    uint32_t renderWidth = 0, renderHeight = 0;  // width·k × height·k
+    VkSampleCountFlagBits samples = VK_SAMPLE_COUNT_1_BIT;
+    bool msaa() const { return samples != VK_SAMPLE_COUNT_1_BIT; }
+    bool ssaa() const { return k > 1; }
+};
+// Checks the anti-aliasing settings against the device and the size limits; throws naming the
+// setting that cannot be met.
+FrameShape frameShape(const gpu::Context& ctx, const RenderSettings& rs, uint32_t width, uint32_t height);
+
+struct GBuffer {
+    graph::ResourceId albedo = -1, normal = -1, material = -1, emissive = -1, depth = -1;
+};
+
+// The lit image and the surface it shows, single-sample at the output size once resolved: what
+// the post chain reads.
+struct LitFrame {
+    graph::ResourceId hdr = -1, depth = -1, normal = -1, material = -1;
+};
+
+// The shadow-casting light's depth map, or the 1×1 "everything lit" stand-in without one.
+graph::ResourceId addShadowPass(ScenePassContext& sp, uint32_t mapSize);
+GBuffer addGBufferPass(ScenePassContext& sp, const FrameShape& f);
+// With MSAA also resolves depth, normal and material to single-sample images for the post chain.
+LitFrame addLightingPass(ScenePassContext& sp, const FrameShape& f, const GBuffer& g, graph::ResourceId shadow);
+// Filters the k×-size lit image and surface down to the output size.
+LitFrame addSsaaResolvePass(ScenePassContext& sp, const FrameShape& f, const GBuffer& g, const LitFrame& hires);
+
+// Dynamic rendering into `colors` and `depth` (each cleared to 0; depth may be VK_NULL_HANDLE),
+// with the viewport and scissor over w×h. End with vkCmdEndRendering.
+void beginRendering(VkCommandBuffer cmd, const std::vector<VkImageView>& colors, VkImageView depth, uint32_t w, uint32_t h);
+
+}  // namespace afterglow::render
