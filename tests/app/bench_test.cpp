@@ -3,6 +3,10 @@
 // assertions.
 #include <gtest/gtest.h>
 
+#include <fmt/format.h>
+
+#include "core/sanitizer.h"
+
 #include <algorithm>
 #include <fstream>
 
@@ -80,14 +84,16 @@ TEST(Bench, SoakKeepsMemoryFlat) {
     // frames 125-250, 250-375 and 375-500, and fails when it rises by 8 KiB in both intervals, as
     // a leak of 64 bytes a frame would make it (one rise alone is a container reaching its size).
     // On dev both rises are 0.
+    // Under ASan the heap is not counted (LeakSanitizer judges leaks at exit): 100 frames are
+    // enough for the GPU-object and device-memory checks, at a fifth of the time.
     Json j;
-    ASSERT_NO_FATAL_FAILURE(runBench("--resolutions 32x18 --frames 500 --warmup 5 --no-variants --no-scaling", j));
+    ASSERT_NO_FATAL_FAILURE(runBench(fmt::format("--resolutions 32x18 --frames {} --warmup 5 --no-variants --no-scaling", AFTERGLOW_ASAN ? 100 : 500), j));
     const Json& s = j["resolutions"][0]["soak"];
     EXPECT_EQ(s["device_bytes_end"], s["device_bytes_start"]) << "device memory grew";
     EXPECT_EQ(s["gpu_objects_end"], s["gpu_objects_start"]) << "GPU objects leaked";
     EXPECT_GT(s["gpu_objects_start"].get<int>(), 10);
-    ASSERT_EQ(s["heap_sample_every_frames"], 10);
     if (!s["owned_heap_counted"].get<bool>()) return;  // sanitizer builds: LeakSanitizer judges leaks
+    ASSERT_EQ(s["heap_sample_every_frames"], 10);
     std::vector<double> owned = s["owned_heap_samples_bytes"].get<std::vector<double>>();
     ASSERT_EQ(owned.size(), 51u);
     std::vector<double> rises = test::floorRises(owned, {13, 25, 38, 51});

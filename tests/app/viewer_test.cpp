@@ -3,6 +3,8 @@
 // changes the next one, and resizing / minimising keep it running without validation messages.
 #include <gtest/gtest.h>
 
+#include "core/sanitizer.h"
+
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -76,7 +78,7 @@ TEST(Viewer, SurvivesResizeAndMinimise) {
 }
 
 TEST(Viewer, ThreeHundredResizesLeaveMemoryFlat) {
-    // 300 resizes, one a frame, through 10 window sizes. At three checkpoints (after 100, 200 and
+    // 300 resizes (60 under ASan), one a frame, through 10 window sizes. At three checkpoints (after 100, 200 and
     // 300 resizes) the window goes back to 96x64 and memory is sampled over 8 frames. What
     // afterglow owns is judged, never the process heap, which the driver shares (lavapipe's JIT and
     // threads move it by tens of MiB, more on a loaded machine: that made this test flaky):
@@ -99,8 +101,11 @@ TEST(Viewer, ThreeHundredResizesLeaveMemoryFlat) {
         frame += 4;
         for (int i = 0; i < 8; ++i) add(frame++, "\"memory\": \"" + mem + "\"");
     };
+    // Under ASan the heap is not counted (LeakSanitizer judges leaks at exit): 20 resizes per
+    // interval are enough for the GPU-object and device-memory checks.
+    const int perInterval = AFTERGLOW_ASAN ? 20 : 100;
     for (int c = 0; c < 3; ++c) {
-        resizeFor(100);
+        resizeFor(perInterval);
         checkpoint();
     }
     add(frame, "\"quit\": true");
@@ -123,8 +128,9 @@ TEST(Viewer, ThreeHundredResizesLeaveMemoryFlat) {
             << "afterglow's heap floor rose by " << rises[0] / 1024.0 << " KiB and then by " << rises[1] / 1024.0 << " KiB per 100 resizes";
         EXPECT_GT(owned[0], 100e3) << "the count sees afterglow's allocations";
     }
-    EXPECT_EQ(resizes, 300);
-    EXPECT_NE(log(dir.path).find("; 303 swapchain rebuilds"), std::string::npos) << "every resize rebuilt the swapchain: " << log(dir.path);
+    EXPECT_EQ(resizes, 3 * perInterval);
+    EXPECT_NE(log(dir.path).find(fmt::format("; {} swapchain rebuilds", resizes + 3)), std::string::npos)
+        << "every resize rebuilt the swapchain: " << log(dir.path);
 }
 
 TEST(Viewer, BadScriptIsOneLineError) {
@@ -166,8 +172,9 @@ TEST(Viewer, HotReloadEditBreakAndFixEachApply) {
         {"frame": 200, "screenshot": ")" + d + R"(b.png"},
         {"frame": 500, "screenshot": ")" + d + R"(c.png"},
         {"frame": 501, "quit": true}]})";
-    std::string cmd = "AFTERGLOW_SHADERS=" + shaders.string() + " AFTERGLOW_SHADER_CACHE=" + (dir.path / "cache").string() +
-                      " xvfb-run -a -s '-screen 0 1024x768x24' " + std::string(AFTERGLOW_EXE) +
+    // The shader cache is keyed by the preprocessed source: the copied shaders hit the shared
+    // cache (a cold one costs a minute under ASan), and each edit is compiled anew.
+    std::string cmd = "AFTERGLOW_SHADERS=" + shaders.string() + " xvfb-run -a -s '-screen 0 1024x768x24' " + std::string(AFTERGLOW_EXE) +
                       " view demo --width 96 --height 64 --validate --set render.aa=none --script " + (dir.path / "script.json").string() + " 2>&1";
     FILE* p = popen(cmd.c_str(), "r");
     ASSERT_NE(p, nullptr);
