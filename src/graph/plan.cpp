@@ -79,23 +79,21 @@ static VkImageUsageFlags imageUsageFor(Usage u) {
     return 0;
 }
 
-Plan compilePlan(const std::vector<ResourceDecl>& resources, const std::vector<PassDecl>& passes, bool alias) {
-    const size_t nr = resources.size(), np = passes.size();
-    Plan plan;
-    plan.culled.assign(np, true);
-    plan.barriers.assign(np, {});
-    plan.imageUsage.assign(nr, 0);
-    plan.firstUse.assign(nr, -1);
-    plan.lastUse.assign(nr, -1);
-    plan.aliasSlot.assign(nr, -1);
+namespace {
 
-    for (const PassDecl& p : passes)
-        for (const Access& a : p.accesses)
-            if (a.resource < 0 || size_t(a.resource) >= nr)
-                throw Error("graph", fmt::format("pass '{}' uses an unknown resource id {}", p.name, a.resource));
+// Per-resource state as the passes run.
+struct State {
+    VkImageLayout layout = VK_IMAGE_LAYOUT_UNDEFINED;
+    VkPipelineStageFlags2 writeStage = 0, readStages = 0;
+    VkAccessFlags2 writeAccess = 0;
+    VkPipelineStageFlags2 visibleTo = 0;  // stages that already saw the last write
+    bool written = false;
+};
 
-    // Culling, backwards: a pass runs if it has a side effect or writes a resource that a later
-    // running pass reads. (A resource may be written by several passes in turn.)
+// Culling, backwards: a pass runs if it has a side effect or writes a resource that a later
+// running pass reads. (A resource may be written by several passes in turn.)
+void cull(const std::vector<PassDecl>& passes, size_t nr, Plan& plan) {
+    const size_t np = passes.size();
     std::vector<bool> needed(nr, false);
     for (size_t i = np; i-- > 0;) {
         const PassDecl& p = passes[i];
@@ -109,15 +107,67 @@ Plan compilePlan(const std::vector<ResourceDecl>& resources, const std::vector<P
         for (const Access& a : p.accesses) if (!isWrite(a.usage)) needed[size_t(a.resource)] = true;
     }
     for (size_t i = 0; i < np; ++i) if (!plan.culled[i]) plan.order.push_back(int(i));
+}
 
-    // Per-resource state as the passes run.
-    struct State {
-        VkImageLayout layout = VK_IMAGE_LAYOUT_UNDEFINED;
-        VkPipelineStageFlags2 writeStage = 0, readStages = 0;
-        VkAccessFlags2 writeAccess = 0;
-        VkPipelineStageFlags2 visibleTo = 0;  // stages that already saw the last write
-        bool written = false;
-    };
+// The barrier one access needs (if any) given the resource's state, merged into the pass's list;
+// then the state after the access.
+void recordAccess(const PassDecl& p, int pi, const Access& a, const ResourceDecl& res, State& s, Plan& plan) {
+    bool write = isWrite(a.usage);
+    if (!write && !s.written)
+        throw Error("graph", fmt::format("pass '{}' reads '{}' before any pass writes it", p.name, res.name));
+    VkImageLayout layout = layoutFor(a.usage, res.format);
+    VkPipelineStageFlags2 stage = stageFor(a.usage, p.kind, res.format);
+    VkAccessFlags2 access = accessFor(a.usage);
+    // A first write starts from UNDEFINED (nothing to keep); later ones keep the content.
+    Barrier b{a.resource, 0, stage, 0, access, s.layout, layout};
+    bool needBarrier = false;
+    if (s.layout != layout) {
+        needBarrier = true;
+        b.srcStage = s.writeStage | s.readStages;
+        b.srcAccess = s.writeAccess;
+    } else if (write) {
+        if (s.writeStage || s.readStages) {
+            needBarrier = true;
+            b.srcStage = s.writeStage | s.readStages;
+            b.srcAccess = s.writeAccess;
+        }
+    } else if ((s.visibleTo & stage) != stage) {
+        needBarrier = true;
+        b.srcStage = s.writeStage;
+        b.srcAccess = s.writeAccess;
+    }
+    if (!s.written && !res.imported) b.oldLayout = VK_IMAGE_LAYOUT_UNDEFINED;
+    if (needBarrier) {
+        if (b.srcStage == 0) b.srcStage = VK_PIPELINE_STAGE_2_NONE;
+        // Merge with a barrier on the same resource in this pass (e.g. read+write access).
+        auto& list = plan.barriers[size_t(pi)];
+        auto it = std::find_if(list.begin(), list.end(), [&](const Barrier& x) { return x.resource == a.resource; });
+        if (it != list.end()) {
+            if (it->newLayout != layout)
+                throw Error("graph", fmt::format("pass '{}' uses '{}' in two layouts", p.name, res.name));
+            it->dstStage |= stage;
+            it->dstAccess |= access;
+        } else {
+            list.push_back(b);
+        }
+    }
+    s.layout = layout;
+    if (write) {
+        s.written = true;
+        s.writeStage = stage;
+        s.writeAccess = access & (VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT | VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT |
+                                  VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT | VK_ACCESS_2_TRANSFER_WRITE_BIT);
+        s.readStages = 0;
+        s.visibleTo = 0;
+    } else {
+        s.readStages |= stage;
+        s.visibleTo |= stage;
+    }
+}
+
+// Barriers in execution order: each access against the state its resource is in.
+void deriveBarriers(const std::vector<ResourceDecl>& resources, const std::vector<PassDecl>& passes, Plan& plan) {
+    const size_t nr = resources.size();
     std::vector<State> st(nr);
     for (size_t r = 0; r < nr; ++r)
         if (resources[r].imported) {
@@ -132,66 +182,18 @@ Plan compilePlan(const std::vector<ResourceDecl>& resources, const std::vector<P
         const PassDecl& p = passes[size_t(pi)];
         for (const Access& a : p.accesses) {
             size_t r = size_t(a.resource);
-            const ResourceDecl& res = resources[r];
             plan.imageUsage[r] |= imageUsageFor(a.usage);
             if (plan.firstUse[r] < 0) plan.firstUse[r] = int(pos);
             plan.lastUse[r] = int(pos);
-            State& s = st[r];
-            bool write = isWrite(a.usage);
-            if (!write && !s.written)
-                throw Error("graph", fmt::format("pass '{}' reads '{}' before any pass writes it", p.name, res.name));
-            VkImageLayout layout = layoutFor(a.usage, res.format);
-            VkPipelineStageFlags2 stage = stageFor(a.usage, p.kind, res.format);
-            VkAccessFlags2 access = accessFor(a.usage);
-            // A first write starts from UNDEFINED (nothing to keep); later ones keep the content.
-            Barrier b{a.resource, 0, stage, 0, access, s.layout, layout};
-            bool needBarrier = false;
-            if (s.layout != layout) {
-                needBarrier = true;
-                b.srcStage = s.writeStage | s.readStages;
-                b.srcAccess = s.writeAccess;
-            } else if (write) {
-                if (s.writeStage || s.readStages) {
-                    needBarrier = true;
-                    b.srcStage = s.writeStage | s.readStages;
-                    b.srcAccess = s.writeAccess;
-                }
-            } else if ((s.visibleTo & stage) != stage) {
-                needBarrier = true;
-                b.srcStage = s.writeStage;
-                b.srcAccess = s.writeAccess;
-            }
-            if (!s.written && !res.imported) b.oldLayout = VK_IMAGE_LAYOUT_UNDEFINED;
-            if (needBarrier) {
-                if (b.srcStage == 0) b.srcStage = VK_PIPELINE_STAGE_2_NONE;
-                // Merge with a barrier on the same resource in this pass (e.g. read+write access).
-                auto& list = plan.barriers[size_t(pi)];
-                auto it = std::find_if(list.begin(), list.end(), [&](const Barrier& x) { return x.resource == a.resource; });
-                if (it != list.end()) {
-                    if (it->newLayout != layout)
-                        throw Error("graph", fmt::format("pass '{}' uses '{}' in two layouts", p.name, res.name));
-                    it->dstStage |= stage;
-                    it->dstAccess |= access;
-                } else {
-                    list.push_back(b);
-                }
-            }
-            s.layout = layout;
-            if (write) {
-                s.written = true;
-                s.writeStage = stage;
-                s.writeAccess = access & (VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT | VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT |
-                                          VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT | VK_ACCESS_2_TRANSFER_WRITE_BIT);
-                s.readStages = 0;
-                s.visibleTo = 0;
-            } else {
-                s.readStages |= stage;
-                s.visibleTo |= stage;
-            }
+            recordAccess(p, pi, a, resources[r], st[r], plan);
         }
     }
+}
 
-    // Aliasing: transient images whose lifetimes [first, last] don't overlap share a memory slot.
+// Aliasing: transient images whose lifetimes [first, last] don't overlap share a memory slot.
+// Returns the transient images in order of first use.
+std::vector<int> assignSlots(const std::vector<ResourceDecl>& resources, bool alias, Plan& plan) {
+    const size_t nr = resources.size();
     // Greedy in order of first use; a slot is free once its last occupant's last use is past.
     std::vector<int> byFirst;
     for (size_t r = 0; r < nr; ++r) {
@@ -229,9 +231,12 @@ Plan compilePlan(const std::vector<ResourceDecl>& resources, const std::vector<P
     }
     plan.slotCount = int(slots.size());
     for (const Slot& s : slots) plan.transientBytes += s.bytes;
+    return byFirst;
+}
 
-    // A resource that takes over a slot must wait for its predecessor's last use: make the first
-    // barrier of the newcomer depend on everything (conservative and rare).
+// A resource that takes over a slot must wait for its predecessor's last use: make the first
+// barrier of the newcomer depend on everything (conservative and rare).
+void orderTakeovers(const std::vector<int>& byFirst, Plan& plan) {
     for (int r : byFirst) {
         int slot = plan.aliasSlot[size_t(r)];
         bool hasPredecessor = false;
@@ -245,6 +250,26 @@ Plan compilePlan(const std::vector<ResourceDecl>& resources, const std::vector<P
                 b.srcAccess = VK_ACCESS_2_MEMORY_WRITE_BIT;
             }
     }
+}
+
+}  // namespace
+
+Plan compilePlan(const std::vector<ResourceDecl>& resources, const std::vector<PassDecl>& passes, bool alias) {
+    const size_t nr = resources.size(), np = passes.size();
+    Plan plan;
+    plan.culled.assign(np, true);
+    plan.barriers.assign(np, {});
+    plan.imageUsage.assign(nr, 0);
+    plan.firstUse.assign(nr, -1);
+    plan.lastUse.assign(nr, -1);
+    plan.aliasSlot.assign(nr, -1);
+    for (const PassDecl& p : passes)
+        for (const Access& a : p.accesses)
+            if (a.resource < 0 || size_t(a.resource) >= nr)
+                throw Error("graph", fmt::format("pass '{}' uses an unknown resource id {}", p.name, a.resource));
+    cull(passes, nr, plan);
+    deriveBarriers(resources, passes, plan);
+    orderTakeovers(assignSlots(resources, alias, plan), plan);
     return plan;
 }
 
