@@ -82,11 +82,12 @@ namespace {
 // Imports a fuzzer input (its first byte selected the format, here `ext`); returns the error message ("" if accepted).
 std::string importFuzzedModel(const char* name, const char* ext) {
     std::vector<uint8_t> bytes = readBinaryFile(regression(name));
-    std::filesystem::path f = std::filesystem::temp_directory_path() / (std::string("afterglow-regression") + ext);
+    // A directory of its own: ctest runs these tests side by side, and a shared file name let one
+    // test import (or remove) another's input.
+    test::TempDir dir;
+    std::filesystem::path f = dir.path / (std::string("input") + ext);
     writeFileAtomic(f, std::span<const uint8_t>(bytes.data() + 1, bytes.size() - 1));
-    std::string message = test::errorOf([&] { Scene s; importModel(s, f); });
-    std::filesystem::remove(f);
-    return message;
+    return test::errorOf([&] { Scene s; importModel(s, f); });
 }
 std::string importFuzzedPly(const char* name) { return importFuzzedModel(name, ".ply"); }
 }  // namespace
