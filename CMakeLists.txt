@@ -67,20 +67,24 @@ if(AFTERGLOW_FUZZ)
   return()
 endif()
 
+# SPIR-V reflection: pipelines take their descriptor layouts from the shaders (gpu/reflection.h).
+find_package(spirv_cross_c_shared REQUIRED)
+
 file(GLOB_RECURSE LIB_SOURCES CONFIGURE_DEPENDS src/*.cpp)
 list(FILTER LIB_SOURCES EXCLUDE REGEX "src/app/main.cpp$|src/third_party/")
 # Object files (not archived) so they resolve libimgui.a's references whatever the link order.
 add_library(imgui_stb OBJECT src/third_party/imgui_stb.cpp)
 target_include_directories(imgui_stb SYSTEM PRIVATE /usr/include/stb)
 add_library(afterglow_lib STATIC ${LIB_SOURCES})
-target_include_directories(afterglow_lib PUBLIC src)
+# shaders/: C++ includes the structs it shares with the shaders from there (common/interop.hlsli).
+target_include_directories(afterglow_lib PUBLIC src shaders)
 target_include_directories(afterglow_lib SYSTEM PUBLIC /usr/include/stb)
 target_compile_options(afterglow_lib PRIVATE ${WARNINGS})
 target_compile_definitions(afterglow_lib PUBLIC
   GLM_FORCE_DEPTH_ZERO_TO_ONE GLM_FORCE_RADIANS GLM_ENABLE_EXPERIMENTAL
   AFTERGLOW_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 target_link_libraries(afterglow_lib PUBLIC Vulkan::Vulkan assimp::assimp OpenEXR::OpenEXR
-  nlohmann_json::nlohmann_json spdlog::spdlog glm::glm embree imgui_backends minizip ${SHADERC_LIBS})
+  nlohmann_json::nlohmann_json spdlog::spdlog glm::glm embree imgui_backends minizip spirv-cross-c-shared ${SHADERC_LIBS})
 
 add_executable(afterglow src/app/main.cpp $<TARGET_OBJECTS:imgui_stb>)
 target_compile_options(afterglow PRIVATE ${WARNINGS})

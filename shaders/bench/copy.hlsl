@@ -2,8 +2,8 @@
 #define BIND(n) [[vk::binding(n, 0)]]
 BIND(0) Texture2D<float4> src;
 BIND(1) RWTexture2D<float4> dst;
-struct Push { uint2 size; };
-[[vk::push_constant]] ConstantBuffer<Push> pc;
+#include "bench/copy_push.hlsli"
+[[vk::push_constant]] ConstantBuffer<CopyPush> pc;
 
 [numthreads(8, 8, 1)]
 void main(uint3 id : SV_DispatchThreadID) {

@@ -1,4 +1,4 @@
-// Shading models: the seed's Blinn-Phong and metallic-roughness GGX (Karis 2013, "Real Shading
+// Shading models: the thesis's Blinn-Phong and metallic-roughness GGX (Karis 2013, "Real Shading
 // in Unreal Engine 4"; height-correlated Smith visibility from Heitz 2014).
 #ifndef AFTERGLOW_BRDF_HLSLI
 #define AFTERGLOW_BRDF_HLSLI
@@ -33,7 +33,7 @@ float3 shadeGGX(float3 N, float3 V, float3 L, float3 albedo, float roughness, fl
     return (kd * albedo / PI + spec) * radiance * NoL;
 }
 
-// The seed's Blinn-Phong: texel * diffuse term plus a white (light-coloured) specular term,
+// The thesis's Blinn-Phong: texel * diffuse term plus a white (light-coloured) specular term,
 // pow(max(dot(N, H), 0), shininess), scaled by the specular strength.
 float3 shadeBlinnPhong(float3 N, float3 V, float3 L, float3 albedo, float ks, float shininess, float3 radiance) {
     float NoL = dot(N, L);

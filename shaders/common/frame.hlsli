@@ -6,46 +6,7 @@
 #define BIND(n) [[vk::binding(n, 0)]]
 static const float PI = 3.14159265358979;
 
-struct FrameConstants {
-    float4x4 view;
-    float4x4 proj;
-    float4x4 viewProj;
-    float4x4 invView;
-    float4x4 invProj;
-    float4x4 shadowFromView;   // view space -> shadow map clip space
-    float4 viewport;           // width, height, 1/width, 1/height (of the pass's output)
-    float4 cameraPosWorld;
-    float4 ambient;            // rgb: constant ambient (the seed's 0.2); a: exposure multiplier
-    float4 envParams;          // x intensity, y rotation (radians), z mip count, w flags
-    float4 envColor;           // uniform sky radiance when there is no map
-    float4 shadowParams;       // x bias, y PCF radius (texels), z 1/size, w shadowed light index or -1
-    uint4 counts;              // x lights, y MSAA samples, z SSAA factor
-    float4 sh[9];              // irradiance as 9 spherical-harmonic coefficients (rgb)
-};
-
-static const uint ENV_BACKGROUND = 1, ENV_IBL = 2, ENV_HAS_MAP = 4;
-
-struct InstanceData {
-    float4x4 modelView;
-    float4x4 normalView;       // inverse transpose of modelView's 3x3 (in a 4x4)
-    float4x4 modelViewProj;
-};
-
-static const uint MAT_BLINN_PHONG = 1, MAT_ALPHA_MASK = 2, MAT_DOUBLE_SIDED = 4;
-
-struct MaterialData {
-    float4 baseColor;
-    float4 emissive;           // rgb radiance
-    float4 params;             // roughness, metallic, specular (Ks), shininess (Ns)
-    float4 params2;            // reflectivity, alpha cutoff, flags (as float), unused
-};
-
-struct LightData {
-    float4 positionView;       // xyz position (view space), w type: 0 directional, 1 point, 2 spot
-    float4 directionView;      // xyz direction the light shines (view space), w range (0 = none)
-    float4 color;              // rgb colour * intensity, w 1 = inverse-square falloff
-    float4 cone;               // x cos(outer), y cos(inner)
-};
+#include "common/scene_data.hlsli"
 
 // Octahedral normal encoding (Cigolle et al. 2014, "A Survey of Efficient Representations for
 // Independent Unit Vectors"), to two signed components.
@@ -85,5 +46,17 @@ float2 equirectUV(float3 d, float rotation) {
     float v = acos(clamp(d.y, -1.0, 1.0)) / PI;
     return float2(u - floor(u), v);
 }
+
+// The environment's radiance toward world direction d at mip `lod`: the equirectangular map, or
+// the uniform sky colour when there is none. Lighting and SSR's miss both use it.
+float3 skyRadiance(Texture2D<float4> map, SamplerState s, bool hasMap, float3 dirWorld, float intensity, float rotation,
+                   float3 color, float lod) {
+    if (!hasMap) return color * intensity;
+    return map.SampleLevel(s, equirectUV(dirWorld, rotation), lod).rgb * intensity;
+}
+
+// The weight of a sample in an HDR resolve (MSAA edges, SSAA): 1/(1+max(rgb)), so that one very
+// bright sample does not take over an edge pixel.
+float resolveWeight(float3 c) { return 1.0 / (1.0 + max(c.r, max(c.g, c.b))); }
 
 #endif

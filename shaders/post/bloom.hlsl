@@ -1,6 +1,6 @@
 // Bloom, two variants (entry points share one binding layout: two inputs, a sampler, an output).
-//  gaussian (the seed): brightPass keeps pixels whose luminance exceeds the threshold, blur runs a
-//    separable 9-tap Gaussian (the seed's weights) horizontally then vertically, repeated;
+//  gaussian (the thesis): brightPass keeps pixels whose luminance exceeds the threshold, blur runs a
+//    separable 9-tap Gaussian (the thesis's weights) horizontally then vertically, repeated;
 //    composite adds the result on top of the image.
 //  pyramid (Jimenez 2014, "Next Generation Post Processing in Call of Duty: Advanced Warfare"):
 //    downsample with the 13-tap filter (Karis average on the first level against fireflies, with a
@@ -12,18 +12,8 @@ BIND(1) Texture2D<float4> inputB;
 BIND(2) SamplerState linearClamp;
 BIND(3) RWTexture2D<float4> output;
 
-struct Push {
-    uint2 outSize;
-    float2 texelA;      // 1 / size of inputA
-    float2 direction;   // blur: (1,0) or (0,1), times the tap spacing in texels
-    float threshold;
-    float knee;         // soft-knee width (0 = hard threshold)
-    float intensity;
-    float scale;        // upsample: tent radius in texels of inputA; composite: 1/levels
-    uint firstLevel;    // downsample: apply threshold + Karis average
-    uint mode;          // composite: 0 add (gaussian), 1 lerp (pyramid)
-};
-[[vk::push_constant]] ConstantBuffer<Push> pc;
+#include "post/bloom_push.hlsli"
+[[vk::push_constant]] ConstantBuffer<BloomPush> pc;
 
 float2 uvOf(uint2 id) { return (float2(id) + 0.5) / float2(pc.outSize); }
 

@@ -8,8 +8,8 @@ BIND(0) Texture2D<float4> hdr;
 BIND(1) RWStructuredBuffer<uint> histogram;   // 256 bins
 BIND(2) RWStructuredBuffer<float> state;      // [0] exposure, [1] metered luminance, [2] initialised
 
-struct Push { uint2 size; float minEv; float maxEv; float lowFraction; float highFraction; float key; float speed; float dt; };
-[[vk::push_constant]] ConstantBuffer<Push> pc;
+#include "post/exposure_push.hlsli"
+[[vk::push_constant]] ConstantBuffer<ExposurePush> pc;
 
 groupshared uint localBins[256];
 

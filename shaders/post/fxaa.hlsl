@@ -9,8 +9,8 @@ BIND(0) Texture2D<float4> ldr;
 BIND(1) SamplerState linearClamp;
 BIND(2) RWTexture2D<float4> output;
 
-struct Push { uint2 size; float edgeThreshold; float edgeThresholdMin; float subpixel; uint searchSteps; };
-[[vk::push_constant]] ConstantBuffer<Push> pc;
+#include "post/fxaa_push.hlsli"
+[[vk::push_constant]] ConstantBuffer<FxaaPush> pc;
 
 float lumaAt(float2 uv) { return dot(ldr.SampleLevel(linearClamp, uv, 0).rgb, float3(0.299, 0.587, 0.114)); }
 

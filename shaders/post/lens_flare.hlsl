@@ -1,5 +1,5 @@
 // Lens flare, two variants (entry points share one layout: two inputs, a sampler, an output).
-//  sprites (the seed's): procedural ghost sprites (soft discs, rings, hexagons) placed along the
+//  sprites (the thesis's): procedural ghost sprites (soft discs, rings, hexagons) placed along the
 //    screen-space vector from the projected light through the centre at a fixed step, a tint per
 //    ghost, size relative to the viewport height, stronger as the light nears the centre, and
 //    scaled by the light's visibility measured from the depth buffer around it (occluded or off
@@ -17,25 +17,8 @@ BIND(1) Texture2D<float4> inputB;
 BIND(2) SamplerState linearClamp;
 BIND(3) RWTexture2D<float4> output;
 
-struct Push {
-    uint2 outSize;
-    float2 lightUv;
-    float lightDepth;   // reversed Z; 0 = at infinity (directional)
-    float inFront;      // 1 if the light is in front of the camera
-    float intensity;
-    float step;         // sprites: spacing along the line; screen: ghost spacing
-    float4 lightColor;  // rgb
-    uint ghosts;
-    float size;         // sprites: ghost size (fraction of viewport height); screen: halo width
-    float threshold;    // screen: bright-pass threshold
-    float distortion;   // screen: chromatic aberration (texels)
-    float aspect;       // width / height
-    float pad0;         // keeps projZ 8-byte aligned, as on the C++ side
-    float2 projZ;       // P[2][2], P[3][2]: reversed-Z depth -> view z
-    float occlusionBias; // geometry this close in front of the light (its own lamp) does not hide it
-    float blurX, blurY;  // screen: the blur pass's direction (one texel along x or y)
-};
-[[vk::push_constant]] ConstantBuffer<Push> pc;
+#include "post/lens_flare_push.hlsli"
+[[vk::push_constant]] ConstantBuffer<LensFlarePush> pc;
 
 float2 uvOf(uint2 id) { return (float2(id) + 0.5) / float2(pc.outSize); }
 float viewZ(float d) { return -pc.projZ.y / (d + pc.projZ.x); }

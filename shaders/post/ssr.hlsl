@@ -1,6 +1,6 @@
 // Screen-space reflections. For pixels with reflectivity > 0, reflect the view ray about the
 // normal and search the depth buffer for what it hits:
-//  VARIANT 0 `linear` (the seed): march in view space at a fixed step; the first point behind the
+//  VARIANT 0 `linear` (the thesis): march in view space at a fixed step; the first point behind the
 //    stored depth (within `thickness`) is the hit.
 //  VARIANT 1 `dda` (McGuire & Mara 2014, "Efficient GPU Screen-Space Ray Tracing"): step in
 //    pixels along the projected ray with perspective-correct depth, a stride, per-pixel jitter,
@@ -22,22 +22,8 @@ BIND(5) SamplerState linearClamp;
 BIND(6) RWTexture2D<float4> output;
 BIND(7) SamplerState envSampler;
 
-struct Push {
-    float4 proj;        // P[0][0], P[1][1], P[2][2], P[3][2] of the (reversed-Z) projection
-    float4 invView0;    // rows of the view→world rotation
-    float4 invView1;
-    float4 invView2;
-    float4 env;         // intensity, rotation, mip count, flags (1 = has map)
-    float4 envColor;
-    uint2 size;
-    uint maxSteps;
-    float stride;       // linear: step in view units; dda: pixels per step
-    float thickness;
-    float maxDistance;
-    float jitter;
-    uint refine;
-};
-[[vk::push_constant]] ConstantBuffer<Push> pc;
+#include "post/ssr_push.hlsli"
+[[vk::push_constant]] ConstantBuffer<SsrPush> pc;
 
 float viewZ(float d) { return -pc.proj.w / (d + pc.proj.z); }  // reversed-Z depth -> view z (< 0)
 
@@ -61,9 +47,8 @@ float sceneZAt(float2 uv) {
 float3 toWorld(float3 v) { return float3(dot(pc.invView0.xyz, v), dot(pc.invView1.xyz, v), dot(pc.invView2.xyz, v)); }
 
 float3 environment(float3 dirView, float roughness) {
-    if (pc.env.w < 0.5) return pc.envColor.rgb * pc.env.x;
-    float3 d = normalize(toWorld(dirView));
-    return envMap.SampleLevel(envSampler, equirectUV(d, pc.env.y), roughness * (pc.env.z - 1.0)).rgb * pc.env.x;
+    return skyRadiance(envMap, envSampler, pc.env.w >= 0.5, normalize(toWorld(dirView)), pc.env.x, pc.env.y, pc.envColor.rgb,
+                       roughness * (pc.env.z - 1.0));
 }
 
 float hash(uint2 p) {

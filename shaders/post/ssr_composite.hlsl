@@ -8,8 +8,8 @@ BIND(2) Texture2D<float4> materialTex;
 BIND(3) SamplerState linearClamp;
 BIND(4) RWTexture2D<float4> output;
 
-struct Push { uint2 size; float strength; };
-[[vk::push_constant]] ConstantBuffer<Push> pc;
+#include "post/ssr_composite_push.hlsli"
+[[vk::push_constant]] ConstantBuffer<SsrCompositePush> pc;
 
 [numthreads(8, 8, 1)]
 void main(uint3 id : SV_DispatchThreadID) {

@@ -1,7 +1,7 @@
 // Exposure, tone mapping and display encoding: HDR (linear) in, 8-bit display values out.
-// Operators (OPERATOR define):
+// Operators (OPERATOR define, values OPERATOR_* in tonemap_push.hlsli):
 //  0 clamp
-//  1 exponential        1 - exp(-k c)                       (the seed's curve, k = 0.6)
+//  1 exponential        1 - exp(-k c)                       (the thesis's curve, k = 0.6)
 //  2 reinhard           c / (1 + c)                          (Reinhard et al. 2002, eq. 3)
 //  3 reinhard_extended  c (1 + c / W²) / (1 + c)             (ibid., eq. 4; W = white point)
 //  4 aces_fitted        Hill's fit of the ACES RRT+ODT (BakingLab, ACES.hlsl)
@@ -10,7 +10,7 @@
 //                       contrast fit, outset matrix. Not Sobotka's original AgX base
 //                       transform (a 3D LUT); it approximates that look.
 //  7 pbr_neutral        Khronos PBR Neutral (2024)
-// Encoding: sRGB (IEC 61966-2-1) or a plain power 1/gamma (the seed used 1/1.8).
+// Encoding: sRGB (IEC 61966-2-1) or a plain power 1/gamma (the thesis used 1/1.8).
 #include "common/frame.hlsli"
 #include "post/tonemap_operators.hlsli"
 
@@ -18,8 +18,8 @@ BIND(0) Texture2D<float4> hdr;
 BIND(1) RWTexture2D<float4> ldr;
 BIND(2) StructuredBuffer<float> exposureState;  // [0] auto exposure in EV (see exposure.hlsl)
 
-struct Push { uint2 size; float exposure; float k; float white; float gamma; uint srgb; uint autoExposure; };
-[[vk::push_constant]] ConstantBuffer<Push> pc;
+#include "post/tonemap_push.hlsli"
+[[vk::push_constant]] ConstantBuffer<TonemapPush> pc;
 
 [numthreads(8, 8, 1)]
 void main(uint3 id : SV_DispatchThreadID) {

@@ -1,6 +1,7 @@
 // The tone-mapping operators; OPERATOR selects one at compile time (see tonemap.hlsl).
+#include "post/tonemap_push.hlsli"  // OPERATOR_*
 #ifndef OPERATOR
-#define OPERATOR 4
+#define OPERATOR OPERATOR_ACES_FITTED
 #endif
 
 float3 acesFitted(float3 c) {
@@ -59,21 +60,23 @@ float3 pbrNeutral(float3 c) {
 }
 
 float3 tonemap(float3 c, float k, float white) {
-#if OPERATOR == 0
+#if OPERATOR == OPERATOR_CLAMP
     return saturate(c);
-#elif OPERATOR == 1
+#elif OPERATOR == OPERATOR_EXPONENTIAL
     return 1.0 - exp(-k * c);
-#elif OPERATOR == 2
+#elif OPERATOR == OPERATOR_REINHARD
     return c / (1.0 + c);
-#elif OPERATOR == 3
+#elif OPERATOR == OPERATOR_REINHARD_EXTENDED
     return c * (1.0 + c / (white * white)) / (1.0 + c);
-#elif OPERATOR == 4
+#elif OPERATOR == OPERATOR_ACES_FITTED
     return acesFitted(c);
-#elif OPERATOR == 5
+#elif OPERATOR == OPERATOR_HABLE
     return hableCurve(2.0 * c) / hableCurve(11.2);
-#elif OPERATOR == 6
+#elif OPERATOR == OPERATOR_AGX
     return agx(c);
-#else
+#elif OPERATOR == OPERATOR_PBR_NEUTRAL
     return pbrNeutral(c);
+#else
+#error unknown OPERATOR
 #endif
 }

@@ -8,8 +8,8 @@ BIND(0) Texture2D<float4> source;
 BIND(1) SamplerState pointClamp;
 BIND(2) RWTexture2D<float4> output;
 
-struct Push { uint2 size; uint mode; float depthScale; float exposure; };
-[[vk::push_constant]] ConstantBuffer<Push> pc;
+#include "render/debug_view_push.hlsli"
+[[vk::push_constant]] ConstantBuffer<DebugViewPush> pc;
 
 [numthreads(8, 8, 1)]
 void main(uint3 id : SV_DispatchThreadID) {

@@ -26,8 +26,8 @@ BIND(12) SamplerState occlusionSampler;
 BIND(13) SamplerState emissiveSampler;
 BIND(14) SamplerState specularSampler;
 
-struct Push { uint instance; uint material; };
-[[vk::push_constant]] ConstantBuffer<Push> pc;
+#include "render/gbuffer_push.hlsli"
+[[vk::push_constant]] ConstantBuffer<GBufferPush> pc;
 
 struct VSIn {
     [[vk::location(0)]] float3 position : POSITION;

@@ -1,5 +1,5 @@
 // Lighting (compute): reads the G-buffer and writes HDR colour (RGBA16F).
-// Blinn-Phong (the seed's terms) or metallic-roughness GGX per pixel; directional, point and spot
+// Blinn-Phong (the thesis's terms) or metallic-roughness GGX per pixel; directional, point and spot
 // lights; PCF-filtered shadow map for one directional light; HDR equirect sky as background and
 // image-based ambient (SH irradiance + mip-filtered specular).
 // With MSAA_SAMPLES > 1 the G-buffer is multisampled: pixels whose samples differ (edges) are
@@ -69,8 +69,8 @@ Surface fetch(int2 p, int s) {
 float3 worldDir(float3 viewDir) { return normalize(mul((float3x3)frame.invView, viewDir)); }
 
 float3 sky(float3 dirWorld, float lod) {
-    if ((uint(frame.envParams.w) & ENV_HAS_MAP) == 0) return frame.envColor.rgb * frame.envParams.x;
-    return envMap.SampleLevel(envSampler, equirectUV(dirWorld, frame.envParams.y), lod).rgb * frame.envParams.x;
+    return skyRadiance(envMap, envSampler, (uint(frame.envParams.w) & ENV_HAS_MAP) != 0, dirWorld, frame.envParams.x, frame.envParams.y,
+                       frame.envColor.rgb, lod);
 }
 
 float shadowFactor(float3 posView) {
@@ -138,7 +138,7 @@ float3 shade(Surface s, float2 uv) {
         float3 specular = sky(R, lod) * envBRDFApprox(f0, roughness, NoV);
         color += (diffuse + specular) * s.ao;
     } else {
-        color += frame.ambient.rgb * s.albedo * s.ao;  // the seed's constant ambient
+        color += frame.ambient.rgb * s.albedo * s.ao;  // the thesis's constant ambient
     }
     return color + s.emissive.rgb;
 }
@@ -167,7 +167,7 @@ void main(uint3 id : SV_DispatchThreadID) {
         float wsum = 0.0;
         for (int k = 0; k < MSAA_SAMPLES; ++k) {
             float3 ck = shade(k == 0 ? s0 : fetch(p, k), uv);
-            float w = 1.0 / (1.0 + max(ck.r, max(ck.g, ck.b)));
+            float w = resolveWeight(ck);
             sum += ck * w;
             wsum += w;
         }

@@ -1,4 +1,4 @@
-// SSAA, the seed's method: the scene was rendered at k× width and height; filter it down to the
+// SSAA, the thesis's method: the scene was rendered at k× width and height; filter it down to the
 // output size. HDR colour is averaged with weights 1/(1+max(rgb)) (so one bright sample does not
 // dominate an edge) and un-weighted; depth / normal / material take the sample nearest the
 // output pixel's centre.
@@ -13,8 +13,8 @@ BIND(5) RWTexture2D<float4> outDepth;
 BIND(6) RWTexture2D<float4> outNormal;
 BIND(7) RWTexture2D<float4> outMaterial;
 
-struct Push { uint2 size; uint factor; };
-[[vk::push_constant]] ConstantBuffer<Push> pc;
+#include "render/ssaa_resolve_push.hlsli"
+[[vk::push_constant]] ConstantBuffer<SsaaResolvePush> pc;
 
 [numthreads(8, 8, 1)]
 void main(uint3 id : SV_DispatchThreadID) {
@@ -26,7 +26,7 @@ void main(uint3 id : SV_DispatchThreadID) {
     for (int y = 0; y < k; ++y)
         for (int x = 0; x < k; ++x) {
             float3 c = hiColor.Load(int3(base + int2(x, y), 0)).rgb;
-            float w = 1.0 / (1.0 + max(c.r, max(c.g, c.b)));
+            float w = resolveWeight(c);
             sum += c * w;
             wsum += w;
         }

@@ -10,6 +10,8 @@
 #include <functional>
 #include <map>
 
+#include "app/gpu_session.h"
+#include "bench/copy_push.hlsli"
 #include "asset/scene.h"
 #include "core/error.h"
 #include "core/file.h"
@@ -77,8 +79,7 @@ std::pair<double, double> measureBandwidth(gpu::Context& ctx, gpu::PipelineCache
         gpu::imageBarrier(cmd, src, VK_PIPELINE_STAGE_2_CLEAR_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
                           VK_ACCESS_2_SHADER_SAMPLED_READ_BIT, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, VK_IMAGE_LAYOUT_READ_ONLY_OPTIMAL);
     });
-    const gpu::Pipeline& pipe = pipes.compute({"bench/copy.hlsl", "main", VK_SHADER_STAGE_COMPUTE_BIT, {}},
-                                              {VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE});
+    const gpu::Pipeline& pipe = pipes.compute({"bench/copy.hlsl", "main", VK_SHADER_STAGE_COMPUTE_BIT, {}}, sizeof(shader::CopyPush));
     graph::RenderGraph g(ctx);
     graph::ResourceId in = g.import("copy.src", src, VK_IMAGE_LAYOUT_READ_ONLY_OPTIMAL), out = -1;
     g.addPass("copy", graph::PassKind::Compute, [&](graph::PassBuilder& b) {
@@ -88,8 +89,7 @@ std::pair<double, double> measureBandwidth(gpu::Context& ctx, gpu::PipelineCache
      }).execute([&](graph::PassContext& p) {
         gpu::bindPipeline(p.cmd, pipe);
         gpu::Descriptors().sampled(0, p.image(in).view()).storage(1, p.image(out).view()).push(ctx, p.cmd, pipe);
-        uint32_t size[2] = {w, h};
-        gpu::pushConstants(p.cmd, pipe, size, sizeof(size));
+        gpu::pushConstants(p.cmd, pipe, shader::CopyPush{{w, h}});
         gpu::dispatch2D(p.cmd, w, h);
     });
     g.compile();
@@ -367,9 +367,10 @@ int run(const Options& o) {
     for (const std::string& r : o.resolutions) sizes.push_back(parseResolution(r));
     if (sizes.empty()) throw Error("--resolutions", "no resolution given");
     Scene scene = sceneWith(o, {});
-    gpu::Context ctx(o.gpu);
+    app::GpuSession gpu(o.gpu);
+    gpu::Context& ctx = gpu.ctx;
     if (!ctx.timestampsSupported()) throw Error("vulkan", fmt::format("{} has no GPU timestamps", ctx.info().name));
-    gpu::ShaderCompiler compiler(gpu::ShaderCompiler::defaultRoot(), gpu::ShaderCompiler::defaultCacheDir());
+    gpu::ShaderCompiler& compiler = gpu.compiler;
     gpu::PipelineCache benchPipes(ctx, compiler);
     BenchRun b{o, ctx, compiler, benchPipes, o.timing == "serial" || (o.timing == "auto" && ctx.info().type == "cpu")};
 
@@ -378,10 +379,9 @@ int run(const Options& o) {
                 b.serial ? "serial wall time per pass" : "GPU timestamps");
     Json resolutions = Json::array();
     {
-        render::Renderer renderer(ctx, compiler, scene);
-        if (!o.effects.empty()) post::applyEffectList(renderer.postSettings(), o.effects);
-        report["settings"] = {{"render", writeSettings(scene.render)}, {"post", post::writeChainSettings(renderer.postSettings())}};
-        for (auto [w, h] : sizes) resolutions.push_back(b.resolution(renderer, w, h));
+        std::unique_ptr<render::Renderer> renderer = gpu.renderer(scene, o.effects);
+        report["settings"] = {{"render", writeSettings(scene.render)}, {"post", post::writeChainSettings(renderer->postSettings())}};
+        for (auto [w, h] : sizes) resolutions.push_back(b.resolution(*renderer, w, h));
     }
     report["resolutions"] = resolutions;
     auto [w0, h0] = sizes.front();
@@ -389,8 +389,7 @@ int run(const Options& o) {
     if (o.scaling) report["scaling"] = b.scaling(w0, h0);
     report["host_peak_rss_bytes"] = peakRssBytes();
     report["device_peak_bytes"] = ctx.peakAllocatedBytes();
-    if (ctx.validationEnabled() && ctx.validationMessages() > 0)
-        throw Error("validation", fmt::format("{} validation message(s); see the log above", ctx.validationMessages()));
+    gpu.checkValidation();
     if (!o.output.empty()) {
         writeFileAtomic(o.output, report.dump(2) + "\n");
         std::printf("\nwrote %s\n", o.output.c_str());

@@ -47,24 +47,43 @@ static std::string describe(const afterglow::Error& e, const std::string& scene,
     return e.what();
 }
 
-int main(int argc, char** argv) {
-    using namespace afterglow;
-    CLI::App app{"afterglow: a Vulkan renderer built around its post-processing pipeline"};
-    app.require_subcommand(1);
-    bool verbose = false;
-    app.add_flag("-v,--verbose", verbose, "log more");
+namespace {
+using namespace afterglow;
 
-    RenderOptions ro;
-    CLI::App* render = app.add_subcommand("render", "render a scene headless to PNG / EXR");
+// Every subcommand's options, filled by the parser.
+struct Commands {
+    RenderOptions render;
+    bench::Options bench;
+    std::string resolutions = "1280x720,1920x1080";
+    study::Options study;
+    view::Options view;
+    bool effectNamesOnly = false;
+    CLI::App *renderCmd = nullptr, *benchCmd = nullptr, *studyCmd = nullptr, *viewCmd = nullptr, *devicesCmd = nullptr,
+             *effectsCmd = nullptr;
+    // --width / --height of render, study and view, for keepAspect.
+    struct Size {
+        CLI::Option *w, *h;
+        int *width, *height, defaultW, defaultH;
+    };
+    std::vector<Size> sizes;
+};
+
+std::string effectListHelp() {
+    return fmt::format("post effects to run: all, none, or a list ({})", fmt::join(post::effectNames(), ","));
+}
+
+void addRender(CLI::App& app, Commands& c) {
+    RenderOptions& ro = c.render;
+    CLI::App* render = c.renderCmd = app.add_subcommand("render", "render a scene headless to PNG / EXR");
     addSceneOptions(render, ro.scene, ro.overrides, ro.gpu);
     render->add_option("-o,--output", ro.png, "image output, .png or .jpg (display-referred, tone mapped)");
     render->add_option("--exr", ro.exr, "EXR output (linear HDR)");
-    CLI::Option* renderW = render->add_option("--width", ro.width, "output width in pixels (alone: height follows at 16:9)")->check(CLI::Range(1, 16384));
-    CLI::Option* renderH = render->add_option("--height", ro.height, "output height in pixels (alone: width follows at 16:9)")->check(CLI::Range(1, 16384));
+    CLI::Option* w = render->add_option("--width", ro.width, "output width in pixels (alone: height follows at 16:9)")->check(CLI::Range(1, 16384));
+    CLI::Option* h = render->add_option("--height", ro.height, "output height in pixels (alone: width follows at 16:9)")->check(CLI::Range(1, 16384));
+    c.sizes.push_back({w, h, &ro.width, &ro.height, RenderOptions{}.width, RenderOptions{}.height});
     render->add_option("--timings", ro.timings, "per-pass GPU timings as JSON");
     render->add_flag("--print-timings", ro.printTimings, "print per-pass GPU timings");
-    const std::string effectList = fmt::format("post effects to run: all, none, or a list ({})", fmt::join(post::effectNames(), ","));
-    render->add_option("--effects", ro.effects, effectList);
+    render->add_option("--effects", ro.effects, effectListHelp());
     render->add_option("--camera-path", ro.cameraPath, "render this camera path (JSON keyframes) to --frames-dir");
     render->add_option("--frames-dir", ro.framesDir, "folder for the path's frames (frame_00000.png …)");
     render->add_option("--video", ro.video, "also encode the frames to this MP4 with ffmpeg");
@@ -72,43 +91,92 @@ int main(int argc, char** argv) {
     render->add_option("--graph", ro.graphDot, "write the render graph as Graphviz dot");
     render->add_option("--frames", ro.frames, "frames to render (timings are the last frame's)")->check(CLI::Range(1, 100000));
     render->add_option("--max-gpu-memory", ro.maxGpuMemoryMiB, "fail cleanly beyond this much device memory (MiB)");
+}
 
-    bench::Options bo;
-    std::string resolutions = "1280x720,1920x1080";
-    CLI::App* benchCmd = app.add_subcommand("bench", "per-pass GPU time over resolutions, beside a measured bandwidth floor");
-    addSceneOptions(benchCmd, bo.scene, bo.overrides, bo.gpu);
-    benchCmd->add_option("--resolutions", resolutions, "comma-separated WIDTHxHEIGHT list");
-    benchCmd->add_option("--frames", bo.frames, "measured frames per configuration")->check(CLI::Range(1, 100000));
-    benchCmd->add_option("--warmup", bo.warmup, "discarded frames before measuring")->check(CLI::Range(0, 10000));
-    benchCmd->add_option("--effects", bo.effects, effectList);
-    benchCmd->add_flag("!--no-variants", bo.variants, "skip the variant comparisons");
-    benchCmd->add_flag("!--no-scaling", bo.scaling, "skip the triangle-count scaling");
-    benchCmd->add_option("-o,--output", bo.output, "JSON report");
-    benchCmd->add_option("--timing", bo.timing, "gpu (timestamps), serial (each pass alone, host-timed), auto (serial on CPU devices)")
+void addBench(CLI::App& app, Commands& c) {
+    bench::Options& bo = c.bench;
+    CLI::App* cmd = c.benchCmd = app.add_subcommand("bench", "per-pass GPU time over resolutions, beside a measured bandwidth floor");
+    addSceneOptions(cmd, bo.scene, bo.overrides, bo.gpu);
+    cmd->add_option("--resolutions", c.resolutions, "comma-separated WIDTHxHEIGHT list");
+    cmd->add_option("--frames", bo.frames, "measured frames per configuration")->check(CLI::Range(1, 100000));
+    cmd->add_option("--warmup", bo.warmup, "discarded frames before measuring")->check(CLI::Range(0, 10000));
+    cmd->add_option("--effects", bo.effects, effectListHelp());
+    cmd->add_flag("!--no-variants", bo.variants, "skip the variant comparisons");
+    cmd->add_flag("!--no-scaling", bo.scaling, "skip the triangle-count scaling");
+    cmd->add_option("-o,--output", bo.output, "JSON report");
+    cmd->add_option("--timing", bo.timing, "gpu (timestamps), serial (each pass alone, host-timed), auto (serial on CPU devices)")
         ->check(CLI::IsMember({"auto", "gpu", "serial"}));
+}
 
-    study::Options so;
-    CLI::App* studyCmd = app.add_subcommand("study", "what each effect changes (PSNR/SSIM/FLIP vs references) and costs, as an HTML report");
-    addSceneOptions(studyCmd, so.scene, so.overrides, so.gpu);
-    studyCmd->add_option("-o,--output", so.output, "output folder (index.html, results.json, results.csv)");
-    CLI::Option* studyW = studyCmd->add_option("--width", so.width, "image width")->check(CLI::Range(16, 8192));
-    CLI::Option* studyH = studyCmd->add_option("--height", so.height, "image height")->check(CLI::Range(16, 8192));
-    studyCmd->add_option("--cameras", so.cameras, "cameras: the scene's, then orbits about its target")->check(CLI::Range(1, 16));
-    studyCmd->add_option("--ppd", so.pixelsPerDegree, "FLIP viewing condition, pixels per degree")->check(CLI::Range(1.0, 1000.0));
+void addStudy(CLI::App& app, Commands& c) {
+    study::Options& so = c.study;
+    CLI::App* cmd = c.studyCmd = app.add_subcommand("study", "what each effect changes (PSNR/SSIM/FLIP vs references) and costs, as an HTML report");
+    addSceneOptions(cmd, so.scene, so.overrides, so.gpu);
+    cmd->add_option("-o,--output", so.output, "output folder (index.html, results.json, results.csv)");
+    CLI::Option* w = cmd->add_option("--width", so.width, "image width")->check(CLI::Range(16, 8192));
+    CLI::Option* h = cmd->add_option("--height", so.height, "image height")->check(CLI::Range(16, 8192));
+    c.sizes.push_back({w, h, &so.width, &so.height, study::Options{}.width, study::Options{}.height});
+    cmd->add_option("--cameras", so.cameras, "cameras: the scene's, then orbits about its target")->check(CLI::Range(1, 16));
+    cmd->add_option("--ppd", so.pixelsPerDegree, "FLIP viewing condition, pixels per degree")->check(CLI::Range(1.0, 1000.0));
+}
 
-    view::Options vo;
-    CLI::App* viewCmd = app.add_subcommand("view", "interactive viewer: free camera, live effect panel, GPU timings, A/B split");
-    addSceneOptions(viewCmd, vo.scene, vo.overrides, vo.gpu);
-    CLI::Option* viewW = viewCmd->add_option("--width", vo.width, "window width")->check(CLI::Range(64, 16384));
-    CLI::Option* viewH = viewCmd->add_option("--height", vo.height, "window height")->check(CLI::Range(64, 16384));
-    viewCmd->add_flag("!--no-vsync", vo.vsync, "present with mailbox/immediate instead of FIFO");
-    viewCmd->add_option("--script", vo.script, "JSON file of events by frame (keys, mouse, screenshot, toggle, set, resize, quit)");
-    viewCmd->add_option("--screenshot-dir", vo.screenshotDir, "where F12 screenshots go");
+void addView(CLI::App& app, Commands& c) {
+    view::Options& vo = c.view;
+    CLI::App* cmd = c.viewCmd = app.add_subcommand("view", "interactive viewer: free camera, live effect panel, GPU timings, A/B split");
+    addSceneOptions(cmd, vo.scene, vo.overrides, vo.gpu);
+    CLI::Option* w = cmd->add_option("--width", vo.width, "window width")->check(CLI::Range(64, 16384));
+    CLI::Option* h = cmd->add_option("--height", vo.height, "window height")->check(CLI::Range(64, 16384));
+    c.sizes.push_back({w, h, &vo.width, &vo.height, view::Options{}.width, view::Options{}.height});
+    cmd->add_flag("!--no-vsync", vo.vsync, "present with mailbox/immediate instead of FIFO");
+    cmd->add_option("--script", vo.script, "JSON file of events by frame (keys, mouse, screenshot, toggle, set, resize, quit)");
+    cmd->add_option("--screenshot-dir", vo.screenshotDir, "where F12 screenshots go");
+}
 
-    CLI::App* devices = app.add_subcommand("devices", "list Vulkan devices");
-    bool effectNamesOnly = false;
-    CLI::App* effectsCmd = app.add_subcommand("effects", "list the post effects: name, stage, variants, what each does");
-    effectsCmd->add_flag("--names", effectNamesOnly, "only the names, space-separated, in the default order");
+std::string commandLine(int argc, char** argv) {
+    std::string line = "afterglow";
+    for (int i = 1; i < argc; ++i) line += std::string(" ") + argv[i];
+    return line;
+}
+
+std::vector<std::string> splitCommas(const std::string& list) {
+    std::vector<std::string> out;
+    for (size_t a = 0, b; a <= list.size(); a = b + 1) {
+        b = list.find(',', a);
+        if (b == std::string::npos) b = list.size();
+        if (b > a) out.push_back(list.substr(a, b - a));
+    }
+    return out;
+}
+
+int runCommand(Commands& c, int argc, char** argv) {
+    if (*c.renderCmd) return runRender(c.render);
+    if (*c.devicesCmd) return runDevices();
+    if (*c.effectsCmd) return runEffects(c.effectNamesOnly);
+    if (*c.viewCmd) return view::run(c.view);
+    if (*c.studyCmd) {
+        c.study.commandLine = commandLine(argc, argv);
+        return study::run(c.study);
+    }
+    c.bench.resolutions = splitCommas(c.resolutions);
+    c.bench.commandLine = commandLine(argc, argv);
+    return bench::run(c.bench);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    CLI::App app{"afterglow: a Vulkan renderer built around its post-processing pipeline"};
+    app.require_subcommand(1);
+    bool verbose = false;
+    app.add_flag("-v,--verbose", verbose, "log more");
+    Commands c;
+    addRender(app, c);
+    addBench(app, c);
+    addStudy(app, c);
+    addView(app, c);
+    c.devicesCmd = app.add_subcommand("devices", "list Vulkan devices");
+    c.effectsCmd = app.add_subcommand("effects", "list the post effects: name, stage, variants, what each does");
+    c.effectsCmd->add_flag("--names", c.effectNamesOnly, "only the names, space-separated, in the default order");
 
     try {
         app.parse(argc, argv);
@@ -123,39 +191,19 @@ int main(int argc, char** argv) {
     }
     log::setVerbose(verbose);
     log::setStrict(strictInputs);
-    keepAspect(renderW, renderH, ro.width, ro.height, RenderOptions{}.width, RenderOptions{}.height);
-    keepAspect(studyW, studyH, so.width, so.height, study::Options{}.width, study::Options{}.height);
-    keepAspect(viewW, viewH, vo.width, vo.height, view::Options{}.width, view::Options{}.height);
-    const bool any = *render || *viewCmd || *studyCmd || *benchCmd;
-    const std::string& sceneArg = *render ? ro.scene : *viewCmd ? vo.scene : *studyCmd ? so.scene : bo.scene;
-    const std::vector<std::string>& overrides = *render ? ro.overrides : *viewCmd ? vo.overrides : *studyCmd ? so.overrides : bo.overrides;
+    for (const Commands::Size& s : c.sizes) keepAspect(s.w, s.h, *s.width, *s.height, s.defaultW, s.defaultH);
+    // The scene and --set of a scene-rendering subcommand, for naming a --set in an error.
+    const bool sceneCommand = *c.renderCmd || *c.viewCmd || *c.studyCmd || *c.benchCmd;
+    const std::string& scene = *c.renderCmd ? c.render.scene : *c.viewCmd ? c.view.scene : *c.studyCmd ? c.study.scene : c.bench.scene;
+    const std::vector<std::string>& overrides = *c.renderCmd ? c.render.overrides : *c.viewCmd ? c.view.overrides
+                                                : *c.studyCmd ? c.study.overrides : c.bench.overrides;
     try {
-        if (*render) return runRender(ro);
-        if (*devices) return runDevices();
-        if (*effectsCmd) return runEffects(effectNamesOnly);
-        if (*viewCmd) return view::run(vo);
-        if (*studyCmd) {
-            so.commandLine = "afterglow";
-            for (int i = 1; i < argc; ++i) so.commandLine += std::string(" ") + argv[i];
-            return study::run(so);
-        }
-        if (*benchCmd) {
-            bo.resolutions.clear();
-            for (size_t a = 0, b; a <= resolutions.size(); a = b + 1) {
-                b = resolutions.find(',', a);
-                if (b == std::string::npos) b = resolutions.size();
-                if (b > a) bo.resolutions.push_back(resolutions.substr(a, b - a));
-            }
-            bo.commandLine = "afterglow";
-            for (int i = 1; i < argc; ++i) bo.commandLine += std::string(" ") + argv[i];
-            return bench::run(bo);
-        }
+        return runCommand(c, argc, argv);
     } catch (const Error& e) {
-        std::fprintf(stderr, "error: %s\n", any ? describe(e, sceneArg, overrides).c_str() : e.what());
+        std::fprintf(stderr, "error: %s\n", sceneCommand ? describe(e, scene, overrides).c_str() : e.what());
         return 1;
     } catch (const std::exception& e) {
         std::fprintf(stderr, "error: %s\n", e.what());
         return 1;
     }
-    return 0;
 }

@@ -6,6 +6,7 @@
 #include <cstdlib>
 
 #include "app/commands.h"
+#include "app/gpu_session.h"
 #include "asset/camera_path.h"
 #include "asset/scene.h"
 #include "core/error.h"
@@ -18,12 +19,11 @@ namespace afterglow {
 
 static gpu::ContextOptions contextOptions(const RenderOptions& o) {
     gpu::ContextOptions c = o.gpu;
-    if (const char* v = std::getenv("AFTERGLOW_VALIDATE"); v && std::string(v) == "1") c.validate = true;
     c.maxDeviceMemory = o.maxGpuMemoryMiB << 20;
     return c;
 }
 
-static int renderCameraPath(const RenderOptions& o, render::Renderer& renderer, gpu::Context& ctx) {
+static int renderCameraPath(const RenderOptions& o, render::Renderer& renderer, const app::GpuSession& gpu) {
     CameraPath path = loadCameraPath(o.cameraPath);
     if (o.framesDir.empty()) throw Error("--camera-path", "needs --frames-dir");
     namespace fs = std::filesystem;
@@ -39,8 +39,7 @@ static int renderCameraPath(const RenderOptions& o, render::Renderer& renderer, 
         std::fprintf(stderr, "\rframe %d/%d", i + 1, frames);
     }
     std::fprintf(stderr, "\n");
-    if (ctx.validationEnabled() && ctx.validationMessages() > 0)
-        throw Error("validation", fmt::format("{} validation message(s); see the log above", ctx.validationMessages()));
+    gpu.checkValidation();
     if (!o.video.empty()) {
         if (std::system("command -v ffmpeg >/dev/null 2>&1") != 0) throw Error(o.video, "ffmpeg not found (Debian: apt-get install ffmpeg)");
         fs::path target = checkOutputPath(o.video);
@@ -59,30 +58,60 @@ static int renderCameraPath(const RenderOptions& o, render::Renderer& renderer, 
     return 0;
 }
 
-int runRender(const RenderOptions& o) {
-    if (!o.cameraPath.empty()) {
-        (void)loadCameraPath(o.cameraPath);  // validate before the GPU starts
-        Scene scene = loadScene(o.scene, o.overrides);
-        gpu::Context ctx(contextOptions(o));
-        gpu::ShaderCompiler compiler(gpu::ShaderCompiler::defaultRoot(), gpu::ShaderCompiler::defaultCacheDir());
-        render::Renderer renderer(ctx, compiler, scene);
-        if (!o.effects.empty()) post::applyEffectList(renderer.postSettings(), o.effects);
-        return renderCameraPath(o, renderer, ctx);
-    }
+namespace {
+
+using Ms = std::chrono::duration<double, std::milli>;
+
+// What one still render measured, for --timings and --print-timings.
+struct StillRender {
+    render::FrameResult result;
+    double sceneLoadMs = 0, wallMsPerFrame = 0;
+};
+
+Json timingsJson(const RenderOptions& o, const Scene& scene, render::Renderer& renderer, const gpu::Context& ctx, const StillRender& r) {
+    Json j;
+    j["scene"] = o.scene;
+    j["device"] = ctx.info().name;
+    j["driver"] = ctx.info().driver;
+    j["width"] = o.width;
+    j["height"] = o.height;
+    j["frames"] = o.frames;
+    j["settings"] = {{"render", writeSettings(scene.render)}, {"post", post::writeChainSettings(renderer.postSettings())}};
+    Json passes = Json::array();
+    for (auto& t : r.result.timings) passes.push_back({{"name", t.name}, {"ms", t.ms}});
+    j["passes"] = passes;
+    j["timing"] = r.result.serialTiming ? "serial wall time per pass" : "GPU timestamps";
+    j["gpu_ms"] = r.result.gpuMs;
+    j["wall_ms_per_frame"] = r.wallMsPerFrame;
+    j["memory"] = {{"transient_bytes", r.result.transientBytes},
+                   {"transient_bytes_without_aliasing", r.result.transientBytesWithoutAliasing},
+                   {"persistent_bytes", r.result.persistentBytes}};
+    return j;
+}
+
+void printTimings(const RenderOptions& o, const gpu::Context& ctx, const StillRender& r) {
+    const render::FrameResult& f = r.result;
+    std::printf("%s on %s, %dx%d (scene load %.0f ms, %d frame(s))\n", o.scene.c_str(), ctx.info().name.c_str(), o.width, o.height,
+                r.sceneLoadMs, o.frames);
+    for (auto& t : f.timings) std::printf("  %-24s %8.3f ms\n", t.name.c_str(), t.ms);
+    std::printf("  %-24s %8.3f ms  (%s)\n", "total", f.gpuMs, f.serialTiming ? "each pass submitted alone and timed on the host" : "GPU timestamps");
+    std::printf("  transient memory %.1f MiB (%.1f MiB without aliasing), persistent %.1f MiB\n", f.transientBytes / 1048576.0,
+                f.transientBytesWithoutAliasing / 1048576.0, f.persistentBytes / 1048576.0);
+    if (!o.png.empty()) std::printf("wrote %s\n", o.png.c_str());
+    if (!o.exr.empty()) std::printf("wrote %s\n", o.exr.c_str());
+}
+
+// Checks what can be checked before the GPU starts: something to write, and safe places for it.
+void checkOutputs(const RenderOptions& o) {
     if (o.png.empty() && o.exr.empty() && o.timings.empty() && !o.printTimings && o.graphDot.empty())
         throw Error("render", "nothing to write: give -o PNG, --exr EXR, --timings JSON or --print-timings");
     if (!o.png.empty()) checkImageExtension(o.png);
-    auto t0 = std::chrono::steady_clock::now();
-    Scene scene = loadScene(o.scene, o.overrides);
-    auto t1 = std::chrono::steady_clock::now();
     // Refuse unsafe outputs (an input, a device) before spending the GPU time; the writers check again.
     for (const std::string& out : {o.png, o.exr, o.timings, o.graphDot})
         if (!out.empty()) (void)checkOutputPath(out);
+}
 
-    gpu::Context ctx(contextOptions(o));
-    gpu::ShaderCompiler compiler(gpu::ShaderCompiler::defaultRoot(), gpu::ShaderCompiler::defaultCacheDir());
-    render::Renderer renderer(ctx, compiler, scene);
-    if (!o.effects.empty()) post::applyEffectList(renderer.postSettings(), o.effects);
+StillRender renderFrames(const RenderOptions& o, render::Renderer& renderer, const gpu::Context& ctx) {
     render::FrameRequest req;
     req.width = uint32_t(o.width);
     req.height = uint32_t(o.height);
@@ -91,50 +120,37 @@ int runRender(const RenderOptions& o) {
     req.debugView = o.debugView;
     // lavapipe's timestamps don't bracket compute work: time passes one by one on the host there.
     req.serialTiming = ctx.info().type == "cpu";
-    render::FrameResult result;
-    auto t2 = std::chrono::steady_clock::now();
-    for (int i = 0; i < o.frames; ++i) result = renderer.render(req);
-    auto t3 = std::chrono::steady_clock::now();
+    StillRender r;
+    auto t0 = std::chrono::steady_clock::now();
+    for (int i = 0; i < o.frames; ++i) r.result = renderer.render(req);
+    r.wallMsPerFrame = Ms(std::chrono::steady_clock::now() - t0).count() / o.frames;
+    return r;
+}
 
-    if (ctx.validationEnabled() && ctx.validationMessages() > 0)
-        throw Error("validation", fmt::format("{} validation message(s); see the log above", ctx.validationMessages()));
+}  // namespace
 
-    if (!o.png.empty()) writeImage(o.png, result.ldr);
-    if (!o.exr.empty()) writeExr(o.exr, result.hdr);
-    if (!o.graphDot.empty()) writeFileAtomic(o.graphDot, renderer.graphDot());
-    using ms = std::chrono::duration<double, std::milli>;
-    if (!o.timings.empty()) {
-        Json j;
-        j["scene"] = o.scene;
-        j["device"] = ctx.info().name;
-        j["driver"] = ctx.info().driver;
-        j["width"] = o.width;
-        j["height"] = o.height;
-        j["frames"] = o.frames;
-        j["settings"] = {{"render", writeSettings(scene.render)}, {"post", post::writeChainSettings(renderer.postSettings())}};
-        Json passes = Json::array();
-        for (auto& t : result.timings) passes.push_back({{"name", t.name}, {"ms", t.ms}});
-        j["passes"] = passes;
-        j["timing"] = result.serialTiming ? "serial wall time per pass" : "GPU timestamps";
-        j["gpu_ms"] = result.gpuMs;
-        j["wall_ms_per_frame"] = ms(t3 - t2).count() / o.frames;
-        j["memory"] = {{"transient_bytes", result.transientBytes},
-                       {"transient_bytes_without_aliasing", result.transientBytesWithoutAliasing},
-                       {"persistent_bytes", result.persistentBytes}};
-        writeFileAtomic(o.timings, j.dump(2) + "\n");
+int runRender(const RenderOptions& o) {
+    if (!o.cameraPath.empty()) {
+        (void)loadCameraPath(o.cameraPath);  // validate before the GPU starts
+        Scene scene = loadScene(o.scene, o.overrides);
+        app::GpuSession gpu(contextOptions(o));
+        return renderCameraPath(o, *gpu.renderer(scene, o.effects), gpu);
     }
-    if (o.printTimings) {
-        std::printf("%s on %s, %dx%d (scene load %.0f ms, %d frame(s))\n", o.scene.c_str(), ctx.info().name.c_str(), o.width,
-                    o.height, ms(t1 - t0).count(), o.frames);
-        for (auto& t : result.timings) std::printf("  %-24s %8.3f ms\n", t.name.c_str(), t.ms);
-        std::printf("  %-24s %8.3f ms  (%s)\n", "total", result.gpuMs,
-                    result.serialTiming ? "each pass submitted alone and timed on the host" : "GPU timestamps");
-        std::printf("  transient memory %.1f MiB (%.1f MiB without aliasing), persistent %.1f MiB\n",
-                    result.transientBytes / 1048576.0, result.transientBytesWithoutAliasing / 1048576.0,
-                    result.persistentBytes / 1048576.0);
-        if (!o.png.empty()) std::printf("wrote %s\n", o.png.c_str());
-        if (!o.exr.empty()) std::printf("wrote %s\n", o.exr.c_str());
-    }
+    checkOutputs(o);
+    auto t0 = std::chrono::steady_clock::now();
+    Scene scene = loadScene(o.scene, o.overrides);
+    double sceneLoadMs = Ms(std::chrono::steady_clock::now() - t0).count();
+    app::GpuSession gpu(contextOptions(o));
+    std::unique_ptr<render::Renderer> renderer = gpu.renderer(scene, o.effects);
+    StillRender r = renderFrames(o, *renderer, gpu.ctx);
+    r.sceneLoadMs = sceneLoadMs;
+    gpu.checkValidation();
+
+    if (!o.png.empty()) writeImage(o.png, r.result.ldr);
+    if (!o.exr.empty()) writeExr(o.exr, r.result.hdr);
+    if (!o.graphDot.empty()) writeFileAtomic(o.graphDot, renderer->graphDot());
+    if (!o.timings.empty()) writeFileAtomic(o.timings, timingsJson(o, scene, *renderer, gpu.ctx, r).dump(2) + "\n");
+    if (o.printTimings) printTimings(o, gpu.ctx, r);
     return 0;
 }
 

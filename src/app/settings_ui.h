@@ -22,7 +22,9 @@ struct LabelWidthVisitor {
     bool when(bool active) { return active; }
     template <class T, class... Rest>
     void field(const char* k, T&, Rest...) { widest = std::max(widest, ImGui::CalcTextSize(k).x); }
-    void choice(const char* k, std::string&, const std::vector<std::string>&) { widest = std::max(widest, ImGui::CalcTextSize(k).x); }
+    void choice(const char* k, int&, ChoiceNames) { widest = std::max(widest, ImGui::CalcTextSize(k).x); }
+    template <Choice E>
+    void choice(const char* k, E& x) { choiceByIndex(*this, k, x); }
 };
 
 struct UiVisitor {
@@ -48,17 +50,19 @@ struct UiVisitor {
         changed |= ImGui::DragFloat3(label(k), &x.x, 0.01f);
         checkFits(k);
     }
-    void choice(const char* k, std::string& x, const std::vector<std::string>& options) {
-        if (ImGui::BeginCombo(label(k), x.c_str())) {
-            for (const std::string& o : options)
-                if (ImGui::Selectable(o.c_str(), o == x)) {
-                    changed |= o != x;
-                    x = o;
+    void choice(const char* k, int& x, ChoiceNames names) {
+        if (ImGui::BeginCombo(label(k), names[size_t(x)])) {
+            for (int i = 0; i < int(names.size()); ++i)
+                if (ImGui::Selectable(names[size_t(i)], i == x)) {
+                    changed |= i != x;
+                    x = i;
                 }
             ImGui::EndCombo();
         }
         checkFits(k);
     }
+    template <Choice E>
+    void choice(const char* k, E& x) { choiceByIndex(*this, k, x); }
 
 private:
     std::string id_;

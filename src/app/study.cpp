@@ -1,3 +1,4 @@
+#include "app/gpu_session.h"
 #include "app/study.h"
 
 #include <fmt/format.h>
@@ -29,9 +30,13 @@ struct Config {
     std::function<void(post::ChainSettings&)> post;  // post-chain settings
 };
 
+// The chain settings of an --effects list ("none", "all", "tonemap,fxaa").
+std::function<void(post::ChainSettings&)> effects(const std::string& list) {
+    return [list](post::ChainSettings& s) { post::applyEffectList(s, list); };
+}
+
 // Each effect alone, all, all but each, and each effect's variants: all from the registry.
 void effectConfigurations(std::vector<Config>& c) {
-    auto effects = [](const std::string& list) { return [list](post::ChainSettings& s) { post::applyEffectList(s, list); }; };
     const std::vector<std::string> names = post::effectNames();
     c.push_back({"baseline", "baseline", "", {}, effects("none")});
     for (const std::string& fx : names) c.push_back({fx + " alone", "alone", "baseline", {}, effects(fx)});
@@ -60,7 +65,6 @@ void effectConfigurations(std::vector<Config>& c) {
 std::vector<Config> configurations(const gpu::Context& ctx) {
     std::vector<Config> c;
     effectConfigurations(c);
-    auto effects = [](const std::string& list) { return [list](post::ChainSettings& s) { post::applyEffectList(s, list); }; };
     // Geometric anti-aliasing against the frame supersampled 16×; tone mapping only.
     auto aa = effects("tonemap");
     c.push_back({"aa reference (ssaa 4x4)", "reference", "", {"render.aa=ssaa", "render.ssaa_factor=4"}, aa});
@@ -199,7 +203,7 @@ struct StudyRun {
             render::Renderer& r = *rendererFor({}).second;
             r.postSettings() = baseChain;
             post::applyEffectList(r.postSettings(), "ssr");
-            r.postSettings().get<post::SsrSettings>().variant = variant;
+            parseChoice(variant, r.postSettings().get<post::SsrSettings>().variant);
             render::FrameResult f = renderTwice(r, camera, "ssr.reflection");
             Image refl = f.resource;
             size_t missed = 0, reflective = 0;
@@ -250,11 +254,10 @@ int run(const Options& o) {
         throw Error("study", fmt::format("size {}x{} out of range (16..8192)", o.width, o.height));
     if (o.cameras < 1 || o.cameras > 16) throw Error("--cameras", "1..16");
     Scene base = loadScene(o.scene, o.overrides);  // validates everything before the GPU starts
-    gpu::Context ctx(o.gpu);
-    gpu::ShaderCompiler compiler(gpu::ShaderCompiler::defaultRoot(), gpu::ShaderCompiler::defaultCacheDir());
-    StudyRun s{o, base, ctx, compiler, ctx.info().type == "cpu", post::readChainSettings(base.post, o.scene), {}};
+    app::GpuSession gpu(o.gpu);
+    StudyRun s{o, base, gpu.ctx, gpu.compiler, gpu.ctx.info().type == "cpu", post::readChainSettings(base.post, o.scene), {}};
     s.header();
-    std::vector<Config> configs = configurations(ctx);
+    std::vector<Config> configs = configurations(gpu.ctx);
     s.total = (configs.size() + 3) * size_t(o.cameras);
     for (int cam = 0; cam < o.cameras; ++cam) {
         std::string camName = fmt::format("cam{}", cam);
@@ -263,6 +266,7 @@ int run(const Options& o) {
         s.configurationsFrom(camName, camera, configs, index);
         s.reflectionsFrom(camName, camera);
     }
+    gpu.checkValidation();
     s.write();
     return 0;
 }

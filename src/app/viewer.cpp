@@ -1,4 +1,5 @@
 // `afterglow view`: start-up, then one loop of input → time → UI → render → present.
+#include "app/gpu_session.h"
 #include "app/viewer.h"
 
 #include <fmt/format.h>
@@ -170,8 +171,9 @@ int run(const Options& o) {
     Scene scene = loadScene(o.scene, o.overrides);
     SdlScope sdl;
     Window window(fmt::format("afterglow — {}", scene.name), o.width, o.height);
-    gpu::Context ctx(window.vulkanOptions(o.gpu));
-    gpu::ShaderCompiler compiler(gpu::ShaderCompiler::defaultRoot(), gpu::ShaderCompiler::defaultCacheDir());
+    app::GpuSession gpu(window.vulkanOptions(o.gpu));
+    gpu::Context& ctx = gpu.ctx;
+    gpu::ShaderCompiler& compiler = gpu.compiler;
     Swapchain sc(ctx);
     glm::ivec2 d = window.drawableSize();
     bool haveSwapchain = sc.create(uint32_t(d.x), uint32_t(d.y), o.vsync);
@@ -186,8 +188,8 @@ int run(const Options& o) {
                     sc.extent.width, sc.extent.height, ctx.info().name.c_str(), st.stats.medianFrameMs(), st.stats.frameMs.size(),
                     st.swapchainRebuilds);
     }
-    if (ctx.validationEnabled() && ctx.validationMessages() > 0) {
-        std::fprintf(stderr, "error: validation: %u validation message(s); see the log above\n", ctx.validationMessages());
+    if (uint32_t n = gpu.validationMessages(); n > 0) {
+        std::fprintf(stderr, "error: validation: %u validation message(s); see the log above\n", n);
         return 3;
     }
     return 0;

@@ -75,7 +75,7 @@ void debugViewUi(ViewerState& st) {
     }
     std::vector<float> hf(hist.begin(), hist.end());
     const post::TonemapSettings& t = st.renderer->postSettings().get<post::TonemapSettings>();
-    ImGui::Text("luminance histogram, log2 from %.0f to %.0f EV", t.minEv, t.maxEv);
+    ImGui::Text("luminance histogram, log2 from %.0f to %.0f EV", t.autoExposure.minEv, t.autoExposure.maxEv);
     ImGui::PlotHistogram("##lum", hf.data(), int(hf.size()), 0, nullptr, 0.0f, FLT_MAX, {0, 60});
 }
 

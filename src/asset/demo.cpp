@@ -1,4 +1,4 @@
-// The built-in `demo` scene: the seed's scene (a textured Utah teapot, a small emissive cube
+// The built-in `demo` scene: the thesis's scene (a textured Utah teapot, a small emissive cube
 // marking the point light at (1.5, 2, 0), a reflective floor, camera from -Z) made richer so
 // every post-process has something to act on: spheres of varying roughness, glTF models from
 // assimp-testmodels, bright emissive panels and an HDR sky from blender-data.
@@ -23,7 +23,7 @@ Json demoSceneDocument() {
                                          {"reflectivity", 1.0 - rough}}}});
     }
     Json models_ = Json::array({
-        // The teapot: Blinn-Phong, the seed's shading, with a texture.
+        // The teapot: Blinn-Phong, the thesis's shading, with a texture.
         {{"path", models + "/Collada/teapot_instancenodes.DAE"},
          {"node", "Teapot01-node"},
          {"origin", "bottom_center"},
@@ -37,7 +37,7 @@ Json demoSceneDocument() {
          {"position", {0.0, -0.1, 0.0}},
          {"scale", {16.0, 0.2, 16.0}},
          {"material", {{"base_color", {0.05, 0.05, 0.06}}, {"roughness", 0.15}, {"metallic", 0.0}, {"reflectivity", 0.8}}}},
-        // The light marker: small emissive cube at the seed's light position.
+        // The light marker: small emissive cube at the thesis's light position.
         {{"shape", "box"},
          {"position", {1.5, 2.0, 0.0}},
          {"scale", 0.25},

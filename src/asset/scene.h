@@ -57,7 +57,7 @@ struct Material {
     float roughness = 0.5f;     // GGX perceptual roughness
     float metallic = 0.0f;
     float specular = 1.0f;      // Blinn-Phong: strength of the specular term (Ks)
-    float shininess = 32.0f;    // Blinn-Phong exponent (Ns); the seed's 32
+    float shininess = 32.0f;    // Blinn-Phong exponent (Ns); the thesis's 32
     float reflectivity = 0.0f;  // how much screen-space reflection applies (0..1)
     bool alphaMask = false;
     float alphaCutoff = 0.5f;
@@ -80,7 +80,7 @@ struct Light {
     glm::vec3 color{1.0f};
     float intensity = 1.0f;
     float range = 0.0f;          // 0 = no cut-off; else a smooth window to zero at this distance
-    bool inverseSquare = true;   // physically based falloff; false = the seed's "no attenuation"
+    bool inverseSquare = true;   // physically based falloff; false = the thesis's "no attenuation"
     float innerAngle = 20.0f, outerAngle = 30.0f;  // spot cone half-angles, degrees
     bool shadow = false;         // directional lights only: a shadow map
 };
@@ -96,35 +96,40 @@ struct Environment {
 };
 
 struct Camera {
-    glm::vec3 position{0.0f, 0.0f, -10.0f};  // the seed's camera
+    glm::vec3 position{0.0f, 0.0f, -10.0f};  // the thesis's camera
     glm::vec3 target{0.0f};
     float fov = 45.0f;  // vertical, degrees
     float zNear = 0.1f, zFar = 1000.0f;
 };
 
+// Geometric anti-aliasing of the scene passes.
+enum class AntiAliasing { none, ssaa, msaa };
+AFTERGLOW_CHOICE(AntiAliasing, "none", "ssaa", "msaa")
+
 // Settings of the scene passes (G-buffer, lighting, geometry anti-aliasing).
 struct RenderSettings {
-    std::string aa = "none";  // none | ssaa | msaa
+    AntiAliasing aa = AntiAliasing::none;
     int msaaSamples = 4;      // 2, 4, 8
     int ssaaFactor = 2;       // render at k× width and height, filter down
-    float ambient = 0.2f;     // the seed's constant ambient (Blinn-Phong, and when IBL is off)
+    float ambient = 0.2f;     // the thesis's constant ambient (Blinn-Phong, and when IBL is off)
     int shadowMapSize = 2048;
     float shadowBias = 0.002f;
     int shadowPcf = 2;        // PCF kernel radius in texels: (2r+1)² taps
-    float exposure = 0.0f;    // EV offset applied before output until tone mapping takes over
     int anisotropy = 0;       // material texture filtering: 0 = auto (16× on GPUs; off on CPU
                               // devices, where lavapipe's anisotropic sampling costs ~15×), 1..16
 
+    bool msaa() const { return aa == AntiAliasing::msaa && msaaSamples > 1; }
+    bool ssaa() const { return aa == AntiAliasing::ssaa && ssaaFactor > 1; }
+
     template <class V>
     void visit(V& v) {
-        v.choice("aa", aa, {"none", "ssaa", "msaa"});
-        if (v.when(aa == "msaa")) v.field("msaa_samples", msaaSamples, 1, 8);
-        if (v.when(aa == "ssaa")) v.field("ssaa_factor", ssaaFactor, 1, 4);
+        v.choice("aa", aa);
+        if (v.when(aa == AntiAliasing::msaa)) v.field("msaa_samples", msaaSamples, 1, 8);
+        if (v.when(aa == AntiAliasing::ssaa)) v.field("ssaa_factor", ssaaFactor, 1, 4);
         v.field("ambient", ambient, 0.0f, 10.0f);
         v.field("shadow_map_size", shadowMapSize, 64, 8192);
         v.field("shadow_bias", shadowBias, 0.0f, 1.0f);
         v.field("shadow_pcf", shadowPcf, 0, 4);
-        v.field("exposure", exposure, -20.0f, 20.0f);
         v.field("anisotropy", anisotropy, 0, 16);
     }
 };

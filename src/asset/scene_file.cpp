@@ -198,6 +198,19 @@ struct Parser {
         o.finish();
     }
 
+    void readRender(const Json& j) {
+        // render.exposure was read by no shader (tone mapping has its own exposure); older scenes
+        // that set it still load.
+        if (j.is_object() && j.contains("exposure")) {
+            log::problem(fname() + ": render.exposure", "no longer used (post.tonemap.exposure sets the exposure); ignored");
+            Json rest = j;
+            rest.erase("exposure");
+            readSettings(rest, "render", fname(), scene.render);
+        } else {
+            readSettings(j, "render", fname(), scene.render);
+        }
+    }
+
     void readLight(const Json& j, const std::string& path) {
         JsonObject o(j, path, fname());
         Light l;
@@ -284,7 +297,7 @@ struct Parser {
         }
         if (const Json* env = root.find("environment")) readEnvironment(*env);
         if (const Json* cam = root.find("camera")) readCamera(*cam);
-        if (const Json* r = root.find("render")) readSettings(*r, "render", fname(), scene.render);
+        if (const Json* r = root.find("render")) readRender(*r);
         if (const Json* p = root.find("post")) {
             if (!p->is_object()) root.fail("post", "expected an object");
             scene.post = *p;  // validated by the post chain, which owns those settings

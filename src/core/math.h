@@ -34,7 +34,7 @@ inline glm::mat4 modelMatrix(glm::vec3 t, glm::vec3 rotationDegrees, glm::vec3 s
     return glm::scale(m, s);
 }
 
-// Normals transform by the inverse transpose of the upper 3×3 (the seed omitted this).
+// Normals transform by the inverse transpose of the upper 3×3 (the thesis omitted this).
 inline glm::mat3 normalMatrix(const glm::mat4& m) { return glm::transpose(glm::inverse(glm::mat3(m))); }
 
 // Where a world-space point lands on screen, in pixels (top-left origin), and its depth.
@@ -51,7 +51,7 @@ inline glm::mat4 viewMatrix(glm::vec3 eye, glm::vec3 target) {
     return glm::lookAtRH(eye, target, up);
 }
 
-// Direction from yaw/pitch in degrees: yaw 0, pitch 0 looks along +Z (the seed's camera at
+// Direction from yaw/pitch in degrees: yaw 0, pitch 0 looks along +Z (the thesis's camera at
 // (0,0,-10) looks at the origin); positive yaw turns toward +X, positive pitch looks up.
 inline glm::vec3 directionFromYawPitch(float yawDeg, float pitchDeg) {
     float y = glm::radians(yawDeg), p = glm::radians(pitchDeg);

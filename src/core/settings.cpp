@@ -81,12 +81,21 @@ bool JsonObject::read(const std::string& key, glm::vec3& out) {
     return true;
 }
 
-bool JsonObject::readChoice(const std::string& key, std::string& out, const std::vector<std::string>& options) {
+bool JsonObject::readChoice(const std::string& key, int& index, ChoiceNames names) {
     std::string s;
     if (!read(key, s)) return false;
-    if (std::find(options.begin(), options.end(), s) == options.end())
-        fail(key, fmt::format("'{}' is not one of: {}", s, fmt::join(options, ", ")));
-    out = s;
+    auto it = std::find(names.begin(), names.end(), s);
+    if (it == names.end()) fail(key, fmt::format("'{}' is not one of: {}", s, fmt::join(names, ", ")));
+    index = int(it - names.begin());
+    return true;
+}
+
+bool JsonObject::readChoice(const std::string& key, std::string& out, const std::vector<std::string>& options) {
+    std::vector<const char*> names;
+    for (const std::string& o : options) names.push_back(o.c_str());
+    int i = 0;
+    if (!readChoice(key, i, names)) return false;
+    out = options[size_t(i)];
     return true;
 }
 

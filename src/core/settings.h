@@ -6,7 +6,9 @@
 #include <functional>
 #include <initializer_list>
 #include <nlohmann/json.hpp>
+#include <span>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "core/error.h"
@@ -28,6 +30,41 @@ private:
     std::string path_, reason_;
 };
 
+// A choice is an `enum class` whose enumerators are 0..n-1, named by an overload
+// `ChoiceNames choiceNames(E)` found next to it (ADL): JSON, `--set` and the UI see the names,
+// the code sees the enum. `AFTERGLOW_CHOICE(E, "a", "b")` after `enum class E { a, b }` declares it.
+using ChoiceNames = std::span<const char* const>;
+
+template <class E>
+concept Choice = std::is_enum_v<E> && requires(E e) { { choiceNames(e) } -> std::convertible_to<ChoiceNames>; };
+
+#define AFTERGLOW_CHOICE(E, ...)                                                    \
+    inline constexpr const char* k##E##Names[] = {__VA_ARGS__};                      \
+    constexpr ChoiceNames choiceNames(E) { return k##E##Names; }
+
+// The name of a choice's value ("pyramid").
+template <Choice E>
+const char* nameOf(E e) {
+    return choiceNames(e)[size_t(e)];
+}
+// The value named `name`, or false if no value has that name.
+template <Choice E>
+bool parseChoice(std::string_view name, E& out) {
+    ChoiceNames n = choiceNames(E{});
+    for (size_t i = 0; i < n.size(); ++i)
+        if (name == n[i]) return out = E(i), true;
+    return false;
+}
+
+// Every visitor takes a choice as (key, index, names); the typed form `v.choice(key, e)` that
+// visit lists call goes through here, so each visitor writes one line for it.
+template <class V, Choice E>
+void choiceByIndex(V& v, const char* k, E& x) {
+    int i = int(x);
+    v.choice(k, i, choiceNames(x));
+    x = E(i);
+}
+
 // A strict view of one JSON object: every key must be consumed before finish().
 class JsonObject {
 public:
@@ -45,6 +82,7 @@ public:
     bool read(const std::string& key, bool& out);
     bool read(const std::string& key, std::string& out);
     bool read(const std::string& key, glm::vec3& out);
+    bool readChoice(const std::string& key, int& index, ChoiceNames names);
     bool readChoice(const std::string& key, std::string& out, const std::vector<std::string>& options);
 
 private:
@@ -55,7 +93,7 @@ private:
 };
 
 // Visitors for Settings structs: `s.visit(v)` calls v.field / v.choice for each member.
-// `if (v.when(variant == "x")) v.field(...)` marks a field that only the variant (or mode) "x"
+// `if (v.when(variant == Variant::x)) v.field(...)` marks a field that only the variant (or mode) "x"
 // uses: JSON reads and writes every field whatever `when` says; the viewer's panel shows only
 // the ones that apply.
 struct JsonReadVisitor {
@@ -65,7 +103,9 @@ struct JsonReadVisitor {
     void field(const char* k, int& x, int lo = -(1 << 30), int hi = 1 << 30) { obj.read(k, x, lo, hi); }
     void field(const char* k, bool& x) { obj.read(k, x); }
     void field(const char* k, glm::vec3& x) { obj.read(k, x); }
-    void choice(const char* k, std::string& x, const std::vector<std::string>& opts) { obj.readChoice(k, x, opts); }
+    void choice(const char* k, int& x, ChoiceNames names) { obj.readChoice(k, x, names); }
+    template <Choice E>
+    void choice(const char* k, E& x) { choiceByIndex(*this, k, x); }
 };
 
 struct JsonWriteVisitor {
@@ -75,7 +115,9 @@ struct JsonWriteVisitor {
     void field(const char* k, int& x, int = 0, int = 0) { out[k] = x; }
     void field(const char* k, bool& x) { out[k] = x; }
     void field(const char* k, glm::vec3& x) { out[k] = {x.x, x.y, x.z}; }
-    void choice(const char* k, std::string& x, const std::vector<std::string>&) { out[k] = x; }
+    void choice(const char* k, int& x, ChoiceNames names) { out[k] = names[size_t(x)]; }
+    template <Choice E>
+    void choice(const char* k, E& x) { choiceByIndex(*this, k, x); }
 };
 
 // The visit list seen through one virtual interface, so settings whose type is known only at run
@@ -88,7 +130,9 @@ struct SettingsVisitor {
     virtual void field(const char* k, int& x, int lo = -(1 << 30), int hi = 1 << 30) = 0;
     virtual void field(const char* k, bool& x) = 0;
     virtual void field(const char* k, glm::vec3& x) = 0;
-    virtual void choice(const char* k, std::string& x, const std::vector<std::string>& options) = 0;
+    virtual void choice(const char* k, int& index, ChoiceNames names) = 0;
+    template <Choice E>
+    void choice(const char* k, E& x) { choiceByIndex(*this, k, x); }
 };
 
 template <class V>
@@ -100,7 +144,7 @@ struct SettingsVisitorOf final : SettingsVisitor {
     void field(const char* k, int& x, int lo, int hi) override { v.field(k, x, lo, hi); }
     void field(const char* k, bool& x) override { v.field(k, x); }
     void field(const char* k, glm::vec3& x) override { v.field(k, x); }
-    void choice(const char* k, std::string& x, const std::vector<std::string>& o) override { v.choice(k, x, o); }
+    void choice(const char* k, int& x, ChoiceNames names) override { v.choice(k, x, names); }
 };
 
 // Visits a settings struct, or settings behind the virtual interface (they have `visitWith`).
@@ -113,29 +157,32 @@ void visitAny(S& s, V& v) {
 // The options and the current value of one choice of a visit list ("variant", "operator").
 struct ChoiceFinder {
     const char* key;
-    std::string* value = nullptr;
-    std::vector<std::string> options;
+    int* index = nullptr;
+    ChoiceNames names;
     bool when(bool) { return true; }
     template <class T, class... Rest>
     void field(const char*, T&, Rest...) {}
-    void choice(const char* k, std::string& x, const std::vector<std::string>& o) {
-        if (std::string(k) == key) value = &x, options = o;
+    void choice(const char* k, int& x, ChoiceNames n) {
+        if (std::string(k) == key) index = &x, names = n;
     }
+    template <Choice E>
+    void choice(const char* k, E& x) { choiceByIndex(*this, k, x); }
 };
 
+// Reads `s` (a settings struct, or settings behind the virtual interface) from object `j`.
 template <class S>
 void readSettings(const Json& j, const std::string& path, const std::string& file, S& s) {
     JsonObject obj(j, path, file);
     JsonReadVisitor v{obj};
-    s.visit(v);
+    visitAny(s, v);
     obj.finish();
 }
 
 template <class S>
-Json writeSettings(S s) {
+Json writeSettings(const S& s) {
     Json j = Json::object();
     JsonWriteVisitor v{j};
-    s.visit(v);
+    visitAny(const_cast<S&>(s), v);  // visit lists take fields by reference; writing only reads them
     return j;
 }
 

@@ -12,7 +12,7 @@ namespace afterglow::gpu {
 
 // Releases what this pipeline holds, then takes o's handles. release(), not this->~Pipeline():
 // calling the destructor ends the members' lifetimes, and assigning into the destroyed
-// bindings_ vector afterwards freed its buffer twice (the hot-reload crash).
+// bindings vector afterwards freed its buffer twice (the hot-reload crash).
 Pipeline& Pipeline::operator=(Pipeline&& o) noexcept {
     if (this != &o) {
         release();
@@ -21,7 +21,8 @@ Pipeline& Pipeline::operator=(Pipeline&& o) noexcept {
         layout_ = std::exchange(o.layout_, VK_NULL_HANDLE);
         setLayout_ = std::exchange(o.setLayout_, VK_NULL_HANDLE);
         bindPoint_ = o.bindPoint_;
-        bindings_ = std::move(o.bindings_);
+        interface_ = std::move(o.interface_);
+        name_ = std::move(o.name_);
     }
     return *this;
 }
@@ -40,20 +41,20 @@ void Pipeline::release() {
     pipeline_ = VK_NULL_HANDLE; layout_ = VK_NULL_HANDLE; setLayout_ = VK_NULL_HANDLE;
 }
 
-void Pipeline::createLayout(const std::vector<VkDescriptorType>& bindings, VkShaderStageFlags stages) {
-    bindings_ = bindings;
-    std::vector<VkDescriptorSetLayoutBinding> b(bindings.size());
-    for (size_t i = 0; i < bindings.size(); ++i) b[i] = {uint32_t(i), bindings[i], 1, stages, nullptr};
+void Pipeline::createLayout(VkShaderStageFlags stages) {
+    std::vector<VkDescriptorSetLayoutBinding> b;
+    for (size_t i = 0; i < interface_.bindings.size(); ++i)
+        if (interface_.bindings[i] != kUnusedBinding) b.push_back({uint32_t(i), interface_.bindings[i], 1, stages, nullptr});
     VkDescriptorSetLayoutCreateInfo dci{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
     dci.flags = VK_DESCRIPTOR_SET_LAYOUT_CREATE_PUSH_DESCRIPTOR_BIT_KHR;
     dci.bindingCount = uint32_t(b.size());
     dci.pBindings = b.data();
     check(vkCreateDescriptorSetLayout(ctx_->device(), &dci, nullptr, &setLayout_), "vkCreateDescriptorSetLayout");
-    VkPushConstantRange pc{stages, 0, kPushConstantBytes};
+    VkPushConstantRange pc{stages, 0, interface_.pushBytes};
     VkPipelineLayoutCreateInfo lci{VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO};
     lci.setLayoutCount = 1;
     lci.pSetLayouts = &setLayout_;
-    lci.pushConstantRangeCount = 1;
+    lci.pushConstantRangeCount = interface_.pushBytes ? 1 : 0;
     lci.pPushConstantRanges = &pc;
     check(vkCreatePipelineLayout(ctx_->device(), &lci, nullptr, &layout_), "vkCreatePipelineLayout");
 }
@@ -67,12 +68,25 @@ static VkShaderModule makeModule(Context& ctx, const std::vector<uint32_t>& spv)
     return m;
 }
 
-Pipeline Pipeline::compute(Context& ctx, ShaderCompiler& sc, const ShaderSource& src, std::vector<VkDescriptorType> bindings) {
+static std::string nameOf(const ShaderSource& s) { return s.file + ":" + s.entry; }
+
+// The interface of a shader that is to be filled with `pushBytes` of push constants.
+static ShaderInterface checkedInterface(const std::vector<uint32_t>& spv, const ShaderSource& src, uint32_t pushBytes) {
+    ShaderInterface i = reflectShader(spv, nameOf(src));
+    checkPushBytes(i, pushBytes, nameOf(src));
+    if (i.pushBytes > kPushConstantBytes)
+        throw Error(nameOf(src), fmt::format("push constants of {} bytes, more than the {} every device has", i.pushBytes, kPushConstantBytes));
+    return i;
+}
+
+Pipeline Pipeline::compute(Context& ctx, ShaderCompiler& sc, const ShaderSource& src, uint32_t pushBytes) {
     Pipeline p;
     p.ctx_ = &ctx;
     p.bindPoint_ = VK_PIPELINE_BIND_POINT_COMPUTE;
+    p.name_ = nameOf(src);
     std::vector<uint32_t> spv = sc.compile(src);
-    p.createLayout(bindings, VK_SHADER_STAGE_COMPUTE_BIT);
+    p.interface_ = checkedInterface(spv, src, pushBytes);
+    p.createLayout(VK_SHADER_STAGE_COMPUTE_BIT);
     VkShaderModule m = makeModule(ctx, spv);
     VkComputePipelineCreateInfo ci{VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO};
     ci.stage = {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO, nullptr, 0, VK_SHADER_STAGE_COMPUTE_BIT, m,
@@ -89,19 +103,25 @@ Pipeline Pipeline::graphics(Context& ctx, ShaderCompiler& sc, const GraphicsDesc
     Pipeline p;
     p.ctx_ = &ctx;
     p.bindPoint_ = VK_PIPELINE_BIND_POINT_GRAPHICS;
-    p.createLayout(d.bindings, VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT);
+    p.name_ = nameOf(d.vertex);
     std::vector<VkShaderModule> modules;
     std::vector<VkPipelineShaderStageCreateInfo> stages;
     auto addStage = [&](const ShaderSource& s, VkShaderStageFlagBits stage) {
         ShaderSource src = s;
         src.stage = stage;
-        modules.push_back(makeModule(ctx, sc.compile(src)));
+        std::vector<uint32_t> spv = sc.compile(src);
+        ShaderInterface i = reflectShader(spv, nameOf(src));
+        if (stages.empty()) p.interface_ = i;
+        else mergeInterface(p.interface_, i, nameOf(src));
+        modules.push_back(makeModule(ctx, spv));
         stages.push_back({VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO, nullptr, 0, stage, modules.back(),
                           s.entry.c_str(), nullptr});
     };
     try {
         addStage(d.vertex, VK_SHADER_STAGE_VERTEX_BIT);
         if (!d.fragment.file.empty()) addStage(d.fragment, VK_SHADER_STAGE_FRAGMENT_BIT);
+        checkPushBytes(p.interface_, d.pushBytes, p.name_);
+        p.createLayout(VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT);
     } catch (...) {
         for (auto m : modules) vkDestroyShaderModule(ctx.device(), m, nullptr);
         throw;
@@ -208,9 +228,14 @@ Descriptors& Descriptors::buffer(uint32_t binding, VkBuffer b, VkDeviceSize size
 void Descriptors::push(Context& ctx, VkCommandBuffer cmd, const Pipeline& p) {
     std::vector<VkWriteDescriptorSet> writes;
     writes.reserve(entries_.size());
+    std::vector<bool> given(p.bindings().size(), false);
     for (Entry& e : entries_) {
-        if (e.binding >= p.bindings().size() || p.bindings()[e.binding] != e.type)
-            throw Error("vulkan", fmt::format("descriptor binding {} does not match the pipeline layout", e.binding));
+        VkDescriptorType want = e.binding < p.bindings().size() ? p.bindings()[e.binding] : kUnusedBinding;
+        if (want == kUnusedBinding) continue;  // an entry point that does not read it (two share a file)
+        if (want != e.type)
+            throw Error(p.name(), fmt::format("binding {}: given a {}, the shader declares a {}", e.binding, descriptorName(e.type),
+                                              descriptorName(want)));
+        given[e.binding] = true;
         VkWriteDescriptorSet w{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
         w.dstBinding = e.binding;
         w.descriptorCount = 1;
@@ -219,13 +244,16 @@ void Descriptors::push(Context& ctx, VkCommandBuffer cmd, const Pipeline& p) {
         else w.pImageInfo = &e.image;
         writes.push_back(w);
     }
+    for (size_t i = 0; i < given.size(); ++i)
+        if (!given[i] && p.bindings()[i] != kUnusedBinding)
+            throw Error(p.name(), fmt::format("binding {} (a {}) was not given", i, descriptorName(p.bindings()[i])));
     ctx.cmdPushDescriptorSet(cmd, p.bindPoint(), p.layout(), 0, uint32_t(writes.size()), writes.data());
 }
 
 void bindPipeline(VkCommandBuffer cmd, const Pipeline& p) { vkCmdBindPipeline(cmd, p.bindPoint(), p.handle()); }
 
 void pushConstants(VkCommandBuffer cmd, const Pipeline& p, const void* data, uint32_t bytes) {
-    if (bytes > kPushConstantBytes) throw Error("vulkan", "push constants larger than 128 bytes");
+    if (bytes != p.pushBytes()) throw Error(p.name(), fmt::format("pushed {} bytes of push constants into a {}-byte block", bytes, p.pushBytes()));
     VkShaderStageFlags stages = p.bindPoint() == VK_PIPELINE_BIND_POINT_COMPUTE
                                     ? VK_SHADER_STAGE_COMPUTE_BIT
                                     : VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT;
@@ -244,10 +272,14 @@ static std::string keyOf(const ShaderSource& s) {
     return k;
 }
 
-const Pipeline& PipelineCache::compute(const ShaderSource& src, const std::vector<VkDescriptorType>& bindings) {
+const Pipeline& PipelineCache::compute(const ShaderSource& src, uint32_t pushBytes) {
     std::string key = "compute:" + keyOf(src);
-    for (auto& e : pipelines_) if (e.key == key) return *e.pipeline;
-    Entry e{key, std::make_unique<Pipeline>(Pipeline::compute(ctx_, sc_, src, bindings)), true, src, bindings, {}};
+    for (auto& e : pipelines_)
+        if (e.key == key) {
+            checkPushBytes(ShaderInterface{{}, e.pipeline->pushBytes()}, pushBytes, e.pipeline->name());
+            return *e.pipeline;
+        }
+    Entry e{key, std::make_unique<Pipeline>(Pipeline::compute(ctx_, sc_, src, pushBytes)), true, src, pushBytes, {}};
     pipelines_.push_back(std::move(e));
     return *pipelines_.back().pipeline;
 }
@@ -264,7 +296,7 @@ void PipelineCache::reloadAll() {
     std::vector<Pipeline> fresh;
     fresh.reserve(pipelines_.size());
     for (const Entry& e : pipelines_)  // throws on the first broken shader; nothing replaced yet
-        fresh.push_back(e.isCompute ? Pipeline::compute(ctx_, sc_, e.source, e.bindings) : Pipeline::graphics(ctx_, sc_, e.graphics));
+        fresh.push_back(e.isCompute ? Pipeline::compute(ctx_, sc_, e.source, e.pushBytes) : Pipeline::graphics(ctx_, sc_, e.graphics));
     vkDeviceWaitIdle(ctx_.device());
     for (size_t i = 0; i < pipelines_.size(); ++i) *pipelines_[i].pipeline = std::move(fresh[i]);
 }

@@ -1,4 +1,5 @@
 #include "post/bloom.h"
+#include "post/bloom_push.hlsli"
 
 #include <fmt/format.h>
 
@@ -8,13 +9,7 @@ namespace afterglow::post {
 
 namespace {
 
-struct Push {
-    uint32_t outSize[2];
-    float texelA[2];
-    float direction[2];
-    float threshold, knee, intensity, scale;
-    uint32_t firstLevel, mode;
-};
+using Push = shader::BloomPush;
 
 constexpr VkFormat kFormat = VK_FORMAT_R16G16B16A16_SFLOAT;
 
@@ -25,20 +20,20 @@ BloomSettings matchedGaussian(const BloomSettings& pyramid) {
     // the same RMS halo radius per 2^(levels-1) at radius 1, measured with
     // Bloom.VariantsAtMatchedSettingsHaveMatchingWidth (96×96, 2×2 spot) on lavapipe.
     constexpr double kPyramidSigma = 1.39;
-    double sigma = kPyramidSigma * std::exp2(pyramid.levels - 1) * pyramid.radius;
-    // One H+V pass of the seed's 9-tap kernel at tap spacing r has sigma 1.689 r; n passes
+    double sigma = kPyramidSigma * std::exp2(pyramid.pyramid.levels - 1) * pyramid.radius;
+    // One H+V pass of the thesis's 9-tap kernel at tap spacing r has sigma 1.689 r; n passes
     // sqrt(n) times that. Keep r <= 2 texels so the taps don't skip pixels.
     constexpr double kPassSigma = 1.689;
     BloomSettings g = pyramid;
-    g.variant = "gaussian";
-    g.iterations = std::max(1, int(std::ceil(std::pow(sigma / (kPassSigma * 2.0), 2.0))));
-    g.radius = float(sigma / (kPassSigma * std::sqrt(double(g.iterations))));
+    g.variant = BloomVariant::gaussian;
+    g.gaussian.iterations = std::max(1, int(std::ceil(std::pow(sigma / (kPassSigma * 2.0), 2.0))));
+    g.radius = float(sigma / (kPassSigma * std::sqrt(double(g.gaussian.iterations))));
     return g;
 }
 
 graph::ResourceId addBloom(PostContext& pc, graph::ResourceId hdr, const BloomSettings& s) {
     auto pipe = [&](const char* entry) -> const gpu::Pipeline& {
-        return pc.pipelines.compute({"post/bloom.hlsl", entry, VK_SHADER_STAGE_COMPUTE_BIT, {}}, fullscreenBindings(2));
+        return pc.pipelines.compute({"post/bloom.hlsl", entry, VK_SHADER_STAGE_COMPUTE_BIT, {}}, sizeof(Push));
     };
     const uint32_t w = pc.frame.width, h = pc.frame.height;
     // The variant, the levels and the iterations shape the graph; the numbers are read from the
@@ -56,16 +51,16 @@ graph::ResourceId addBloom(PostContext& pc, graph::ResourceId hdr, const BloomSe
         return addFullscreenPass(pc, "bloom." + name, pipe(entry), {a, b}, "bloom." + name, ow, oh, kFormat, pushWhenRecorded([sp, fixed, fill] {
             Push p = fixed;
             p.threshold = sp->threshold;
-            p.knee = sp->knee;
+            p.knee = sp->pyramid.knee;
             p.intensity = sp->intensity;
             if (fill) fill(p, *sp);
             return p;
         }));
     };
 
-    if (s.variant == "gaussian") {
+    if (s.variant == BloomVariant::gaussian) {
         graph::ResourceId cur = pass("bright", "brightPass", hdr, hdr, w, h, {}, nullptr);
-        for (int i = 0; i < s.iterations; ++i) {
+        for (int i = 0; i < s.gaussian.iterations; ++i) {
             graph::ResourceId hz = pass(fmt::format("blur{}h", i), "blur", cur, cur, w, h, {}, [](Push& p, const BloomSettings& b) { p.direction[0] = b.radius; });
             cur = pass(fmt::format("blur{}v", i), "blur", hz, hz, w, h, {}, [](Push& p, const BloomSettings& b) { p.direction[1] = b.radius; });
         }
@@ -78,7 +73,7 @@ graph::ResourceId addBloom(PostContext& pc, graph::ResourceId hdr, const BloomSe
     std::vector<graph::ResourceId> down;
     graph::ResourceId cur = hdr;
     uint32_t lw = w, lh = h;
-    for (int i = 0; i < s.levels; ++i) {
+    for (int i = 0; i < s.pyramid.levels; ++i) {
         lw = std::max(1u, lw / 2);
         lh = std::max(1u, lh / 2);
         Push p{};
@@ -104,9 +99,10 @@ Effect bloomEffect() {
     e.comparison.note = "matched radius";
     e.selectVariant = [](EffectSettings& s, const std::string& v) {
         BloomSettings& b = settingsAs<BloomSettings>(s);
-        b.variant = "pyramid";
-        if (v == "gaussian") b = matchedGaussian(b);
-        else if (v != "pyramid") throw Error("bloom", "no variant '" + v + "'");
+        BloomVariant variant;
+        if (!parseChoice(v, variant)) throw Error("bloom", "no variant '" + v + "'");
+        b.variant = BloomVariant::pyramid;
+        if (variant == BloomVariant::gaussian) b = matchedGaussian(b);
     };
     return e;
 }

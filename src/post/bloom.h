@@ -1,5 +1,5 @@
 #pragma once
-// Bloom: `gaussian` (the seed's bright pass + separable 9-tap Gaussian, added) or `pyramid`
+// Bloom: `gaussian` (the thesis's bright pass + separable 9-tap Gaussian, added) or `pyramid`
 // (Jimenez 2014 downsample/upsample chain, blended in HDR).
 #include <string>
 
@@ -8,26 +8,36 @@
 
 namespace afterglow::post {
 
+enum class BloomVariant { gaussian, pyramid };
+AFTERGLOW_CHOICE(BloomVariant, "gaussian", "pyramid")
+
+// The JSON keys stay flat (`bloom.levels`, as documented); fields only one variant reads live in
+// that variant's struct. `threshold`, `intensity` and `radius` both read, with the meaning each
+// comment gives.
 struct BloomSettings {
     bool enabled = true;
-    std::string variant = "pyramid";
-    float threshold = 1.0f;   // gaussian: luminance threshold (the seed's 0.7 on LDR); pyramid: soft-knee start
-    float knee = 0.5f;        // pyramid: soft-knee width (0 = hard)
-    float intensity = 0.08f;  // pyramid: blend factor; gaussian: added weight (the seed's 1)
-    int levels = 6;           // pyramid: number of half-resolution levels
+    BloomVariant variant = BloomVariant::pyramid;
+    float threshold = 1.0f;   // gaussian: luminance threshold (the thesis's 0.7 on LDR); pyramid: soft-knee start
+    float intensity = 0.08f;  // pyramid: blend factor; gaussian: added weight (the thesis's 1)
     float radius = 1.0f;      // pyramid: upsample tent radius (texels); gaussian: tap spacing (texels)
-    int iterations = 2;       // gaussian: H+V blur repeats (widen the radius)
+    struct Pyramid {
+        float knee = 0.5f;    // soft-knee width (0 = hard)
+        int levels = 6;       // number of half-resolution levels
+    } pyramid;
+    struct Gaussian {
+        int iterations = 2;   // H+V blur repeats (widen the radius)
+    } gaussian;
 
     template <class V>
     void visit(V& v) {
         v.field("enabled", enabled);
-        v.choice("variant", variant, {"gaussian", "pyramid"});
+        v.choice("variant", variant);
         v.field("threshold", threshold, 0.0f, 1e4f);
-        if (v.when(variant == "pyramid")) v.field("knee", knee, 0.0f, 1e4f);
+        if (v.when(variant == BloomVariant::pyramid)) v.field("knee", pyramid.knee, 0.0f, 1e4f);
         v.field("intensity", intensity, 0.0f, 100.0f);
-        if (v.when(variant == "pyramid")) v.field("levels", levels, 1, 12);
+        if (v.when(variant == BloomVariant::pyramid)) v.field("levels", pyramid.levels, 1, 12);
         v.field("radius", radius, 0.0f, 16.0f);
-        if (v.when(variant == "gaussian")) v.field("iterations", iterations, 1, 64);
+        if (v.when(variant == BloomVariant::gaussian)) v.field("iterations", gaussian.iterations, 1, 64);
     }
 };
 

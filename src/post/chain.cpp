@@ -18,12 +18,16 @@ ChainSettings::ChainSettings(const ChainSettings& o) : order(o.order) {
     for (auto& [name, s] : o.effects_) effects_.emplace_back(name, s->clone());
 }
 
+bool ChainSettings::sameEffects(const ChainSettings& o) const {
+    bool same = effects_.size() == o.effects_.size();
+    for (size_t i = 0; same && i < effects_.size(); ++i) same = effects_[i].first == o.effects_[i].first;
+    return same;
+}
+
 ChainSettings& ChainSettings::operator=(const ChainSettings& o) {
     if (this == &o) return *this;
     order = o.order;
-    bool same = effects_.size() == o.effects_.size();
-    for (size_t i = 0; same && i < effects_.size(); ++i) same = effects_[i].first == o.effects_[i].first;
-    if (same) {  // in place: what holds a reference to one effect's settings stays valid
+    if (sameEffects(o)) {  // in place: what holds a reference to one effect's settings stays valid
         for (size_t i = 0; i < effects_.size(); ++i) effects_[i].second->copyFrom(*o.effects_[i].second);
         return *this;
     }
@@ -33,9 +37,7 @@ ChainSettings& ChainSettings::operator=(const ChainSettings& o) {
 }
 
 ChainSettings& ChainSettings::operator=(ChainSettings&& o) {
-    bool same = effects_.size() == o.effects_.size();
-    for (size_t i = 0; same && i < effects_.size(); ++i) same = effects_[i].first == o.effects_[i].first;
-    if (same) return *this = static_cast<const ChainSettings&>(o);
+    if (sameEffects(o)) return *this = static_cast<const ChainSettings&>(o);
     order = std::move(o.order);
     effects_ = std::move(o.effects_);
     return *this;
@@ -95,12 +97,7 @@ ChainSettings readChainSettings(const Json& post, const std::string& file) {
         checkOrder(o, s.order);
     }
     for (auto& [name, settings] : s.entries())
-        if (const Json* j = o.find(name)) {
-            JsonObject obj(*j, "post." + name, file);
-            JsonReadVisitor v{obj};
-            settings->visitWith(v);
-            obj.finish();
-        }
+        if (const Json* j = o.find(name)) readSettings(*j, "post." + name, file, *settings);
     o.finish();
     return s;
 }
@@ -108,12 +105,7 @@ ChainSettings readChainSettings(const Json& post, const std::string& file) {
 Json writeChainSettings(const ChainSettings& s) {
     Json j = Json::object();
     j["order"] = s.order;
-    for (auto& [name, settings] : s.entries()) {
-        Json e = Json::object();
-        JsonWriteVisitor v{e};
-        const_cast<EffectSettings&>(*settings).visitWith(v);  // visit lists take fields by reference; writing reads them
-        j[name] = e;
-    }
+    for (auto& [name, settings] : s.entries()) j[name] = writeSettings(*settings);
     return j;
 }
 
@@ -125,7 +117,9 @@ struct ShapeKeyVisitor {
     void field(const char*, glm::vec3&) {}
     void field(const char* k, int& x, int = 0, int = 0) { key += fmt::format("{}={};", k, x); }
     void field(const char* k, bool& x) { key += fmt::format("{}={};", k, x); }
-    void choice(const char* k, std::string& x, const std::vector<std::string>&) { key += fmt::format("{}={};", k, x); }
+    void choice(const char* k, int& x, ChoiceNames names) { key += fmt::format("{}={};", k, names[size_t(x)]); }
+    template <Choice E>
+    void choice(const char* k, E& x) { choiceByIndex(*this, k, x); }
 };
 }  // namespace
 

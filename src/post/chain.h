@@ -47,6 +47,7 @@ public:
     const std::vector<std::pair<std::string, std::unique_ptr<EffectSettings>>>& entries() const { return effects_; }
 
 private:
+    bool sameEffects(const ChainSettings& o) const;  // the same effects in the same order
     std::vector<std::pair<std::string, std::unique_ptr<EffectSettings>>> effects_;
 };
 

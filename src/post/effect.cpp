@@ -76,13 +76,6 @@ void keepHistory(PostContext& pc, const std::string& name, const HistoryHandle& 
         });
 }
 
-std::vector<VkDescriptorType> fullscreenBindings(size_t inputs) {
-    std::vector<VkDescriptorType> b(inputs, VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE);
-    b.push_back(VK_DESCRIPTOR_TYPE_SAMPLER);
-    b.push_back(VK_DESCRIPTOR_TYPE_STORAGE_IMAGE);
-    return b;
-}
-
 graph::ResourceId addFullscreenPass(PostContext& pc, const std::string& name, const gpu::Pipeline& pipe,
                                     const std::vector<graph::ResourceId>& inputs, const std::string& output, uint32_t w,
                                     uint32_t h, VkFormat format, PushFn push) {

@@ -113,7 +113,4 @@ struct HistoryHandle {
 HistoryHandle readHistory(PostContext& pc, const std::string& name, uint32_t width, uint32_t height, VkFormat format);
 void keepHistory(PostContext& pc, const std::string& name, const HistoryHandle& h, graph::ResourceId current);
 
-// Bindings of such a pass: n sampled images, a sampler, one storage image.
-std::vector<VkDescriptorType> fullscreenBindings(size_t inputs);
-
 }  // namespace afterglow::post

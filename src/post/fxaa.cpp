@@ -1,14 +1,11 @@
 #include "post/fxaa.h"
+#include "post/fxaa_push.hlsli"
 
 namespace afterglow::post {
 
 graph::ResourceId addFxaa(PostContext& pc, graph::ResourceId ldr, const FxaaSettings& s) {
-    const gpu::Pipeline& pipe = pc.pipelines.compute({"post/fxaa.hlsl", "main", VK_SHADER_STAGE_COMPUTE_BIT, {}}, fullscreenBindings(1));
-    struct Push {
-        uint32_t size[2];
-        float edgeThreshold, edgeThresholdMin, subpixel;
-        uint32_t steps;
-    };
+    using Push = shader::FxaaPush;
+    const gpu::Pipeline& pipe = pc.pipelines.compute({"post/fxaa.hlsl", "main", VK_SHADER_STAGE_COMPUTE_BIT, {}}, sizeof(Push));
     // Built when the pass is recorded: a moved slider applies without rebuilding the graph.
     const FxaaSettings* sp = &s;
     const uint32_t w = pc.frame.width, h = pc.frame.height;

@@ -1,20 +1,10 @@
 #include "post/lens_flare.h"
+#include "post/lens_flare_push.hlsli"
 
 namespace afterglow::post {
 
 graph::ResourceId addLensFlare(PostContext& pc, graph::ResourceId hdr, const LensFlareSettings& s) {
-    struct Push {
-        uint32_t outSize[2];
-        float lightUv[2];
-        float lightDepth, inFront, intensity, step;
-        glm::vec4 lightColor;
-        uint32_t ghosts;
-        float size, threshold, distortion, aspect;
-        float pad0;  // HLSL aligns the float2 that follows to 8 bytes
-        float projZ[2];
-        float occlusionBias;
-        float blurX, blurY;
-    };
+    using Push = shader::LensFlarePush;
     // The light moves on screen every frame and numeric settings change without a rebuild: push
     // constants are built when the pass is recorded, from the frame's values and the live settings.
     const FrameInputs* fp = &pc.frame;
@@ -37,26 +27,26 @@ graph::ResourceId addLensFlare(PostContext& pc, graph::ResourceId hdr, const Len
     push.lightColor = glm::vec4(f.lightColor / peak, 0);
     push.ghosts = uint32_t(s.ghosts);
     push.size = s.size;
-    push.threshold = s.threshold;
-    push.distortion = s.distortion;
+    push.threshold = s.screen.threshold;
+    push.distortion = s.screen.distortion;
     push.aspect = float(f.width) / float(f.height);
     push.projZ[0] = f.proj[2][2];
     push.projZ[1] = f.proj[3][2];
-    push.occlusionBias = s.occlusionBias;
+    push.occlusionBias = s.sprites.occlusionBias;
     push.blurX = blur.x;
     push.blurY = blur.y;
     return push;
     };
     const FrameInputs& f = pc.frame;
     auto pipe = [&](const char* entry) -> const gpu::Pipeline& {
-        return pc.pipelines.compute({"post/lens_flare.hlsl", entry, VK_SHADER_STAGE_COMPUTE_BIT, {}}, fullscreenBindings(2));
+        return pc.pipelines.compute({"post/lens_flare.hlsl", entry, VK_SHADER_STAGE_COMPUTE_BIT, {}}, sizeof(Push));
     };
     auto pass = [&](const std::string& name, const char* entry, graph::ResourceId a, graph::ResourceId b, uint32_t w,
                     uint32_t h, glm::vec2 blur = {}) {
         return addFullscreenPass(pc, "lens_flare." + name, pipe(entry), {a, b}, "lens_flare." + name, w, h,
                                  VK_FORMAT_R16G16B16A16_SFLOAT, pushWhenRecorded([makePush, w, h, blur] { return makePush(w, h, blur); }));
     };
-    if (s.variant == "sprites") {
+    if (s.variant == LensFlareVariant::sprites) {
         graph::ResourceId vis = pass("visibility", "visibility", hdr, f.depth, 1, 1);
         return pass("sprites", "sprites", hdr, vis, f.width, f.height);
     }

@@ -25,7 +25,7 @@ std::vector<std::string> Effect::variants() const {
     std::unique_ptr<EffectSettings> s = makeSettings();
     ChoiceFinder f{variantKey.c_str()};
     s->visitWith(f);
-    return f.options;
+    return {f.names.begin(), f.names.end()};
 }
 
 static void checkEntry(const Effect& e, const std::vector<Effect>& have) {
@@ -76,9 +76,9 @@ void selectVariant(const Effect& e, EffectSettings& s, const std::string& v) {
     } else {
         ChoiceFinder f{e.variantKey.c_str()};
         s.visitWith(f);
-        if (!f.value || std::find(f.options.begin(), f.options.end(), v) == f.options.end())
-            throw Error(e.name, fmt::format("no variant '{}'", v));
-        *f.value = v;
+        auto it = std::find(f.names.begin(), f.names.end(), v);
+        if (!f.index || it == f.names.end()) throw Error(e.name, fmt::format("no variant '{}'", v));
+        *f.index = int(it - f.names.begin());
     }
     s.setEnabled(true);
 }

@@ -1,23 +1,15 @@
 #include "post/ssr.h"
+#include "post/ssr_push.hlsli"
+#include "post/ssr_composite_push.hlsli"
 
 namespace afterglow::post {
 
 SsrOutputs addSsr(PostContext& pc, graph::ResourceId hdr, const SsrSettings& s) {
     const FrameInputs& f = pc.frame;
     const uint32_t w = f.width, h = f.height;
+    using Push = shader::SsrPush;
     const gpu::Pipeline& trace = pc.pipelines.compute(
-        {"post/ssr.hlsl", "main", VK_SHADER_STAGE_COMPUTE_BIT, {{"VARIANT", s.variant == "linear" ? "0" : "1"}}},
-        {VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE, VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE, VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE,
-         VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE, VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE, VK_DESCRIPTOR_TYPE_SAMPLER,
-         VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, VK_DESCRIPTOR_TYPE_SAMPLER});
-    struct Push {
-        glm::vec4 proj, inv0, inv1, inv2, env, envColor;
-        uint32_t size[2];
-        uint32_t maxSteps;
-        float stride, thickness, maxDistance, jitter;
-        uint32_t refine;
-    };
-    static_assert(sizeof(Push) <= gpu::kPushConstantBytes);
+        {"post/ssr.hlsl", "main", VK_SHADER_STAGE_COMPUTE_BIT, {{"VARIANT", s.variant == SsrVariant::linear ? "0" : "1"}}}, sizeof(Push));
     // Matrices change every frame and numeric settings whenever they are moved: the push
     // constants are built when the pass is recorded, from the frame's values and the live settings.
     const FrameInputs* fp = &pc.frame;
@@ -28,19 +20,19 @@ SsrOutputs addSsr(PostContext& pc, graph::ResourceId hdr, const SsrSettings& s) 
     Push push{};
     push.proj = {f.proj[0][0], f.proj[1][1], f.proj[2][2], f.proj[3][2]};
     glm::mat3 r(f.invView);  // columns; the shader wants rows
-    push.inv0 = {r[0][0], r[1][0], r[2][0], 0};
-    push.inv1 = {r[0][1], r[1][1], r[2][1], 0};
-    push.inv2 = {r[0][2], r[1][2], r[2][2], 0};
+    push.invView0 = {r[0][0], r[1][0], r[2][0], 0};
+    push.invView1 = {r[0][1], r[1][1], r[2][1], 0};
+    push.invView2 = {r[0][2], r[1][2], r[2][2], 0};
     push.env = {f.envIntensity, f.envRotation, f.envMips, f.envHasMap ? 1.0f : 0.0f};
     push.envColor = glm::vec4(f.envColor, 0);
     push.size[0] = w;
     push.size[1] = h;
     push.maxSteps = uint32_t(s.maxSteps);
-    push.stride = s.variant == "linear" ? s.stride * 0.05f : s.stride;
+    push.stride = s.variant == SsrVariant::linear ? s.stride * kLinearStrideUnit : s.stride;
     push.thickness = s.thickness;
     push.maxDistance = s.maxDistance;
-    push.jitter = s.jitter;
-    push.refine = uint32_t(s.refine);
+    push.jitter = s.dda.jitter;
+    push.refine = uint32_t(s.dda.refine);
     return push;
     };
 
@@ -74,12 +66,9 @@ SsrOutputs addSsr(PostContext& pc, graph::ResourceId hdr, const SsrSettings& s) 
             gpu::dispatch2D(p.cmd, w, h);
         });
     out.mask = mask;
+    using CompositePush = shader::SsrCompositePush;
     const gpu::Pipeline& comp =
-        pc.pipelines.compute({"post/ssr_composite.hlsl", "main", VK_SHADER_STAGE_COMPUTE_BIT, {}}, fullscreenBindings(3));
-    struct CompositePush {
-        uint32_t size[2];
-        float strength;
-    };
+        pc.pipelines.compute({"post/ssr_composite.hlsl", "main", VK_SHADER_STAGE_COMPUTE_BIT, {}}, sizeof(CompositePush));
     out.hdr = addFullscreenPass(pc, "ssr.composite", comp, {hdr, mask, material}, "ssr.hdr", w, h, VK_FORMAT_R16G16B16A16_SFLOAT,
                                 pushWhenRecorded([sp, w, h] { return CompositePush{{w, h}, sp->strength}; }));
     return out;

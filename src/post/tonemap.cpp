@@ -1,5 +1,19 @@
 #include "post/tonemap.h"
 
+#include "post/exposure_push.hlsli"
+#include "post/tonemap_push.hlsli"
+
+#define AFTERGLOW_SAME_OPERATOR(name, NAME) static_assert(int(afterglow::post::TonemapOperator::name) == OPERATOR_##NAME);
+AFTERGLOW_SAME_OPERATOR(clamp, CLAMP)
+AFTERGLOW_SAME_OPERATOR(exponential, EXPONENTIAL)
+AFTERGLOW_SAME_OPERATOR(reinhard, REINHARD)
+AFTERGLOW_SAME_OPERATOR(reinhard_extended, REINHARD_EXTENDED)
+AFTERGLOW_SAME_OPERATOR(aces_fitted, ACES_FITTED)
+AFTERGLOW_SAME_OPERATOR(hable, HABLE)
+AFTERGLOW_SAME_OPERATOR(agx, AGX)
+AFTERGLOW_SAME_OPERATOR(pbr_neutral, PBR_NEUTRAL)
+#undef AFTERGLOW_SAME_OPERATOR
+
 #include <algorithm>
 #include <cmath>
 
@@ -23,12 +37,10 @@ void computeBarrier(VkCommandBuffer cmd, VkPipelineStageFlags2 src, VkAccessFlag
 
 graph::ResourceId addTonemap(PostContext& pc, graph::ResourceId hdr, const TonemapSettings& s) {
     // Off, the tone mapper is the baseline: a plain clamp, no exposure, the display encoding.
-    const std::string& opName = s.enabled ? s.op : TonemapSettings::kOperators.front();
-    int op = int(std::find(TonemapSettings::kOperators.begin(), TonemapSettings::kOperators.end(), opName) -
-                 TonemapSettings::kOperators.begin());
+    TonemapOperator op = s.enabled ? s.op : TonemapOperator::clamp;
     const uint32_t w = pc.frame.width, h = pc.frame.height;
     gpu::Context* ctx = &pc.ctx;
-    bool autoExposure = s.enabled && s.exposureMode == "auto";
+    bool autoExposure = s.enabled && s.exposureMode == ExposureMode::automatic;
     // Auto exposure's state lives across frames (it adapts over time).
     gpu::Buffer& histogram = pc.state.buffer("exposure.histogram", 256 * 4,
                                              VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT |
@@ -41,20 +53,15 @@ graph::ResourceId addTonemap(PostContext& pc, graph::ResourceId hdr, const Tonem
     const FrameInputs* fp = &pc.frame;
 
     if (autoExposure) {
-        std::vector<VkDescriptorType> b = {VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
-                                           VK_DESCRIPTOR_TYPE_STORAGE_BUFFER};
-        const gpu::Pipeline& build = pc.pipelines.compute({"post/exposure.hlsl", "buildHistogram", VK_SHADER_STAGE_COMPUTE_BIT, {}}, b);
-        const gpu::Pipeline& adapt = pc.pipelines.compute({"post/exposure.hlsl", "adapt", VK_SHADER_STAGE_COMPUTE_BIT, {}}, b);
-        struct Push {
-            uint32_t size[2];
-            float minEv, maxEv, low, high, key, speed, dt;
-        };
+        using Push = shader::ExposurePush;
+        const gpu::Pipeline& build = pc.pipelines.compute({"post/exposure.hlsl", "buildHistogram", VK_SHADER_STAGE_COMPUTE_BIT, {}}, sizeof(Push));
+        const gpu::Pipeline& adapt = pc.pipelines.compute({"post/exposure.hlsl", "adapt", VK_SHADER_STAGE_COMPUTE_BIT, {}}, sizeof(Push));
         pc.graph.addPass("tonemap.histogram", graph::PassKind::Compute, [&](graph::PassBuilder& bld) {
                     bld.read(hdr);
                     bld.sideEffect();  // writes buffers the graph does not track
                 })
             .execute([=, &build, &adapt](graph::PassContext& p) {
-                const TonemapSettings& t = *sp;
+                const TonemapSettings::Auto& t = sp->autoExposure;
                 Push push{{w, h}, t.minEv, t.maxEv, t.lowPercent / 100.0f, t.highPercent / 100.0f, t.key, t.adaptationSpeed, fp->params.dt};
                 vkCmdFillBuffer(p.cmd, histBuf, 0, VK_WHOLE_SIZE, 0);
                 computeBarrier(p.cmd, VK_PIPELINE_STAGE_2_CLEAR_BIT | VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
@@ -72,15 +79,10 @@ graph::ResourceId addTonemap(PostContext& pc, graph::ResourceId hdr, const Tonem
             });
     }
 
+    using Push = shader::TonemapPush;
     const gpu::Pipeline& pipe = pc.pipelines.compute(
-        {"post/tonemap.hlsl", "main", VK_SHADER_STAGE_COMPUTE_BIT, {{"OPERATOR", std::to_string(op)}}},
-        {VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER});
+        {"post/tonemap.hlsl", "main", VK_SHADER_STAGE_COMPUTE_BIT, {{"OPERATOR", std::to_string(int(op))}}}, sizeof(Push));
     graph::ResourceId out = -1;
-    struct Push {
-        uint32_t size[2];
-        float exposure, k, white, gamma;
-        uint32_t srgb, autoExposure;
-    };
     pc.graph
         .addPass("tonemap", graph::PassKind::Compute,
                  [&](graph::PassBuilder& b) {
@@ -89,7 +91,7 @@ graph::ResourceId addTonemap(PostContext& pc, graph::ResourceId hdr, const Tonem
                  })
         .execute([=, &pipe](graph::PassContext& p) {
             const TonemapSettings& t = *sp;
-            Push push{{w, h}, t.enabled ? std::exp2(t.exposure) : 1.0f, t.k, t.white, t.gamma, t.encoding == "srgb" ? 1u : 0u,
+            Push push{{w, h}, t.enabled ? std::exp2(t.exposure) : 1.0f, t.k, t.white, t.gamma, t.encoding == DisplayEncoding::srgb ? 1u : 0u,
                       autoExposure ? 1u : 0u};
             gpu::bindPipeline(p.cmd, pipe);
             gpu::Descriptors().sampled(0, p.image(hdr).view()).storage(1, p.image(out).view()).buffer(2, stateBuf).push(*ctx, p.cmd, pipe);

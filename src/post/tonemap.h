@@ -8,41 +8,49 @@
 
 namespace afterglow::post {
 
+// The operators, numbered as shaders/post/tonemap_push.hlsli's OPERATOR_* (tonemap.cpp checks).
+enum class TonemapOperator { clamp, exponential, reinhard, reinhard_extended, aces_fitted, hable, agx, pbr_neutral };
+AFTERGLOW_CHOICE(TonemapOperator, "clamp", "exponential", "reinhard", "reinhard_extended", "aces_fitted", "hable", "agx",
+                 "pbr_neutral")
+enum class ExposureMode { manual, automatic };
+AFTERGLOW_CHOICE(ExposureMode, "manual", "auto")
+enum class DisplayEncoding { srgb, gamma };
+AFTERGLOW_CHOICE(DisplayEncoding, "srgb", "gamma")
+
 struct TonemapSettings {
     bool enabled = true;     // off: a plain clamp + sRGB encode (the baseline)
-    std::string op = "aces_fitted";
-    std::string exposureMode = "manual";  // manual | auto
+    TonemapOperator op = TonemapOperator::aces_fitted;
+    ExposureMode exposureMode = ExposureMode::manual;
     float exposure = 0.0f;   // EV: the image is scaled by 2^exposure (on top of auto exposure)
-    float key = 0.18f;       // auto: the metered average maps to this (middle grey)
-    float adaptationSpeed = 3.0f;  // auto: 1/s, exponential toward the target
-    float minEv = -10.0f, maxEv = 16.0f;  // auto: histogram range (log2 luminance)
-    float lowPercent = 10.0f, highPercent = 5.0f;  // auto: ignored darkest / brightest pixels
-    float k = 0.6f;          // exponential: 1 - exp(-k c), the seed's 0.6
+    struct Auto {
+        float key = 0.18f;             // the metered average maps to this (middle grey)
+        float adaptationSpeed = 3.0f;  // 1/s, exponential toward the target
+        float minEv = -10.0f, maxEv = 16.0f;           // histogram range (log2 luminance)
+        float lowPercent = 10.0f, highPercent = 5.0f;  // ignored darkest / brightest pixels
+    } autoExposure;
+    float k = 0.6f;          // exponential: 1 - exp(-k c), the thesis's 0.6
     float white = 4.0f;      // reinhard_extended: the input that maps to 1
-    std::string encoding = "srgb";  // srgb | gamma
-    float gamma = 2.2f;      // for encoding = gamma (the seed's was 1.8)
-
-    static inline const std::vector<std::string> kOperators = {
-        "clamp", "exponential", "reinhard", "reinhard_extended", "aces_fitted", "hable", "agx", "pbr_neutral"};
+    DisplayEncoding encoding = DisplayEncoding::srgb;
+    float gamma = 2.2f;      // for encoding = gamma (the thesis's was 1.8)
 
     template <class V>
     void visit(V& v) {
         v.field("enabled", enabled);
-        v.choice("operator", op, kOperators);
-        v.choice("exposure_mode", exposureMode, {"manual", "auto"});
+        v.choice("operator", op);
+        v.choice("exposure_mode", exposureMode);
         v.field("exposure", exposure, -20.0f, 20.0f);
-        if (v.when(exposureMode == "auto")) {
-            v.field("key", key, 0.001f, 10.0f);
-            v.field("adaptation_speed", adaptationSpeed, 0.0f, 1000.0f);
-            v.field("min_ev", minEv, -30.0f, 30.0f);
-            v.field("max_ev", maxEv, -30.0f, 30.0f);
-            v.field("low_percent", lowPercent, 0.0f, 49.0f);
-            v.field("high_percent", highPercent, 0.0f, 49.0f);
+        if (v.when(exposureMode == ExposureMode::automatic)) {
+            v.field("key", autoExposure.key, 0.001f, 10.0f);
+            v.field("adaptation_speed", autoExposure.adaptationSpeed, 0.0f, 1000.0f);
+            v.field("min_ev", autoExposure.minEv, -30.0f, 30.0f);
+            v.field("max_ev", autoExposure.maxEv, -30.0f, 30.0f);
+            v.field("low_percent", autoExposure.lowPercent, 0.0f, 49.0f);
+            v.field("high_percent", autoExposure.highPercent, 0.0f, 49.0f);
         }
-        if (v.when(op == "exponential")) v.field("k", k, 0.001f, 100.0f);
-        if (v.when(op == "reinhard_extended")) v.field("white", white, 0.01f, 1e4f);
-        v.choice("encoding", encoding, {"srgb", "gamma"});
-        if (v.when(encoding == "gamma")) v.field("gamma", gamma, 0.1f, 10.0f);
+        if (v.when(op == TonemapOperator::exponential)) v.field("k", k, 0.001f, 100.0f);
+        if (v.when(op == TonemapOperator::reinhard_extended)) v.field("white", white, 0.01f, 1e4f);
+        v.choice("encoding", encoding);
+        if (v.when(encoding == DisplayEncoding::gamma)) v.field("gamma", gamma, 0.1f, 10.0f);
     }
 };
 

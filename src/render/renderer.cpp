@@ -1,4 +1,6 @@
 #include "render/renderer.h"
+#include "common/scene_data.hlsli"
+#include "render/debug_view_push.hlsli"
 
 #include <fmt/format.h>
 
@@ -24,29 +26,15 @@ using graph::Usage;
 
 namespace {
 
-// CPU mirrors of the structs in shaders/common/frame.hlsli (16-byte aligned members only).
-struct FrameConstants {
-    glm::mat4 view, proj, viewProj, invView, invProj, shadowFromView;
-    glm::vec4 viewport, cameraPosWorld, ambient, envParams, envColor, shadowParams;
-    glm::uvec4 counts;
-    glm::vec4 sh[9];
-};
-static_assert(sizeof(FrameConstants) == 640);
+// The structs are written once, in shaders/common/scene_data.hlsli.
+using shader::FrameConstants;
+using shader::InstanceData;
+using shader::LightData;
+using shader::MaterialData;
+static_assert(sizeof(FrameConstants) == 640 && sizeof(InstanceData) == 192 && sizeof(MaterialData) == 64 && sizeof(LightData) == 64);
 
-struct InstanceData {
-    glm::mat4 modelView, normalView, modelViewProj;
-};
-
-struct MaterialData {
-    glm::vec4 baseColor, emissive, params, params2;
-};
-
-struct LightData {
-    glm::vec4 positionView, directionView, color, cone;
-};
-
-constexpr uint32_t kMatBlinnPhong = 1, kMatAlphaMask = 2, kMatDoubleSided = 4;
-constexpr uint32_t kEnvBackground = 1, kEnvIbl = 2, kEnvHasMap = 4;
+constexpr uint32_t kMatBlinnPhong = shader::MAT_BLINN_PHONG, kMatAlphaMask = shader::MAT_ALPHA_MASK, kMatDoubleSided = shader::MAT_DOUBLE_SIDED;
+constexpr uint32_t kEnvBackground = shader::ENV_BACKGROUND, kEnvIbl = shader::ENV_IBL, kEnvHasMap = shader::ENV_HAS_MAP;
 
 gpu::Image solidTexture(gpu::Context& ctx, uint8_t r, uint8_t g, uint8_t b, uint8_t a, VkFormat fmt) {
     gpu::ImageDesc d;
@@ -234,7 +222,7 @@ void Renderer::updateFrameData(const FrameRequest& req) {
     SceneGpu& g = *gpu_;
     const RenderSettings& rs = scene_.render;
     const Camera& cam = req.camera ? *req.camera : scene_.camera;
-    uint32_t k = rs.aa == "ssaa" ? uint32_t(rs.ssaaFactor) : 1u;
+    uint32_t k = rs.aa == AntiAliasing::ssaa ? uint32_t(rs.ssaaFactor) : 1u;
     uint32_t rw = req.width * k, rh = req.height * k;
 
     FrameConstants f{};
@@ -248,14 +236,14 @@ void Renderer::updateFrameData(const FrameRequest& req) {
     f.invProj = glm::inverse(f.proj);
     f.viewport = {float(rw), float(rh), 1.0f / float(rw), 1.0f / float(rh)};
     f.cameraPosWorld = glm::vec4(cam.position, 1);
-    f.ambient = glm::vec4(glm::vec3(rs.ambient), std::exp2(rs.exposure));
+    f.ambient = glm::vec4(glm::vec3(rs.ambient), 0.0f);
     const Environment& env = scene_.environment;
     uint32_t envFlags = (env.background ? kEnvBackground : 0) | (env.ibl ? kEnvIbl : 0) | (!env.image.empty() ? kEnvHasMap : 0);
     f.envParams = {env.intensity, glm::radians(env.rotation), float(g.envMips), float(envFlags)};
     f.envColor = glm::vec4(env.color, 0);
     f.shadowParams = {rs.shadowBias, float(rs.shadowPcf), 1.0f / float(rs.shadowMapSize), g.hasShadow ? float(g.shadowLight) : -1.0f};
     if (g.hasShadow) f.shadowFromView = shadowViewProj(g, scene_.lights[size_t(g.shadowLight)]) * f.invView;
-    f.counts = {uint32_t(scene_.lights.size()), rs.aa == "msaa" ? uint32_t(rs.msaaSamples) : 1u, k, 0};
+    f.counts = {uint32_t(scene_.lights.size()), rs.aa == AntiAliasing::msaa ? uint32_t(rs.msaaSamples) : 1u, k, 0};
     for (int i = 0; i < 9; ++i) f.sh[i] = glm::vec4(g.sh[size_t(i)], 0);
     g.frameUbo.write(&f, sizeof(f));
 
@@ -370,14 +358,8 @@ ResourceId Renderer::addDebugView(const std::string& name, uint32_t w, uint32_t 
                                                                                           : graph::ViewAs::HdrColor;
     const uint32_t mode = as == graph::ViewAs::Display ? 1u : as == graph::ViewAs::Depth ? 2u : as == graph::ViewAs::Normal ? 3u
                           : as == graph::ViewAs::Alpha ? 4u : 0u;
-    const gpu::Pipeline& pipe = pipelines_.compute({"render/debug_view.hlsl", "main", VK_SHADER_STAGE_COMPUTE_BIT, {}},
-                                                   {VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE, VK_DESCRIPTOR_TYPE_SAMPLER, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE});
-    struct Push {
-        uint32_t size[2];
-        uint32_t mode;
-        float depthScale;
-        float exposure;  // linear scale for HDR colour
-    };
+    using Push = shader::DebugViewPush;
+    const gpu::Pipeline& pipe = pipelines_.compute({"render/debug_view.hlsl", "main", VK_SHADER_STAGE_COMPUTE_BIT, {}}, sizeof(Push));
     const float* ev = &debugExposure_;  // numeric: read when the pass runs, never a graph rebuild
     VkSampler point = samplers_.pointClamp.handle();
     ResourceId view = -1;
@@ -388,7 +370,7 @@ ResourceId Renderer::addDebugView(const std::string& name, uint32_t w, uint32_t 
         Push push{{w, h}, mode, 50.0f, std::exp2(*ev)};
         gpu::bindPipeline(p.cmd, pipe);
         gpu::Descriptors().sampled(0, p.image(src).view()).sampler(1, point).storage(2, p.image(view).view()).push(*ctx, p.cmd, pipe);
-        gpu::pushConstants(p.cmd, pipe, &push, sizeof(push));
+        gpu::pushConstants(p.cmd, pipe, push);
         gpu::dispatch2D(p.cmd, w, h);
     });
     return view;
@@ -452,7 +434,7 @@ std::string Renderer::graphDot() const { return graph_ ? graph_->dot() : std::st
 
 std::vector<uint32_t> Renderer::luminanceHistogram() {
     gpu::Buffer* h = postState_->find("exposure.histogram");
-    if (!h || post_.get<post::TonemapSettings>().exposureMode != "auto") return {};
+    if (!h || post_.get<post::TonemapSettings>().exposureMode != post::ExposureMode::automatic) return {};
     gpu::Buffer host(ctx_, 256 * 4, VK_BUFFER_USAGE_TRANSFER_DST_BIT, true);
     ctx_.submitAndWait([&](VkCommandBuffer cmd) {
         VkBufferCopy c{0, 0, 256 * 4};
@@ -480,7 +462,7 @@ FrameResult Renderer::render(const FrameRequest& req) {
     // The graph is rebuilt only when its shape changes (sizes, anti-aliasing, which effects run
     // and their variants); per-frame data (camera, lights, the flare's light) and every numeric
     // setting are read when the passes are recorded, each frame, from the latest values.
-    std::string key = fmt::format("{}x{}|{}|{}|{}|{}|{}|{}|{}|{}|{}", req.width, req.height, rs.aa, rs.msaaSamples, rs.ssaaFactor,
+    std::string key = fmt::format("{}x{}|{}|{}|{}|{}|{}|{}|{}|{}|{}", req.width, req.height, nameOf(rs.aa), rs.msaaSamples, rs.ssaaFactor,
                                   rs.shadowMapSize, req.readLdr, req.readHdr, post::chainShapeKey(post_), req.readResource, req.debugView);
     updateFrameData(req);
     debugExposure_ = req.debugExposure;

@@ -1,4 +1,7 @@
 #include "render/scene_passes.h"
+#include "render/ssaa_resolve_push.hlsli"
+#include "render/shadow_push.hlsli"
+#include "render/gbuffer_push.hlsli"
 
 #include <fmt/format.h>
 
@@ -13,7 +16,7 @@ using graph::ResourceId;
 using graph::Usage;
 
 FrameShape frameShape(const gpu::Context& ctx, const RenderSettings& rs, uint32_t width, uint32_t height) {
-    bool msaa = rs.aa == "msaa" && rs.msaaSamples > 1, ssaa = rs.aa == "ssaa" && rs.ssaaFactor > 1;
+    bool msaa = rs.msaa(), ssaa = rs.ssaa();
     if (msaa && rs.msaaSamples != 2 && rs.msaaSamples != 4 && rs.msaaSamples != 8)
         throw Error("render.msaa_samples", fmt::format("{} is not one of 2, 4, 8", rs.msaaSamples));
     FrameShape f;
@@ -78,6 +81,7 @@ ResourceId addShadowPass(ScenePassContext& sp, uint32_t size) {
     d.depthFormat = kDepthFormat;
     d.cull = VK_CULL_MODE_NONE;
     d.positionOnly = true;
+    d.pushBytes = sizeof(shader::ShadowPush);
     const gpu::Pipeline& pipe = sp.pipelines.graphics("shadow", d);
     glm::mat4 lightVP = shadowViewProj(g, sp.scene.lights[size_t(g.shadowLight)]);
     const SceneGpu* sg = &g;
@@ -92,7 +96,7 @@ ResourceId addShadowPass(ScenePassContext& sp, uint32_t size) {
             bindSceneGeometry(p.cmd, *sg);
             for (const Instance& inst : scene->instances) {
                 glm::mat4 m = lightVP * inst.transform;
-                gpu::pushConstants(p.cmd, pipe, &m, sizeof(m));
+                gpu::pushConstants(p.cmd, pipe, shader::ShadowPush{m});
                 const auto& r = sg->meshes[size_t(inst.mesh)];
                 vkCmdDrawIndexed(p.cmd, r.indexCount, 1, r.firstIndex, r.vertexOffset, 0);
             }
@@ -103,11 +107,6 @@ ResourceId addShadowPass(ScenePassContext& sp, uint32_t size) {
 
 // The G-buffer pipelines: one-sided (back faces culled) and two-sided materials.
 static std::array<const gpu::Pipeline*, 2> gbufferPipelines(gpu::PipelineCache& pipelines, VkSampleCountFlagBits samples) {
-    std::vector<VkDescriptorType> bindings = {
-        VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
-        VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE,  VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE,  VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE,
-        VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE,  VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE,  VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE};
-    bindings.insert(bindings.end(), 6, VK_DESCRIPTOR_TYPE_SAMPLER);  // each texture's own sampler
     std::array<const gpu::Pipeline*, 2> pipes{};
     for (int twoSided = 0; twoSided < 2; ++twoSided) {
         gpu::Pipeline::GraphicsDesc d;
@@ -118,7 +117,7 @@ static std::array<const gpu::Pipeline*, 2> gbufferPipelines(gpu::PipelineCache& 
         d.samples = samples;
         d.cull = twoSided ? VK_CULL_MODE_NONE : VK_CULL_MODE_BACK_BIT;
         d.dynamicFrontFace = true;
-        d.bindings = bindings;
+        d.pushBytes = sizeof(shader::GBufferPush);
         pipes[size_t(twoSided)] = &pipelines.graphics(fmt::format("gbuffer:{}:{}", int(samples), twoSided), d);
     }
     return pipes;
@@ -153,8 +152,7 @@ static void drawInstance(VkCommandBuffer cmd, gpu::Context& ctx, const SceneGpu&
     // on screen: flip the front face so culling keeps the outside.
     bool mirrored = glm::determinant(glm::mat3(inst.transform)) < 0.0f;
     vkCmdSetFrontFace(cmd, mirrored ? VK_FRONT_FACE_CLOCKWISE : VK_FRONT_FACE_COUNTER_CLOCKWISE);
-    uint32_t pushData[2] = {uint32_t(i), uint32_t(mesh.material)};
-    gpu::pushConstants(cmd, pipe, pushData, sizeof(pushData));
+    gpu::pushConstants(cmd, pipe, shader::GBufferPush{uint32_t(i), uint32_t(mesh.material)});
     const auto& r = sg.meshes[size_t(inst.mesh)];
     vkCmdDrawIndexed(cmd, r.indexCount, 1, r.firstIndex, r.vertexOffset, 0);
 }
@@ -194,14 +192,8 @@ GBuffer addGBufferPass(ScenePassContext& sp, const FrameShape& f) {
 
 LitFrame addLightingPass(ScenePassContext& sp, const FrameShape& f, const GBuffer& g, ResourceId shadow) {
     const bool msaa = f.msaa();
-    std::vector<VkDescriptorType> bindings = {
-        VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE,
-        VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE,  VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE,  VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE,
-        VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE,  VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE,  VK_DESCRIPTOR_TYPE_SAMPLER,
-        VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE,  VK_DESCRIPTOR_TYPE_SAMPLER,        VK_DESCRIPTOR_TYPE_STORAGE_IMAGE};
-    if (msaa) bindings.insert(bindings.end(), 3, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE);
     const gpu::Pipeline& pipe = sp.pipelines.compute(
-        {"render/lighting.hlsl", "main", VK_SHADER_STAGE_COMPUTE_BIT, {{"MSAA_SAMPLES", std::to_string(int(f.samples))}}}, bindings);
+        {"render/lighting.hlsl", "main", VK_SHADER_STAGE_COMPUTE_BIT, {{"MSAA_SAMPLES", std::to_string(int(f.samples))}}});
     LitFrame lit{-1, g.depth, g.normal, g.material};
     VkSampler shadowSampler = sp.samplers.shadowCompare.handle(), envSampler = sp.samplers.linearWrapU.handle();
     gpu::Context* ctx = &sp.ctx;
@@ -241,11 +233,8 @@ LitFrame addLightingPass(ScenePassContext& sp, const FrameShape& f, const GBuffe
 }
 
 LitFrame addSsaaResolvePass(ScenePassContext& sp, const FrameShape& f, const GBuffer& g, const LitFrame& hires) {
-    const gpu::Pipeline& pipe = sp.pipelines.compute(
-        {"render/ssaa_resolve.hlsl", "main", VK_SHADER_STAGE_COMPUTE_BIT, {}},
-        {VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE, VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE, VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE,
-         VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE,
-         VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE});
+    using Push = shader::SsaaResolvePush;
+    const gpu::Pipeline& pipe = sp.pipelines.compute({"render/ssaa_resolve.hlsl", "main", VK_SHADER_STAGE_COMPUTE_BIT, {}}, sizeof(Push));
     LitFrame out;
     gpu::Context* ctx = &sp.ctx;
     const uint32_t w = f.width, h = f.height, k = f.k;
@@ -271,8 +260,7 @@ LitFrame addSsaaResolvePass(ScenePassContext& sp, const FrameShape& f, const GBu
                 .storage(6, p.image(out.normal).view())
                 .storage(7, p.image(out.material).view())
                 .push(*ctx, p.cmd, pipe);
-            uint32_t push[3] = {w, h, k};
-            gpu::pushConstants(p.cmd, pipe, push, sizeof(push));
+            gpu::pushConstants(p.cmd, pipe, Push{{w, h}, k});
             gpu::dispatch2D(p.cmd, w, h);
         });
     return out;

@@ -112,7 +112,9 @@ struct ShownFields {
     bool when(bool active) { return active; }
     template <class T, class... Rest>
     void field(const char* k, T&, Rest...) { names.push_back(k); }
-    void choice(const char* k, std::string&, const std::vector<std::string>&) { names.push_back(k); }
+    void choice(const char* k, int&, ChoiceNames) { names.push_back(k); }
+    template <Choice E>
+    void choice(const char* k, E& x) { choiceByIndex(*this, k, x); }
     bool has(const std::string& n) const { return std::find(names.begin(), names.end(), n) != names.end(); }
 };
 
@@ -122,11 +124,11 @@ TEST(SettingsPanel, EveryLabelFitsAtAnyPanelWidth) {
     // The defect: fxaa's edge_threshold and edge_threshold_min both read "edge_threshol".
     HeadlessUi ui;
     post::ChainSettings defaults, others;  // every variant's fields, between the two
-    others.get<post::BloomSettings>().variant = "gaussian";
-    others.get<post::LensFlareSettings>().variant = "screen";
-    others.get<post::SsrSettings>().variant = "linear";
-    others.get<post::TonemapSettings>().exposureMode = "auto";
-    others.get<post::TonemapSettings>().encoding = "gamma";
+    others.get<post::BloomSettings>().variant = post::BloomVariant::gaussian;
+    others.get<post::LensFlareSettings>().variant = post::LensFlareVariant::screen;
+    others.get<post::SsrSettings>().variant = post::SsrVariant::linear;
+    others.get<post::TonemapSettings>().exposureMode = post::ExposureMode::automatic;
+    others.get<post::TonemapSettings>().encoding = post::DisplayEncoding::gamma;
     for (post::ChainSettings* s : {&defaults, &others})
         for (glm::vec2 window : {glm::vec2(480, 270), glm::vec2(800, 450), glm::vec2(1280, 720), glm::vec2(1920, 1080)}) {
             std::vector<std::string> clipped;
@@ -158,13 +160,13 @@ TEST(SettingsPanel, PassTimesStayInsideThePanel) {
 
 TEST(SettingsPanel, ShowsOnlyTheFieldsOfTheCurrentVariant) {
     post::BloomSettings bloom;
-    bloom.variant = "gaussian";
+    bloom.variant = post::BloomVariant::gaussian;
     ShownFields g;
     bloom.visit(g);
     EXPECT_TRUE(g.has("iterations"));
     EXPECT_FALSE(g.has("knee"));
     EXPECT_FALSE(g.has("levels"));
-    bloom.variant = "pyramid";
+    bloom.variant = post::BloomVariant::pyramid;
     ShownFields p;
     bloom.visit(p);
     EXPECT_TRUE(p.has("knee") && p.has("levels"));

@@ -6,6 +6,7 @@
 
 #include "asset/scene.h"
 #include "core/error.h"
+#include "core/log.h"
 #include "support/gpu_fixture.h"  // TempDir
 
 using namespace afterglow;
@@ -37,11 +38,11 @@ TEST(SceneFile, ValidDocumentParses) {
     EXPECT_EQ(s.materials[size_t(s.meshes[0].material)].roughness, 0.3f);
     EXPECT_EQ(s.lights[0].type, Light::Type::Spot);
     EXPECT_NEAR(s.lights[0].direction.y, -1.0f, 1e-6) << "directions are normalised";
-    EXPECT_EQ(s.render.aa, "msaa");
+    EXPECT_EQ(s.render.aa, AntiAliasing::msaa);
     EXPECT_GT(s.camera.target.y, 0.0f) << "positive pitch looks up";
 }
 
-TEST(SceneFile, DefaultsAreTheSeeds) {
+TEST(SceneFile, DefaultsAreTheThesisValues) {
     Scene s = parseScene(Json::object(), "");
     EXPECT_EQ(s.camera.position, glm::vec3(0, 0, -10));
     EXPECT_EQ(s.camera.fov, 45.0f);
@@ -80,7 +81,7 @@ TEST(SceneFile, OverridesApplyBeforeParsing) {
     test::TempDir dir;
     std::ofstream(dir.path / "s.json") << R"({"render": {"aa": "none"}})";
     Scene s = loadScene((dir.path / "s.json").string(), {"render.aa=ssaa", "render.ssaa_factor=3", "camera.fov=30"});
-    EXPECT_EQ(s.render.aa, "ssaa");
+    EXPECT_EQ(s.render.aa, AntiAliasing::ssaa);
     EXPECT_EQ(s.render.ssaaFactor, 3);
     EXPECT_EQ(s.camera.fov, 30.0f);
     try {
@@ -170,4 +171,18 @@ TEST(SceneFile, EachModelFileIsImportedOnceAndInstanced) {
     EXPECT_EQ(color(200), glm::vec4(1, 0, 0, 1));
     EXPECT_EQ(color(202), glm::vec4(0, 0, 1, 1));
     EXPECT_FLOAT_EQ(s.instances[7].transform[3].x, 7.0f);
+}
+
+// render.exposure was read by nothing; scenes that set it still load (a warning), and --strict
+// makes that warning the usual error naming the file and the field.
+TEST(SceneFile, RetiredRenderExposureLoadsWithAWarning) {
+    test::TempDir dir;
+    fs::path file = dir.path / "old.json";
+    std::ofstream(file) << R"({"models": [{"shape": "box"}], "render": {"aa": "ssaa", "exposure": 1.5}})";
+    Scene s = loadScene(file.string(), {});
+    EXPECT_EQ(s.render.aa, AntiAliasing::ssaa) << "the rest of the block is read";
+    log::setStrict(true);
+    std::string err = test::errorOf([&] { loadScene(file.string(), {}); });
+    log::setStrict(false);
+    EXPECT_EQ(err, file.string() + ": render.exposure: no longer used (post.tonemap.exposure sets the exposure); ignored (an error with --strict)");
 }

@@ -5,7 +5,7 @@
 using namespace afterglow;
 
 TEST(Math, KnownPointProjectsToKnownPixel) {
-    // Camera at the seed's (0,0,-10) looking at the origin, 90° vertical FOV, square 100×100.
+    // Camera at the thesis's (0,0,-10) looking at the origin, 90° vertical FOV, square 100×100.
     glm::mat4 vp = perspectiveReversedZ(glm::radians(90.0f), 1.0f, 0.1f, 1000.0f) * viewMatrix({0, 0, -10}, {0, 0, 0});
     glm::vec3 c = projectToPixel(vp, {0, 0, 0}, 100, 100);
     EXPECT_NEAR(c.x, 50.0f, 1e-3);
@@ -47,7 +47,7 @@ TEST(Math, NormalsUseInverseTranspose) {
     EXPECT_NEAR(glm::dot(n, tangent), 0.0f, 1e-5) << "normal stays perpendicular to the surface";
 }
 
-TEST(Math, YawPitchMatchesSeedCamera) {
+TEST(Math, YawPitchMatchesThesisCamera) {
     glm::vec3 d = directionFromYawPitch(0, 0);
     EXPECT_NEAR(d.z, 1.0f, 1e-6);
     EXPECT_NEAR(directionFromYawPitch(0, 89).y, std::sin(glm::radians(89.0f)), 1e-6);

@@ -11,3 +11,37 @@ TEST(Settings, OverrideFallsBackToPost) {
     EXPECT_EQ(doc["render"]["aa"], "msaa");
     EXPECT_FLOAT_EQ(doc["post"]["bloom"]["intensity"].get<float>(), 0.1f);
 }
+
+namespace {
+enum class Shape { round, square, star };
+AFTERGLOW_CHOICE(Shape, "round", "square", "star")
+
+struct ShapeSettings {
+    Shape shape = Shape::square;
+    template <class V>
+    void visit(V& v) {
+        v.choice("shape", shape);
+    }
+};
+}  // namespace
+
+// A choice is an enum in the code and its name in JSON, both ways, with the old error form.
+TEST(Settings, TypedChoicesReadAndWriteTheirNames) {
+    EXPECT_STREQ(nameOf(Shape::star), "star");
+    Shape s = Shape::round;
+    EXPECT_TRUE(parseChoice("star", s));
+    EXPECT_EQ(s, Shape::star);
+    EXPECT_FALSE(parseChoice("hexagon", s));
+
+    ShapeSettings settings;
+    EXPECT_EQ(writeSettings(settings), (Json{{"shape", "square"}}));
+    readSettings(Json{{"shape", "round"}}, "vignette", "scene.json", settings);
+    EXPECT_EQ(settings.shape, Shape::round);
+    try {
+        readSettings(Json{{"shape", "oval"}}, "vignette", "scene.json", settings);
+        ADD_FAILURE() << "accepted 'oval'";
+    } catch (const Error& e) {
+        EXPECT_STREQ(e.what(), "scene.json: vignette.shape: 'oval' is not one of: round, square, star");
+    }
+    EXPECT_EQ(settings.shape, Shape::round) << "a rejected name leaves the value";
+}

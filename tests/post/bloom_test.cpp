@@ -65,13 +65,13 @@ class Bloom : public GpuTest {};
 
 TEST_F(Bloom, GaussianSpreadsSymmetricallyAndAddsItsIntensity) {
     post::BloomSettings s;
-    s.variant = "gaussian";
-    s.threshold = 0.7f;  // the seed's
-    s.intensity = 1.0f;  // the seed's: added at weight 1
-    s.iterations = 2;
+    s.variant = post::BloomVariant::gaussian;
+    s.threshold = 0.7f;  // the thesis's
+    s.intensity = 1.0f;  // the thesis's: added at weight 1
+    s.gaussian.iterations = 2;
     std::vector<float> in = spot(50.0f), out = bloom(s, in);
     expectSymmetricHalo(out, "gaussian", {1, 2, 4});
-    // The blur's weights sum to 0.9998 per pass (the seed's 9 taps): the energy added is the
+    // The blur's weights sum to 0.9998 per pass (the thesis's 9 taps): the energy added is the
     // bright-pass energy times intensity, within 1%.
     double added = total(out) - total(in);
     EXPECT_NEAR(added, total(in) * s.intensity, 0.01 * total(in));
@@ -79,11 +79,11 @@ TEST_F(Bloom, GaussianSpreadsSymmetricallyAndAddsItsIntensity) {
 
 TEST_F(Bloom, PyramidSpreadsSymmetricallyAndConservesEnergy) {
     post::BloomSettings s;
-    s.variant = "pyramid";
+    s.variant = post::BloomVariant::pyramid;
     s.threshold = 0.0f;
-    s.knee = 0.0f;
+    s.pyramid.knee = 0.0f;
     s.intensity = 0.5f;
-    s.levels = 5;
+    s.pyramid.levels = 5;
     std::vector<float> in = spot(50.0f), out = bloom(s, in);
     expectSymmetricHalo(out, "pyramid", {3, 6, 10});
     // An energy-conserving blend: never more light than came in; the Karis average on the first
@@ -95,10 +95,10 @@ TEST_F(Bloom, PyramidSpreadsSymmetricallyAndConservesEnergy) {
 TEST_F(Bloom, VariantsAtMatchedSettingsHaveMatchingWidth) {
     for (int levels : {3, 4}) {
         post::BloomSettings p;
-        p.variant = "pyramid";
+        p.variant = post::BloomVariant::pyramid;
         p.threshold = 0.0f;
-        p.knee = 0.0f;
-        p.levels = levels;
+        p.pyramid.knee = 0.0f;
+        p.pyramid.levels = levels;
         post::BloomSettings g = post::matchedGaussian(p);
         double wp = haloWidth(bloom(p, spot(50.0f))), wg = haloWidth(bloom(g, spot(50.0f)));
         EXPECT_NEAR(wg / wp, 1.0, 0.2) << levels << " levels: pyramid " << wp << " px, gaussian " << wg << " px";
@@ -107,7 +107,7 @@ TEST_F(Bloom, VariantsAtMatchedSettingsHaveMatchingWidth) {
 
 TEST_F(Bloom, NothingBelowThresholdBlooms) {
     post::BloomSettings s;
-    s.variant = "gaussian";
+    s.variant = post::BloomVariant::gaussian;
     s.threshold = 0.7f;
     std::vector<float> in = spot(0.5f), out = bloom(s, in);
     EXPECT_NEAR(total(out), total(in), 1e-3);

@@ -64,7 +64,7 @@ TEST_F(LensFlareScreen, AddsBoundedSmoothLightFromSeveralCameras) {
         doc["post"]["lens_flare"] = {{"enabled", true}, {"variant", "screen"}};
         Rendered on = renderWithPost(doc, kW, kH);
         post::LensFlareSettings defaults;
-        FlareLayer m = measure(off.frame.hdr, on.frame.hdr, defaults.threshold);
+        FlareLayer m = measure(off.frame.hdr, on.frame.hdr, defaults.screen.threshold);
         std::string at = fmt::format("camera ({}, {}, {}): energy {:.1f}, bright pass {:.1f}, roughness {:.4f}", cam.x, cam.y, cam.z,
                                      m.energy, m.brightPass, m.roughness);
         RecordProperty(fmt::format("camera_{}_{}_{}", cam.x, cam.y, cam.z), at);

@@ -28,13 +28,12 @@ struct InvertSettings {
 
 graph::ResourceId addInvert(post::PostContext& pc, graph::ResourceId ldr, const InvertSettings& s) {
     // The shader sits beside this file; an absolute path is taken as it is by the compiler.
-    const gpu::Pipeline& pipe = pc.pipelines.compute(
-        {std::string(AFTERGLOW_SOURCE_DIR) + "/tests/post/invert_test.hlsl", "main", VK_SHADER_STAGE_COMPUTE_BIT, {}},
-        post::fullscreenBindings(1));
     struct Push {
         uint32_t size[2];
         float amount;
     };
+    const gpu::Pipeline& pipe = pc.pipelines.compute(
+        {std::string(AFTERGLOW_SOURCE_DIR) + "/tests/post/invert_test.hlsl", "main", VK_SHADER_STAGE_COMPUTE_BIT, {}}, sizeof(Push));
     const uint32_t w = pc.frame.width, h = pc.frame.height;
     const InvertSettings* sp = &s;  // read when recorded: a new amount needs no graph rebuild
     return post::addFullscreenPass(pc, "invert_test", pipe, {ldr}, "invert_test.ldr", w, h, VK_FORMAT_R8G8B8A8_UNORM,
@@ -55,14 +54,14 @@ struct EchoSettings {
 };
 
 graph::ResourceId addEcho(post::PostContext& pc, graph::ResourceId ldr, const EchoSettings&) {
-    const gpu::Pipeline& pipe = pc.pipelines.compute(
-        {std::string(AFTERGLOW_SOURCE_DIR) + "/tests/post/echo_test.hlsl", "main", VK_SHADER_STAGE_COMPUTE_BIT, {}}, post::fullscreenBindings(2));
-    const uint32_t w = pc.frame.width, h = pc.frame.height;
-    post::HistoryHandle history = post::readHistory(pc, "echo_test", w, h, VK_FORMAT_R8G8B8A8_UNORM);
     struct Push {
         uint32_t size[2];
         float mix;
     };
+    const gpu::Pipeline& pipe = pc.pipelines.compute(
+        {std::string(AFTERGLOW_SOURCE_DIR) + "/tests/post/echo_test.hlsl", "main", VK_SHADER_STAGE_COMPUTE_BIT, {}}, sizeof(Push));
+    const uint32_t w = pc.frame.width, h = pc.frame.height;
+    post::HistoryHandle history = post::readHistory(pc, "echo_test", w, h, VK_FORMAT_R8G8B8A8_UNORM);
     const bool* valid = history.valid;
     graph::ResourceId out = post::addFullscreenPass(pc, "echo_test", pipe, {ldr, history.previous}, "echo_test.ldr", w, h, VK_FORMAT_R8G8B8A8_UNORM,
                                                     post::pushWhenRecorded([valid, w, h] { return Push{{w, h}, *valid ? 0.5f : 0.0f}; }));

@@ -86,9 +86,9 @@ std::vector<float> tonemapPixels(const std::vector<glm::vec3>& in, post::Tonemap
 class Tonemap : public GpuTest {};
 
 TEST_F(Tonemap, OperatorsMatchPublishedFormulas) {
-    for (const std::string& op : post::TonemapSettings::kOperators) {
+    for (const std::string op : post::kTonemapOperatorNames) {
         post::TonemapSettings s;
-        s.op = op;
+        parseChoice(op, s.op);
         std::vector<float> out = tonemapPixels(kInputs, s);
         for (size_t i = 0; i < kInputs.size(); ++i) {
             glm::vec3 want = reference(op, kInputs[i]);
@@ -103,9 +103,9 @@ TEST_F(Tonemap, MonotonicAndBlackStaysBlack) {
     std::vector<glm::vec3> ramp;
     for (int i = 0; i < 64; ++i) ramp.push_back(glm::vec3(std::exp2(-8.0f + 14.0f * float(i) / 63.0f)));
     ramp.insert(ramp.begin(), glm::vec3(0.0f));
-    for (const std::string& op : post::TonemapSettings::kOperators) {
+    for (const std::string op : post::kTonemapOperatorNames) {
         post::TonemapSettings s;
-        s.op = op;
+        parseChoice(op, s.op);
         std::vector<float> out = tonemapPixels(ramp, s);
         EXPECT_LE(out[0], 1.0f / 255.0f) << op << ": black stays black";
         for (size_t i = 1; i < ramp.size(); ++i) EXPECT_GE(out[i * 4], out[(i - 1) * 4]) << op << " at " << ramp[i].r;
@@ -115,10 +115,10 @@ TEST_F(Tonemap, MonotonicAndBlackStaysBlack) {
 
 TEST_F(Tonemap, ExposureScalesBeforeTheCurveAndGammaEncodingWorks) {
     post::TonemapSettings s;
-    s.op = "clamp";
+    s.op = post::TonemapOperator::clamp;
     s.exposure = 1.0f;  // ×2
-    s.encoding = "gamma";
-    s.gamma = 1.8f;  // the seed's
+    s.encoding = post::DisplayEncoding::gamma;
+    s.gamma = 1.8f;  // the thesis's
     std::vector<float> out = tonemapPixels({glm::vec3(0.2f)}, s);
     EXPECT_NEAR(out[0], std::pow(0.4f, 1.0f / 1.8f), 1.0f / 255.0f);
 }
@@ -127,11 +127,11 @@ TEST_F(Tonemap, AutoExposureConvergesToTheKey) {
     // A uniform image of luminance 4: the target exposure maps it to the key 0.18.
     std::vector<glm::vec3> uniform(64, glm::vec3(4.0f));
     post::TonemapSettings s;
-    s.op = "clamp";
-    s.exposureMode = "auto";
-    s.adaptationSpeed = 3.0f;  // per second; one frame is 1/60 s
-    s.lowPercent = 0;
-    s.highPercent = 0;
+    s.op = post::TonemapOperator::clamp;
+    s.exposureMode = post::ExposureMode::automatic;
+    s.autoExposure.adaptationSpeed = 3.0f;  // per second; one frame is 1/60 s
+    s.autoExposure.lowPercent = 0;
+    s.autoExposure.highPercent = 0;
     float first = tonemapPixels(uniform, s, 1)[0];
     EXPECT_GT(first, 0.9f) << "starts at 0 EV: 4.0 clips";
     float after = tonemapPixels(uniform, s, 120)[0];  // 2 s: e^-6 of the gap remains

@@ -44,7 +44,7 @@ TEST_F(Frame, NumericSettingsApplyWithoutRebuildingTheGraph) {
     r.render(req);
     EXPECT_EQ(r.graphBuilds(), 1u);
     // What shapes the graph does rebuild it.
-    r.postSettings().get<post::BloomSettings>().variant = "gaussian";
+    r.postSettings().get<post::BloomSettings>().variant = post::BloomVariant::gaussian;
     r.render(req);
     EXPECT_EQ(r.graphBuilds(), 2u);
     r.postSettings().setEnabled("ssr", false);

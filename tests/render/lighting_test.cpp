@@ -1,5 +1,5 @@
 // The lighting pass against the formulas, evaluated on the CPU at sampled pixels: a sphere lit by
-// one point light, once with the seed's Blinn-Phong and once with metallic-roughness GGX.
+// one point light, once with the thesis's Blinn-Phong and once with metallic-roughness GGX.
 #include <glm/gtc/constants.hpp>
 
 #include "core/math.h"
@@ -78,7 +78,7 @@ TEST_F(Lighting, BlinnPhongSphereMatchesFormula) {
                                         {"shininess", 32.0}, {"specular", 1.0}}),
                            W, H);
     Stats s = compare(r, [](glm::vec3 N, glm::vec3 V, glm::vec3 L) {
-        // The seed's model: texel * (ambient + diffuse) + white specular.
+        // The thesis's model: texel * (ambient + diffuse) + white specular.
         float NoL = glm::dot(N, L);
         glm::vec3 c = kAlbedo * 0.2f;
         if (NoL > 0) {

@@ -1,0 +1,24 @@
+// Push constants of ssr.hlsl, shared with C++ (see common/interop.hlsli).
+#ifndef AFTERGLOW_POST_SSR_PUSH_HLSLI
+#define AFTERGLOW_POST_SSR_PUSH_HLSLI
+#include "common/interop.hlsli"
+
+SHADER_INTERFACE_BEGIN
+struct SsrPush {
+    float4 proj;        // P[0][0], P[1][1], P[2][2], P[3][2] of the (reversed-Z) projection
+    float4 invView0;    // rows of the view→world rotation
+    float4 invView1;
+    float4 invView2;
+    float4 env;         // intensity, rotation, mip count, flags (1 = has map)
+    float4 envColor;
+    uint2 size;
+    uint maxSteps;
+    float stride;       // linear: step in view units; dda: pixels per step
+    float thickness;
+    float maxDistance;
+    float jitter;
+    uint refine;
+};
+SHADER_INTERFACE_END
+
+#endif
