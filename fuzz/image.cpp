@@ -1,8 +1,9 @@
 // Fuzz target: images from memory (PNG, JPEG, TGA, BMP, HDR through stb; EXR through OpenEXR).
+#include "asset/image.h"
+
 #include <cstdint>
 #include <span>
 
-#include "asset/image.h"
 #include "core/error.h"
 #include "core/limits.h"
 
@@ -19,7 +20,6 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     try {
         Image img = loadImageFromMemory(std::span(data, size), "fuzz");
         (void)img;
-    } catch (const Error&) {
-    }
+    } catch (const Error&) {}
     return 0;
 }

@@ -31,7 +31,6 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     try {
         Scene s;
         importModel(s, file);
-    } catch (const Error&) {
-    }
+    } catch (const Error&) {}
     return 0;
 }

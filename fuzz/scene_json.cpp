@@ -19,10 +19,10 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     Json doc = Json::parse(text, nullptr, false);
     if (doc.is_discarded()) return 0;
     try {
-        if (!override.empty()) applyOverride(doc, override, "post", {"name", "models", "lights", "environment", "camera", "render", "post"});
+        if (!override.empty())
+            applyOverride(doc, override, "post", {"name", "models", "lights", "environment", "camera", "render", "post"});
         Scene s = parseScene(doc, "fuzz.json");
         (void)s;
-    } catch (const Error&) {
-    }
+    } catch (const Error&) {}
     return 0;
 }

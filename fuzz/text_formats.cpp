@@ -18,7 +18,6 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     try {
         if (data[0] & 1) (void)view::loadScript(file.string());
         else (void)loadCameraPath(file);
-    } catch (const Error&) {
-    }
+    } catch (const Error&) {}
     return 0;
 }

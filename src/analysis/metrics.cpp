@@ -26,8 +26,7 @@ glm::vec3 px(const Image& img, int x, int y) {
 
 // Separable convolution of a single-channel image with `k` (odd length), borders replicated.
 // Double precision: SSIM's variances are differences of nearly equal sums.
-std::vector<double> convolve(const std::vector<double>& in, int w, int h, const std::vector<double>& kx,
-                             const std::vector<double>& ky) {
+std::vector<double> convolve(const std::vector<double>& in, int w, int h, const std::vector<double>& kx, const std::vector<double>& ky) {
     std::vector<double> tmp(in.size()), out(in.size());
     int rx = int(kx.size() / 2), ry = int(ky.size() / 2);
     for (int y = 0; y < h; ++y)
@@ -54,7 +53,8 @@ std::vector<float> convolve2d(const std::vector<float>& in, int w, int h, const 
             float s = 0;
             for (int j = -r; j <= r; ++j) {
                 int yy = std::clamp(y + j, 0, h - 1);
-                for (int i = -r; i <= r; ++i) s += k[size_t((j + r) * n + (i + r))] * in[size_t(yy) * w + size_t(std::clamp(x + i, 0, w - 1))];
+                for (int i = -r; i <= r; ++i)
+                    s += k[size_t((j + r) * n + (i + r))] * in[size_t(yy) * w + size_t(std::clamp(x + i, 0, w - 1))];
             }
             out[size_t(y) * w + x] = s;
         }
@@ -71,8 +71,7 @@ glm::vec3 linearToXyz(glm::vec3 c) {
 }
 
 glm::vec3 xyzToLinear(glm::vec3 c) {
-    return {3.241003275f * c.x - 1.537398934f * c.y - 0.498615861f * c.z,
-            -0.969224334f * c.x + 1.875930071f * c.y + 0.041554224f * c.z,
+    return {3.241003275f * c.x - 1.537398934f * c.y - 0.498615861f * c.z, -0.969224334f * c.x + 1.875930071f * c.y + 0.041554224f * c.z,
             0.055639423f * c.x - 0.204011202f * c.y + 1.057148933f * c.z};
 }
 
@@ -315,7 +314,8 @@ Image displayEncode(const Image& hdr) {
     for (size_t i = 0; i < size_t(hdr.width) * hdr.height; ++i) {
         glm::vec3 c = glm::max(glm::vec3(hdr.f32[i * 4], hdr.f32[i * 4 + 1], hdr.f32[i * 4 + 2]), 0.0f);
         glm::vec3 v = mul(in, c);
-        glm::vec3 t = glm::clamp(mul(out, (v * (v + 0.0245786f) - 0.000090537f) / (v * (0.983729f * v + 0.4329510f) + 0.238081f)), 0.0f, 1.0f);
+        glm::vec3 t =
+            glm::clamp(mul(out, (v * (v + 0.0245786f) - 0.000090537f) / (v * (0.983729f * v + 0.4329510f) + 0.238081f)), 0.0f, 1.0f);
         for (int k = 0; k < 3; ++k) {
             float e = t[k] <= 0.0031308f ? 12.92f * t[k] : 1.055f * std::pow(t[k], 1.0f / 2.4f) - 0.055f;
             o.u8[i * 4 + size_t(k)] = uint8_t(std::lround(std::clamp(e, 0.0f, 1.0f) * 255.0f));
@@ -327,8 +327,8 @@ Image displayEncode(const Image& hdr) {
 
 glm::vec3 magma(float t) {
     t = std::clamp(t, 0.0f, 1.0f);
-    const glm::vec3 c[7] = {{-0.002136485f, -0.000749655f, -0.005386128f}, {0.251660541f, 0.677523244f, 2.494026599f},
-                            {8.353717279f, -3.577719515f, 0.314467903f},   {-27.668733086f, 14.264730781f, -13.649213188f},
+    const glm::vec3 c[7] = {{-0.002136485f, -0.000749655f, -0.005386128f},  {0.251660541f, 0.677523244f, 2.494026599f},
+                            {8.353717279f, -3.577719515f, 0.314467903f},    {-27.668733086f, 14.264730781f, -13.649213188f},
                             {52.176139812f, -27.943606072f, 12.944169442f}, {-50.768525365f, 29.046582821f, 4.234152994f},
                             {18.655705066f, -11.489773520f, -5.601961509f}};
     glm::vec3 v = c[6];

@@ -80,12 +80,16 @@ public:
             const Instance& inst = s.instances[i];
             const Mesh& m = s.meshes[size_t(inst.mesh)];
             RTCGeometry g = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_TRIANGLE);
-            auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), m.vertices.size()));
+            auto* v = static_cast<float*>(
+                rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), m.vertices.size()));
             for (size_t k = 0; k < m.vertices.size(); ++k) {
                 glm::vec3 p = glm::vec3(inst.transform * glm::vec4(m.vertices[k].position, 1.0f));
-                v[k * 3] = p.x; v[k * 3 + 1] = p.y; v[k * 3 + 2] = p.z;
+                v[k * 3] = p.x;
+                v[k * 3 + 1] = p.y;
+                v[k * 3 + 2] = p.z;
             }
-            auto* idx = static_cast<unsigned*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned), m.indices.size() / 3));
+            auto* idx = static_cast<unsigned*>(
+                rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned), m.indices.size() / 3));
             for (size_t k = 0; k < m.indices.size(); ++k) idx[k] = m.indices[k];
             rtcCommitGeometry(g);
             rtcAttachGeometryByID(scene_, g, unsigned(i));
@@ -115,8 +119,12 @@ public:
 
     Hit intersect(glm::vec3 o, glm::vec3 d) const {
         RTCRayHit rh{};
-        rh.ray.org_x = o.x; rh.ray.org_y = o.y; rh.ray.org_z = o.z;
-        rh.ray.dir_x = d.x; rh.ray.dir_y = d.y; rh.ray.dir_z = d.z;
+        rh.ray.org_x = o.x;
+        rh.ray.org_y = o.y;
+        rh.ray.org_z = o.z;
+        rh.ray.dir_x = d.x;
+        rh.ray.dir_y = d.y;
+        rh.ray.dir_z = d.z;
         rh.ray.tnear = 0.0f;
         rh.ray.tfar = 1e30f;
         rh.ray.mask = ~0u;
@@ -159,8 +167,12 @@ public:
 
     bool occluded(glm::vec3 o, glm::vec3 d, float tfar) const {
         RTCRay r{};
-        r.org_x = o.x; r.org_y = o.y; r.org_z = o.z;
-        r.dir_x = d.x; r.dir_y = d.y; r.dir_z = d.z;
+        r.org_x = o.x;
+        r.org_y = o.y;
+        r.org_z = o.z;
+        r.dir_x = d.x;
+        r.dir_y = d.y;
+        r.dir_z = d.z;
         r.tnear = 0.0f;
         r.tfar = tfar;
         r.mask = ~0u;
@@ -202,7 +214,8 @@ public:
                 c += (h.albedo * NoL + h.specular * std::pow(std::max(glm::dot(N, H), 0.0f), h.m->shininess)) * radiance;
             } else {
                 float a = std::max(h.roughness * h.roughness, 2e-3f), a2 = a * a;
-                float NoV = std::max(glm::dot(N, V), 1e-4f), NoH = std::clamp(glm::dot(N, H), 0.0f, 1.0f), VoH = std::clamp(glm::dot(V, H), 0.0f, 1.0f);
+                float NoV = std::max(glm::dot(N, V), 1e-4f), NoH = std::clamp(glm::dot(N, H), 0.0f, 1.0f),
+                      VoH = std::clamp(glm::dot(V, H), 0.0f, 1.0f);
                 float dd = NoH * NoH * (a2 - 1) + 1, D = a2 / (glm::pi<float>() * dd * dd);
                 float gv = NoL * std::sqrt(NoV * NoV * (1 - a2) + a2), gl = NoV * std::sqrt(NoL * NoL * (1 - a2) + a2);
                 float Vis = 0.5f / std::max(gv + gl, 1e-7f);
@@ -221,7 +234,8 @@ public:
             glm::vec2 AB = glm::vec2(-1.04f, 1.04f) * a004 + glm::vec2(r.z, r.w);
             glm::vec3 R = glm::reflect(-V, N);
             c += (render::shIrradiance(sh_, N) * env.intensity * h.albedo * (1.0f - h.metallic) / glm::pi<float>() +
-                  sampleEquirect(env, R) * (f0 * AB.x + AB.y)) * h.ao;
+                  sampleEquirect(env, R) * (f0 * AB.x + AB.y)) *
+                 h.ao;
         } else {
             c += s_.render.ambient * h.albedo * h.ao;
         }
@@ -262,7 +276,10 @@ ReflectionReference traceReflections(const Scene& scene, const Camera& cam, int 
             Tracer::Hit second = tracer.intersect(hit.p + hit.n * 1e-3f, r);
             glm::vec3 c = second.hit ? tracer.shade(second, r) : tracer.sky(r);
             float* p = &out.reflection.f32[(size_t(y) * w + x) * 4];
-            p[0] = c.r; p[1] = c.g; p[2] = c.b; p[3] = 1.0f;
+            p[0] = c.r;
+            p[1] = c.g;
+            p[2] = c.b;
+            p[3] = 1.0f;
             out.reflectivity[size_t(y) * w + x] = hit.m->reflectivity;
         }
     return out;

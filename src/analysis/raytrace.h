@@ -11,7 +11,7 @@
 namespace afterglow::analysis {
 
 struct ReflectionReference {
-    Image reflection;                // RGBA32F: reflected radiance, alpha 1 on reflective pixels
+    Image reflection;                 // RGBA32F: reflected radiance, alpha 1 on reflective pixels
     std::vector<float> reflectivity;  // per pixel, 0 where the surface does not reflect
 };
 

@@ -40,9 +40,16 @@ Json toJson(const StudyReport& r) {
     for (const StudyEntry& e : r.entries) {
         Json p = Json::array();
         for (const PassCost& c : e.passes) p.push_back({{"name", c.name}, {"ms", c.ms}});
-        entries.push_back({{"camera", e.camera}, {"name", e.name}, {"group", e.group}, {"reference", e.reference},
-                           {"psnr_db", finite(e.psnr)}, {"ssim", e.ssim}, {"flip", e.flip}, {"gpu_ms", e.gpuMs},
-                           {"passes", p}, {"settings", e.settings}});
+        entries.push_back({{"camera", e.camera},
+                           {"name", e.name},
+                           {"group", e.group},
+                           {"reference", e.reference},
+                           {"psnr_db", finite(e.psnr)},
+                           {"ssim", e.ssim},
+                           {"flip", e.flip},
+                           {"gpu_ms", e.gpuMs},
+                           {"passes", p},
+                           {"settings", e.settings}});
     }
     j["entries"] = entries;
     return j;
@@ -79,14 +86,16 @@ std::string barChart(const std::string& title, const std::vector<std::pair<std::
     if (maxv <= 0) maxv = 1;
     const int rowH = 18, labelW = 190, barW = 360;
     int h = int(bars.size()) * rowH + 28;
-    std::string s = fmt::format("<svg class=\"chart\" width=\"{}\" height=\"{}\" xmlns=\"http://www.w3.org/2000/svg\">"
-                                "<text x=\"0\" y=\"14\" font-weight=\"bold\">{}</text>",
-                                labelW + barW + 90, h, esc(title));
+    std::string s = fmt::format(
+        "<svg class=\"chart\" width=\"{}\" height=\"{}\" xmlns=\"http://www.w3.org/2000/svg\">"
+        "<text x=\"0\" y=\"14\" font-weight=\"bold\">{}</text>",
+        labelW + barW + 90, h, esc(title));
     for (size_t i = 0; i < bars.size(); ++i) {
         double v = std::isfinite(bars[i].second) ? bars[i].second : 0.0;
         int y = 22 + int(i) * rowH;
         s += fmt::format("<text x=\"{}\" y=\"{}\" text-anchor=\"end\" font-size=\"12\">{}</text>", labelW - 6, y + 12, esc(bars[i].first));
-        s += fmt::format("<rect x=\"{}\" y=\"{}\" width=\"{:.1f}\" height=\"{}\" fill=\"#c2497a\"/>", labelW, y + 2, barW * v / maxv, rowH - 5);
+        s += fmt::format("<rect x=\"{}\" y=\"{}\" width=\"{:.1f}\" height=\"{}\" fill=\"#c2497a\"/>", labelW, y + 2, barW * v / maxv,
+                         rowH - 5);
         s += fmt::format("<text x=\"{:.1f}\" y=\"{}\" font-size=\"11\">{:.4g} {}</text>", labelW + barW * v / maxv + 4, y + 12, v, unit);
     }
     return s + "</svg>";
@@ -118,16 +127,19 @@ figure{margin:0}figcaption{font-size:12px;max-width:340px}img{image-rendering:pi
         std::map<std::string, const StudyEntry*> byName;
         for (const StudyEntry& e : r.entries)
             if (e.camera == cam) byName[e.name] = &e;
-        h += "<table><tr><th>configuration</th><th>group</th><th>against</th><th>PSNR dB</th><th>SSIM</th><th>FLIP</th><th>GPU ms</th></tr>";
+        h +=
+            "<table><tr><th>configuration</th><th>group</th><th>against</th><th>PSNR dB</th><th>SSIM</th><th>FLIP</th><th>GPU ms</th></tr>";
         std::vector<std::pair<std::string, double>> cost, err;
         for (const StudyEntry& e : r.entries) {
             if (e.camera != cam) continue;
-            h += fmt::format("<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{:.4f}</td><td>{:.4f}</td><td>{:.3f}</td></tr>", esc(e.name),
-                             e.group, esc(e.reference), std::isfinite(e.psnr) ? fmt::format("{:.2f}", e.psnr) : "∞", e.ssim, e.flip, e.gpuMs);
+            h += fmt::format("<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{:.4f}</td><td>{:.4f}</td><td>{:.3f}</td></tr>",
+                             esc(e.name), e.group, esc(e.reference), std::isfinite(e.psnr) ? fmt::format("{:.2f}", e.psnr) : "∞", e.ssim,
+                             e.flip, e.gpuMs);
             cost.push_back({e.name, e.gpuMs});
             if (!e.reference.empty()) err.push_back({e.name, e.flip});
         }
-        h += "</table><div class=\"grid\">" + barChart("GPU time per frame", cost, "ms") + barChart("FLIP against the reference", err, "") + "</div>";
+        h += "</table><div class=\"grid\">" + barChart("GPU time per frame", cost, "ms") + barChart("FLIP against the reference", err, "") +
+             "</div>";
         h += "<div class=\"grid\">";
         for (const StudyEntry& e : r.entries) {
             if (e.camera != cam) continue;
@@ -135,17 +147,21 @@ figure{margin:0}figcaption{font-size:12px;max-width:340px}img{image-rendering:pi
             h += "<figure>";
             if (ref) {
                 std::string id = fmt::format("ab{}", slider++);
-                h += fmt::format("<div class=\"ab\"><img src=\"{}\"><img class=\"top\" id=\"{}\" src=\"{}\">"
-                                 "<input type=\"range\" min=\"0\" max=\"100\" value=\"50\" "
-                                 "oninput=\"document.getElementById('{}').style.clipPath='inset(0 '+(100-this.value)+'% 0 0)'\"></div>",
-                                 dataUri(ref->image), id, dataUri(e.image), id);
-                h += fmt::format("<div class=\"grid\"><img src=\"{}\" title=\"FLIP error (magma)\"><img src=\"{}\" title=\"|difference|\"></div>",
-                                 dataUri(e.flipMap), dataUri(e.diffMap));
+                h += fmt::format(
+                    "<div class=\"ab\"><img src=\"{}\"><img class=\"top\" id=\"{}\" src=\"{}\">"
+                    "<input type=\"range\" min=\"0\" max=\"100\" value=\"50\" "
+                    "oninput=\"document.getElementById('{}').style.clipPath='inset(0 '+(100-this.value)+'% 0 0)'\"></div>",
+                    dataUri(ref->image), id, dataUri(e.image), id);
+                h += fmt::format(
+                    "<div class=\"grid\"><img src=\"{}\" title=\"FLIP error (magma)\"><img src=\"{}\" title=\"|difference|\"></div>",
+                    dataUri(e.flipMap), dataUri(e.diffMap));
             } else {
                 h += fmt::format("<img src=\"{}\">", dataUri(e.image));
             }
-            h += fmt::format("<figcaption><b>{}</b>{}</figcaption></figure>", esc(e.name),
-                             ref ? fmt::format(" vs {}: FLIP {:.4f}, PSNR {:.2f} dB; below: FLIP map, |difference|", esc(e.reference), e.flip, e.psnr) : "");
+            h += fmt::format(
+                "<figcaption><b>{}</b>{}</figcaption></figure>", esc(e.name),
+                ref ? fmt::format(" vs {}: FLIP {:.4f}, PSNR {:.2f} dB; below: FLIP map, |difference|", esc(e.reference), e.flip, e.psnr)
+                    : "");
         }
         h += "</div>";
     }

@@ -11,8 +11,8 @@
 #include <map>
 
 #include "app/gpu_session.h"
-#include "bench/copy_push.hlsli"
 #include "asset/scene.h"
+#include "bench/copy_push.hlsli"
 #include "core/error.h"
 #include "core/file.h"
 #include "core/memory.h"
@@ -249,12 +249,20 @@ struct BenchRun {
         rj["bandwidth"] = {{"copy_ms", copyMs}, {"bytes_per_s", bps}};
         rj["frame"] = {{"gpu_ms", toJson(stats(s.gpuMs))}, {"wall_ms", toJson(stats(s.wallMs))}};
         rj["passes"] = pj;
-        rj["soak"] = {{"frames", o.frames}, {"host_rss_start_bytes", s.rssStart}, {"host_rss_half_bytes", s.rssHalf}, {"host_rss_end_bytes", s.rssEnd},
-                      {"heap_in_use_half_bytes", s.heapHalf}, {"heap_in_use_end_bytes", s.heapEnd},
-                      {"heap_sample_every_frames", s.heapEvery}, {"heap_in_use_samples_bytes", s.heapSamples},
-                      {"device_bytes_start", s.deviceStart}, {"device_bytes_end", s.deviceEnd},
-                      {"owned_heap_counted", ownedHeapCounted()}, {"owned_heap_samples_bytes", s.ownedBytes},
-                      {"owned_heap_blocks_samples", s.ownedBlocks}, {"gpu_objects_start", s.objectsStart},
+        rj["soak"] = {{"frames", o.frames},
+                      {"host_rss_start_bytes", s.rssStart},
+                      {"host_rss_half_bytes", s.rssHalf},
+                      {"host_rss_end_bytes", s.rssEnd},
+                      {"heap_in_use_half_bytes", s.heapHalf},
+                      {"heap_in_use_end_bytes", s.heapEnd},
+                      {"heap_sample_every_frames", s.heapEvery},
+                      {"heap_in_use_samples_bytes", s.heapSamples},
+                      {"device_bytes_start", s.deviceStart},
+                      {"device_bytes_end", s.deviceEnd},
+                      {"owned_heap_counted", ownedHeapCounted()},
+                      {"owned_heap_samples_bytes", s.ownedBytes},
+                      {"owned_heap_blocks_samples", s.ownedBlocks},
+                      {"gpu_objects_start", s.objectsStart},
                       {"gpu_objects_end", s.objectsEnd}};
         rj["post_stack"] = {{"median_ms", postMs}, {"floor_ms", postFloor}, {"x_floor", postFloor > 0 ? postMs / postFloor : 0.0}};
         rj["memory"] = {{"transient_bytes", s.last.transientBytes},
@@ -273,10 +281,12 @@ struct BenchRun {
                     fs.p90, ws.median, bps / 1e9);
         std::printf("  %-22s %10s %10s %10s %10s %8s\n", "pass", "median ms", "p10", "p90", "floor ms", "x floor");
         for (const PassReport& p : passes)
-            std::printf("  %-22s %10.3f %10.3f %10.3f %10.4f %8.1f\n", p.name.c_str(), p.ms.median, p.ms.p10, p.ms.p90, p.floorMs, p.xFloor);
+            std::printf("  %-22s %10.3f %10.3f %10.3f %10.4f %8.1f\n", p.name.c_str(), p.ms.median, p.ms.p10, p.ms.p90, p.floorMs,
+                        p.xFloor);
         std::printf("  post stack %.3f ms = %.1f x its floor (%.4f ms); device memory %.1f MiB (transient %.1f, %.1f without aliasing)\n",
-                    postMs, postFloor > 0 ? postMs / postFloor : 0.0, postFloor, (s.last.transientBytes + s.last.persistentBytes) / 1048576.0,
-                    s.last.transientBytes / 1048576.0, s.last.transientBytesWithoutAliasing / 1048576.0);
+                    postMs, postFloor > 0 ? postMs / postFloor : 0.0, postFloor,
+                    (s.last.transientBytes + s.last.persistentBytes) / 1048576.0, s.last.transientBytes / 1048576.0,
+                    s.last.transientBytesWithoutAliasing / 1048576.0);
     }
 
     // One comparison: each configuration in its own renderer, the time of the passes `prefix`
@@ -300,9 +310,10 @@ struct BenchRun {
             FrameSeries s = measure(r, w, h, o.warmup, o.frames, serial, ctx);
             double ms = medianOf(s, prefix), frame = stats(s.gpuMs).median;
             if (i == 0) first = ms;
-            results.push_back({{"variant", cfgs[i].first}, {"ms", ms}, {"frame_ms", frame}, {"ratio_to_first", first > 0 ? ms / first : 0.0}});
-            std::printf("  %-28s %-10s %9.3f ms  (x%.2f)  frame %.3f ms\n", what.c_str(), cfgs[i].first.c_str(), ms, first > 0 ? ms / first : 0.0,
-                        frame);
+            results.push_back(
+                {{"variant", cfgs[i].first}, {"ms", ms}, {"frame_ms", frame}, {"ratio_to_first", first > 0 ? ms / first : 0.0}});
+            std::printf("  %-28s %-10s %9.3f ms  (x%.2f)  frame %.3f ms\n", what.c_str(), cfgs[i].first.c_str(), ms,
+                        first > 0 ? ms / first : 0.0, frame);
         }
         return {{"comparison", what}, {"passes", prefix + "*"}, {"results", results}};
     }

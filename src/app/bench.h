@@ -16,16 +16,16 @@ Stats stats(std::vector<double> samples);  // nearest-rank percentiles; empty â†
 
 struct PassSamples {
     std::string name;
-    uint64_t bytes = 0;         // bytes read + written (from the graph's resource sizes)
-    std::vector<double> ms;     // one per measured frame
+    uint64_t bytes = 0;      // bytes read + written (from the graph's resource sizes)
+    std::vector<double> ms;  // one per measured frame
 };
 
 struct PassReport {
     std::string name;
     Stats ms;
     uint64_t bytes = 0;
-    double floorMs = 0;   // bytes / measured bandwidth
-    double xFloor = 0;    // median / floor (0 when the floor is 0)
+    double floorMs = 0;  // bytes / measured bandwidth
+    double xFloor = 0;   // median / floor (0 when the floor is 0)
 };
 
 // Scene passes are not post-processing; everything else in the chain is.
@@ -42,7 +42,7 @@ struct Options {
     std::vector<std::string> overrides;
     bool variants = true, scaling = true;
     std::string output;
-    std::string commandLine;     // recorded in the report
+    std::string commandLine;      // recorded in the report
     std::string timing = "auto";  // auto (serial on CPU devices) | gpu | serial
     gpu::ContextOptions gpu;
 };

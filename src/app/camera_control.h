@@ -23,7 +23,7 @@ public:
     bool orbit() const { return orbit_; }
     // Orbit mode about the centre of the bounds, at a distance that fits them in view.
     void frame(glm::vec3 lo, glm::vec3 hi);
-    float speed = 3.0f;             // units per second (the thesis: 0.01 units/ms = 10 units/s)
+    float speed = 3.0f;  // units per second (the thesis: 0.01 units/ms = 10 units/s)
     float mouseDegreesPerPixel = 0.15f;
 
     glm::vec3 position() const { return pos_; }

@@ -9,9 +9,9 @@ namespace afterglow {
 struct RenderOptions {
     std::string scene;
     std::string png, exr, timings, graphDot;
-    std::string effects;  // empty = as the scene says
+    std::string effects;                       // empty = as the scene says
     std::string cameraPath, framesDir, video;  // render a camera path to frames (and an MP4)
-    std::string debugView;  // a graph resource to output instead of the image
+    std::string debugView;                     // a graph resource to output instead of the image
     int width = 1280, height = 720;
     int frames = 1;
     bool printTimings = false;

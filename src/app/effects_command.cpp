@@ -15,7 +15,8 @@ int runEffects(bool namesOnly) {
     // In the default order: the name, the stage and what it does, then its variants.
     for (const post::Effect& e : post::effects()) {
         std::printf("%-12s %-8s %s\n", e.name.c_str(), post::stageName(e.stage), e.summary.c_str());
-        if (!e.variants().empty()) std::printf("%-21s %s: %s\n", "", e.variantKey.c_str(), fmt::format("{}", fmt::join(e.variants(), ", ")).c_str());
+        if (!e.variants().empty())
+            std::printf("%-21s %s: %s\n", "", e.variantKey.c_str(), fmt::format("{}", fmt::join(e.variants(), ", ")).c_str());
     }
     return 0;
 }

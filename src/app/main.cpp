@@ -1,7 +1,7 @@
 // afterglow: one executable, subcommands per face (DESIGN.md).
-#include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include <CLI/CLI.hpp>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -20,8 +20,7 @@
 static bool strictInputs = false;
 
 // The options every scene-rendering subcommand shares.
-static void addSceneOptions(CLI::App* cmd, std::string& scene, std::vector<std::string>& overrides,
-                            afterglow::gpu::ContextOptions& gpu) {
+static void addSceneOptions(CLI::App* cmd, std::string& scene, std::vector<std::string>& overrides, afterglow::gpu::ContextOptions& gpu) {
     cmd->add_option("scene", scene, "scene file (JSON) or built-in name (demo)")->required();
     cmd->add_flag("--strict", strictInputs, "treat every warning about an input (a texture not found) as an error");
     cmd->add_option("--set", overrides, "override a setting: path=value (e.g. render.aa=msaa, bloom.variant=gaussian)");
@@ -41,9 +40,7 @@ static void keepAspect(const CLI::Option* w, const CLI::Option* h, int& width, i
 static std::string describe(const afterglow::Error& e, const std::string& scene, const std::vector<std::string>& overrides) {
     if (const auto* je = dynamic_cast<const afterglow::JsonError*>(&e)) try {
             afterglow::rethrowAsOverride(*je, scene, overrides);
-        } catch (const afterglow::Error& fromSet) {
-            return fromSet.what();
-        }
+        } catch (const afterglow::Error& fromSet) { return fromSet.what(); }
     return e.what();
 }
 
@@ -68,9 +65,7 @@ struct Commands {
     std::vector<Size> sizes;
 };
 
-std::string effectListHelp() {
-    return fmt::format("post effects to run: all, none, or a list ({})", fmt::join(post::effectNames(), ","));
-}
+std::string effectListHelp() { return fmt::format("post effects to run: all, none, or a list ({})", fmt::join(post::effectNames(), ",")); }
 
 void addRender(CLI::App& app, Commands& c) {
     RenderOptions& ro = c.render;
@@ -78,8 +73,10 @@ void addRender(CLI::App& app, Commands& c) {
     addSceneOptions(render, ro.scene, ro.overrides, ro.gpu);
     render->add_option("-o,--output", ro.png, "image output, .png or .jpg (display-referred, tone mapped)");
     render->add_option("--exr", ro.exr, "EXR output (linear HDR)");
-    CLI::Option* w = render->add_option("--width", ro.width, "output width in pixels (alone: height follows at 16:9)")->check(CLI::Range(1, 16384));
-    CLI::Option* h = render->add_option("--height", ro.height, "output height in pixels (alone: width follows at 16:9)")->check(CLI::Range(1, 16384));
+    CLI::Option* w =
+        render->add_option("--width", ro.width, "output width in pixels (alone: height follows at 16:9)")->check(CLI::Range(1, 16384));
+    CLI::Option* h =
+        render->add_option("--height", ro.height, "output height in pixels (alone: width follows at 16:9)")->check(CLI::Range(1, 16384));
     c.sizes.push_back({w, h, &ro.width, &ro.height, RenderOptions{}.width, RenderOptions{}.height});
     render->add_option("--timings", ro.timings, "per-pass GPU timings as JSON");
     render->add_flag("--print-timings", ro.printTimings, "print per-pass GPU timings");
@@ -87,7 +84,9 @@ void addRender(CLI::App& app, Commands& c) {
     render->add_option("--camera-path", ro.cameraPath, "render this camera path (JSON keyframes) to --frames-dir");
     render->add_option("--frames-dir", ro.framesDir, "folder for the path's frames (frame_00000.png …)");
     render->add_option("--video", ro.video, "also encode the frames to this MP4 with ffmpeg");
-    render->add_option("--debug-view", ro.debugView, "output this graph resource instead (e.g. lighting.depth, lighting.normal, ssr.reflection, bloom.down2; a wrong name lists the frame's)");
+    render->add_option("--debug-view", ro.debugView,
+                       "output this graph resource instead (e.g. lighting.depth, lighting.normal, ssr.reflection, bloom.down2; a wrong "
+                       "name lists the frame's)");
     render->add_option("--graph", ro.graphDot, "write the render graph as Graphviz dot");
     render->add_option("--frames", ro.frames, "frames to render (timings are the last frame's)")->check(CLI::Range(1, 100000));
     render->add_option("--max-gpu-memory", ro.maxGpuMemoryMiB, "fail cleanly beyond this much device memory (MiB)");
@@ -110,7 +109,8 @@ void addBench(CLI::App& app, Commands& c) {
 
 void addStudy(CLI::App& app, Commands& c) {
     study::Options& so = c.study;
-    CLI::App* cmd = c.studyCmd = app.add_subcommand("study", "what each effect changes (PSNR/SSIM/FLIP vs references) and costs, as an HTML report");
+    CLI::App* cmd = c.studyCmd =
+        app.add_subcommand("study", "what each effect changes (PSNR/SSIM/FLIP vs references) and costs, as an HTML report");
     addSceneOptions(cmd, so.scene, so.overrides, so.gpu);
     cmd->add_option("-o,--output", so.output, "output folder (index.html, results.json, results.csv)");
     CLI::Option* w = cmd->add_option("--width", so.width, "image width")->check(CLI::Range(16, 8192));
@@ -180,9 +180,7 @@ int main(int argc, char** argv) {
 
     try {
         app.parse(argc, argv);
-    } catch (const CLI::CallForHelp& e) {
-        return app.exit(e);
-    } catch (const CLI::CallForAllHelp& e) {
+    } catch (const CLI::CallForHelp& e) { return app.exit(e); } catch (const CLI::CallForAllHelp& e) {
         return app.exit(e);
     } catch (const CLI::ParseError& e) {
         // One line, like every other error.
@@ -195,8 +193,10 @@ int main(int argc, char** argv) {
     // The scene and --set of a scene-rendering subcommand, for naming a --set in an error.
     const bool sceneCommand = *c.renderCmd || *c.viewCmd || *c.studyCmd || *c.benchCmd;
     const std::string& scene = *c.renderCmd ? c.render.scene : *c.viewCmd ? c.view.scene : *c.studyCmd ? c.study.scene : c.bench.scene;
-    const std::vector<std::string>& overrides = *c.renderCmd ? c.render.overrides : *c.viewCmd ? c.view.overrides
-                                                : *c.studyCmd ? c.study.overrides : c.bench.overrides;
+    const std::vector<std::string>& overrides = *c.renderCmd  ? c.render.overrides
+                                                : *c.viewCmd  ? c.view.overrides
+                                                : *c.studyCmd ? c.study.overrides
+                                                              : c.bench.overrides;
     try {
         return runCommand(c, argc, argv);
     } catch (const Error& e) {

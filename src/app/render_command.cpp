@@ -41,7 +41,8 @@ static int renderCameraPath(const RenderOptions& o, render::Renderer& renderer, 
     std::fprintf(stderr, "\n");
     gpu.checkValidation();
     if (!o.video.empty()) {
-        if (std::system("command -v ffmpeg >/dev/null 2>&1") != 0) throw Error(o.video, "ffmpeg not found (Debian: apt-get install ffmpeg)");
+        if (std::system("command -v ffmpeg >/dev/null 2>&1") != 0)
+            throw Error(o.video, "ffmpeg not found (Debian: apt-get install ffmpeg)");
         fs::path target = checkOutputPath(o.video);
         fs::path tmp = target;
         tmp += ".tmp.mp4";
@@ -94,7 +95,8 @@ void printTimings(const RenderOptions& o, const gpu::Context& ctx, const StillRe
     std::printf("%s on %s, %dx%d (scene load %.0f ms, %d frame(s))\n", o.scene.c_str(), ctx.info().name.c_str(), o.width, o.height,
                 r.sceneLoadMs, o.frames);
     for (auto& t : f.timings) std::printf("  %-24s %8.3f ms\n", t.name.c_str(), t.ms);
-    std::printf("  %-24s %8.3f ms  (%s)\n", "total", f.gpuMs, f.serialTiming ? "each pass submitted alone and timed on the host" : "GPU timestamps");
+    std::printf("  %-24s %8.3f ms  (%s)\n", "total", f.gpuMs,
+                f.serialTiming ? "each pass submitted alone and timed on the host" : "GPU timestamps");
     std::printf("  transient memory %.1f MiB (%.1f MiB without aliasing), persistent %.1f MiB\n", f.transientBytes / 1048576.0,
                 f.transientBytesWithoutAliasing / 1048576.0, f.persistentBytes / 1048576.0);
     if (!o.png.empty()) std::printf("wrote %s\n", o.png.c_str());

@@ -7,10 +7,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <glm/glm.hpp>
 #include <string>
 #include <vector>
-
-#include <glm/glm.hpp>
 
 #include "core/settings.h"
 
@@ -21,10 +20,14 @@ struct LabelWidthVisitor {
     float widest = 0.0f;
     bool when(bool active) { return active; }
     template <class T, class... Rest>
-    void field(const char* k, T&, Rest...) { widest = std::max(widest, ImGui::CalcTextSize(k).x); }
+    void field(const char* k, T&, Rest...) {
+        widest = std::max(widest, ImGui::CalcTextSize(k).x);
+    }
     void choice(const char* k, int&, ChoiceNames) { widest = std::max(widest, ImGui::CalcTextSize(k).x); }
     template <Choice E>
-    void choice(const char* k, E& x) { choiceByIndex(*this, k, x); }
+    void choice(const char* k, E& x) {
+        choiceByIndex(*this, k, x);
+    }
 };
 
 struct UiVisitor {
@@ -62,7 +65,9 @@ struct UiVisitor {
         checkFits(k);
     }
     template <Choice E>
-    void choice(const char* k, E& x) { choiceByIndex(*this, k, x); }
+    void choice(const char* k, E& x) {
+        choiceByIndex(*this, k, x);
+    }
 
 private:
     std::string id_;

@@ -1,4 +1,3 @@
-#include "app/gpu_session.h"
 #include "app/study.h"
 
 #include <fmt/format.h>
@@ -13,6 +12,7 @@
 #include "analysis/metrics.h"
 #include "analysis/raytrace.h"
 #include "analysis/report.h"
+#include "app/gpu_session.h"
 #include "asset/scene.h"
 #include "core/error.h"
 #include "core/file.h"
@@ -74,7 +74,11 @@ std::vector<Config> configurations(const gpu::Context& ctx) {
     VkSampleCountFlags counts = lim.framebufferColorSampleCounts & lim.framebufferDepthSampleCounts;
     for (int n : {2, 4, 8})
         if (counts & VkSampleCountFlags(n))
-            c.push_back({fmt::format("msaa {}x", n), "aa", "aa reference (ssaa 4x4)", {"render.aa=msaa", fmt::format("render.msaa_samples={}", n)}, aa});
+            c.push_back({fmt::format("msaa {}x", n),
+                         "aa",
+                         "aa reference (ssaa 4x4)",
+                         {"render.aa=msaa", fmt::format("render.msaa_samples={}", n)},
+                         aa});
     c.push_back({"fxaa", "aa", "aa reference (ssaa 4x4)", {"render.aa=none"}, effects("tonemap,fxaa")});
     return c;
 }
@@ -194,7 +198,9 @@ struct StudyRun {
         truth.name = "reflections, ray traced";
         truth.group = "ssr_reference";
         truth.image = analysis::displayEncode(rt.reflection);
-        truth.settings = {{"method", "Embree 3 ray tracing on the CPU: mirror reflection of each reflective pixel's camera ray, shaded with the renderer's lighting model and ray-traced shadows"},
+        truth.settings = {{"method",
+                           "Embree 3 ray tracing on the CPU: mirror reflection of each reflective pixel's camera ray, shaded with the "
+                           "renderer's lighting model and ray-traced shadows"},
                           {"cpu_ms", rtMs}};
         report.entries.push_back(truth);
         ++done;
@@ -208,7 +214,10 @@ struct StudyRun {
             Image refl = f.resource;
             size_t missed = 0, reflective = 0;
             for (size_t i = 0; i < rt.reflectivity.size(); ++i) {
-                if (rt.reflectivity[i] <= 0) { for (int k = 0; k < 4; ++k) refl.f32[i * 4 + size_t(k)] = 0; continue; }
+                if (rt.reflectivity[i] <= 0) {
+                    for (int k = 0; k < 4; ++k) refl.f32[i * 4 + size_t(k)] = 0;
+                    continue;
+                }
                 ++reflective;
                 if (refl.f32[i * 4 + 3] < 0.5f) ++missed;  // SSR fell back to the environment here
             }

@@ -1,5 +1,4 @@
 // `afterglow view`: start-up, then one loop of input → time → UI → render → present.
-#include "app/gpu_session.h"
 #include "app/viewer.h"
 
 #include <fmt/format.h>
@@ -9,6 +8,7 @@
 #include <cstdio>
 
 #include "app/frame_clock.h"
+#include "app/gpu_session.h"
 #include "app/viewer_input.h"
 #include "app/viewer_panel.h"
 #include "app/viewer_state.h"
@@ -87,7 +87,7 @@ struct Loop {
         req.readHdr = st.shotExr && !st.pendingShot.empty();
         req.debugView = st.debugView;
         req.debugExposure = st.debugExposure;
-        req.serialTiming = st.ctx.info().type == "cpu";  // as render and bench time it
+        req.serialTiming = st.ctx.info().type == "cpu";       // as render and bench time it
         req.frameTime = dt > 0.0 ? float(dt) : 1.0f / 60.0f;  // auto exposure adapts in real time
         return req;
     }

@@ -12,7 +12,7 @@ struct Options {
     std::string scene;
     int width = 1280, height = 720;
     bool vsync = true;
-    std::string script;          // JSON file of timed events (see docs/viewer.md)
+    std::string script;  // JSON file of timed events (see docs/viewer.md)
     std::string screenshotDir = ".";
     std::vector<std::string> overrides;
     gpu::ContextOptions gpu;

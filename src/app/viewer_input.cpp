@@ -30,21 +30,34 @@ void frameScene(ViewerState& st) {
 // A key pressed (not repeated), outside the UI.
 void keyPressed(ViewerState& st, SDL_Keycode k) {
     switch (k) {
-        case SDLK_ESCAPE: st.quit = true; break;
+        case SDLK_ESCAPE:
+            st.quit = true;
+            break;
         case SDLK_F12:
             st.pendingShot = (std::filesystem::path(st.options.screenshotDir) / ("afterglow-" + timestampName())).string();
             st.shotExr = true;
             break;
-        case SDLK_c: st.printCamera(); break;
-        case SDLK_f: frameScene(st); break;
-        case SDLK_o: st.camera.setOrbit(!st.camera.orbit()); break;
-        case SDLK_TAB: st.showUi = !st.showUi; break;
-        case SDLK_k: st.addKeyframe(); break;
+        case SDLK_c:
+            st.printCamera();
+            break;
+        case SDLK_f:
+            frameScene(st);
+            break;
+        case SDLK_o:
+            st.camera.setOrbit(!st.camera.orbit());
+            break;
+        case SDLK_TAB:
+            st.showUi = !st.showUi;
+            break;
+        case SDLK_k:
+            st.addKeyframe();
+            break;
         case SDLK_p:
             if (st.playing) st.playing = false;
             else st.play();
             break;
-        default: break;
+        default:
+            break;
     }
 }
 
@@ -62,8 +75,12 @@ bool handleSdlEvent(ViewerState& st, const SDL_Event& ev, CameraInput& in, const
     bool uiWantsMouse = io.WantCaptureMouse && !st.looking, uiWantsKeys = io.WantCaptureKeyboard;
     bool resized = false;
     switch (ev.type) {
-        case SDL_QUIT: st.quit = true; break;
-        case SDL_WINDOWEVENT: windowEvent(st, ev.window, resized); break;
+        case SDL_QUIT:
+            st.quit = true;
+            break;
+        case SDL_WINDOWEVENT:
+            windowEvent(st, ev.window, resized);
+            break;
         case SDL_MOUSEBUTTONDOWN:
             if (ev.button.button == SDL_BUTTON_RIGHT && !uiWantsMouse) {
                 st.looking = !st.looking;
@@ -89,7 +106,8 @@ bool handleSdlEvent(ViewerState& st, const SDL_Event& ev, CameraInput& in, const
             if (down && !ev.key.repeat) keyPressed(st, k);
             break;
         }
-        default: break;
+        default:
+            break;
     }
     return resized;
 }
@@ -100,9 +118,11 @@ void applyScriptEvent(ViewerState& st, const ScriptEvent& e, CameraInput& in, co
     static const std::map<std::string, Handler> handlers = {
         {"key", [](ViewerState& st, const ScriptEvent& e, CameraInput&, SDL_Window*) { setKey(st.held, e.text, e.down); }},
         {"mouse", [](ViewerState&, const ScriptEvent& e, CameraInput& in, SDL_Window*) { in.mouse += e.xy; }},
-        {"screenshot", [](ViewerState& st, const ScriptEvent& e, CameraInput&, SDL_Window*) { st.pendingShot = e.text, st.shotExr = false; }},
+        {"screenshot",
+         [](ViewerState& st, const ScriptEvent& e, CameraInput&, SDL_Window*) { st.pendingShot = e.text, st.shotExr = false; }},
         {"window_screenshot", [](ViewerState& st, const ScriptEvent& e, CameraInput&, SDL_Window*) { st.pendingWindowShot = e.text; }},
-        {"toggle", [](ViewerState& st, const ScriptEvent& e, CameraInput&, SDL_Window*) {
+        {"toggle",
+         [](ViewerState& st, const ScriptEvent& e, CameraInput&, SDL_Window*) {
              post::ChainSettings& s = st.renderer->postSettings();
              s.setEnabled(e.text, !s.enabled(e.text));
          }},

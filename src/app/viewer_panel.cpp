@@ -156,7 +156,9 @@ void drawPanel(ViewerState& st, glm::vec2 points, float dpi, glm::uvec2 extent, 
     Camera c = st.camera.camera();
     ImGui::TextWrapped("camera (%.2f, %.2f, %.2f) speed %.2f %s", c.position.x, c.position.y, c.position.z, st.camera.speed,
                        st.camera.orbit() ? "orbit" : "free");
-    ImGui::TextWrapped("RMB: look; WASD/QE move, Shift faster, wheel speed; O orbit, F frame; C print camera; K keyframe, P play path; F12 screenshot; Tab UI");
+    ImGui::TextWrapped(
+        "RMB: look; WASD/QE move, Shift faster, wheel speed; O orbit, F frame; C print camera; K keyframe, P play path; F12 screenshot; "
+        "Tab UI");
     ImGui::End();
 }
 

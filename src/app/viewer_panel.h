@@ -1,10 +1,9 @@
 #pragma once
 // The viewer's panel (Dear ImGui): timings, every effect's settings, scene passes, debug view,
 // A/B split and camera path.
+#include <glm/glm.hpp>
 #include <string>
 #include <vector>
-
-#include <glm/glm.hpp>
 
 #include "app/viewer_state.h"
 

@@ -19,9 +19,27 @@ std::vector<ScriptEvent> loadScript(const std::string& path) {
     root.finish();
     if (!events || !events->is_array()) root.fail("events", "expected an array of events");
     std::vector<ScriptEvent> out;
-    const std::vector<std::string> actions = {"key", "mouse", "screenshot", "window_screenshot", "toggle", "set", "resize",
-                                              "minimize", "restore", "split", "print_camera", "print_timings", "reload_shaders", "add_keyframe", "play_path",
-                                              "save_path", "debug_view", "debug_exposure", "memory", "frame_scene", "quit"};
+    const std::vector<std::string> actions = {"key",
+                                              "mouse",
+                                              "screenshot",
+                                              "window_screenshot",
+                                              "toggle",
+                                              "set",
+                                              "resize",
+                                              "minimize",
+                                              "restore",
+                                              "split",
+                                              "print_camera",
+                                              "print_timings",
+                                              "reload_shaders",
+                                              "add_keyframe",
+                                              "play_path",
+                                              "save_path",
+                                              "debug_view",
+                                              "debug_exposure",
+                                              "memory",
+                                              "frame_scene",
+                                              "quit"};
     for (size_t i = 0; i < events->size(); ++i) {
         JsonObject o((*events)[i], fmt::format("events[{}]", i), path);
         ScriptEvent e;
@@ -40,9 +58,11 @@ std::vector<ScriptEvent> loadScript(const std::string& path) {
             e.xy = {v[0].get<float>(), v[1].get<float>()};
             if (found == "resize" && (e.xy.x < 1 || e.xy.y < 1 || e.xy.x > 16384 || e.xy.y > 16384)) o.fail(found, "size out of range");
         } else if (found == "debug_exposure") {
-            if (!v.is_number() || !std::isfinite(v.get<double>()) || std::abs(v.get<double>()) > 64) o.fail(found, "expected EV in [-64, 64]");
+            if (!v.is_number() || !std::isfinite(v.get<double>()) || std::abs(v.get<double>()) > 64)
+                o.fail(found, "expected EV in [-64, 64]");
             e.value = v.get<float>();
-        } else if (found == "key" || found == "screenshot" || found == "window_screenshot" || found == "toggle" || found == "set" || found == "save_path" || found == "debug_view" || found == "memory") {
+        } else if (found == "key" || found == "screenshot" || found == "window_screenshot" || found == "toggle" || found == "set" ||
+                   found == "save_path" || found == "debug_view" || found == "memory") {
             if (!v.is_string()) o.fail(found, "expected a string");
             e.text = v.get<std::string>();
             o.read("down", e.down);

@@ -1,10 +1,9 @@
 #pragma once
 // Scripted viewer sessions (for tests and reproducible demos): events keyed by frame number, so a
 // script plays the same on any machine (the viewer then advances time by 1/60 s per frame).
+#include <glm/glm.hpp>
 #include <string>
 #include <vector>
-
-#include <glm/glm.hpp>
 
 namespace afterglow::view {
 

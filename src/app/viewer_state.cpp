@@ -109,16 +109,25 @@ void ViewerState::sampleMemory(const std::string& file) {
     memory.push_back(m);
     Json all = Json::array();
     for (const MemorySample& s : memory)
-        all.push_back({{"frame", s.frame}, {"heap_in_use_bytes", s.heapInUse}, {"host_rss_bytes", s.rss}, {"device_bytes", s.device},
-                       {"owned_heap_counted", ownedHeapCounted()}, {"owned_heap_bytes", s.owned.bytes},
-                       {"owned_heap_blocks", s.owned.blocks}, {"gpu_objects", s.gpuObjects}});
+        all.push_back({{"frame", s.frame},
+                       {"heap_in_use_bytes", s.heapInUse},
+                       {"host_rss_bytes", s.rss},
+                       {"device_bytes", s.device},
+                       {"owned_heap_counted", ownedHeapCounted()},
+                       {"owned_heap_bytes", s.owned.bytes},
+                       {"owned_heap_blocks", s.owned.blocks},
+                       {"gpu_objects", s.gpuObjects}});
     saveText(file, all.dump(1) + "\n");
 }
 
 void ViewerState::printCamera() const {
     Camera c = camera.camera();
-    Json j = {{"camera", {{"position", {c.position.x, c.position.y, c.position.z}}, {"target", {c.target.x, c.target.y, c.target.z}},
-                          {"fov", c.fov}, {"near", c.zNear}, {"far", c.zFar}}}};
+    Json j = {{"camera",
+               {{"position", {c.position.x, c.position.y, c.position.z}},
+                {"target", {c.target.x, c.target.y, c.target.z}},
+                {"fov", c.fov},
+                {"near", c.zNear},
+                {"far", c.zFar}}}};
     std::printf("%s\n", j.dump().c_str());
     std::fflush(stdout);
 }
@@ -126,8 +135,11 @@ void ViewerState::printCamera() const {
 void ViewerState::printTimings() const {
     Json passes = Json::object();
     for (const graph::PassTiming& p : stats.passes) passes[p.name] = p.ms;
-    Json j = {{"timings", {{"mode", stats.serial ? "serial" : "gpu"}, {"passes", passes}, {"total_ms", stats.passTotalMs()},
-                           {"render_ms", stats.renderMs}}}};
+    Json j = {{"timings",
+               {{"mode", stats.serial ? "serial" : "gpu"},
+                {"passes", passes},
+                {"total_ms", stats.passTotalMs()},
+                {"render_ms", stats.renderMs}}}};
     std::printf("%s\n", j.dump().c_str());
     std::fflush(stdout);
 }

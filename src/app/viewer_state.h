@@ -26,10 +26,10 @@ struct MemorySample {
 };
 
 struct FrameStats {
-    std::deque<float> frameMs;                  // the last 240 frames, wall time
-    std::vector<graph::PassTiming> passes;      // the last frame's
-    bool serial = false;                        // passes timed one by one on the host (CPU devices)
-    double renderMs = 0.0;                      // the last frame's render call, wall time
+    std::deque<float> frameMs;              // the last 240 frames, wall time
+    std::vector<graph::PassTiming> passes;  // the last frame's
+    bool serial = false;                    // passes timed one by one on the host (CPU devices)
+    double renderMs = 0.0;                  // the last frame's render call, wall time
     double passTotalMs() const;
     double medianFrameMs() const;
 };
@@ -50,7 +50,7 @@ struct ViewerState {
     CameraControl camera;
     CameraInput held;
     bool looking = false, quit = false, minimized = false, showUi = true, reloadNow = false;
-    std::string pendingShot;        // path stem of the next screenshot; "" = none
+    std::string pendingShot;  // path stem of the next screenshot; "" = none
     bool shotExr = false;
     std::string pendingWindowShot;  // the window as seen, UI included
     PathRecorder recorder;

@@ -53,7 +53,8 @@ gpu::ContextOptions Window::vulkanOptions(gpu::ContextOptions co) const {
     SDL_Window* w = window_;
     co.createSurface = [w](VkInstance inst) {
         VkSurfaceKHR s = VK_NULL_HANDLE;
-        if (!SDL_Vulkan_CreateSurface(w, inst, &s)) throw Error("window", fmt::format("cannot create a Vulkan surface: {}", SDL_GetError()));
+        if (!SDL_Vulkan_CreateSurface(w, inst, &s))
+            throw Error("window", fmt::format("cannot create a Vulkan surface: {}", SDL_GetError()));
         return s;
     };
     return co;
@@ -259,14 +260,16 @@ void Presenter::record(VkCommandBuffer cmd, Swapchain& sc, uint32_t index, const
         r.srcSubresource = r.dstSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
         r.srcOffsets[0] = r.dstOffsets[0] = {x0, 0, 0};
         r.srcOffsets[1] = r.dstOffsets[1] = {x1, int32_t(sc.extent.height), 1};
-        vkCmdBlitImage(cmd, src->handle(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, target, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &r, VK_FILTER_NEAREST);
+        vkCmdBlitImage(cmd, src->handle(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, target, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &r,
+                       VK_FILTER_NEAREST);
     };
     int32_t w = int32_t(sc.extent.width), cut = in.b ? int32_t(in.divider * float(w)) : w;
     blit(in.a, 0, cut);
     blit(in.b, cut, w);
     gpu::imageBarrier(cmd, target, VK_IMAGE_ASPECT_COLOR_BIT, VK_PIPELINE_STAGE_2_BLIT_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
-                      VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT, VK_ACCESS_2_COLOR_ATTACHMENT_READ_BIT | VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT,
-                      VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL);
+                      VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
+                      VK_ACCESS_2_COLOR_ATTACHMENT_READ_BIT | VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
+                      VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL);
     VkRenderPassBeginInfo rb{VK_STRUCTURE_TYPE_RENDER_PASS_BEGIN_INFO};
     rb.renderPass = sc.uiPass;
     rb.framebuffer = sc.framebuffers[index];
@@ -275,14 +278,15 @@ void Presenter::record(VkCommandBuffer cmd, Swapchain& sc, uint32_t index, const
     ImGui_ImplVulkan_RenderDrawData(ImGui::GetDrawData(), cmd);
     vkCmdEndRenderPass(cmd);
     if (!pixels) return;
-    gpu::imageBarrier(cmd, target, VK_IMAGE_ASPECT_COLOR_BIT, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT, VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT,
-                      VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_READ_BIT, VK_IMAGE_LAYOUT_PRESENT_SRC_KHR, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL);
+    gpu::imageBarrier(cmd, target, VK_IMAGE_ASPECT_COLOR_BIT, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
+                      VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_READ_BIT,
+                      VK_IMAGE_LAYOUT_PRESENT_SRC_KHR, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL);
     VkBufferImageCopy c{};
     c.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
     c.imageExtent = {sc.extent.width, sc.extent.height, 1};
     vkCmdCopyImageToBuffer(cmd, target, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, pixels->handle(), 1, &c);
-    gpu::imageBarrier(cmd, target, VK_IMAGE_ASPECT_COLOR_BIT, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_READ_BIT, VK_PIPELINE_STAGE_2_NONE, 0,
-                      VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, VK_IMAGE_LAYOUT_PRESENT_SRC_KHR);
+    gpu::imageBarrier(cmd, target, VK_IMAGE_ASPECT_COLOR_BIT, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_READ_BIT,
+                      VK_PIPELINE_STAGE_2_NONE, 0, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, VK_IMAGE_LAYOUT_PRESENT_SRC_KHR);
 }
 
 // The swapchain image as RGBA8, alpha opaque, whatever the swapchain's channel order.
@@ -307,7 +311,8 @@ bool Presenter::present(Swapchain& sc, const PresentInput& in, Image* window) {
     vkResetFences(ctx_.device(), 1, &acquired_);
     std::unique_ptr<gpu::Buffer> pixels;
     if (in.readWindow && window)
-        pixels = std::make_unique<gpu::Buffer>(ctx_, size_t(sc.extent.width) * sc.extent.height * 4, VK_BUFFER_USAGE_TRANSFER_DST_BIT, true);
+        pixels =
+            std::make_unique<gpu::Buffer>(ctx_, size_t(sc.extent.width) * sc.extent.height * 4, VK_BUFFER_USAGE_TRANSFER_DST_BIT, true);
     ctx_.submitAndWait([&](VkCommandBuffer cmd) { record(cmd, sc, index, in, pixels.get()); });
     if (pixels) *window = windowImage(sc, *pixels);
     VkPresentInfoKHR pi{VK_STRUCTURE_TYPE_PRESENT_INFO_KHR};

@@ -5,11 +5,10 @@
 // rendered frame(s), a divider and the UI on a swapchain image.
 #include <SDL2/SDL.h>
 
+#include <glm/glm.hpp>
 #include <memory>
 #include <string>
 #include <vector>
-
-#include <glm/glm.hpp>
 
 #include "asset/image.h"
 #include "gpu/context.h"
@@ -85,8 +84,8 @@ private:
 struct PresentInput {
     gpu::Image* a = nullptr;
     gpu::Image* b = nullptr;
-    float divider = 0.5f;        // fraction of the width where b starts
-    bool readWindow = false;     // also read the window as shown back into `window`
+    float divider = 0.5f;     // fraction of the width where b starts
+    bool readWindow = false;  // also read the window as shown back into `window`
 };
 
 class Presenter {

@@ -62,7 +62,10 @@ void limitChildMemory() {
     std::string key;
     size_t kib = 0;
     while (status >> key)
-        if (key == "VmData:") { status >> kib; break; }
+        if (key == "VmData:") {
+            status >> kib;
+            break;
+        }
     if (kib == 0) return;  // no /proc: no relative limit to set
     rlim_t cap = rlim_t(kib) * 1024 + rlim_t(limits().maxImportBytes);
     rlimit r{cap, cap};
@@ -70,8 +73,7 @@ void limitChildMemory() {
 }
 
 // The child: import, validate, post-process, hand back 'S' + assbin dump or 'E' + message.
-[[noreturn]] void child(int out, const std::string& file, unsigned postProcess,
-                        const std::function<void(Assimp::Importer&)>& configure) {
+[[noreturn]] void child(int out, const std::string& file, unsigned postProcess, const std::function<void(Assimp::Importer&)>& configure) {
     // A crash in assimp is the child's alone: default signal actions, not the parent's handlers
     // (a fuzzer's, a sanitizer's), which would report it as the parent's.
     for (int sig : {SIGSEGV, SIGBUS, SIGABRT, SIGFPE, SIGILL}) ::signal(sig, SIG_DFL);
@@ -100,9 +102,7 @@ void limitChildMemory() {
             }
         }
         reply = "E" + problem;
-    } catch (const std::bad_alloc&) {
-        reply = "Estd::bad_alloc";
-    } catch (const std::exception& e) {
+    } catch (const std::bad_alloc&) { reply = "Estd::bad_alloc"; } catch (const std::exception& e) {
         reply = std::string("E") + e.what();
     }
     writeAll(out, reply.data(), reply.size());
@@ -137,7 +137,10 @@ const aiScene* importInChildProcess(Assimp::Importer& into, const std::filesyste
     char buf[1 << 16];
     for (;;) {
         auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
-        if (left.count() <= 0) { timedOut = true; break; }
+        if (left.count() <= 0) {
+            timedOut = true;
+            break;
+        }
         pollfd p{fds[0], POLLIN, 0};
         int r = ::poll(&p, 1, int(std::min<long long>(left.count(), 1000)));
         if (r < 0 && errno == EINTR) continue;
@@ -153,12 +156,12 @@ const aiScene* importInChildProcess(Assimp::Importer& into, const std::filesyste
     while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {}
 
     if (timedOut) throw fail(fmt::format("assimp did not finish within the limit of {} s", limit));
-    if (WIFSIGNALED(status))
-        throw fail(fmt::format("assimp crashed on it (signal {}: {})", WTERMSIG(status), strsignal(WTERMSIG(status))));
+    if (WIFSIGNALED(status)) throw fail(fmt::format("assimp crashed on it (signal {}: {})", WTERMSIG(status), strsignal(WTERMSIG(status))));
     if (reply.empty()) throw fail(fmt::format("assimp exited without a result (exit status {})", WEXITSTATUS(status)));
     if (reply[0] == 'E') {
         std::string err = reply.substr(1);
-        for (char& c : err) if (c == '\n' || c == '\r') c = ' ';
+        for (char& c : err)
+            if (c == '\n' || c == '\r') c = ' ';
         while (!err.empty() && err.back() == ' ') err.pop_back();
         if (err.find("bad_alloc") != std::string::npos)
             throw fail(fmt::format("assimp ran out of memory (the import may use {} MiB)", limits().maxImportBytes >> 20));

@@ -16,11 +16,11 @@ Json demoSceneDocument() {
     const double xs[5] = {4.3, 3.0, 0.0, -3.0, -4.3}, zs[5] = {-3.5, -3.5, -5.5, -3.5, -3.5}, ss[5] = {0.8, 0.8, 0.5, 0.8, 0.8};
     for (int i = 0; i < 5; ++i) {
         float rough = 0.05f + 0.2f * float(i);
-        spheres.push_back({{"shape", "sphere"},
-                           {"position", {xs[i], ss[i] / 2, zs[i]}},
-                           {"scale", ss[i]},
-                           {"material", {{"base_color", {0.95, 0.64, 0.54}}, {"metallic", 1.0}, {"roughness", rough},
-                                         {"reflectivity", 1.0 - rough}}}});
+        spheres.push_back(
+            {{"shape", "sphere"},
+             {"position", {xs[i], ss[i] / 2, zs[i]}},
+             {"scale", ss[i]},
+             {"material", {{"base_color", {0.95, 0.64, 0.54}}, {"metallic", 1.0}, {"roughness", rough}, {"reflectivity", 1.0 - rough}}}});
     }
     Json models_ = Json::array({
         // The teapot: Blinn-Phong, the thesis's shading, with a texture.
@@ -30,8 +30,12 @@ Json demoSceneDocument() {
          {"position", {0.0, 0.0, 0.0}},
          {"rotation", {0.0, 200.0, 0.0}},
          {"scale", 0.9},
-         {"material", {{"model", "blinn_phong"}, {"base_color", {1.0, 1.0, 1.0}}, {"shininess", 32.0}, {"specular", 1.0},
-                       {"base_color_texture", models + "/OBJ/wal67ar_small.jpg"}}}},
+         {"material",
+          {{"model", "blinn_phong"},
+           {"base_color", {1.0, 1.0, 1.0}},
+           {"shininess", 32.0},
+           {"specular", 1.0},
+           {"base_color_texture", models + "/OBJ/wal67ar_small.jpg"}}}},
         // The floor: a dark, smooth, reflective slab.
         {{"shape", "box"},
          {"position", {0.0, -0.1, 0.0}},
@@ -43,9 +47,7 @@ Json demoSceneDocument() {
          {"scale", 0.25},
          {"material", {{"base_color", {1.0, 0.9, 0.7}}, {"emissive", {1.0, 0.85, 0.6}}, {"emissive_strength", 40.0}}}},
         // glTF models.
-        {{"path", models + "/glTF2/BoxTextured-glTF/BoxTextured.gltf"},
-         {"position", {2.8, 0.5, 1.5}},
-         {"rotation", {0.0, 30.0, 0.0}}},
+        {{"path", models + "/glTF2/BoxTextured-glTF/BoxTextured.gltf"}, {"position", {2.8, 0.5, 1.5}}, {"rotation", {0.0, 30.0, 0.0}}},
         {{"path", models + "/glTF2/2CylinderEngine-glTF-Binary/2CylinderEngine.glb"},
          {"position", {-3.2, 0.8, 1.5}},
          {"scale", 0.0035},
@@ -66,8 +68,7 @@ Json demoSceneDocument() {
         {"models", models_},
         {"lights",
          {{{"type", "point"}, {"position", {1.5, 2.0, 0.0}}, {"color", {1.0, 0.9, 0.75}}, {"intensity", 12.0}},
-          {{"type", "directional"}, {"direction", {-0.4, -1.0, 0.5}}, {"color", {1.0, 0.95, 0.9}}, {"intensity", 2.5},
-           {"shadow", true}}}},
+          {{"type", "directional"}, {"direction", {-0.4, -1.0, 0.5}}, {"color", {1.0, 0.95, 0.9}}, {"intensity", 2.5}, {"shadow", true}}}},
         {"environment", {{"path", skies + "/sunset.exr"}, {"intensity", 0.6}}},
         {"camera", {{"position", {0.0, 2.2, -10.0}}, {"target", {0.0, 0.6, 0.0}}, {"fov", 45.0}}},
         {"render", {{"aa", "msaa"}, {"msaa_samples", 4}}},

@@ -92,13 +92,15 @@ static Image loadExr(std::span<const uint8_t> bytes, const std::string& name) {
             for (int x = 0; x < w; ++x) {
                 const Imf::Rgba& p = px[y][x];
                 float* o = &img.f32[(size_t(y) * w + x) * 4];
-                o[0] = p.r; o[1] = p.g; o[2] = p.b; o[3] = p.a;
-                for (int c = 0; c < 4; ++c) if (!std::isfinite(o[c])) o[c] = 0.0f;
+                o[0] = p.r;
+                o[1] = p.g;
+                o[2] = p.b;
+                o[3] = p.a;
+                for (int c = 0; c < 4; ++c)
+                    if (!std::isfinite(o[c])) o[c] = 0.0f;
             }
         return img;
-    } catch (const Error&) {
-        throw;
-    } catch (const std::exception& e) {
+    } catch (const Error&) { throw; } catch (const std::exception& e) {
         throw Error(name, fmt::format("cannot read EXR: {}", e.what()));
     }
 }
@@ -164,7 +166,7 @@ static bool hdrScanlinesTerminate(std::span<const uint8_t> b) {
         if (c1 < 0 || c2 < 0 || len < 0) return false;
         if (c1 != 2 || c2 != 2 || (len & 0x80)) return true;  // stb switches to flat data: that path ends
         int lo = get();
-        if (lo < 0 || ((len << 8) | lo) != w) return true;     // stb reports the error itself
+        if (lo < 0 || ((len << 8) | lo) != w) return true;  // stb reports the error itself
         for (int k = 0; k < 4; ++k)
             for (int i = 0; i < w;) {
                 int count = get();
@@ -184,8 +186,7 @@ static bool hdrScanlinesTerminate(std::span<const uint8_t> b) {
 }
 
 Image loadImageFromMemory(std::span<const uint8_t> bytes, const std::string& name) {
-    if (bytes.size() >= 4 && bytes[0] == 0x76 && bytes[1] == 0x2f && bytes[2] == 0x31 && bytes[3] == 0x01)
-        return loadExr(bytes, name);
+    if (bytes.size() >= 4 && bytes[0] == 0x76 && bytes[1] == 0x2f && bytes[2] == 0x31 && bytes[3] == 0x01) return loadExr(bytes, name);
     if (bytes.empty()) throw Error(name, "image file is empty");
     // stb takes any run of 0xFF fill bytes before D8 as the JPEG start, so check whatever begins with 0xFF.
     if (bytes.size() >= 2 && bytes[0] == 0xFF && !jpegHuffmanTablesValid(bytes))
@@ -195,8 +196,7 @@ Image loadImageFromMemory(std::span<const uint8_t> bytes, const std::string& nam
     int w = 0, h = 0, comp = 0;
     auto* data = reinterpret_cast<const stbi_uc*>(bytes.data());
     int len = int(bytes.size());
-    if (!stbi_info_from_memory(data, len, &w, &h, &comp))
-        throw Error(name, fmt::format("cannot decode image: {}", stbi_failure_reason()));
+    if (!stbi_info_from_memory(data, len, &w, &h, &comp)) throw Error(name, fmt::format("cannot decode image: {}", stbi_failure_reason()));
     checkSize(w, h, name);
     Image img;
     if (stbi_is_hdr_from_memory(data, len)) {
@@ -258,16 +258,13 @@ private:
 void writeExr(const fs::path& path, const Image& img) {
     if (img.type != Image::Type::F32) throw Error(path.string(), "EXR output needs a float image");
     std::vector<Imf::Rgba> px(size_t(img.width) * img.height);
-    for (size_t i = 0; i < px.size(); ++i)
-        px[i] = Imf::Rgba(img.f32[i * 4], img.f32[i * 4 + 1], img.f32[i * 4 + 2], img.f32[i * 4 + 3]);
+    for (size_t i = 0; i < px.size(); ++i) px[i] = Imf::Rgba(img.f32[i * 4], img.f32[i * 4 + 1], img.f32[i * 4 + 2], img.f32[i * 4 + 3]);
     MemoryOStream stream(path.string());
     try {
         Imf::RgbaOutputFile file(stream, Imf::Header(img.width, img.height), Imf::WRITE_RGBA);
         file.setFrameBuffer(px.data(), 1, size_t(img.width));
         file.writePixels(img.height);
-    } catch (const std::exception& e) {
-        throw Error(path.string(), fmt::format("cannot write EXR: {}", e.what()));
-    }
+    } catch (const std::exception& e) { throw Error(path.string(), fmt::format("cannot write EXR: {}", e.what())); }
     writeFileAtomic(path, stream.bytes);
 }
 

@@ -12,12 +12,11 @@ struct Image {
     enum class Type { U8, F32 };
     int width = 0, height = 0;
     Type type = Type::U8;
-    std::vector<uint8_t> u8;   // width*height*4 when type == U8
-    std::vector<float> f32;    // width*height*4 when type == F32
+    std::vector<uint8_t> u8;  // width*height*4 when type == U8
+    std::vector<float> f32;   // width*height*4 when type == F32
 
     bool empty() const { return width == 0 || height == 0; }
 };
-
 
 // PNG / JPEG / TGA / BMP (8-bit) and HDR / EXR (float). Throws Error(path, reason).
 Image loadImage(const std::filesystem::path& path);

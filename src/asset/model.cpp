@@ -1,6 +1,7 @@
 // Model import through assimp: OBJ/MTL, glTF 2.0 (.gltf/.glb), DAE, PLY and the rest assimp
 // reads. Meshes stay indexed; normals and tangents are generated when missing; node transforms
 // are honoured.
+#include <assimp/DefaultIOSystem.h>
 #include <assimp/GltfMaterial.h>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
@@ -8,7 +9,6 @@
 #include <minizip/unzip.h>
 
 #include <algorithm>
-#include <assimp/DefaultIOSystem.h>
 #include <assimp/Importer.hpp>
 #include <cctype>
 #include <cmath>
@@ -33,8 +33,7 @@ namespace {
 
 glm::mat4 toGlm(const aiMatrix4x4& m) {
     // assimp is row-major, glm column-major
-    return glm::transpose(glm::mat4(m.a1, m.a2, m.a3, m.a4, m.b1, m.b2, m.b3, m.b4, m.c1, m.c2, m.c3, m.c4,
-                                    m.d1, m.d2, m.d3, m.d4));
+    return glm::transpose(glm::mat4(m.a1, m.a2, m.a3, m.a4, m.b1, m.b2, m.b3, m.b4, m.c1, m.c2, m.c3, m.c4, m.d1, m.d2, m.d3, m.d4));
 }
 
 // A bump map holds heights; a normal map holds mostly-blue vectors. OBJ exporters put either in
@@ -43,8 +42,14 @@ bool looksLikeNormalMap(const Image& img) {
     if (img.type != Image::Type::U8) return false;
     double r = 0, g = 0, b = 0;
     size_t n = size_t(img.width) * img.height;
-    for (size_t i = 0; i < n; ++i) { r += img.u8[i * 4]; g += img.u8[i * 4 + 1]; b += img.u8[i * 4 + 2]; }
-    r /= 255.0 * n; g /= 255.0 * n; b /= 255.0 * n;
+    for (size_t i = 0; i < n; ++i) {
+        r += img.u8[i * 4];
+        g += img.u8[i * 4 + 1];
+        b += img.u8[i * 4 + 2];
+    }
+    r /= 255.0 * n;
+    g /= 255.0 * n;
+    b /= 255.0 * n;
     return b > 0.7 && std::abs(r - 0.5) < 0.15 && std::abs(g - 0.5) < 0.15;
 }
 
@@ -63,7 +68,7 @@ TextureSampler samplerOf(const aiMaterial* m, aiTextureType type, const aiTextur
     if (m->Get(AI_MATKEY_GLTF_MAPPINGFILTER_MAG(type, 0), f) == AI_SUCCESS) s.nearestMag = f == 9728;
     if (m->Get(AI_MATKEY_GLTF_MAPPINGFILTER_MIN(type, 0), f) == AI_SUCCESS) {
         s.nearestMin = f == 9728 || f == 9984 || f == 9986;
-        s.mip = f == 9728 || f == 9729 ? TextureSampler::Mip::None
+        s.mip = f == 9728 || f == 9729   ? TextureSampler::Mip::None
                 : f == 9984 || f == 9985 ? TextureSampler::Mip::Nearest
                                          : TextureSampler::Mip::Linear;
     }
@@ -73,7 +78,8 @@ TextureSampler samplerOf(const aiMaterial* m, aiTextureType type, const aiTextur
 Image heightToNormal(const Image& h, float strength = 4.0f) {
     Image n = h;
     auto height = [&](int x, int y) {
-        x = (x + h.width) % h.width; y = (y + h.height) % h.height;
+        x = (x + h.width) % h.width;
+        y = (y + h.height) % h.height;
         return h.u8[(size_t(y) * h.width + x) * 4] / 255.0f;
     };
     for (int y = 0; y < h.height; ++y)
@@ -82,7 +88,10 @@ Image heightToNormal(const Image& h, float strength = 4.0f) {
             float dy = (height(x, y + 1) - height(x, y - 1)) * strength;
             glm::vec3 v = glm::normalize(glm::vec3(-dx, -dy, 1.0f)) * 0.5f + 0.5f;
             uint8_t* o = &n.u8[(size_t(y) * h.width + x) * 4];
-            o[0] = uint8_t(v.x * 255 + 0.5f); o[1] = uint8_t(v.y * 255 + 0.5f); o[2] = uint8_t(v.z * 255 + 0.5f); o[3] = 255;
+            o[0] = uint8_t(v.x * 255 + 0.5f);
+            o[1] = uint8_t(v.y * 255 + 0.5f);
+            o[2] = uint8_t(v.z * 255 + 0.5f);
+            o[3] = 255;
         }
     return n;
 }
@@ -113,11 +122,15 @@ struct Importer {
     Image embeddedImage(const aiTexture* emb, const std::string& name) {
         if (emb->mHeight == 0) return loadImageFromMemory({reinterpret_cast<const uint8_t*>(emb->pcData), emb->mWidth}, name);
         Image img;
-        img.width = int(emb->mWidth); img.height = int(emb->mHeight);
+        img.width = int(emb->mWidth);
+        img.height = int(emb->mHeight);
         img.u8.resize(size_t(emb->mWidth) * emb->mHeight * 4);
         for (size_t i = 0; i < size_t(emb->mWidth) * emb->mHeight; ++i) {
             const aiTexel& x = emb->pcData[i];
-            img.u8[i * 4] = x.r; img.u8[i * 4 + 1] = x.g; img.u8[i * 4 + 2] = x.b; img.u8[i * 4 + 3] = x.a;
+            img.u8[i * 4] = x.r;
+            img.u8[i * 4 + 1] = x.g;
+            img.u8[i * 4 + 2] = x.b;
+            img.u8[i * 4 + 3] = x.a;
         }
         return img;
     }
@@ -129,7 +142,8 @@ struct Importer {
         TextureLookup found = locateTexture(path.parent_path(), ref, gltf);
         if (found.file.empty()) {
             log::problem(path.string(), fmt::format("texture '{}' not found (also looked for '{}' next to the model and in "
-                                                    "textures/); the material renders without it", ref, found.name));
+                                                    "textures/); the material renders without it",
+                                                    ref, found.name));
             return std::nullopt;
         }
         if (found.byName) log::warn("{}: texture '{}' not found where the path says; using {}", path.string(), ref, found.file.string());
@@ -187,11 +201,9 @@ struct Importer {
         t.srgb = srgb;
         t.sampler = samplerOf(m, type, modes);
         if (int i = scene.findTexture(t); i >= 0) return i;  // before decoding the image again
-        try {  // errors name the model, then the texture
+        try {                                                // errors name the model, then the texture
             t.image = src->load();
-        } catch (const Error& e) {
-            throw Error(path.string(), fmt::format("texture {}", e.what()));
-        }
+        } catch (const Error& e) { throw Error(path.string(), fmt::format("texture {}", e.what())); }
         if (t.image.type != Image::Type::U8)
             throw Error(path.string(), fmt::format("texture {}: HDR images are not supported as material textures", t.key));
         if (asNormal && !looksLikeNormalMap(t.image)) t.image = heightToNormal(t.image);
@@ -223,8 +235,7 @@ struct Importer {
             out.model = ShadingModel::BlinnPhong;
             if (m->Get(AI_MATKEY_COLOR_DIFFUSE, c) == AI_SUCCESS) out.baseColor = {c.r, c.g, c.b, 1.0f};
             if (m->Get(AI_MATKEY_OPACITY, f) == AI_SUCCESS) out.baseColor.a = f;
-            if (m->Get(AI_MATKEY_COLOR_SPECULAR, c) == AI_SUCCESS)
-                out.specular = 0.2126f * c.r + 0.7152f * c.g + 0.0722f * c.b;
+            if (m->Get(AI_MATKEY_COLOR_SPECULAR, c) == AI_SUCCESS) out.specular = 0.2126f * c.r + 0.7152f * c.g + 0.0722f * c.b;
             if (m->Get(AI_MATKEY_SHININESS, f) == AI_SUCCESS && f >= 1.0f) out.shininess = f;
             out.baseColorTex = texture(m, aiTextureType_DIFFUSE, true, gltf);
             out.specularTex = texture(m, aiTextureType_SPECULAR, false, gltf);
@@ -245,9 +256,8 @@ struct Importer {
         glm::mat4 m = parent * toGlm(n->mTransformation);
         if (!selected && !nodeFound && nodeName == n->mName.C_Str()) selected = nodeFound = true;  // first match only
         if (selected)
-          for (unsigned i = 0; i < n->mNumMeshes; ++i)
-            if (n->mMeshes[i] < meshIndex.size() && meshIndex[n->mMeshes[i]] >= 0)
-                out.parts.push_back({meshIndex[n->mMeshes[i]], m});
+            for (unsigned i = 0; i < n->mNumMeshes; ++i)
+                if (n->mMeshes[i] < meshIndex.size() && meshIndex[n->mMeshes[i]] >= 0) out.parts.push_back({meshIndex[n->mMeshes[i]], m});
         if (out.parts.size() > limits().maxInstances)
             throw Error(path.string(), fmt::format("more than the limit of {} mesh instances", limits().maxInstances));
         for (unsigned i = 0; i < n->mNumChildren; ++i) nodes(n->mChildren[i], m, out, depth + 1, selected);
@@ -263,8 +273,7 @@ struct Importer {
         // assimp takes "ply" in any case as the magic word
         if (head.size() < 3 || std::tolower(head[0]) != 'p' || std::tolower(head[1]) != 'l' || std::tolower(head[2]) != 'y') return;
         size_t end = head.find("end_header");
-        if (end == std::string::npos)
-            throw Error(path.string(), "cannot import model: PLY header without end_header in its first 4 KiB");
+        if (end == std::string::npos) throw Error(path.string(), "cannot import model: PLY header without end_header in its first 4 KiB");
         size_t after = head.find_first_not_of(" \t\r", end + 10);
         if (head[end - 1] != '\n' || after == std::string::npos || head[after] != '\n')
             throw Error(path.string(), "cannot import model: PLY end_header is not a line of its own");
@@ -285,7 +294,8 @@ struct Importer {
         if (!glb) {
             std::string ext = path.extension().string();
             if (ext != ".glb" && ext != ".GLB") return;
-            throw Error(path.string(), size < 12 ? "truncated GLB: shorter than its 12-byte header" : "not a GLB file: it does not start with \"glTF\"");
+            throw Error(path.string(),
+                        size < 12 ? "truncated GLB: shorter than its 12-byte header" : "not a GLB file: it does not start with \"glTF\"");
         }
         if (got < 12) throw Error(path.string(), "truncated GLB: shorter than its 12-byte header");
         if (h[2] > size) throw Error(path.string(), fmt::format("truncated GLB: the header says {} bytes, the file has {}", h[2], size));
@@ -374,7 +384,7 @@ struct Importer {
         out.boundsMin = lo;
         out.boundsMax = hi;
         log::debug("{}: {} meshes, {} instances, bounds ({:.3g}, {:.3g}, {:.3g}) .. ({:.3g}, {:.3g}, {:.3g})", path.string(),
-                  meshIndex.size(), out.parts.size(), lo.x, lo.y, lo.z, hi.x, hi.y, hi.z);
+                   meshIndex.size(), out.parts.size(), lo.x, lo.y, lo.z, hi.x, hi.y, hi.z);
         return out;
     }
 };

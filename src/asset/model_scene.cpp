@@ -32,8 +32,8 @@ Json modelSceneDocument(const std::string& model) {
     return {
         {"name", fs::path(model).filename().string()},
         {"models", {{{"path", (ec ? fs::path(model) : abs).string()}}}},
-        {"lights", {{{"type", "directional"}, {"direction", {-0.4, -1.0, 0.5}}, {"color", {1.0, 0.95, 0.9}},
-                     {"intensity", 2.5}, {"shadow", true}}}},
+        {"lights",
+         {{{"type", "directional"}, {"direction", {-0.4, -1.0, 0.5}}, {"color", {1.0, 0.95, 0.9}}, {"intensity", 2.5}, {"shadow", true}}}},
         {"environment", env},
     };
 }

@@ -53,8 +53,8 @@ enum class ShadingModel { BlinnPhong = 0, MetallicRoughness = 1 };
 struct Material {
     ShadingModel model = ShadingModel::MetallicRoughness;
     glm::vec4 baseColor{1.0f};
-    glm::vec3 emissive{0.0f};   // linear HDR radiance added on top of lighting
-    float roughness = 0.5f;     // GGX perceptual roughness
+    glm::vec3 emissive{0.0f};  // linear HDR radiance added on top of lighting
+    float roughness = 0.5f;    // GGX perceptual roughness
     float metallic = 0.0f;
     float specular = 1.0f;      // Blinn-Phong: strength of the specular term (Ks)
     float shininess = 32.0f;    // Blinn-Phong exponent (Ns); the thesis's 32
@@ -62,8 +62,7 @@ struct Material {
     bool alphaMask = false;
     float alphaCutoff = 0.5f;
     bool doubleSided = false;
-    int baseColorTex = -1, normalTex = -1, metalRoughTex = -1, occlusionTex = -1, emissiveTex = -1,
-        specularTex = -1;
+    int baseColorTex = -1, normalTex = -1, metalRoughTex = -1, occlusionTex = -1, emissiveTex = -1, specularTex = -1;
     std::string name;
 };
 
@@ -79,20 +78,20 @@ struct Light {
     glm::vec3 direction{0.0f, -1.0f, 0.0f};  // where the light shines (directional, spot)
     glm::vec3 color{1.0f};
     float intensity = 1.0f;
-    float range = 0.0f;          // 0 = no cut-off; else a smooth window to zero at this distance
-    bool inverseSquare = true;   // physically based falloff; false = the thesis's "no attenuation"
+    float range = 0.0f;                            // 0 = no cut-off; else a smooth window to zero at this distance
+    bool inverseSquare = true;                     // physically based falloff; false = the thesis's "no attenuation"
     float innerAngle = 20.0f, outerAngle = 30.0f;  // spot cone half-angles, degrees
-    bool shadow = false;         // directional lights only: a shadow map
+    bool shadow = false;                           // directional lights only: a shadow map
 };
 
 struct Environment {
-    std::string path;            // equirect HDR (EXR/HDR); empty = uniform colour
-    glm::vec3 color{0.0f};       // uniform sky radiance when no map
+    std::string path;       // equirect HDR (EXR/HDR); empty = uniform colour
+    glm::vec3 color{0.0f};  // uniform sky radiance when no map
     float intensity = 1.0f;
-    float rotation = 0.0f;       // degrees about +Y
-    bool background = true;      // draw the sky behind geometry
-    bool ibl = true;             // image-based ambient (irradiance + prefiltered specular)
-    Image image;                 // loaded map
+    float rotation = 0.0f;   // degrees about +Y
+    bool background = true;  // draw the sky behind geometry
+    bool ibl = true;         // image-based ambient (irradiance + prefiltered specular)
+    Image image;             // loaded map
 };
 
 struct Camera {
@@ -109,14 +108,14 @@ AFTERGLOW_CHOICE(AntiAliasing, "none", "ssaa", "msaa")
 // Settings of the scene passes (G-buffer, lighting, geometry anti-aliasing).
 struct RenderSettings {
     AntiAliasing aa = AntiAliasing::none;
-    int msaaSamples = 4;      // 2, 4, 8
-    int ssaaFactor = 2;       // render at k× width and height, filter down
-    float ambient = 0.2f;     // the thesis's constant ambient (Blinn-Phong, and when IBL is off)
+    int msaaSamples = 4;   // 2, 4, 8
+    int ssaaFactor = 2;    // render at k× width and height, filter down
+    float ambient = 0.2f;  // the thesis's constant ambient (Blinn-Phong, and when IBL is off)
     int shadowMapSize = 2048;
     float shadowBias = 0.002f;
-    int shadowPcf = 2;        // PCF kernel radius in texels: (2r+1)² taps
-    int anisotropy = 0;       // material texture filtering: 0 = auto (16× on GPUs; off on CPU
-                              // devices, where lavapipe's anisotropic sampling costs ~15×), 1..16
+    int shadowPcf = 2;   // PCF kernel radius in texels: (2r+1)² taps
+    int anisotropy = 0;  // material texture filtering: 0 = auto (16× on GPUs; off on CPU
+                         // devices, where lavapipe's anisotropic sampling costs ~15×), 1..16
 
     bool msaa() const { return aa == AntiAliasing::msaa && msaaSamples > 1; }
     bool ssaa() const { return aa == AntiAliasing::ssaa && ssaaFactor > 1; }
@@ -152,7 +151,6 @@ struct Scene {
     int findTexture(const Texture& t) const;
     glm::vec3 boundsMin() const, boundsMax() const;
 };
-
 
 // Scene file (JSON) or built-in name. Overrides are "--set path=value" strings.
 Scene loadScene(const std::string& fileOrBuiltin, const std::vector<std::string>& overrides = {});

@@ -47,7 +47,8 @@ const std::vector<std::string> kTopLevel = {"name", "models", "lights", "environ
 
 fs::path resolvePath(const fs::path& base, const std::string& p) {
     std::string s = p;
-    for (char& c : s) if (c == '\\') c = '/';
+    for (char& c : s)
+        if (c == '\\') c = '/';
     fs::path path(s);
     return path.is_absolute() || base.empty() ? path : base / path;
 }
@@ -80,7 +81,8 @@ struct Parser {
         float alpha;
         if (o.read("alpha", alpha, 0.0f, 1.0f)) m.baseColor.a = alpha;
         o.read("emissive", m.emissive);
-        for (int i = 0; i < 3; ++i) if (m.emissive[i] < 0) o.fail("emissive", "must not be negative");
+        for (int i = 0; i < 3; ++i)
+            if (m.emissive[i] < 0) o.fail("emissive", "must not be negative");
         float strength = 1.0f;
         if (o.read("emissive_strength", strength, 0.0f, 1e6f)) m.emissive *= strength;
         o.read("roughness", m.roughness, 0.0f, 1.0f);
@@ -253,7 +255,9 @@ struct Parser {
             if (e.image.type != Image::Type::F32) {
                 // An 8-bit sky is sRGB-encoded: decode to linear floats.
                 Image f;
-                f.width = e.image.width; f.height = e.image.height; f.type = Image::Type::F32;
+                f.width = e.image.width;
+                f.height = e.image.height;
+                f.type = Image::Type::F32;
                 f.f32.resize(e.image.u8.size());
                 for (size_t i = 0; i < f.f32.size(); ++i) {
                     float c = e.image.u8[i] / 255.0f;
@@ -287,12 +291,14 @@ struct Parser {
         root.read("name", scene.name);
         if (const Json* models = root.find("models")) {
             if (!models->is_array()) root.fail("models", "expected an array");
-            if (models->size() > limits().maxModels) root.fail("models", fmt::format("more than the limit of {} models", limits().maxModels));
+            if (models->size() > limits().maxModels)
+                root.fail("models", fmt::format("more than the limit of {} models", limits().maxModels));
             for (size_t i = 0; i < models->size(); ++i) readModel((*models)[i], fmt::format("models[{}]", i));
         }
         if (const Json* lights = root.find("lights")) {
             if (!lights->is_array()) root.fail("lights", "expected an array");
-            if (lights->size() > limits().maxLights) root.fail("lights", fmt::format("more than the limit of {} lights", limits().maxLights));
+            if (lights->size() > limits().maxLights)
+                root.fail("lights", fmt::format("more than the limit of {} lights", limits().maxLights));
             for (size_t i = 0; i < lights->size(); ++i) readLight((*lights)[i], fmt::format("lights[{}]", i));
         }
         if (const Json* env = root.find("environment")) readEnvironment(*env);
@@ -308,10 +314,13 @@ struct Parser {
         size_t indices = 0;
         for (const Mesh& m : scene.meshes) indices += m.indices.size();
         const Limits& lim = limits();
-        if (vertices > lim.maxVertices) throw Error(fname(), fmt::format("scene has {} vertices, more than the limit of {}", vertices, lim.maxVertices));
-        if (indices > lim.maxIndices) throw Error(fname(), fmt::format("scene has {} indices, more than the limit of {}", indices, lim.maxIndices));
+        if (vertices > lim.maxVertices)
+            throw Error(fname(), fmt::format("scene has {} vertices, more than the limit of {}", vertices, lim.maxVertices));
+        if (indices > lim.maxIndices)
+            throw Error(fname(), fmt::format("scene has {} indices, more than the limit of {}", indices, lim.maxIndices));
         if (scene.instances.size() > lim.maxInstances)
-            throw Error(fname(), fmt::format("scene has {} model instances, more than the limit of {}", scene.instances.size(), lim.maxInstances));
+            throw Error(fname(),
+                        fmt::format("scene has {} model instances, more than the limit of {}", scene.instances.size(), lim.maxInstances));
         if (scene.materials.empty()) scene.materials.push_back(Material{});
     }
 };
@@ -339,9 +348,7 @@ Json sceneDocument(const std::string& fileOrBuiltin) {
         // nlohmann's "number overflow parsing '1e999'", without its "[json.exception…]" prefix
         std::string what = e.what();
         throw Error(fileOrBuiltin, fmt::format("malformed JSON: {}", what.substr(what.find(']') + 2)));
-    } catch (const Json::exception& e) {
-        throw Error(fileOrBuiltin, fmt::format("malformed JSON: {}", e.what()));
-    }
+    } catch (const Json::exception& e) { throw Error(fileOrBuiltin, fmt::format("malformed JSON: {}", e.what())); }
 }
 
 void rethrowAsOverride(const JsonError& e, const std::string& fileOrBuiltin, const std::vector<std::string>& overrides) {

@@ -47,8 +47,7 @@ Mesh makeBox() {
 Mesh makePlane() {
     Mesh m;
     const glm::vec2 corners[4] = {{-0.5f, 0.5f}, {0.5f, 0.5f}, {0.5f, -0.5f}, {-0.5f, -0.5f}};
-    for (const glm::vec2& c : corners)
-        m.vertices.push_back({{c.x, 0.0f, c.y}, {0, 1, 0}, {1, 0, 0, 1}, {c.x + 0.5f, c.y + 0.5f}});
+    for (const glm::vec2& c : corners) m.vertices.push_back({{c.x, 0.0f, c.y}, {0, 1, 0}, {1, 0, 0, 1}, {c.x + 0.5f, c.y + 0.5f}});
     m.indices = {0, 1, 2, 0, 2, 3};
     return m;
 }
@@ -64,7 +63,10 @@ void computeTangents(Mesh& mesh) {
         if (std::abs(det) < 1e-12f) continue;
         float r = 1.0f / det;
         glm::vec3 t = (e1 * d2.y - e2 * d1.y) * r, bt = (e2 * d1.x - e1 * d2.x) * r;
-        for (uint32_t k : {ia, ib, ic}) { tan[k] += t; bit[k] += bt; }
+        for (uint32_t k : {ia, ib, ic}) {
+            tan[k] += t;
+            bit[k] += bt;
+        }
     }
     for (size_t i = 0; i < mesh.vertices.size(); ++i) {
         Vertex& v = mesh.vertices[i];

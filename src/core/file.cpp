@@ -1,6 +1,7 @@
 #include "core/file.h"
 
 #include <fcntl.h>
+#include <fmt/format.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -11,8 +12,6 @@
 #include <set>
 #include <sstream>
 #include <utility>
-
-#include <fmt/format.h>
 
 #include "core/error.h"
 #include "core/limits.h"
@@ -91,8 +90,7 @@ fs::path checkOutputPath(const fs::path& path) {
     if (!S_ISREG(st.st_mode))
         throw Error(path.string(), S_ISDIR(st.st_mode) ? "is a folder: not replacing it with an output file"
                                                        : "exists and is not a regular file (a device or pipe): not replacing it");
-    if (inputs().count({st.st_dev, st.st_ino}))
-        throw Error(path.string(), "is an input of this run: not writing an output over it");
+    if (inputs().count({st.st_dev, st.st_ino})) throw Error(path.string(), "is an input of this run: not writing an output over it");
     return target;
 }
 

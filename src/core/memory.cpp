@@ -1,12 +1,12 @@
 #include "core/memory.h"
 
-#include "core/sanitizer.h"
-
 #include <malloc.h>
 #include <sys/resource.h>
 #include <unistd.h>
 
 #include <cstdio>
+
+#include "core/sanitizer.h"
 
 #if AFTERGLOW_ASAN
 // In the sanitizer runtime (GCC's and Clang's); GCC 12 ships no header declaring it.

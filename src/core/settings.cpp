@@ -1,22 +1,20 @@
 #include "core/settings.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <limits>
 #include <optional>
-#include <fmt/format.h>
 
 namespace afterglow {
 
-JsonObject::JsonObject(const Json& j, std::string path, std::string file)
-    : j_(j), path_(std::move(path)), file_(std::move(file)) {
+JsonObject::JsonObject(const Json& j, std::string path, std::string file) : j_(j), path_(std::move(path)), file_(std::move(file)) {
     if (!j_.is_object()) throw JsonError(file_, path_, "expected an object");
 }
 
-std::string JsonObject::pathOf(const std::string& key) const {
-    return path_.empty() ? key : path_ + "." + key;
-}
+std::string JsonObject::pathOf(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
 
 const Json* JsonObject::find(const std::string& key) {
     used_.push_back(key);
@@ -24,14 +22,11 @@ const Json* JsonObject::find(const std::string& key) {
     return it == j_.end() ? nullptr : &*it;
 }
 
-void JsonObject::fail(const std::string& key, const std::string& what) const {
-    throw JsonError(file_, pathOf(key), what);
-}
+void JsonObject::fail(const std::string& key, const std::string& what) const { throw JsonError(file_, pathOf(key), what); }
 
 void JsonObject::finish() const {
     for (auto it = j_.begin(); it != j_.end(); ++it)
-        if (std::find(used_.begin(), used_.end(), it.key()) == used_.end())
-            fail(it.key(), "unknown field");
+        if (std::find(used_.begin(), used_.end(), it.key()) == used_.end()) fail(it.key(), "unknown field");
 }
 
 bool JsonObject::read(const std::string& key, float& out, float lo, float hi) {
@@ -116,8 +111,7 @@ static std::optional<size_t> parseIndex(const std::string& s) {
 static std::vector<std::string> overrideParts(const std::string& assignment, const std::string& fallbackRoot,
                                               const std::vector<std::string>& topLevelKeys) {
     auto eq = assignment.find('=');
-    if (eq == std::string::npos || eq == 0)
-        throw Error("--set", fmt::format("'{}': expected path=value", assignment));
+    if (eq == std::string::npos || eq == 0) throw Error("--set", fmt::format("'{}': expected path=value", assignment));
     std::string path = assignment.substr(0, eq);
     std::vector<std::string> parts;
     for (size_t start = 0;;) {
@@ -128,8 +122,7 @@ static std::vector<std::string> overrideParts(const std::string& assignment, con
     }
     for (auto& p : parts)
         if (p.empty()) throw Error("--set", fmt::format("'{}': empty path component", assignment));
-    if (std::find(topLevelKeys.begin(), topLevelKeys.end(), parts[0]) == topLevelKeys.end())
-        parts.insert(parts.begin(), fallbackRoot);
+    if (std::find(topLevelKeys.begin(), topLevelKeys.end(), parts[0]) == topLevelKeys.end()) parts.insert(parts.begin(), fallbackRoot);
     return parts;
 }
 
@@ -139,9 +132,7 @@ static Json overrideValue(const std::string& assignment, const std::string& valu
         return Json::parse(value);
     } catch (const Json::out_of_range&) {
         throw Error("--set", fmt::format("'{}': {} is out of range", assignment, value));
-    } catch (const Json::exception&) {
-        return value;
-    }
+    } catch (const Json::exception&) { return value; }
 }
 
 std::string overrideAt(const std::string& jsonPath, const std::vector<std::string>& overrides, const std::string& fallbackRoot,
@@ -157,7 +148,9 @@ std::string overrideAt(const std::string& jsonPath, const std::vector<std::strin
     };
     for (auto it = overrides.rbegin(); it != overrides.rend(); ++it) {  // the last one wins
         std::vector<std::string> parts;
-        try { parts = overrideParts(*it, fallbackRoot, topLevelKeys); } catch (const Error&) { continue; }
+        try {
+            parts = overrideParts(*it, fallbackRoot, topLevelKeys);
+        } catch (const Error&) { continue; }
         std::string joined = fmt::format("{}", fmt::join(parts, "."));
         if (within(path, joined) || within(joined, path)) return *it;
     }

@@ -2,8 +2,8 @@
 // Settings as plain structs with defaults; each struct lists its fields once in `visit`, and the
 // same list drives JSON reading (strict: unknown keys and wrong types are errors naming the JSON
 // path), JSON writing and, later, UI generation.
-#include <glm/glm.hpp>
 #include <functional>
+#include <glm/glm.hpp>
 #include <initializer_list>
 #include <nlohmann/json.hpp>
 #include <span>
@@ -36,10 +36,12 @@ private:
 using ChoiceNames = std::span<const char* const>;
 
 template <class E>
-concept Choice = std::is_enum_v<E> && requires(E e) { { choiceNames(e) } -> std::convertible_to<ChoiceNames>; };
+concept Choice = std::is_enum_v<E> && requires(E e) {
+    { choiceNames(e) } -> std::convertible_to<ChoiceNames>;
+};
 
-#define AFTERGLOW_CHOICE(E, ...)                                                    \
-    inline constexpr const char* k##E##Names[] = {__VA_ARGS__};                      \
+#define AFTERGLOW_CHOICE(E, ...)                                \
+    inline constexpr const char* k##E##Names[] = {__VA_ARGS__}; \
     constexpr ChoiceNames choiceNames(E) { return k##E##Names; }
 
 // The name of a choice's value ("pyramid").
@@ -105,7 +107,9 @@ struct JsonReadVisitor {
     void field(const char* k, glm::vec3& x) { obj.read(k, x); }
     void choice(const char* k, int& x, ChoiceNames names) { obj.readChoice(k, x, names); }
     template <Choice E>
-    void choice(const char* k, E& x) { choiceByIndex(*this, k, x); }
+    void choice(const char* k, E& x) {
+        choiceByIndex(*this, k, x);
+    }
 };
 
 struct JsonWriteVisitor {
@@ -117,7 +121,9 @@ struct JsonWriteVisitor {
     void field(const char* k, glm::vec3& x) { out[k] = {x.x, x.y, x.z}; }
     void choice(const char* k, int& x, ChoiceNames names) { out[k] = names[size_t(x)]; }
     template <Choice E>
-    void choice(const char* k, E& x) { choiceByIndex(*this, k, x); }
+    void choice(const char* k, E& x) {
+        choiceByIndex(*this, k, x);
+    }
 };
 
 // The visit list seen through one virtual interface, so settings whose type is known only at run
@@ -132,7 +138,9 @@ struct SettingsVisitor {
     virtual void field(const char* k, glm::vec3& x) = 0;
     virtual void choice(const char* k, int& index, ChoiceNames names) = 0;
     template <Choice E>
-    void choice(const char* k, E& x) { choiceByIndex(*this, k, x); }
+    void choice(const char* k, E& x) {
+        choiceByIndex(*this, k, x);
+    }
 };
 
 template <class V>
@@ -166,7 +174,9 @@ struct ChoiceFinder {
         if (std::string(k) == key) index = &x, names = n;
     }
     template <Choice E>
-    void choice(const char* k, E& x) { choiceByIndex(*this, k, x); }
+    void choice(const char* k, E& x) {
+        choiceByIndex(*this, k, x);
+    }
 };
 
 // Reads `s` (a settings struct, or settings behind the virtual interface) from object `j`.
@@ -189,8 +199,7 @@ Json writeSettings(const S& s) {
 // Applies "a.b.c=value" to a JSON document. The value is parsed as JSON when it can be (numbers,
 // booleans, arrays), else taken as a string. A first component that is not a top-level key
 // of `doc` is looked up under `fallbackRoot` (so "bloom.intensity" means "post.bloom.intensity").
-void applyOverride(Json& doc, const std::string& assignment, const std::string& fallbackRoot,
-                   const std::vector<std::string>& topLevelKeys);
+void applyOverride(Json& doc, const std::string& assignment, const std::string& fallbackRoot, const std::vector<std::string>& topLevelKeys);
 // The assignment among `overrides` that wrote the value at `jsonPath` or above or below it
 // (same rules as applyOverride), or "" when the value came from the document itself.
 std::string overrideAt(const std::string& jsonPath, const std::vector<std::string>& overrides, const std::string& fallbackRoot,

@@ -11,8 +11,8 @@
 namespace afterglow::gpu {
 
 struct ContextOptions {
-    bool validate = false;       // Khronos validation layer; every message is counted
-    std::string device;          // substring of the device name to pick; empty = prefer discrete
+    bool validate = false;         // Khronos validation layer; every message is counted
+    std::string device;            // substring of the device name to pick; empty = prefer discrete
     uint64_t maxDeviceMemory = 0;  // 0 = no budget; else allocations beyond it fail cleanly
     // For a window: instance extensions the surface needs, and a function creating the surface
     // once the instance exists. The device then has VK_KHR_swapchain and a queue that presents.
@@ -76,7 +76,7 @@ private:
     void createDevice();
     void release();
     static VkBool32 VKAPI_PTR debugCallback(VkDebugUtilsMessageSeverityFlagBitsEXT, VkDebugUtilsMessageTypeFlagsEXT,
-                                             const VkDebugUtilsMessengerCallbackDataEXT*, void*);
+                                            const VkDebugUtilsMessengerCallbackDataEXT*, void*);
     VkInstance instance_ = VK_NULL_HANDLE;
     VkSurfaceKHR surface_ = VK_NULL_HANDLE;
     VkDebugUtilsMessengerEXT messenger_ = VK_NULL_HANDLE;

@@ -38,7 +38,9 @@ void Pipeline::release() {
     }
     if (layout_) vkDestroyPipelineLayout(d, layout_, nullptr);
     if (setLayout_) vkDestroyDescriptorSetLayout(d, setLayout_, nullptr);
-    pipeline_ = VK_NULL_HANDLE; layout_ = VK_NULL_HANDLE; setLayout_ = VK_NULL_HANDLE;
+    pipeline_ = VK_NULL_HANDLE;
+    layout_ = VK_NULL_HANDLE;
+    setLayout_ = VK_NULL_HANDLE;
 }
 
 void Pipeline::createLayout(VkShaderStageFlags stages) {
@@ -75,7 +77,8 @@ static ShaderInterface checkedInterface(const std::vector<uint32_t>& spv, const 
     ShaderInterface i = reflectShader(spv, nameOf(src));
     checkPushBytes(i, pushBytes, nameOf(src));
     if (i.pushBytes > kPushConstantBytes)
-        throw Error(nameOf(src), fmt::format("push constants of {} bytes, more than the {} every device has", i.pushBytes, kPushConstantBytes));
+        throw Error(nameOf(src),
+                    fmt::format("push constants of {} bytes, more than the {} every device has", i.pushBytes, kPushConstantBytes));
     return i;
 }
 
@@ -89,8 +92,8 @@ Pipeline Pipeline::compute(Context& ctx, ShaderCompiler& sc, const ShaderSource&
     p.createLayout(VK_SHADER_STAGE_COMPUTE_BIT);
     VkShaderModule m = makeModule(ctx, spv);
     VkComputePipelineCreateInfo ci{VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO};
-    ci.stage = {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO, nullptr, 0, VK_SHADER_STAGE_COMPUTE_BIT, m,
-                src.entry.c_str(), nullptr};
+    ci.stage = {
+        VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO, nullptr, 0, VK_SHADER_STAGE_COMPUTE_BIT, m, src.entry.c_str(), nullptr};
     ci.layout = p.layout_;
     VkResult r = vkCreateComputePipelines(ctx.device(), VK_NULL_HANDLE, 1, &ci, nullptr, &p.pipeline_);
     vkDestroyShaderModule(ctx.device(), m, nullptr);
@@ -114,8 +117,8 @@ Pipeline Pipeline::graphics(Context& ctx, ShaderCompiler& sc, const GraphicsDesc
         if (stages.empty()) p.interface_ = i;
         else mergeInterface(p.interface_, i, nameOf(src));
         modules.push_back(makeModule(ctx, spv));
-        stages.push_back({VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO, nullptr, 0, stage, modules.back(),
-                          s.entry.c_str(), nullptr});
+        stages.push_back(
+            {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO, nullptr, 0, stage, modules.back(), s.entry.c_str(), nullptr});
     };
     try {
         addStage(d.vertex, VK_SHADER_STAGE_VERTEX_BIT);
@@ -253,10 +256,10 @@ void Descriptors::push(Context& ctx, VkCommandBuffer cmd, const Pipeline& p) {
 void bindPipeline(VkCommandBuffer cmd, const Pipeline& p) { vkCmdBindPipeline(cmd, p.bindPoint(), p.handle()); }
 
 void pushConstants(VkCommandBuffer cmd, const Pipeline& p, const void* data, uint32_t bytes) {
-    if (bytes != p.pushBytes()) throw Error(p.name(), fmt::format("pushed {} bytes of push constants into a {}-byte block", bytes, p.pushBytes()));
-    VkShaderStageFlags stages = p.bindPoint() == VK_PIPELINE_BIND_POINT_COMPUTE
-                                    ? VK_SHADER_STAGE_COMPUTE_BIT
-                                    : VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT;
+    if (bytes != p.pushBytes())
+        throw Error(p.name(), fmt::format("pushed {} bytes of push constants into a {}-byte block", bytes, p.pushBytes()));
+    VkShaderStageFlags stages = p.bindPoint() == VK_PIPELINE_BIND_POINT_COMPUTE ? VK_SHADER_STAGE_COMPUTE_BIT
+                                                                                : VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT;
     vkCmdPushConstants(cmd, p.layout(), stages, 0, bytes, data);
 }
 
@@ -286,7 +289,8 @@ const Pipeline& PipelineCache::compute(const ShaderSource& src, uint32_t pushByt
 
 const Pipeline& PipelineCache::graphics(const std::string& key, const Pipeline::GraphicsDesc& desc) {
     std::string k = "graphics:" + key;
-    for (auto& e : pipelines_) if (e.key == k) return *e.pipeline;
+    for (auto& e : pipelines_)
+        if (e.key == k) return *e.pipeline;
     Entry e{k, std::make_unique<Pipeline>(Pipeline::graphics(ctx_, sc_, desc)), false, {}, {}, desc};
     pipelines_.push_back(std::move(e));
     return *pipelines_.back().pipeline;

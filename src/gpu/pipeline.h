@@ -42,8 +42,8 @@ public:
         VkCompareOp depthCompare = VK_COMPARE_OP_GREATER;  // reversed Z
         bool depthWrite = true;
         bool depthBias = false;
-        bool meshVertices = true;  // the scene's Vertex layout; false = no vertex input
-        bool positionOnly = false;  // only the position attribute (depth-only passes)
+        bool meshVertices = true;       // the scene's Vertex layout; false = no vertex input
+        bool positionOnly = false;      // only the position attribute (depth-only passes)
         bool dynamicFrontFace = false;  // vkCmdSetFrontFace per draw (mirrored instances flip it)
         uint32_t pushBytes = 0;         // sizeof the struct C++ pushes, checked against the shaders
     };
@@ -120,9 +120,9 @@ private:
         std::string key;
         std::unique_ptr<Pipeline> pipeline;
         bool isCompute;
-        ShaderSource source;                 // compute
+        ShaderSource source;  // compute
         uint32_t pushBytes;
-        Pipeline::GraphicsDesc graphics;     // graphics
+        Pipeline::GraphicsDesc graphics;  // graphics
     };
     std::vector<Entry> pipelines_;
 };

@@ -45,17 +45,23 @@ struct Reflector {
     // A buffer texture is a separate image to spirv-cross, a texel buffer to Vulkan.
     VkDescriptorType typeOf(spvc_resource_type t, const spvc_reflected_resource& r) const {
         switch (t) {
-            case SPVC_RESOURCE_TYPE_UNIFORM_BUFFER: return VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER;
-            case SPVC_RESOURCE_TYPE_STORAGE_BUFFER: return VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
-            case SPVC_RESOURCE_TYPE_SEPARATE_SAMPLERS: return VK_DESCRIPTOR_TYPE_SAMPLER;
-            case SPVC_RESOURCE_TYPE_SAMPLED_IMAGE: return VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
+            case SPVC_RESOURCE_TYPE_UNIFORM_BUFFER:
+                return VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER;
+            case SPVC_RESOURCE_TYPE_STORAGE_BUFFER:
+                return VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+            case SPVC_RESOURCE_TYPE_SEPARATE_SAMPLERS:
+                return VK_DESCRIPTOR_TYPE_SAMPLER;
+            case SPVC_RESOURCE_TYPE_SAMPLED_IMAGE:
+                return VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
             case SPVC_RESOURCE_TYPE_STORAGE_IMAGE:
             case SPVC_RESOURCE_TYPE_SEPARATE_IMAGE: {
                 bool buffer = spvc_type_get_image_dimension(spvc_compiler_get_type_handle(compiler, r.type_id)) == SpvDimBuffer;
-                if (t == SPVC_RESOURCE_TYPE_STORAGE_IMAGE) return buffer ? VK_DESCRIPTOR_TYPE_STORAGE_TEXEL_BUFFER : VK_DESCRIPTOR_TYPE_STORAGE_IMAGE;
+                if (t == SPVC_RESOURCE_TYPE_STORAGE_IMAGE)
+                    return buffer ? VK_DESCRIPTOR_TYPE_STORAGE_TEXEL_BUFFER : VK_DESCRIPTOR_TYPE_STORAGE_IMAGE;
                 return buffer ? VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER : VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE;
             }
-            default: fail(fmt::format("resource '{}' is of a kind pipelines here do not bind", r.name));
+            default:
+                fail(fmt::format("resource '{}' is of a kind pipelines here do not bind", r.name));
         }
     }
 };
@@ -65,8 +71,9 @@ struct Reflector {
 ShaderInterface reflectShader(const std::vector<uint32_t>& spirv, const std::string& name) {
     Reflector r(spirv, name);
     ShaderInterface out;
-    for (spvc_resource_type t : {SPVC_RESOURCE_TYPE_UNIFORM_BUFFER, SPVC_RESOURCE_TYPE_STORAGE_BUFFER, SPVC_RESOURCE_TYPE_STORAGE_IMAGE,
-                                 SPVC_RESOURCE_TYPE_SAMPLED_IMAGE, SPVC_RESOURCE_TYPE_SEPARATE_IMAGE, SPVC_RESOURCE_TYPE_SEPARATE_SAMPLERS}) {
+    for (spvc_resource_type t :
+         {SPVC_RESOURCE_TYPE_UNIFORM_BUFFER, SPVC_RESOURCE_TYPE_STORAGE_BUFFER, SPVC_RESOURCE_TYPE_STORAGE_IMAGE,
+          SPVC_RESOURCE_TYPE_SAMPLED_IMAGE, SPVC_RESOURCE_TYPE_SEPARATE_IMAGE, SPVC_RESOURCE_TYPE_SEPARATE_SAMPLERS}) {
         auto [list, n] = r.list(t);
         for (size_t i = 0; i < n; ++i) {
             unsigned set = spvc_compiler_get_decoration(r.compiler, list[i].id, SpvDecorationDescriptorSet);
@@ -113,15 +120,24 @@ void checkPushBytes(const ShaderInterface& s, uint32_t cppBytes, const std::stri
 
 const char* descriptorName(VkDescriptorType t) {
     switch (t) {
-        case VK_DESCRIPTOR_TYPE_SAMPLER: return "sampler";
-        case VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER: return "combined image sampler";
-        case VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE: return "sampled image";
-        case VK_DESCRIPTOR_TYPE_STORAGE_IMAGE: return "storage image";
-        case VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER: return "uniform texel buffer";
-        case VK_DESCRIPTOR_TYPE_STORAGE_TEXEL_BUFFER: return "storage texel buffer";
-        case VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER: return "uniform buffer";
-        case VK_DESCRIPTOR_TYPE_STORAGE_BUFFER: return "storage buffer";
-        default: return "unused binding";
+        case VK_DESCRIPTOR_TYPE_SAMPLER:
+            return "sampler";
+        case VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER:
+            return "combined image sampler";
+        case VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE:
+            return "sampled image";
+        case VK_DESCRIPTOR_TYPE_STORAGE_IMAGE:
+            return "storage image";
+        case VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER:
+            return "uniform texel buffer";
+        case VK_DESCRIPTOR_TYPE_STORAGE_TEXEL_BUFFER:
+            return "storage texel buffer";
+        case VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER:
+            return "uniform buffer";
+        case VK_DESCRIPTOR_TYPE_STORAGE_BUFFER:
+            return "storage buffer";
+        default:
+            return "unused binding";
     }
 }
 

@@ -34,8 +34,15 @@ Buffer::Buffer(Context& ctx, VkDeviceSize size, VkBufferUsageFlags usage, bool h
 Buffer& Buffer::operator=(Buffer&& o) noexcept {
     if (this != &o) {
         release();
-        ctx_ = o.ctx_; buffer_ = o.buffer_; memory_ = o.memory_; size_ = o.size_; allocSize_ = o.allocSize_; mapped_ = o.mapped_;
-        o.buffer_ = VK_NULL_HANDLE; o.memory_ = VK_NULL_HANDLE; o.mapped_ = nullptr;
+        ctx_ = o.ctx_;
+        buffer_ = o.buffer_;
+        memory_ = o.memory_;
+        size_ = o.size_;
+        allocSize_ = o.allocSize_;
+        mapped_ = o.mapped_;
+        o.buffer_ = VK_NULL_HANDLE;
+        o.memory_ = VK_NULL_HANDLE;
+        o.mapped_ = nullptr;
     }
     return *this;
 }
@@ -61,27 +68,45 @@ void Buffer::write(const void* data, size_t bytes, size_t offset) {
 
 // ----------------------------------------------------------------------------------------- Image
 bool isDepthFormat(VkFormat f) {
-    return f == VK_FORMAT_D32_SFLOAT || f == VK_FORMAT_D16_UNORM || f == VK_FORMAT_D24_UNORM_S8_UINT ||
-           f == VK_FORMAT_D32_SFLOAT_S8_UINT;
+    return f == VK_FORMAT_D32_SFLOAT || f == VK_FORMAT_D16_UNORM || f == VK_FORMAT_D24_UNORM_S8_UINT || f == VK_FORMAT_D32_SFLOAT_S8_UINT;
 }
 
 uint32_t bytesPerPixel(VkFormat f) {
     switch (f) {
-        case VK_FORMAT_R8_UNORM: return 1;
-        case VK_FORMAT_R16_SFLOAT: case VK_FORMAT_D16_UNORM: return 2;
-        case VK_FORMAT_R8G8B8A8_UNORM: case VK_FORMAT_R8G8B8A8_SRGB: case VK_FORMAT_B8G8R8A8_UNORM:
-        case VK_FORMAT_B8G8R8A8_SRGB: case VK_FORMAT_R16G16_SFLOAT: case VK_FORMAT_R32_SFLOAT:
-        case VK_FORMAT_D32_SFLOAT: case VK_FORMAT_B10G11R11_UFLOAT_PACK32: case VK_FORMAT_R16G16_SNORM:
-        case VK_FORMAT_A2B10G10R10_UNORM_PACK32: case VK_FORMAT_R32_UINT: return 4;
-        case VK_FORMAT_R16G16B16A16_SFLOAT: case VK_FORMAT_R32G32_SFLOAT: return 8;
-        case VK_FORMAT_R32G32B32A32_SFLOAT: return 16;
-        default: return 4;
+        case VK_FORMAT_R8_UNORM:
+            return 1;
+        case VK_FORMAT_R16_SFLOAT:
+        case VK_FORMAT_D16_UNORM:
+            return 2;
+        case VK_FORMAT_R8G8B8A8_UNORM:
+        case VK_FORMAT_R8G8B8A8_SRGB:
+        case VK_FORMAT_B8G8R8A8_UNORM:
+        case VK_FORMAT_B8G8R8A8_SRGB:
+        case VK_FORMAT_R16G16_SFLOAT:
+        case VK_FORMAT_R32_SFLOAT:
+        case VK_FORMAT_D32_SFLOAT:
+        case VK_FORMAT_B10G11R11_UFLOAT_PACK32:
+        case VK_FORMAT_R16G16_SNORM:
+        case VK_FORMAT_A2B10G10R10_UNORM_PACK32:
+        case VK_FORMAT_R32_UINT:
+            return 4;
+        case VK_FORMAT_R16G16B16A16_SFLOAT:
+        case VK_FORMAT_R32G32_SFLOAT:
+            return 8;
+        case VK_FORMAT_R32G32B32A32_SFLOAT:
+            return 16;
+        default:
+            return 4;
     }
 }
 
 uint32_t mipCount(uint32_t w, uint32_t h) {
     uint32_t n = 1;
-    while ((w | h) > 1) { w = std::max(1u, w / 2); h = std::max(1u, h / 2); ++n; }
+    while ((w | h) > 1) {
+        w = std::max(1u, w / 2);
+        h = std::max(1u, h / 2);
+        ++n;
+    }
     return n;
 }
 
@@ -93,8 +118,7 @@ Image::Image(Context& ctx, const ImageDesc& desc) : Image(ctx, desc, true) {
 }
 
 Image::Image(Context& ctx, const ImageDesc& desc, bool) : ctx_(&ctx), desc_(desc) {
-    if (desc.width == 0 || desc.height == 0 || desc.width > 16384 || desc.height > 16384)
-        throw Error("vulkan", "image size out of range");
+    if (desc.width == 0 || desc.height == 0 || desc.width > 16384 || desc.height > 16384) throw Error("vulkan", "image size out of range");
     VkImageCreateInfo ci{VK_STRUCTURE_TYPE_IMAGE_CREATE_INFO};
     ci.flags = desc.cube ? VK_IMAGE_CREATE_CUBE_COMPATIBLE_BIT : 0;
     ci.imageType = VK_IMAGE_TYPE_2D;
@@ -121,9 +145,7 @@ void Image::bindMemory(VkDeviceMemory mem, VkDeviceSize offset) {
     createViews();
 }
 
-VkImageAspectFlags Image::aspect() const {
-    return isDepthFormat(desc_.format) ? VK_IMAGE_ASPECT_DEPTH_BIT : VK_IMAGE_ASPECT_COLOR_BIT;
-}
+VkImageAspectFlags Image::aspect() const { return isDepthFormat(desc_.format) ? VK_IMAGE_ASPECT_DEPTH_BIT : VK_IMAGE_ASPECT_COLOR_BIT; }
 
 void Image::createViews() {
     VkImageViewCreateInfo vi{VK_STRUCTURE_TYPE_IMAGE_VIEW_CREATE_INFO};
@@ -139,16 +161,23 @@ void Image::createViews() {
             check(vkCreateImageView(ctx_->device(), &vi, nullptr, &v), "vkCreateImageView");
             mipViews_.push_back(v);
         }
-    else
-        mipViews_.push_back(view_);
+    else mipViews_.push_back(view_);
 }
 
 Image& Image::operator=(Image&& o) noexcept {
     if (this != &o) {
         release();
-        ctx_ = o.ctx_; desc_ = o.desc_; image_ = o.image_; memory_ = o.memory_; allocSize_ = o.allocSize_;
-        view_ = o.view_; mipViews_ = std::move(o.mipViews_);
-        o.image_ = VK_NULL_HANDLE; o.memory_ = VK_NULL_HANDLE; o.view_ = VK_NULL_HANDLE; o.mipViews_.clear();
+        ctx_ = o.ctx_;
+        desc_ = o.desc_;
+        image_ = o.image_;
+        memory_ = o.memory_;
+        allocSize_ = o.allocSize_;
+        view_ = o.view_;
+        mipViews_ = std::move(o.mipViews_);
+        o.image_ = VK_NULL_HANDLE;
+        o.memory_ = VK_NULL_HANDLE;
+        o.view_ = VK_NULL_HANDLE;
+        o.mipViews_.clear();
     }
     return *this;
 }
@@ -158,7 +187,8 @@ Image::~Image() { release(); }
 void Image::release() {
     if (!ctx_) return;
     VkDevice d = ctx_->device();
-    if (desc_.mips > 1) for (VkImageView v : mipViews_) vkDestroyImageView(d, v, nullptr);
+    if (desc_.mips > 1)
+        for (VkImageView v : mipViews_) vkDestroyImageView(d, v, nullptr);
     mipViews_.clear();
     if (view_) vkDestroyImageView(d, view_, nullptr);
     if (image_) {
@@ -166,7 +196,9 @@ void Image::release() {
         ctx_->countObjects(-1);
     }
     if (memory_) ctx_->free(memory_, allocSize_);
-    view_ = VK_NULL_HANDLE; image_ = VK_NULL_HANDLE; memory_ = VK_NULL_HANDLE;
+    view_ = VK_NULL_HANDLE;
+    image_ = VK_NULL_HANDLE;
+    memory_ = VK_NULL_HANDLE;
 }
 
 // --------------------------------------------------------------------------------------- Sampler
@@ -223,12 +255,16 @@ Samplers::Samplers(Context& ctx, float anisotropy) {
 }
 
 // -------------------------------------------------------------------------------------- transfers
-void imageBarrier(VkCommandBuffer cmd, VkImage img, VkImageAspectFlags aspect, VkPipelineStageFlags2 srcStage,
-                  VkAccessFlags2 srcAccess, VkPipelineStageFlags2 dstStage, VkAccessFlags2 dstAccess,
-                  VkImageLayout oldLayout, VkImageLayout newLayout, uint32_t baseMip, uint32_t mipCount) {
+void imageBarrier(VkCommandBuffer cmd, VkImage img, VkImageAspectFlags aspect, VkPipelineStageFlags2 srcStage, VkAccessFlags2 srcAccess,
+                  VkPipelineStageFlags2 dstStage, VkAccessFlags2 dstAccess, VkImageLayout oldLayout, VkImageLayout newLayout,
+                  uint32_t baseMip, uint32_t mipCount) {
     VkImageMemoryBarrier2 b{VK_STRUCTURE_TYPE_IMAGE_MEMORY_BARRIER_2};
-    b.srcStageMask = srcStage; b.srcAccessMask = srcAccess; b.dstStageMask = dstStage; b.dstAccessMask = dstAccess;
-    b.oldLayout = oldLayout; b.newLayout = newLayout;
+    b.srcStageMask = srcStage;
+    b.srcAccessMask = srcAccess;
+    b.dstStageMask = dstStage;
+    b.dstAccessMask = dstAccess;
+    b.oldLayout = oldLayout;
+    b.newLayout = newLayout;
     b.srcQueueFamilyIndex = b.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
     b.image = img;
     b.subresourceRange = {aspect, baseMip, mipCount, 0, VK_REMAINING_ARRAY_LAYERS};
@@ -239,8 +275,8 @@ void imageBarrier(VkCommandBuffer cmd, VkImage img, VkImageAspectFlags aspect, V
 }
 
 void imageBarrier(VkCommandBuffer cmd, const Image& img, VkPipelineStageFlags2 srcStage, VkAccessFlags2 srcAccess,
-                  VkPipelineStageFlags2 dstStage, VkAccessFlags2 dstAccess, VkImageLayout oldLayout,
-                  VkImageLayout newLayout, uint32_t baseMip, uint32_t mipCount) {
+                  VkPipelineStageFlags2 dstStage, VkAccessFlags2 dstAccess, VkImageLayout oldLayout, VkImageLayout newLayout,
+                  uint32_t baseMip, uint32_t mipCount) {
     imageBarrier(cmd, img.handle(), img.aspect(), srcStage, srcAccess, dstStage, dstAccess, oldLayout, newLayout, baseMip, mipCount);
 }
 
@@ -257,23 +293,24 @@ void uploadImage(Context& ctx, Image& img, std::span<const uint8_t> bytes) {
         vkCmdCopyBufferToImage(cmd, staging.handle(), img.handle(), VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &copy);
         int32_t w = int32_t(d.width), h = int32_t(d.height);
         for (uint32_t m = 1; m < d.mips; ++m) {
-            imageBarrier(cmd, img, VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
-                         VK_PIPELINE_STAGE_2_BLIT_BIT, VK_ACCESS_2_TRANSFER_READ_BIT,
-                         VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, m - 1, 1);
+            imageBarrier(cmd, img, VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_2_BLIT_BIT,
+                         VK_ACCESS_2_TRANSFER_READ_BIT, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, m - 1,
+                         1);
             VkImageBlit blit{};
             blit.srcSubresource = {img.aspect(), m - 1, 0, d.layers};
             blit.srcOffsets[1] = {w, h, 1};
-            w = std::max(1, w / 2); h = std::max(1, h / 2);
+            w = std::max(1, w / 2);
+            h = std::max(1, h / 2);
             blit.dstSubresource = {img.aspect(), m, 0, d.layers};
             blit.dstOffsets[1] = {w, h, 1};
-            vkCmdBlitImage(cmd, img.handle(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, img.handle(),
-                           VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &blit, VK_FILTER_LINEAR);
+            vkCmdBlitImage(cmd, img.handle(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, img.handle(), VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1,
+                           &blit, VK_FILTER_LINEAR);
             imageBarrier(cmd, img, VK_PIPELINE_STAGE_2_BLIT_BIT, 0, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, 0,
                          VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, VK_IMAGE_LAYOUT_READ_ONLY_OPTIMAL, m - 1, 1);
         }
-        imageBarrier(cmd, img, VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
-                     VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, VK_ACCESS_2_SHADER_SAMPLED_READ_BIT,
-                     VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, VK_IMAGE_LAYOUT_READ_ONLY_OPTIMAL, d.mips - 1, 1);
+        imageBarrier(cmd, img, VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT,
+                     VK_ACCESS_2_SHADER_SAMPLED_READ_BIT, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, VK_IMAGE_LAYOUT_READ_ONLY_OPTIMAL,
+                     d.mips - 1, 1);
     });
 }
 

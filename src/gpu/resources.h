@@ -104,13 +104,12 @@ struct Samplers {
 };
 
 // One image barrier (synchronization2), on a raw handle (swapchain images) or an Image.
-void imageBarrier(VkCommandBuffer cmd, VkImage img, VkImageAspectFlags aspect, VkPipelineStageFlags2 srcStage,
-                  VkAccessFlags2 srcAccess, VkPipelineStageFlags2 dstStage, VkAccessFlags2 dstAccess,
-                  VkImageLayout oldLayout, VkImageLayout newLayout, uint32_t baseMip = 0,
-                  uint32_t mipCount = VK_REMAINING_MIP_LEVELS);
+void imageBarrier(VkCommandBuffer cmd, VkImage img, VkImageAspectFlags aspect, VkPipelineStageFlags2 srcStage, VkAccessFlags2 srcAccess,
+                  VkPipelineStageFlags2 dstStage, VkAccessFlags2 dstAccess, VkImageLayout oldLayout, VkImageLayout newLayout,
+                  uint32_t baseMip = 0, uint32_t mipCount = VK_REMAINING_MIP_LEVELS);
 void imageBarrier(VkCommandBuffer cmd, const Image& img, VkPipelineStageFlags2 srcStage, VkAccessFlags2 srcAccess,
-                  VkPipelineStageFlags2 dstStage, VkAccessFlags2 dstAccess, VkImageLayout oldLayout,
-                  VkImageLayout newLayout, uint32_t baseMip = 0, uint32_t mipCount = VK_REMAINING_MIP_LEVELS);
+                  VkPipelineStageFlags2 dstStage, VkAccessFlags2 dstAccess, VkImageLayout oldLayout, VkImageLayout newLayout,
+                  uint32_t baseMip = 0, uint32_t mipCount = VK_REMAINING_MIP_LEVELS);
 
 // Uploads pixel data into mip 0 (layer by layer), generates the remaining mips by blits and
 // leaves the image in READ_ONLY_OPTIMAL for sampling. `bytes` holds all layers of mip 0.

@@ -1,11 +1,11 @@
 #include "gpu/shader.h"
 
 #include <fmt/format.h>
-#include <shaderc/shaderc.hpp>
 #include <unistd.h>
 
 #include <cstdlib>
 #include <cstring>
+#include <shaderc/shaderc.hpp>
 
 #include "core/error.h"
 #include "core/file.h"
@@ -24,8 +24,7 @@ public:
         shaderc_include_result r;
         std::string name, content;
     };
-    shaderc_include_result* GetInclude(const char* requested, shaderc_include_type type, const char* requesting,
-                                       size_t) override {
+    shaderc_include_result* GetInclude(const char* requested, shaderc_include_type type, const char* requesting, size_t) override {
         auto* res = new Result;
         fs::path p = type == shaderc_include_type_relative ? (root_ / requesting).parent_path() / requested : root_ / requested;
         if (!fs::exists(p)) p = root_ / requested;
@@ -51,9 +50,12 @@ private:
 
 shaderc_shader_kind kindOf(VkShaderStageFlagBits s) {
     switch (s) {
-        case VK_SHADER_STAGE_VERTEX_BIT: return shaderc_vertex_shader;
-        case VK_SHADER_STAGE_FRAGMENT_BIT: return shaderc_fragment_shader;
-        default: return shaderc_compute_shader;
+        case VK_SHADER_STAGE_VERTEX_BIT:
+            return shaderc_vertex_shader;
+        case VK_SHADER_STAGE_FRAGMENT_BIT:
+            return shaderc_fragment_shader;
+        default:
+            return shaderc_compute_shader;
     }
 }
 
@@ -132,9 +134,7 @@ std::vector<uint32_t> ShaderCompiler::compile(const ShaderSource& src) {
     if (!cached.empty()) {
         try {
             writeFileAtomic(cached, std::span(reinterpret_cast<const uint8_t*>(words.data()), words.size() * 4));
-        } catch (const Error& e) {
-            log::warn("shader cache not written: {}", e.what());
-        }
+        } catch (const Error& e) { log::warn("shader cache not written: {}", e.what()); }
     }
     return words;
 }
@@ -157,8 +157,7 @@ void patchStorageImageFormats(std::vector<uint32_t>& spirv) {
         }
         i += count;
     }
-    if (patched && !hasCap)
-        spirv.insert(spirv.begin() + long(lastCapability), {(2u << 16) | OpCapability, CapWriteWithoutFormat});
+    if (patched && !hasCap) spirv.insert(spirv.begin() + long(lastCapability), {(2u << 16) | OpCapability, CapWriteWithoutFormat});
 }
 
 }  // namespace afterglow::gpu

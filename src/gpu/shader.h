@@ -12,7 +12,7 @@
 namespace afterglow::gpu {
 
 struct ShaderSource {
-    std::string file;   // relative to the shader root, e.g. "render/lighting.hlsl"
+    std::string file;  // relative to the shader root, e.g. "render/lighting.hlsl"
     std::string entry = "main";
     VkShaderStageFlagBits stage = VK_SHADER_STAGE_COMPUTE_BIT;
     std::vector<std::pair<std::string, std::string>> defines;

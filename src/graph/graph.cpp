@@ -9,8 +9,8 @@
 
 namespace afterglow::graph {
 
-ResourceId PassBuilder::create(const std::string& name, uint32_t width, uint32_t height, VkFormat format, Usage firstUse,
-                               uint32_t mips, VkSampleCountFlagBits samples) {
+ResourceId PassBuilder::create(const std::string& name, uint32_t width, uint32_t height, VkFormat format, Usage firstUse, uint32_t mips,
+                               VkSampleCountFlagBits samples) {
     if (g_.find(name) >= 0) throw Error("graph", fmt::format("resource '{}' declared twice", name));
     ResourceDecl d;
     d.name = name;

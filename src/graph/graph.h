@@ -20,8 +20,8 @@ class RenderGraph;
 class PassBuilder {
 public:
     // A new transient image, written by this pass.
-    ResourceId create(const std::string& name, uint32_t width, uint32_t height, VkFormat format, Usage firstUse,
-                      uint32_t mips = 1, VkSampleCountFlagBits samples = VK_SAMPLE_COUNT_1_BIT);
+    ResourceId create(const std::string& name, uint32_t width, uint32_t height, VkFormat format, Usage firstUse, uint32_t mips = 1,
+                      VkSampleCountFlagBits samples = VK_SAMPLE_COUNT_1_BIT);
     void read(ResourceId r, Usage u = Usage::Sampled);
     void write(ResourceId r, Usage u);
     void sideEffect();  // never culled (readback, present)
@@ -93,8 +93,8 @@ private:
     std::vector<ResourceDecl> resources_;
     std::vector<PassDecl> passes_;
     std::deque<PassRecord> records_;
-    std::vector<gpu::Image*> images_;                    // per resource
-    std::vector<std::unique_ptr<gpu::Image>> owned_;     // transient images
+    std::vector<gpu::Image*> images_;                 // per resource
+    std::vector<std::unique_ptr<gpu::Image>> owned_;  // transient images
     std::vector<VkDeviceMemory> memory_;
     std::vector<VkDeviceSize> memorySizes_;
     uint64_t allocatedBytes_ = 0;

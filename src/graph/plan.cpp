@@ -20,61 +20,88 @@ bool isWrite(Usage u) {
 
 const char* usageName(Usage u) {
     switch (u) {
-        case Usage::Sampled: return "sampled";
-        case Usage::StorageWrite: return "storage";
-        case Usage::ColorAttachment: return "color";
-        case Usage::DepthAttachment: return "depth";
-        case Usage::TransferSrc: return "copy-src";
-        case Usage::TransferDst: return "copy-dst";
+        case Usage::Sampled:
+            return "sampled";
+        case Usage::StorageWrite:
+            return "storage";
+        case Usage::ColorAttachment:
+            return "color";
+        case Usage::DepthAttachment:
+            return "depth";
+        case Usage::TransferSrc:
+            return "copy-src";
+        case Usage::TransferDst:
+            return "copy-dst";
     }
     return "?";
 }
 
 VkImageLayout layoutFor(Usage u, VkFormat) {
     switch (u) {
-        case Usage::Sampled: return VK_IMAGE_LAYOUT_READ_ONLY_OPTIMAL;
-        case Usage::StorageWrite: return VK_IMAGE_LAYOUT_GENERAL;
-        case Usage::ColorAttachment: case Usage::DepthAttachment: return VK_IMAGE_LAYOUT_ATTACHMENT_OPTIMAL;
-        case Usage::TransferSrc: return VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL;
-        case Usage::TransferDst: return VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL;
+        case Usage::Sampled:
+            return VK_IMAGE_LAYOUT_READ_ONLY_OPTIMAL;
+        case Usage::StorageWrite:
+            return VK_IMAGE_LAYOUT_GENERAL;
+        case Usage::ColorAttachment:
+        case Usage::DepthAttachment:
+            return VK_IMAGE_LAYOUT_ATTACHMENT_OPTIMAL;
+        case Usage::TransferSrc:
+            return VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL;
+        case Usage::TransferDst:
+            return VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL;
     }
     return VK_IMAGE_LAYOUT_GENERAL;
 }
 
 VkAccessFlags2 accessFor(Usage u) {
     switch (u) {
-        case Usage::Sampled: return VK_ACCESS_2_SHADER_SAMPLED_READ_BIT;
-        case Usage::StorageWrite: return VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT;
-        case Usage::ColorAttachment: return VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT | VK_ACCESS_2_COLOR_ATTACHMENT_READ_BIT;
+        case Usage::Sampled:
+            return VK_ACCESS_2_SHADER_SAMPLED_READ_BIT;
+        case Usage::StorageWrite:
+            return VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT;
+        case Usage::ColorAttachment:
+            return VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT | VK_ACCESS_2_COLOR_ATTACHMENT_READ_BIT;
         case Usage::DepthAttachment:
             return VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT | VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_READ_BIT;
-        case Usage::TransferSrc: return VK_ACCESS_2_TRANSFER_READ_BIT;
-        case Usage::TransferDst: return VK_ACCESS_2_TRANSFER_WRITE_BIT;
+        case Usage::TransferSrc:
+            return VK_ACCESS_2_TRANSFER_READ_BIT;
+        case Usage::TransferDst:
+            return VK_ACCESS_2_TRANSFER_WRITE_BIT;
     }
     return 0;
 }
 
 VkPipelineStageFlags2 stageFor(Usage u, PassKind kind, VkFormat) {
     switch (u) {
-        case Usage::Sampled: case Usage::StorageWrite:
+        case Usage::Sampled:
+        case Usage::StorageWrite:
             return kind == PassKind::Compute ? VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT
                                              : VK_PIPELINE_STAGE_2_VERTEX_SHADER_BIT | VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT;
-        case Usage::ColorAttachment: return VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT;
+        case Usage::ColorAttachment:
+            return VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT;
         case Usage::DepthAttachment:
             return VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT | VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT;
-        case Usage::TransferSrc: case Usage::TransferDst: return VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT;
+        case Usage::TransferSrc:
+        case Usage::TransferDst:
+            return VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT;
     }
     return VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT;
 }
 
 static VkImageUsageFlags imageUsageFor(Usage u) {
     switch (u) {
-        case Usage::Sampled: return VK_IMAGE_USAGE_SAMPLED_BIT;
-        case Usage::StorageWrite: return VK_IMAGE_USAGE_STORAGE_BIT;
-        case Usage::ColorAttachment: return VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT;
-        case Usage::DepthAttachment: return VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT;
-        case Usage::TransferSrc: return VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
-        case Usage::TransferDst: return VK_IMAGE_USAGE_TRANSFER_DST_BIT;
+        case Usage::Sampled:
+            return VK_IMAGE_USAGE_SAMPLED_BIT;
+        case Usage::StorageWrite:
+            return VK_IMAGE_USAGE_STORAGE_BIT;
+        case Usage::ColorAttachment:
+            return VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT;
+        case Usage::DepthAttachment:
+            return VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT;
+        case Usage::TransferSrc:
+            return VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
+        case Usage::TransferDst:
+            return VK_IMAGE_USAGE_TRANSFER_DST_BIT;
     }
     return 0;
 }
@@ -103,18 +130,20 @@ void cull(const std::vector<PassDecl>& passes, size_t nr, Plan& plan) {
         if (!live) continue;
         plan.culled[i] = false;
         // Earlier versions of what it writes are not needed by it; what it reads is.
-        for (const Access& a : p.accesses) if (isWrite(a.usage)) needed[size_t(a.resource)] = false;
-        for (const Access& a : p.accesses) if (!isWrite(a.usage)) needed[size_t(a.resource)] = true;
+        for (const Access& a : p.accesses)
+            if (isWrite(a.usage)) needed[size_t(a.resource)] = false;
+        for (const Access& a : p.accesses)
+            if (!isWrite(a.usage)) needed[size_t(a.resource)] = true;
     }
-    for (size_t i = 0; i < np; ++i) if (!plan.culled[i]) plan.order.push_back(int(i));
+    for (size_t i = 0; i < np; ++i)
+        if (!plan.culled[i]) plan.order.push_back(int(i));
 }
 
 // The barrier one access needs (if any) given the resource's state, merged into the pass's list;
 // then the state after the access.
 void recordAccess(const PassDecl& p, int pi, const Access& a, const ResourceDecl& res, State& s, Plan& plan) {
     bool write = isWrite(a.usage);
-    if (!write && !s.written)
-        throw Error("graph", fmt::format("pass '{}' reads '{}' before any pass writes it", p.name, res.name));
+    if (!write && !s.written) throw Error("graph", fmt::format("pass '{}' reads '{}' before any pass writes it", p.name, res.name));
     VkImageLayout layout = layoutFor(a.usage, res.format);
     VkPipelineStageFlags2 stage = stageFor(a.usage, p.kind, res.format);
     VkAccessFlags2 access = accessFor(a.usage);
@@ -143,8 +172,7 @@ void recordAccess(const PassDecl& p, int pi, const Access& a, const ResourceDecl
         auto& list = plan.barriers[size_t(pi)];
         auto it = std::find_if(list.begin(), list.end(), [&](const Barrier& x) { return x.resource == a.resource; });
         if (it != list.end()) {
-            if (it->newLayout != layout)
-                throw Error("graph", fmt::format("pass '{}' uses '{}' in two layouts", p.name, res.name));
+            if (it->newLayout != layout) throw Error("graph", fmt::format("pass '{}' uses '{}' in two layouts", p.name, res.name));
             it->dstStage |= stage;
             it->dstAccess |= access;
         } else {
@@ -206,7 +234,10 @@ std::vector<int> assignSlots(const std::vector<ResourceDecl>& resources, bool al
     // the allocator gives a slot's members separate memory if their memory types don't meet.
     // Best fit: the free slot whose size is closest to the newcomer's, so small images don't
     // grow the big slots.
-    struct Slot { int lastUse; uint64_t bytes; };
+    struct Slot {
+        int lastUse;
+        uint64_t bytes;
+    };
     std::vector<Slot> slots;
     for (int r : byFirst) {
         const ResourceDecl& res = resources[size_t(r)];
@@ -218,7 +249,10 @@ std::vector<int> assignSlots(const std::vector<ResourceDecl>& resources, bool al
                 uint64_t grow = res.bytes() > slots[s].bytes ? res.bytes() - slots[s].bytes : 0;
                 uint64_t waste = slots[s].bytes > res.bytes() ? slots[s].bytes - res.bytes() : 0;
                 uint64_t cost = grow * 4 + waste;  // growing memory costs more than leaving some unused
-                if (cost < bestCost) { bestCost = cost; chosen = int(s); }
+                if (cost < bestCost) {
+                    bestCost = cost;
+                    chosen = int(s);
+                }
             }
         }
         if (chosen < 0) {
@@ -302,8 +336,8 @@ std::string planToDot(const std::vector<ResourceDecl>& res, const std::vector<Pa
             s += fmt::format("  r{} [shape=ellipse, label=\"{}\\n{}x{}\"{}];\n", r, res[r].name, res[r].width, res[r].height,
                              res[r].imported ? ", style=dashed" : "");
     for (size_t i = 0; i < passes.size(); ++i) {
-        s += fmt::format("  p{} [shape=box, style=filled, fillcolor=\"{}\", label=\"{}\"];\n", i,
-                         plan.culled[i] ? "gray80" : "lightblue", passes[i].name);
+        s += fmt::format("  p{} [shape=box, style=filled, fillcolor=\"{}\", label=\"{}\"];\n", i, plan.culled[i] ? "gray80" : "lightblue",
+                         passes[i].name);
         for (const Access& a : passes[i].accesses) {
             if (isWrite(a.usage)) s += fmt::format("  p{} -> r{};\n", i, a.resource);
             else s += fmt::format("  r{} -> p{};\n", a.resource, i);

@@ -38,9 +38,9 @@ struct ResourceDecl {
     VkFormat format = VK_FORMAT_UNDEFINED;
     uint32_t width = 0, height = 0, mips = 1;
     VkSampleCountFlagBits samples = VK_SAMPLE_COUNT_1_BIT;
-    bool imported = false;  // owned outside the graph (history, swapchain, uploaded data)
+    bool imported = false;                                     // owned outside the graph (history, swapchain, uploaded data)
     VkImageLayout importedLayout = VK_IMAGE_LAYOUT_UNDEFINED;  // layout it arrives in
-    uint64_t bytes() const;  // size estimate for aliasing decisions and memory reports
+    uint64_t bytes() const;                                    // size estimate for aliasing decisions and memory reports
 };
 
 struct PassDecl {
@@ -58,14 +58,14 @@ struct Barrier {
 };
 
 struct Plan {
-    std::vector<int> order;                        // indices of passes that run, in order
-    std::vector<bool> culled;                      // per pass
-    std::vector<std::vector<Barrier>> barriers;    // per pass (by pass index), recorded before it
-    std::vector<VkImageUsageFlags> imageUsage;     // per resource: union of its usages
-    std::vector<int> firstUse, lastUse;            // per resource: position in `order`, -1 = unused
-    std::vector<int> aliasSlot;                    // per transient resource: memory slot, -1 = none
+    std::vector<int> order;                      // indices of passes that run, in order
+    std::vector<bool> culled;                    // per pass
+    std::vector<std::vector<Barrier>> barriers;  // per pass (by pass index), recorded before it
+    std::vector<VkImageUsageFlags> imageUsage;   // per resource: union of its usages
+    std::vector<int> firstUse, lastUse;          // per resource: position in `order`, -1 = unused
+    std::vector<int> aliasSlot;                  // per transient resource: memory slot, -1 = none
     int slotCount = 0;
-    uint64_t transientBytes = 0;                   // sum over slots of the largest member
+    uint64_t transientBytes = 0;  // sum over slots of the largest member
     uint64_t transientBytesWithoutAliasing = 0;
 };
 

@@ -1,9 +1,10 @@
 #include "post/bloom.h"
-#include "post/bloom_push.hlsli"
 
 #include <fmt/format.h>
 
 #include <cmath>
+
+#include "post/bloom_push.hlsli"
 
 namespace afterglow::post {
 
@@ -48,21 +49,24 @@ graph::ResourceId addBloom(PostContext& pc, graph::ResourceId hdr, const BloomSe
         fixed.outSize[1] = oh;
         fixed.texelA[0] = 1.0f / float(in.width);
         fixed.texelA[1] = 1.0f / float(in.height);
-        return addFullscreenPass(pc, "bloom." + name, pipe(entry), {a, b}, "bloom." + name, ow, oh, kFormat, pushWhenRecorded([sp, fixed, fill] {
-            Push p = fixed;
-            p.threshold = sp->threshold;
-            p.knee = sp->pyramid.knee;
-            p.intensity = sp->intensity;
-            if (fill) fill(p, *sp);
-            return p;
-        }));
+        return addFullscreenPass(pc, "bloom." + name, pipe(entry), {a, b}, "bloom." + name, ow, oh, kFormat,
+                                 pushWhenRecorded([sp, fixed, fill] {
+                                     Push p = fixed;
+                                     p.threshold = sp->threshold;
+                                     p.knee = sp->pyramid.knee;
+                                     p.intensity = sp->intensity;
+                                     if (fill) fill(p, *sp);
+                                     return p;
+                                 }));
     };
 
     if (s.variant == BloomVariant::gaussian) {
         graph::ResourceId cur = pass("bright", "brightPass", hdr, hdr, w, h, {}, nullptr);
         for (int i = 0; i < s.gaussian.iterations; ++i) {
-            graph::ResourceId hz = pass(fmt::format("blur{}h", i), "blur", cur, cur, w, h, {}, [](Push& p, const BloomSettings& b) { p.direction[0] = b.radius; });
-            cur = pass(fmt::format("blur{}v", i), "blur", hz, hz, w, h, {}, [](Push& p, const BloomSettings& b) { p.direction[1] = b.radius; });
+            graph::ResourceId hz = pass(fmt::format("blur{}h", i), "blur", cur, cur, w, h, {},
+                                        [](Push& p, const BloomSettings& b) { p.direction[0] = b.radius; });
+            cur = pass(fmt::format("blur{}v", i), "blur", hz, hz, w, h, {},
+                       [](Push& p, const BloomSettings& b) { p.direction[1] = b.radius; });
         }
         Push comp{};
         comp.mode = 0;
@@ -85,7 +89,8 @@ graph::ResourceId addBloom(PostContext& pc, graph::ResourceId hdr, const BloomSe
     graph::ResourceId up = down.back();
     for (int i = int(down.size()) - 2; i >= 0; --i) {
         const graph::ResourceDecl& d = pc.graph.resource(down[size_t(i)]);
-        up = pass(fmt::format("up{}", i), "upsample", up, down[size_t(i)], d.width, d.height, {}, [](Push& p, const BloomSettings& b) { p.scale = b.radius; });
+        up = pass(fmt::format("up{}", i), "upsample", up, down[size_t(i)], d.width, d.height, {},
+                  [](Push& p, const BloomSettings& b) { p.scale = b.radius; });
     }
     Push comp{};
     comp.mode = 1;

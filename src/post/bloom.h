@@ -21,11 +21,11 @@ struct BloomSettings {
     float intensity = 0.08f;  // pyramid: blend factor; gaussian: added weight (the thesis's 1)
     float radius = 1.0f;      // pyramid: upsample tent radius (texels); gaussian: tap spacing (texels)
     struct Pyramid {
-        float knee = 0.5f;    // soft-knee width (0 = hard)
-        int levels = 6;       // number of half-resolution levels
+        float knee = 0.5f;  // soft-knee width (0 = hard)
+        int levels = 6;     // number of half-resolution levels
     } pyramid;
     struct Gaussian {
-        int iterations = 2;   // H+V blur repeats (widen the radius)
+        int iterations = 2;  // H+V blur repeats (widen the radius)
     } gaussian;
 
     template <class V>

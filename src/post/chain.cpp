@@ -119,7 +119,9 @@ struct ShapeKeyVisitor {
     void field(const char* k, bool& x) { key += fmt::format("{}={};", k, x); }
     void choice(const char* k, int& x, ChoiceNames names) { key += fmt::format("{}={};", k, names[size_t(x)]); }
     template <Choice E>
-    void choice(const char* k, E& x) { choiceByIndex(*this, k, x); }
+    void choice(const char* k, E& x) {
+        choiceByIndex(*this, k, x);
+    }
 };
 }  // namespace
 

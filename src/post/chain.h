@@ -26,11 +26,11 @@ public:
 
     std::vector<std::string> order;
 
-    bool enabled(const std::string& effect) const;            // false for an unknown name
-    void setEnabled(const std::string& effect, bool on);      // throws naming the known effects
-    EffectSettings* find(const std::string& effect);          // nullptr if none
+    bool enabled(const std::string& effect) const;        // false for an unknown name
+    void setEnabled(const std::string& effect, bool on);  // throws naming the known effects
+    EffectSettings* find(const std::string& effect);      // nullptr if none
     const EffectSettings* find(const std::string& effect) const;
-    EffectSettings& at(const std::string& effect);            // throws if none
+    EffectSettings& at(const std::string& effect);  // throws if none
     const EffectSettings& at(const std::string& effect) const;
     // The settings of type S (exactly one effect has it).
     template <class S>

@@ -77,8 +77,8 @@ void keepHistory(PostContext& pc, const std::string& name, const HistoryHandle& 
 }
 
 graph::ResourceId addFullscreenPass(PostContext& pc, const std::string& name, const gpu::Pipeline& pipe,
-                                    const std::vector<graph::ResourceId>& inputs, const std::string& output, uint32_t w,
-                                    uint32_t h, VkFormat format, PushFn push) {
+                                    const std::vector<graph::ResourceId>& inputs, const std::string& output, uint32_t w, uint32_t h,
+                                    VkFormat format, PushFn push) {
     graph::ResourceId out = -1;
     gpu::Context* ctx = &pc.ctx;
     VkSampler sampler = pc.samplers.linearClamp.handle();

@@ -4,9 +4,9 @@
 #include <array>
 #include <cstring>
 #include <functional>
+#include <glm/glm.hpp>
 #include <memory>
 #include <string>
-#include <glm/glm.hpp>
 
 #include "gpu/pipeline.h"
 #include "gpu/resources.h"
@@ -17,12 +17,12 @@ namespace afterglow::post {
 // What changes every frame, the same for every pass; read when passes are recorded (never part
 // of the graph's shape). The temporal effects build on it.
 struct FrameParams {
-    uint32_t index = 0;       // frames this renderer rendered before this one
-    float dt = 1.0f / 60.0f;  // seconds since the previous frame (FrameRequest::frameTime)
-    glm::vec2 jitter{0.0f};   // sub-pixel offset of the projection, in pixels (FrameRequest::jitter)
-    glm::mat4 projUnjittered{1};        // this frame's projection without the jitter
+    uint32_t index = 0;                  // frames this renderer rendered before this one
+    float dt = 1.0f / 60.0f;             // seconds since the previous frame (FrameRequest::frameTime)
+    glm::vec2 jitter{0.0f};              // sub-pixel offset of the projection, in pixels (FrameRequest::jitter)
+    glm::mat4 projUnjittered{1};         // this frame's projection without the jitter
     glm::mat4 prevView{1}, prevProj{1};  // the previous frame's view and unjittered projection
-    bool hasPrevious = false;  // false on the first frame and when the output size changed
+    bool hasPrevious = false;            // false on the first frame and when the output size changed
 };
 
 struct FrameInputs {
@@ -97,8 +97,8 @@ PushFn pushWhenRecorded(F make) {
 // A full-screen compute pass: reads `inputs` (sampled, bindings 0..n-1), the linear-clamp
 // sampler at n, writes one new image `output` (w×h, `format`) at n+1.
 graph::ResourceId addFullscreenPass(PostContext& pc, const std::string& name, const gpu::Pipeline& pipe,
-                                    const std::vector<graph::ResourceId>& inputs, const std::string& output, uint32_t w,
-                                    uint32_t h, VkFormat format, PushFn push);
+                                    const std::vector<graph::ResourceId>& inputs, const std::string& output, uint32_t w, uint32_t h,
+                                    VkFormat format, PushFn push);
 
 // History: "my output of the previous frame". readHistory imports it into this frame's graph as
 // "<name>.history" (read it with Usage::Sampled); `*valid` says, when the passes are recorded,

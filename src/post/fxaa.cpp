@@ -1,4 +1,5 @@
 #include "post/fxaa.h"
+
 #include "post/fxaa_push.hlsli"
 
 namespace afterglow::post {
@@ -10,8 +11,8 @@ graph::ResourceId addFxaa(PostContext& pc, graph::ResourceId ldr, const FxaaSett
     const FxaaSettings* sp = &s;
     const uint32_t w = pc.frame.width, h = pc.frame.height;
     return addFullscreenPass(pc, "fxaa", pipe, {ldr}, "fxaa.ldr", w, h, VK_FORMAT_R8G8B8A8_UNORM, pushWhenRecorded([sp, w, h] {
-        return Push{{w, h}, sp->edgeThreshold, sp->edgeThresholdMin, sp->subpixel, uint32_t(sp->searchSteps)};
-    }));
+                                 return Push{{w, h}, sp->edgeThreshold, sp->edgeThresholdMin, sp->subpixel, uint32_t(sp->searchSteps)};
+                             }));
 }
 
 Effect fxaaEffect() {

@@ -1,4 +1,5 @@
 #include "post/lens_flare.h"
+
 #include "post/lens_flare_push.hlsli"
 
 namespace afterglow::post {
@@ -10,41 +11,41 @@ graph::ResourceId addLensFlare(PostContext& pc, graph::ResourceId hdr, const Len
     const FrameInputs* fp = &pc.frame;
     const LensFlareSettings* sp = &s;
     auto makePush = [fp, sp](uint32_t w, uint32_t h, glm::vec2 blur) {
-    const FrameInputs& f = *fp;
-    const LensFlareSettings& s = *sp;
-    Push push{};
-    push.outSize[0] = w;
-    push.outSize[1] = h;
-    push.lightUv[0] = f.lightUv.x;
-    push.lightUv[1] = f.lightUv.y;
-    push.lightDepth = f.lightDepth;
-    push.inFront = f.lightInFront ? 1.0f : 0.0f;
-    push.intensity = s.intensity;
-    push.step = s.step;
-    // Ghost brightness follows the light's colour, normalised so intensity means the same for
-    // dim and bright lights.
-    float peak = std::max({f.lightColor.r, f.lightColor.g, f.lightColor.b, 1e-6f});
-    push.lightColor = glm::vec4(f.lightColor / peak, 0);
-    push.ghosts = uint32_t(s.ghosts);
-    push.size = s.size;
-    push.threshold = s.screen.threshold;
-    push.distortion = s.screen.distortion;
-    push.aspect = float(f.width) / float(f.height);
-    push.projZ[0] = f.proj[2][2];
-    push.projZ[1] = f.proj[3][2];
-    push.occlusionBias = s.sprites.occlusionBias;
-    push.blurX = blur.x;
-    push.blurY = blur.y;
-    return push;
+        const FrameInputs& f = *fp;
+        const LensFlareSettings& s = *sp;
+        Push push{};
+        push.outSize[0] = w;
+        push.outSize[1] = h;
+        push.lightUv[0] = f.lightUv.x;
+        push.lightUv[1] = f.lightUv.y;
+        push.lightDepth = f.lightDepth;
+        push.inFront = f.lightInFront ? 1.0f : 0.0f;
+        push.intensity = s.intensity;
+        push.step = s.step;
+        // Ghost brightness follows the light's colour, normalised so intensity means the same for
+        // dim and bright lights.
+        float peak = std::max({f.lightColor.r, f.lightColor.g, f.lightColor.b, 1e-6f});
+        push.lightColor = glm::vec4(f.lightColor / peak, 0);
+        push.ghosts = uint32_t(s.ghosts);
+        push.size = s.size;
+        push.threshold = s.screen.threshold;
+        push.distortion = s.screen.distortion;
+        push.aspect = float(f.width) / float(f.height);
+        push.projZ[0] = f.proj[2][2];
+        push.projZ[1] = f.proj[3][2];
+        push.occlusionBias = s.sprites.occlusionBias;
+        push.blurX = blur.x;
+        push.blurY = blur.y;
+        return push;
     };
     const FrameInputs& f = pc.frame;
     auto pipe = [&](const char* entry) -> const gpu::Pipeline& {
         return pc.pipelines.compute({"post/lens_flare.hlsl", entry, VK_SHADER_STAGE_COMPUTE_BIT, {}}, sizeof(Push));
     };
-    auto pass = [&](const std::string& name, const char* entry, graph::ResourceId a, graph::ResourceId b, uint32_t w,
-                    uint32_t h, glm::vec2 blur = {}) {
-        return addFullscreenPass(pc, "lens_flare." + name, pipe(entry), {a, b}, "lens_flare." + name, w, h,
-                                 VK_FORMAT_R16G16B16A16_SFLOAT, pushWhenRecorded([makePush, w, h, blur] { return makePush(w, h, blur); }));
+    auto pass = [&](const std::string& name, const char* entry, graph::ResourceId a, graph::ResourceId b, uint32_t w, uint32_t h,
+                    glm::vec2 blur = {}) {
+        return addFullscreenPass(pc, "lens_flare." + name, pipe(entry), {a, b}, "lens_flare." + name, w, h, VK_FORMAT_R16G16B16A16_SFLOAT,
+                                 pushWhenRecorded([makePush, w, h, blur] { return makePush(w, h, blur); }));
     };
     if (s.variant == LensFlareVariant::sprites) {
         graph::ResourceId vis = pass("visibility", "visibility", hdr, f.depth, 1, 1);

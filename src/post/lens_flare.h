@@ -16,8 +16,8 @@ struct LensFlareSettings {
     LensFlareVariant variant = LensFlareVariant::sprites;
     float intensity = 0.3f;
     int ghosts = 6;
-    float step = 0.4f;        // sprites: spacing along the light→centre vector; screen: ghost spacing
-    float size = 0.05f;       // sprites: ghost radius (fraction of viewport height); screen: halo width
+    float step = 0.4f;   // sprites: spacing along the light→centre vector; screen: ghost spacing
+    float size = 0.05f;  // sprites: ghost radius (fraction of viewport height); screen: halo width
     struct Screen {
         float threshold = 2.0f;   // bright-pass threshold (HDR)
         float distortion = 4.0f;  // chromatic aberration in texels

@@ -13,9 +13,12 @@ static const std::vector<Effect (*)()> kBuiltIn = {ssrEffect, bloomEffect, lensF
 
 const char* stageName(Stage s) {
     switch (s) {
-        case Stage::Hdr: return "hdr";
-        case Stage::Tonemap: return "tonemap";
-        case Stage::Display: return "display";
+        case Stage::Hdr:
+            return "hdr";
+        case Stage::Tonemap:
+            return "tonemap";
+        case Stage::Display:
+            return "display";
     }
     return "?";
 }
@@ -30,7 +33,8 @@ std::vector<std::string> Effect::variants() const {
 
 static void checkEntry(const Effect& e, const std::vector<Effect>& have) {
     auto fail = [&](const std::string& why) { throw Error("effect registry", fmt::format("effect '{}': {}", e.name, why)); };
-    bool nameOk = !e.name.empty() && std::all_of(e.name.begin(), e.name.end(), [](char c) { return (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_'; });
+    bool nameOk = !e.name.empty() && std::all_of(e.name.begin(), e.name.end(),
+                                                 [](char c) { return (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_'; });
     if (!nameOk) fail("a name is lower-case letters, digits and '_'");
     if (e.name == "all" || e.name == "none" || e.name == "order") fail("the name is a keyword of --effects or the post block");
     if (!e.makeSettings || !e.add) fail("needs its settings and its add-passes function");

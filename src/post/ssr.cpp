@@ -1,6 +1,7 @@
 #include "post/ssr.h"
-#include "post/ssr_push.hlsli"
+
 #include "post/ssr_composite_push.hlsli"
+#include "post/ssr_push.hlsli"
 
 namespace afterglow::post {
 
@@ -15,25 +16,25 @@ SsrOutputs addSsr(PostContext& pc, graph::ResourceId hdr, const SsrSettings& s) 
     const FrameInputs* fp = &pc.frame;
     const SsrSettings* sp = &s;
     auto makePush = [fp, sp, w, h]() {
-    const FrameInputs& f = *fp;
-    const SsrSettings& s = *sp;
-    Push push{};
-    push.proj = {f.proj[0][0], f.proj[1][1], f.proj[2][2], f.proj[3][2]};
-    glm::mat3 r(f.invView);  // columns; the shader wants rows
-    push.invView0 = {r[0][0], r[1][0], r[2][0], 0};
-    push.invView1 = {r[0][1], r[1][1], r[2][1], 0};
-    push.invView2 = {r[0][2], r[1][2], r[2][2], 0};
-    push.env = {f.envIntensity, f.envRotation, f.envMips, f.envHasMap ? 1.0f : 0.0f};
-    push.envColor = glm::vec4(f.envColor, 0);
-    push.size[0] = w;
-    push.size[1] = h;
-    push.maxSteps = uint32_t(s.maxSteps);
-    push.stride = s.variant == SsrVariant::linear ? s.stride * kLinearStrideUnit : s.stride;
-    push.thickness = s.thickness;
-    push.maxDistance = s.maxDistance;
-    push.jitter = s.dda.jitter;
-    push.refine = uint32_t(s.dda.refine);
-    return push;
+        const FrameInputs& f = *fp;
+        const SsrSettings& s = *sp;
+        Push push{};
+        push.proj = {f.proj[0][0], f.proj[1][1], f.proj[2][2], f.proj[3][2]};
+        glm::mat3 r(f.invView);  // columns; the shader wants rows
+        push.invView0 = {r[0][0], r[1][0], r[2][0], 0};
+        push.invView1 = {r[0][1], r[1][1], r[2][1], 0};
+        push.invView2 = {r[0][2], r[1][2], r[2][2], 0};
+        push.env = {f.envIntensity, f.envRotation, f.envMips, f.envHasMap ? 1.0f : 0.0f};
+        push.envColor = glm::vec4(f.envColor, 0);
+        push.size[0] = w;
+        push.size[1] = h;
+        push.maxSteps = uint32_t(s.maxSteps);
+        push.stride = s.variant == SsrVariant::linear ? s.stride * kLinearStrideUnit : s.stride;
+        push.thickness = s.thickness;
+        push.maxDistance = s.maxDistance;
+        push.jitter = s.dda.jitter;
+        push.refine = uint32_t(s.dda.refine);
+        return push;
     };
 
     SsrOutputs out;
@@ -70,14 +71,17 @@ SsrOutputs addSsr(PostContext& pc, graph::ResourceId hdr, const SsrSettings& s) 
     const gpu::Pipeline& comp =
         pc.pipelines.compute({"post/ssr_composite.hlsl", "main", VK_SHADER_STAGE_COMPUTE_BIT, {}}, sizeof(CompositePush));
     out.hdr = addFullscreenPass(pc, "ssr.composite", comp, {hdr, mask, material}, "ssr.hdr", w, h, VK_FORMAT_R16G16B16A16_SFLOAT,
-                                pushWhenRecorded([sp, w, h] { return CompositePush{{w, h}, sp->strength}; }));
+                                pushWhenRecorded([sp, w, h] {
+                                    return CompositePush{{w, h}, sp->strength};
+                                }));
     return out;
 }
 
 static graph::ResourceId addSsrImage(PostContext& pc, graph::ResourceId hdr, const SsrSettings& s) { return addSsr(pc, hdr, s).hdr; }
 
 Effect ssrEffect() {
-    return makeEffect<SsrSettings>("ssr", Stage::Hdr, "screen-space reflections, blended by the material's reflectivity", "variant", addSsrImage);
+    return makeEffect<SsrSettings>("ssr", Stage::Hdr, "screen-space reflections, blended by the material's reflectivity", "variant",
+                                   addSsrImage);
 }
 
 }  // namespace afterglow::post

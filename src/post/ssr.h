@@ -24,8 +24,8 @@ struct SsrSettings {
     float maxDistance = 30.0f;  // ray length (view units)
     float strength = 1.0f;      // multiplies the material's reflectivity
     struct Dda {
-        float jitter = 1.0f;    // per-pixel start offset (0..1 of a step)
-        int refine = 4;         // binary refinement steps
+        float jitter = 1.0f;  // per-pixel start offset (0..1 of a step)
+        int refine = 4;       // binary refinement steps
     } dda;
 
     template <class V>

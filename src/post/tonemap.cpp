@@ -42,9 +42,9 @@ graph::ResourceId addTonemap(PostContext& pc, graph::ResourceId hdr, const Tonem
     gpu::Context* ctx = &pc.ctx;
     bool autoExposure = s.enabled && s.exposureMode == ExposureMode::automatic;
     // Auto exposure's state lives across frames (it adapts over time).
-    gpu::Buffer& histogram = pc.state.buffer("exposure.histogram", 256 * 4,
-                                             VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT |
-                                                 VK_BUFFER_USAGE_TRANSFER_SRC_BIT);
+    gpu::Buffer& histogram =
+        pc.state.buffer("exposure.histogram", 256 * 4,
+                        VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT | VK_BUFFER_USAGE_TRANSFER_SRC_BIT);
     gpu::Buffer& state = pc.state.buffer("exposure.state", 16, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT);
     VkBuffer histBuf = histogram.handle(), stateBuf = state.handle();
     // Numbers are read from the live settings and the frame when the passes are recorded: moving
@@ -54,12 +54,15 @@ graph::ResourceId addTonemap(PostContext& pc, graph::ResourceId hdr, const Tonem
 
     if (autoExposure) {
         using Push = shader::ExposurePush;
-        const gpu::Pipeline& build = pc.pipelines.compute({"post/exposure.hlsl", "buildHistogram", VK_SHADER_STAGE_COMPUTE_BIT, {}}, sizeof(Push));
+        const gpu::Pipeline& build =
+            pc.pipelines.compute({"post/exposure.hlsl", "buildHistogram", VK_SHADER_STAGE_COMPUTE_BIT, {}}, sizeof(Push));
         const gpu::Pipeline& adapt = pc.pipelines.compute({"post/exposure.hlsl", "adapt", VK_SHADER_STAGE_COMPUTE_BIT, {}}, sizeof(Push));
-        pc.graph.addPass("tonemap.histogram", graph::PassKind::Compute, [&](graph::PassBuilder& bld) {
-                    bld.read(hdr);
-                    bld.sideEffect();  // writes buffers the graph does not track
-                })
+        pc.graph
+            .addPass("tonemap.histogram", graph::PassKind::Compute,
+                     [&](graph::PassBuilder& bld) {
+                         bld.read(hdr);
+                         bld.sideEffect();  // writes buffers the graph does not track
+                     })
             .execute([=, &build, &adapt](graph::PassContext& p) {
                 const TonemapSettings::Auto& t = sp->autoExposure;
                 Push push{{w, h}, t.minEv, t.maxEv, t.lowPercent / 100.0f, t.highPercent / 100.0f, t.key, t.adaptationSpeed, fp->params.dt};
@@ -91,7 +94,12 @@ graph::ResourceId addTonemap(PostContext& pc, graph::ResourceId hdr, const Tonem
                  })
         .execute([=, &pipe](graph::PassContext& p) {
             const TonemapSettings& t = *sp;
-            Push push{{w, h}, t.enabled ? std::exp2(t.exposure) : 1.0f, t.k, t.white, t.gamma, t.encoding == DisplayEncoding::srgb ? 1u : 0u,
+            Push push{{w, h},
+                      t.enabled ? std::exp2(t.exposure) : 1.0f,
+                      t.k,
+                      t.white,
+                      t.gamma,
+                      t.encoding == DisplayEncoding::srgb ? 1u : 0u,
                       autoExposure ? 1u : 0u};
             gpu::bindPipeline(p.cmd, pipe);
             gpu::Descriptors().sampled(0, p.image(hdr).view()).storage(1, p.image(out).view()).buffer(2, stateBuf).push(*ctx, p.cmd, pipe);
@@ -102,11 +110,11 @@ graph::ResourceId addTonemap(PostContext& pc, graph::ResourceId hdr, const Tonem
 }
 
 Effect tonemapEffect() {
-    Effect e = makeEffect<TonemapSettings>("tonemap", Stage::Tonemap, "exposure, tone mapping operator and display encoding",
-                                           "operator", addTonemap);
+    Effect e = makeEffect<TonemapSettings>("tonemap", Stage::Tonemap, "exposure, tone mapping operator and display encoding", "operator",
+                                           addTonemap);
     e.runsWhenOff = true;
     e.comparison.reference = VariantComparison::Reference::All;  // a family of operators, each against the chain
-    e.comparison.bench = false;  // they differ by a few instructions in one pass
+    e.comparison.bench = false;                                  // they differ by a few instructions in one pass
     return e;
 }
 

@@ -10,28 +10,27 @@ namespace afterglow::post {
 
 // The operators, numbered as shaders/post/tonemap_push.hlsli's OPERATOR_* (tonemap.cpp checks).
 enum class TonemapOperator { clamp, exponential, reinhard, reinhard_extended, aces_fitted, hable, agx, pbr_neutral };
-AFTERGLOW_CHOICE(TonemapOperator, "clamp", "exponential", "reinhard", "reinhard_extended", "aces_fitted", "hable", "agx",
-                 "pbr_neutral")
+AFTERGLOW_CHOICE(TonemapOperator, "clamp", "exponential", "reinhard", "reinhard_extended", "aces_fitted", "hable", "agx", "pbr_neutral")
 enum class ExposureMode { manual, automatic };
 AFTERGLOW_CHOICE(ExposureMode, "manual", "auto")
 enum class DisplayEncoding { srgb, gamma };
 AFTERGLOW_CHOICE(DisplayEncoding, "srgb", "gamma")
 
 struct TonemapSettings {
-    bool enabled = true;     // off: a plain clamp + sRGB encode (the baseline)
+    bool enabled = true;  // off: a plain clamp + sRGB encode (the baseline)
     TonemapOperator op = TonemapOperator::aces_fitted;
     ExposureMode exposureMode = ExposureMode::manual;
-    float exposure = 0.0f;   // EV: the image is scaled by 2^exposure (on top of auto exposure)
+    float exposure = 0.0f;  // EV: the image is scaled by 2^exposure (on top of auto exposure)
     struct Auto {
-        float key = 0.18f;             // the metered average maps to this (middle grey)
-        float adaptationSpeed = 3.0f;  // 1/s, exponential toward the target
+        float key = 0.18f;                             // the metered average maps to this (middle grey)
+        float adaptationSpeed = 3.0f;                  // 1/s, exponential toward the target
         float minEv = -10.0f, maxEv = 16.0f;           // histogram range (log2 luminance)
         float lowPercent = 10.0f, highPercent = 5.0f;  // ignored darkest / brightest pixels
     } autoExposure;
-    float k = 0.6f;          // exponential: 1 - exp(-k c), the thesis's 0.6
-    float white = 4.0f;      // reinhard_extended: the input that maps to 1
+    float k = 0.6f;      // exponential: 1 - exp(-k c), the thesis's 0.6
+    float white = 4.0f;  // reinhard_extended: the input that maps to 1
     DisplayEncoding encoding = DisplayEncoding::srgb;
-    float gamma = 2.2f;      // for encoding = gamma (the thesis's was 1.8)
+    float gamma = 2.2f;  // for encoding = gamma (the thesis's was 1.8)
 
     template <class V>
     void visit(V& v) {

@@ -45,9 +45,8 @@ std::array<glm::vec3, 9> projectSH(const Image& img, float rotation) {
 
 glm::vec3 shIrradiance(const std::array<glm::vec3, 9>& sh, glm::vec3 n) {
     const float c1 = 0.429043f, c2 = 0.511664f, c3 = 0.743125f, c4 = 0.886227f, c5 = 0.247708f;
-    glm::vec3 e = c4 * sh[0] + 2.0f * c2 * (sh[3] * n.x + sh[1] * n.y + sh[2] * n.z) + c3 * sh[6] * n.z * n.z -
-                  c5 * sh[6] + 2.0f * c1 * (sh[4] * n.x * n.y + sh[7] * n.x * n.z + sh[5] * n.y * n.z) +
-                  c1 * sh[8] * (n.x * n.x - n.y * n.y);
+    glm::vec3 e = c4 * sh[0] + 2.0f * c2 * (sh[3] * n.x + sh[1] * n.y + sh[2] * n.z) + c3 * sh[6] * n.z * n.z - c5 * sh[6] +
+                  2.0f * c1 * (sh[4] * n.x * n.y + sh[7] * n.x * n.z + sh[5] * n.y * n.z) + c1 * sh[8] * (n.x * n.x - n.y * n.y);
     return glm::max(e, glm::vec3(0.0f));
 }
 

@@ -1,19 +1,18 @@
 #include "render/renderer.h"
-#include "common/scene_data.hlsli"
-#include "render/debug_view_push.hlsli"
 
 #include <fmt/format.h>
 
 #include <cmath>
-
 #include <cstring>
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/packing.hpp>
 
+#include "common/scene_data.hlsli"
 #include "core/error.h"
 #include "core/log.h"
 #include "core/math.h"
 #include "post/tonemap.h"
+#include "render/debug_view_push.hlsli"
 #include "render/ibl.h"
 #include "render/scene_gpu.h"
 #include "render/scene_passes.h"
@@ -33,7 +32,8 @@ using shader::LightData;
 using shader::MaterialData;
 static_assert(sizeof(FrameConstants) == 640 && sizeof(InstanceData) == 192 && sizeof(MaterialData) == 64 && sizeof(LightData) == 64);
 
-constexpr uint32_t kMatBlinnPhong = shader::MAT_BLINN_PHONG, kMatAlphaMask = shader::MAT_ALPHA_MASK, kMatDoubleSided = shader::MAT_DOUBLE_SIDED;
+constexpr uint32_t kMatBlinnPhong = shader::MAT_BLINN_PHONG, kMatAlphaMask = shader::MAT_ALPHA_MASK,
+                   kMatDoubleSided = shader::MAT_DOUBLE_SIDED;
 constexpr uint32_t kEnvBackground = shader::ENV_BACKGROUND, kEnvIbl = shader::ENV_IBL, kEnvHasMap = shader::ENV_HAS_MAP;
 
 gpu::Image solidTexture(gpu::Context& ctx, uint8_t r, uint8_t g, uint8_t b, uint8_t a, VkFormat fmt) {
@@ -101,11 +101,7 @@ static VkSampler materialSampler(gpu::Context& ctx, SceneGpu& g, const TextureSa
 }
 
 Renderer::Renderer(gpu::Context& ctx, gpu::ShaderCompiler& sc, const Scene& scene)
-    : ctx_(ctx),
-      scene_(scene),
-      pipelines_(ctx, sc),
-      samplers_(ctx, materialAnisotropy(ctx, scene)),
-      gpu_(std::make_unique<SceneGpu>()) {
+    : ctx_(ctx), scene_(scene), pipelines_(ctx, sc), samplers_(ctx, materialAnisotropy(ctx, scene)), gpu_(std::make_unique<SceneGpu>()) {
     post_ = post::readChainSettings(scene.post, scene.file.empty() ? "(built-in scene)" : scene.file.string());
     postState_ = std::make_unique<post::PostState>(ctx);
     SceneGpu& g = *gpu_;
@@ -122,8 +118,8 @@ Renderer::Renderer(gpu::Context& ctx, gpu::ShaderCompiler& sc, const Scene& scen
     if (indices.empty()) indices.push_back(0);
     g.vertices = gpu::uploadBuffer(ctx, {reinterpret_cast<const uint8_t*>(vertices.data()), vertices.size() * sizeof(Vertex)},
                                    VK_BUFFER_USAGE_VERTEX_BUFFER_BIT);
-    g.indices = gpu::uploadBuffer(ctx, {reinterpret_cast<const uint8_t*>(indices.data()), indices.size() * 4},
-                                  VK_BUFFER_USAGE_INDEX_BUFFER_BIT);
+    g.indices =
+        gpu::uploadBuffer(ctx, {reinterpret_cast<const uint8_t*>(indices.data()), indices.size() * 4}, VK_BUFFER_USAGE_INDEX_BUFFER_BIT);
 
     // Textures with full mip chains; colour-space per role.
     for (const Texture& t : scene.textures) {
@@ -145,7 +141,9 @@ Renderer::Renderer(gpu::Context& ctx, gpu::ShaderCompiler& sc, const Scene& scen
     for (const Material& m : scene.materials) {
         uint32_t flags = (m.model == ShadingModel::BlinnPhong ? kMatBlinnPhong : 0) | (m.alphaMask ? kMatAlphaMask : 0) |
                          (m.doubleSided ? kMatDoubleSided : 0);
-        mats.push_back({m.baseColor, glm::vec4(m.emissive, 0), {m.roughness, m.metallic, m.specular, m.shininess},
+        mats.push_back({m.baseColor,
+                        glm::vec4(m.emissive, 0),
+                        {m.roughness, m.metallic, m.specular, m.shininess},
                         {m.reflectivity, m.alphaCutoff, float(flags), 0}});
     }
     g.materials = gpu::uploadBuffer(ctx, {reinterpret_cast<const uint8_t*>(mats.data()), mats.size() * sizeof(MaterialData)},
@@ -184,19 +182,19 @@ Renderer::Renderer(gpu::Context& ctx, gpu::ShaderCompiler& sc, const Scene& scen
     sd.usage = VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT;
     g.noShadow = gpu::Image(ctx, sd);
     ctx.submitAndWait([&](VkCommandBuffer cmd) {
-        gpu::imageBarrier(cmd, g.noShadow, VK_PIPELINE_STAGE_2_NONE, 0, VK_PIPELINE_STAGE_2_CLEAR_BIT,
-                          VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL);
+        gpu::imageBarrier(cmd, g.noShadow, VK_PIPELINE_STAGE_2_NONE, 0, VK_PIPELINE_STAGE_2_CLEAR_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
+                          VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL);
         VkClearDepthStencilValue zero{0.0f, 0};
         VkImageSubresourceRange range{VK_IMAGE_ASPECT_DEPTH_BIT, 0, 1, 0, 1};
         vkCmdClearDepthStencilImage(cmd, g.noShadow.handle(), VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, &zero, 1, &range);
         gpu::imageBarrier(cmd, g.noShadow, VK_PIPELINE_STAGE_2_CLEAR_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
-                          VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, VK_ACCESS_2_SHADER_SAMPLED_READ_BIT,
-                          VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, VK_IMAGE_LAYOUT_READ_ONLY_OPTIMAL);
+                          VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, VK_ACCESS_2_SHADER_SAMPLED_READ_BIT, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
+                          VK_IMAGE_LAYOUT_READ_ONLY_OPTIMAL);
     });
 
     g.frameUbo = gpu::Buffer(ctx, sizeof(FrameConstants), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, true);
-    g.instances = gpu::Buffer(ctx, std::max<size_t>(1, scene.instances.size()) * sizeof(InstanceData),
-                              VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, true);
+    g.instances =
+        gpu::Buffer(ctx, std::max<size_t>(1, scene.instances.size()) * sizeof(InstanceData), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, true);
     g.lights = gpu::Buffer(ctx, std::max<size_t>(1, scene.lights.size()) * sizeof(LightData), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, true);
     for (size_t i = 0; i < scene.lights.size(); ++i)
         if (scene.lights[i].type == Light::Type::Directional && scene.lights[i].shadow) {
@@ -229,7 +227,8 @@ void Renderer::updateFrameData(const FrameRequest& req) {
     f.view = viewMatrix(cam.position, cam.target);
     glm::mat4 unjittered = perspectiveReversedZ(glm::radians(cam.fov), float(req.width) / float(req.height), cam.zNear, cam.zFar);
     // The jitter moves clip space by whole NDC units per 2 pixels; on top of the projection.
-    glm::mat4 shift = glm::translate(glm::mat4(1.0f), glm::vec3(2.0f * req.jitter.x / float(req.width), 2.0f * req.jitter.y / float(req.height), 0.0f));
+    glm::mat4 shift =
+        glm::translate(glm::mat4(1.0f), glm::vec3(2.0f * req.jitter.x / float(req.width), 2.0f * req.jitter.y / float(req.height), 0.0f));
     f.proj = shift * unjittered;
     f.viewProj = f.proj * f.view;
     f.invView = glm::inverse(f.view);
@@ -262,7 +261,9 @@ void Renderer::updateFrameData(const FrameRequest& req) {
         float type = l.type == Light::Type::Directional ? 0.0f : l.type == Light::Type::Point ? 1.0f : 2.0f;
         glm::vec3 p = glm::vec3(f.view * glm::vec4(l.position, 1));
         glm::vec3 d = glm::normalize(glm::vec3(f.view * glm::vec4(l.direction, 0)));
-        lights.push_back({glm::vec4(p, type), glm::vec4(d, l.range), glm::vec4(l.color * l.intensity, l.inverseSquare ? 1.0f : 0.0f),
+        lights.push_back({glm::vec4(p, type),
+                          glm::vec4(d, l.range),
+                          glm::vec4(l.color * l.intensity, l.inverseSquare ? 1.0f : 0.0f),
                           {std::cos(glm::radians(l.outerAngle)), std::cos(glm::radians(l.innerAngle)), 0, 0}});
     }
     if (!lights.empty()) g.lights.write(lights.data(), lights.size() * sizeof(LightData));
@@ -295,7 +296,10 @@ void Renderer::updateFrameData(const FrameRequest& req) {
         if (l.type != Light::Type::Directional && (!flare || l.intensity > flare->intensity)) flare = &l;
     if (!flare)
         for (const Light& l : scene_.lights)
-            if (l.type == Light::Type::Directional) { flare = &l; break; }
+            if (l.type == Light::Type::Directional) {
+                flare = &l;
+                break;
+            }
     fi.lightInFront = false;
     fi.lightColor = glm::vec3(0);
     if (flare) {
@@ -344,20 +348,23 @@ ResourceId Renderer::addDebugView(const std::string& name, uint32_t w, uint32_t 
         std::vector<std::string> names;
         for (size_t r = 0; r < gr.resourceCount(); ++r)
             if (gr.resource(ResourceId(r)).samples == VK_SAMPLE_COUNT_1_BIT) names.push_back(gr.resource(ResourceId(r)).name);
-        throw Error("debug view", fmt::format("{} '{}' in this frame; the single-sample images are: {}",
-                                                src < 0 ? "no resource named" : "cannot show the multisampled", name,
-                                                fmt::join(names, ", ")));
+        throw Error("debug view",
+                    fmt::format("{} '{}' in this frame; the single-sample images are: {}",
+                                src < 0 ? "no resource named" : "cannot show the multisampled", name, fmt::join(names, ", ")));
     }
     // The shader's modes: 0 HDR colour, 1 display values, 2 depth, 3 normal, 4 alpha.
     const graph::ResourceDecl& d = gr.resource(src);
     graph::ViewAs as = d.viewAs;
     if (as == graph::ViewAs::Auto)
         as = d.format == VK_FORMAT_R8G8B8A8_UNORM || d.format == VK_FORMAT_R8G8B8A8_SRGB ? graph::ViewAs::Display
-             : d.format == VK_FORMAT_D32_SFLOAT || d.format == VK_FORMAT_R32_SFLOAT       ? graph::ViewAs::Depth
-             : d.format == VK_FORMAT_R16G16_SFLOAT                                         ? graph::ViewAs::Normal
-                                                                                          : graph::ViewAs::HdrColor;
-    const uint32_t mode = as == graph::ViewAs::Display ? 1u : as == graph::ViewAs::Depth ? 2u : as == graph::ViewAs::Normal ? 3u
-                          : as == graph::ViewAs::Alpha ? 4u : 0u;
+             : d.format == VK_FORMAT_D32_SFLOAT || d.format == VK_FORMAT_R32_SFLOAT      ? graph::ViewAs::Depth
+             : d.format == VK_FORMAT_R16G16_SFLOAT                                       ? graph::ViewAs::Normal
+                                                                                         : graph::ViewAs::HdrColor;
+    const uint32_t mode = as == graph::ViewAs::Display  ? 1u
+                          : as == graph::ViewAs::Depth  ? 2u
+                          : as == graph::ViewAs::Normal ? 3u
+                          : as == graph::ViewAs::Alpha  ? 4u
+                                                        : 0u;
     using Push = shader::DebugViewPush;
     const gpu::Pipeline& pipe = pipelines_.compute({"render/debug_view.hlsl", "main", VK_SHADER_STAGE_COMPUTE_BIT, {}}, sizeof(Push));
     const float* ev = &debugExposure_;  // numeric: read when the pass runs, never a graph rebuild
@@ -392,7 +399,8 @@ void Renderer::addReadback(const FrameRequest& req, const post::ChainOutputs& ou
         if (id < 0) throw Error("read resource", fmt::format("no resource named '{}' in this frame", req.readResource));
         const graph::ResourceDecl& d = gr.resource(id);
         if (d.format != VK_FORMAT_R16G16B16A16_SFLOAT || d.width != w || d.height != h || d.samples != VK_SAMPLE_COUNT_1_BIT)
-            throw Error("read resource", fmt::format("'{}' is not a single-sample RGBA16F image of the output size {}x{}", req.readResource, w, h));
+            throw Error("read resource",
+                        fmt::format("'{}' is not a single-sample RGBA16F image of the output size {}x{}", req.readResource, w, h));
         resourceOut_ = id;
         resourceReadback_ = std::make_unique<gpu::Buffer>(ctx_, size_t(w) * h * 8, VK_BUFFER_USAGE_TRANSFER_DST_BIT, true);
     }
@@ -400,33 +408,31 @@ void Renderer::addReadback(const FrameRequest& req, const post::ChainOutputs& ou
     gpu::Buffer* ldrBuf = ldrReadback_.get();
     gpu::Buffer* hdrBuf = hdrReadback_.get();
     gpu::Buffer* resBuf = resourceReadback_.get();
-    gr.addPass(
-        "readback", PassKind::Transfer,
-        [&](graph::PassBuilder& b) {
-            if (ldrId >= 0) b.read(ldrId, Usage::TransferSrc);
-            if (hdrId >= 0) b.read(hdrId, Usage::TransferSrc);
-            if (resId >= 0 && resId != hdrId) b.read(resId, Usage::TransferSrc);
-            b.sideEffect();
-        }).execute([=](graph::PassContext& p) {
-            auto copy = [&](ResourceId id, gpu::Buffer* buf) {
-                VkBufferImageCopy c{};
-                c.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
-                c.imageExtent = {w, h, 1};
-                vkCmdCopyImageToBuffer(p.cmd, p.image(id).handle(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, buf->handle(), 1, &c);
-            };
-            if (ldrId >= 0) copy(ldrId, ldrBuf);
-            if (hdrId >= 0) copy(hdrId, hdrBuf);
-            if (resId >= 0) copy(resId, resBuf);
-            VkMemoryBarrier2 mb{VK_STRUCTURE_TYPE_MEMORY_BARRIER_2};
-            mb.srcStageMask = VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT;
-            mb.srcAccessMask = VK_ACCESS_2_TRANSFER_WRITE_BIT;
-            mb.dstStageMask = VK_PIPELINE_STAGE_2_HOST_BIT;
-            mb.dstAccessMask = VK_ACCESS_2_HOST_READ_BIT;
-            VkDependencyInfo dep{VK_STRUCTURE_TYPE_DEPENDENCY_INFO};
-            dep.memoryBarrierCount = 1;
-            dep.pMemoryBarriers = &mb;
-            vkCmdPipelineBarrier2(p.cmd, &dep);
-        });
+    gr.addPass("readback", PassKind::Transfer, [&](graph::PassBuilder& b) {
+          if (ldrId >= 0) b.read(ldrId, Usage::TransferSrc);
+          if (hdrId >= 0) b.read(hdrId, Usage::TransferSrc);
+          if (resId >= 0 && resId != hdrId) b.read(resId, Usage::TransferSrc);
+          b.sideEffect();
+      }).execute([=](graph::PassContext& p) {
+        auto copy = [&](ResourceId id, gpu::Buffer* buf) {
+            VkBufferImageCopy c{};
+            c.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+            c.imageExtent = {w, h, 1};
+            vkCmdCopyImageToBuffer(p.cmd, p.image(id).handle(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, buf->handle(), 1, &c);
+        };
+        if (ldrId >= 0) copy(ldrId, ldrBuf);
+        if (hdrId >= 0) copy(hdrId, hdrBuf);
+        if (resId >= 0) copy(resId, resBuf);
+        VkMemoryBarrier2 mb{VK_STRUCTURE_TYPE_MEMORY_BARRIER_2};
+        mb.srcStageMask = VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT;
+        mb.srcAccessMask = VK_ACCESS_2_TRANSFER_WRITE_BIT;
+        mb.dstStageMask = VK_PIPELINE_STAGE_2_HOST_BIT;
+        mb.dstAccessMask = VK_ACCESS_2_HOST_READ_BIT;
+        VkDependencyInfo dep{VK_STRUCTURE_TYPE_DEPENDENCY_INFO};
+        dep.memoryBarrierCount = 1;
+        dep.pMemoryBarriers = &mb;
+        vkCmdPipelineBarrier2(p.cmd, &dep);
+    });
 }
 
 std::string Renderer::graphText() const { return graph_ ? graph_->text() : std::string(); }

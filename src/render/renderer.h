@@ -24,8 +24,8 @@ struct SceneGpu;  // render/scene_gpu.h
 
 struct FrameRequest {
     uint32_t width = 1280, height = 720;
-    bool readLdr = true;   // display image (PNG)
-    bool readHdr = false;  // linear HDR after the post chain's HDR part (EXR)
+    bool readLdr = true;           // display image (PNG)
+    bool readHdr = false;          // linear HDR after the post chain's HDR part (EXR)
     std::optional<Camera> camera;  // else the scene's
     // Per-pass timing: GPU timestamps, or (serial) each pass submitted alone and timed on the
     // host, for CPU devices whose timestamps don't bracket compute work.
@@ -45,10 +45,10 @@ struct FrameRequest {
 
 struct FrameResult {
     Image ldr, hdr;
-    Image resource;  // FrameRequest::readResource, as floats (empty if it did not run)
+    Image resource;                          // FrameRequest::readResource, as floats (empty if it did not run)
     std::vector<graph::PassTiming> timings;  // ms per pass (GPU timestamps, or serial wall time)
     bool serialTiming = false;
-    double gpuMs = 0.0;                        // first pass start to last pass end
+    double gpuMs = 0.0;  // first pass start to last pass end
     uint64_t transientBytes = 0, transientBytesWithoutAliasing = 0, persistentBytes = 0;
 };
 

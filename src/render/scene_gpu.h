@@ -2,10 +2,9 @@
 // The scene as uploaded to the GPU once (geometry, textures, environment, per-frame buffers),
 // and the formats of the scene passes' images: what the renderer and its passes share.
 #include <array>
+#include <glm/glm.hpp>
 #include <utility>
 #include <vector>
-
-#include <glm/glm.hpp>
 
 #include "asset/scene.h"
 #include "gpu/resources.h"

@@ -1,13 +1,13 @@
 #include "render/scene_passes.h"
-#include "render/ssaa_resolve_push.hlsli"
-#include "render/shadow_push.hlsli"
-#include "render/gbuffer_push.hlsli"
 
 #include <fmt/format.h>
 
 #include "core/error.h"
 #include "core/limits.h"
 #include "core/math.h"
+#include "render/gbuffer_push.hlsli"
+#include "render/shadow_push.hlsli"
+#include "render/ssaa_resolve_push.hlsli"
 
 namespace afterglow::render {
 
@@ -23,7 +23,8 @@ FrameShape frameShape(const gpu::Context& ctx, const RenderSettings& rs, uint32_
     f.samples = msaa ? VkSampleCountFlagBits(rs.msaaSamples) : VK_SAMPLE_COUNT_1_BIT;
     if (msaa) {
         const VkPhysicalDeviceLimits& lim = ctx.properties().limits;
-        VkSampleCountFlags supported = lim.framebufferColorSampleCounts & lim.framebufferDepthSampleCounts & lim.sampledImageColorSampleCounts;
+        VkSampleCountFlags supported =
+            lim.framebufferColorSampleCounts & lim.framebufferDepthSampleCounts & lim.sampledImageColorSampleCounts;
         if (!(supported & f.samples))
             throw Error("render.msaa_samples", fmt::format("{}× MSAA is not supported by {}", rs.msaaSamples, ctx.info().name));
     }
@@ -175,7 +176,8 @@ GBuffer addGBufferPass(ScenePassContext& sp, const FrameShape& f) {
                      g.depth = b.create("gbuffer.depth", rw, rh, kDepthFormat, Usage::DepthAttachment, 1, f.samples);
                  })
         .execute([=](graph::PassContext& p) {
-            beginRendering(p.cmd, {p.image(g.albedo).view(), p.image(g.normal).view(), p.image(g.material).view(), p.image(g.emissive).view()},
+            beginRendering(p.cmd,
+                           {p.image(g.albedo).view(), p.image(g.normal).view(), p.image(g.material).view(), p.image(g.emissive).view()},
                            p.image(g.depth).view(), rw, rh);
             bindSceneGeometry(p.cmd, *sg);
             const gpu::Pipeline* bound = nullptr;
@@ -225,7 +227,8 @@ LitFrame addLightingPass(ScenePassContext& sp, const FrameShape& f, const GBuffe
                 .sampled(9, sg->env.view())
                 .sampler(10, envSampler)
                 .storage(11, p.image(lit.hdr).view());
-            if (msaa) d.storage(12, p.image(lit.depth).view()).storage(13, p.image(lit.normal).view()).storage(14, p.image(lit.material).view());
+            if (msaa)
+                d.storage(12, p.image(lit.depth).view()).storage(13, p.image(lit.normal).view()).storage(14, p.image(lit.material).view());
             d.push(*ctx, p.cmd, pipe);
             gpu::dispatch2D(p.cmd, rw, rh);
         });

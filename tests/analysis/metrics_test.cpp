@@ -1,9 +1,9 @@
 // Metrics against hand-computed values on small images.
+#include "analysis/metrics.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
-
-#include "analysis/metrics.h"
 
 using namespace afterglow;
 using namespace afterglow::analysis;

@@ -1,9 +1,10 @@
 // The ray-traced reflection reference against geometry worked out by hand: a mirror floor under a
 // coloured emissive quad reflects the quad exactly where the mirror image of the quad projects,
 // the sky elsewhere, and also what lies behind the camera (which SSR cannot see).
+#include "analysis/raytrace.h"
+
 #include <gtest/gtest.h>
 
-#include "analysis/raytrace.h"
 #include "core/math.h"
 
 using namespace afterglow;
@@ -11,13 +12,17 @@ using namespace afterglow;
 namespace {
 
 Scene mirrorScene(glm::vec3 quadPos, float quadRotX) {
-    Json doc = {{"models",
-                 {{{"shape", "plane"}, {"scale", 40.0}, {"material", {{"base_color", {0, 0, 0}}, {"roughness", 0.0}, {"reflectivity", 1.0}}}},
-                  {{"shape", "plane"}, {"position", {quadPos.x, quadPos.y, quadPos.z}}, {"rotation", {quadRotX, 0, 0}}, {"scale", 1.0},
-                   {"material", {{"base_color", {0, 0, 0}}, {"emissive", {0.9, 0.2, 0.1}}, {"double_sided", true}}}}}},
-                {"environment", {{"color", {0.1, 0.2, 0.4}}, {"ibl", false}}},
-                {"render", {{"ambient", 0.0}}},
-                {"camera", {{"position", {0, 1.5, -5}}, {"target", {0, 0.5, 0}}, {"fov", 50.0}}}};
+    Json doc = {
+        {"models",
+         {{{"shape", "plane"}, {"scale", 40.0}, {"material", {{"base_color", {0, 0, 0}}, {"roughness", 0.0}, {"reflectivity", 1.0}}}},
+          {{"shape", "plane"},
+           {"position", {quadPos.x, quadPos.y, quadPos.z}},
+           {"rotation", {quadRotX, 0, 0}},
+           {"scale", 1.0},
+           {"material", {{"base_color", {0, 0, 0}}, {"emissive", {0.9, 0.2, 0.1}}, {"double_sided", true}}}}}},
+        {"environment", {{"color", {0.1, 0.2, 0.4}}, {"ibl", false}}},
+        {"render", {{"ambient", 0.0}}},
+        {"camera", {{"position", {0, 1.5, -5}}, {"target", {0, 0.5, 0}}, {"fov", 50.0}}}};
     return parseScene(doc, "");
 }
 
@@ -55,9 +60,15 @@ TEST(RayTrace, SeesWhatIsBehindTheCamera) {
     // method could, since it is off screen.
     const int W = 64, H = 48;
     Json doc = {{"models",
-                 {{{"shape", "plane"}, {"position", {0, 1, 2}}, {"rotation", {-90, 0, 0}}, {"scale", 20.0},
+                 {{{"shape", "plane"},
+                   {"position", {0, 1, 2}},
+                   {"rotation", {-90, 0, 0}},
+                   {"scale", 20.0},
                    {"material", {{"base_color", {0, 0, 0}}, {"roughness", 0.0}, {"reflectivity", 1.0}}}},
-                  {{"shape", "plane"}, {"position", {0, 1, -9}}, {"rotation", {90, 0, 0}}, {"scale", 2.0},
+                  {{"shape", "plane"},
+                   {"position", {0, 1, -9}},
+                   {"rotation", {90, 0, 0}},
+                   {"scale", 2.0},
                    {"material", {{"base_color", {0, 0, 0}}, {"emissive", {0.9, 0.2, 0.1}}, {"double_sided", true}}}}}},
                 {"environment", {{"color", {0.1, 0.2, 0.4}}, {"ibl", false}}},
                 {"render", {{"ambient", 0.0}}},

@@ -1,16 +1,15 @@
 // The benchmark: statistics and floor arithmetic on fake pass lists (no GPU), and a short real
 // run whose JSON has every pass and the fields BENCHMARKS.md is generated from. No timing
 // assertions.
-#include <gtest/gtest.h>
+#include "app/bench.h"
 
 #include <fmt/format.h>
-
-#include "core/sanitizer.h"
+#include <gtest/gtest.h>
 
 #include <algorithm>
 #include <fstream>
 
-#include "app/bench.h"
+#include "core/sanitizer.h"
 #include "support/gpu_fixture.h"
 
 using namespace afterglow;
@@ -87,7 +86,8 @@ TEST(Bench, SoakKeepsMemoryFlat) {
     // Under ASan the heap is not counted (LeakSanitizer judges leaks at exit): 100 frames are
     // enough for the GPU-object and device-memory checks, at a fifth of the time.
     Json j;
-    ASSERT_NO_FATAL_FAILURE(runBench(fmt::format("--resolutions 32x18 --frames {} --warmup 5 --no-variants --no-scaling", AFTERGLOW_ASAN ? 100 : 500), j));
+    ASSERT_NO_FATAL_FAILURE(
+        runBench(fmt::format("--resolutions 32x18 --frames {} --warmup 5 --no-variants --no-scaling", AFTERGLOW_ASAN ? 100 : 500), j));
     const Json& s = j["resolutions"][0]["soak"];
     EXPECT_EQ(s["device_bytes_end"], s["device_bytes_start"]) << "device memory grew";
     EXPECT_EQ(s["gpu_objects_end"], s["gpu_objects_start"]) << "GPU objects leaked";

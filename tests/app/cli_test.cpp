@@ -53,8 +53,7 @@ TEST(Cli, BadInputsFailCleanly) {
     std::ofstream(dir.path / "trunc.gltf") << R"({"asset": {"version": "2.0"}, "buffers": [)";
     std::ofstream(dir.path / "badgltf.json") << R"({"models": [{"path": "trunc.gltf"}]})";
     std::ofstream(dir.path / "bad.png") << "\x89PNG\r\n\x1a\nnope";
-    std::ofstream(dir.path / "badpng.json")
-        << R"({"models": [{"shape": "box", "material": {"base_color_texture": "bad.png"}}]})";
+    std::ofstream(dir.path / "badpng.json") << R"({"models": [{"shape": "box", "material": {"base_color_texture": "bad.png"}}]})";
     std::string o = " -o " + out.string();
     std::string d = "render " + dir.path.string() + "/";
     std::string p = dir.path.string() + "/";
@@ -68,8 +67,7 @@ TEST(Cli, BadInputsFailCleanly) {
     expectCleanFailure(run("render demo --width 100000" + o), "--width", out);
     expectCleanFailure(run("render demo --width 8192 --height 8192 --set render.aa=ssaa --set render.ssaa_factor=4" + o),
                        "render: render size", out);
-    expectCleanFailure(run("render demo --set render.aa=fxaa" + o),
-                       "--set: 'render.aa=fxaa': render.aa: 'fxaa' is not one of", out);
+    expectCleanFailure(run("render demo --set render.aa=fxaa" + o), "--set: 'render.aa=fxaa': render.aa: 'fxaa' is not one of", out);
     expectCleanFailure(run("render demo --set nonsense" + o), "--set: 'nonsense': expected path=value", out);
 }
 
@@ -86,15 +84,14 @@ TEST(Cli, MissingDeviceOrDriverIsOneClearMessage) {
 TEST(Cli, GpuMemoryBudgetFailsCleanly) {
     afterglow::test::TempDir dir;
     fs::path out = dir.path / "out.png";
-    expectCleanFailure(run("render demo --width 64 --height 36 --max-gpu-memory 4 -o " + out.string()),
-                       "vulkan: out of GPU memory", out);
+    expectCleanFailure(run("render demo --width 64 --height 36 --max-gpu-memory 4 -o " + out.string()), "vulkan: out of GPU memory", out);
 }
 
 TEST(Cli, RendersPngExrTimingsAndGraph) {
     afterglow::test::TempDir dir;
     std::string d = dir.path.string() + "/";
     Result r = run("render demo --width 64 --height 36 --validate -o " + d + "a.png --exr " + d + "a.exr --timings " + d +
-                "t.json --graph " + d + "g.dot");
+                   "t.json --graph " + d + "g.dot");
     ASSERT_EQ(r.code, 0) << r.err;
     for (const char* f : {"a.png", "a.exr", "t.json", "g.dot"}) EXPECT_TRUE(fs::exists(dir.path / f)) << f;
     std::ifstream t(dir.path / "t.json");
@@ -113,7 +110,9 @@ std::string fileText(const fs::path& p) {
 // Width and height from a PNG's IHDR chunk (big-endian, bytes 16..23).
 std::pair<int, int> pngSize(const fs::path& p) {
     std::string b = fileText(p);
-    auto be = [&](size_t at) { return (uint8_t(b[at]) << 24) | (uint8_t(b[at + 1]) << 16) | (uint8_t(b[at + 2]) << 8) | uint8_t(b[at + 3]); };
+    auto be = [&](size_t at) {
+        return (uint8_t(b[at]) << 24) | (uint8_t(b[at + 1]) << 16) | (uint8_t(b[at + 2]) << 8) | uint8_t(b[at + 3]);
+    };
     return b.size() < 24 ? std::pair{0, 0} : std::pair{int(be(16)), int(be(20))};
 }
 
@@ -127,13 +126,13 @@ TEST(Cli, OutputsNeverReplaceInputsOrDevices) {
     tex.width = tex.height = 1;
     tex.u8 = {200, 100, 50, 255};
     afterglow::writePng(dir.path / "tex.png", tex);
-    std::ofstream(scene) << R"({"models": [{"shape": "box", "material": {"base_color_texture": "tex.png"}}], "lights": [{"type": "directional"}]})";
+    std::ofstream(scene)
+        << R"({"models": [{"shape": "box", "material": {"base_color_texture": "tex.png"}}], "lights": [{"type": "directional"}]})";
     const std::string before = fileText(scene), texBefore = fileText(dir.path / "tex.png");
     ASSERT_EQ(::mkfifo((dir.path / "fifo").c_str(), 0600), 0);  // stands in for /dev/null
     fs::create_symlink(dir.path / "fifo", dir.path / "fifo.png");
     std::string r = "render " + d + "scene.json --width 16 --height 9 ";
-    for (const std::string& opts : {"-o " + d + "fifo.png", "--exr " + d + "fifo", "--timings " + d + "fifo",
-                                    "--graph " + d + "fifo"}) {
+    for (const std::string& opts : {"-o " + d + "fifo.png", "--exr " + d + "fifo", "--timings " + d + "fifo", "--graph " + d + "fifo"}) {
         Result res = run(r + opts);
         EXPECT_NE(res.code, 0) << opts;
         EXPECT_NE(res.err.find("not a regular file"), std::string::npos) << opts << ": " << res.err;
@@ -174,7 +173,8 @@ TEST(Cli, MessagesSayWhatIsActuallyWrong) {
     std::ofstream(dir.path / "cut.json") << R"({"models": [{"path": "cut.glb"}]})";
     expectCleanFailure(run("render " + d + "cut.json" + o),
                        d + "cut.glb: truncated GLB: the header says " + std::to_string(glb.size()) + " bytes, the file has " +
-                           std::to_string(glb.size() / 2), out);
+                           std::to_string(glb.size() / 2),
+                       out);
     fs::create_symlink("loop2.json", dir.path / "loop1.json");
     fs::create_symlink("loop1.json", dir.path / "loop2.json");
     expectCleanFailure(run("render " + d + "loop1.json" + o), d + "loop1.json: symlink loop", out);
@@ -182,7 +182,8 @@ TEST(Cli, MessagesSayWhatIsActuallyWrong) {
     expectCleanFailure(run("render " + d + "big.json" + o), d + "big.json: malformed JSON: number overflow parsing '1e999'", out);
     expectCleanFailure(run("render demo --set camera.position=[0,0,1e39]" + o),
                        "--set: 'camera.position=[0,0,1e39]': camera.position: 1e+39 is out of range", out);
-    expectCleanFailure(run("render demo --set bloom.intensity=x" + o), "--set: 'bloom.intensity=x': post.bloom.intensity: expected a number", out);
+    expectCleanFailure(run("render demo --set bloom.intensity=x" + o),
+                       "--set: 'bloom.intensity=x': post.bloom.intensity: expected a number", out);
     // The help's example names exist with MSAA (the demo's) and without, and a wrong name lists
     // the names this frame has.
     for (const char* aa : {"msaa", "none"}) {

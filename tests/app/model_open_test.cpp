@@ -55,7 +55,8 @@ TEST(ModelOpen, ASceneWithNoLightAndNoEnvironmentWarns) {
     test::TempDir dir;
     std::ofstream(dir.path / "dark.json") << R"({"models": [{"shape": "box"}]})";
     std::string out;
-    ASSERT_EQ(run("render " + (dir.path / "dark.json").string() + " --width 32 --height 18 -o " + (dir.path / "d.png").string(), out), 0) << out;
+    ASSERT_EQ(run("render " + (dir.path / "dark.json").string() + " --width 32 --height 18 -o " + (dir.path / "d.png").string(), out), 0)
+        << out;
     EXPECT_NE(out.find("no light with intensity and no environment"), std::string::npos) << out;
     EXPECT_NE(out.find("dark.json"), std::string::npos) << "names the scene: " << out;
 }

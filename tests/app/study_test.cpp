@@ -23,8 +23,8 @@ TEST(Study, SmallStudyReportsEveryEffectAndVariant) {
       "camera": {"position": [0, 2, -5], "target": [0, 0.5, 0]},
       "render": {"shadow_map_size": 256}})";
     std::string out = (dir.path / "report").string();
-    std::string cmd = std::string(AFTERGLOW_EXE) + " study " + (dir.path / "tiny.json").string() + " --width 48 --height 32 --cameras 2 --validate -o " +
-                      out + " >/dev/null 2>&1";
+    std::string cmd = std::string(AFTERGLOW_EXE) + " study " + (dir.path / "tiny.json").string() +
+                      " --width 48 --height 32 --cameras 2 --validate -o " + out + " >/dev/null 2>&1";
     ASSERT_EQ(std::system(cmd.c_str()), 0);
     for (const char* f : {"index.html", "results.json", "results.csv"}) EXPECT_TRUE(std::filesystem::exists(dir.path / "report" / f)) << f;
     std::ifstream in(dir.path / "report/results.json");
@@ -42,13 +42,39 @@ TEST(Study, SmallStudyReportsEveryEffectAndVariant) {
             EXPECT_TRUE(e["psnr_db"].is_number() || e["psnr_db"] == "inf") << e["name"];
         }
     }
-    for (const char* want : {"baseline", "ssr alone", "bloom alone", "lens_flare alone", "tonemap alone", "fxaa alone", "all",
-                             "all but ssr", "all but bloom", "all but lens_flare", "all but tonemap", "all but fxaa",
-                             "bloom=pyramid", "bloom=gaussian", "ssr=dda", "ssr=linear", "lens_flare=sprites",
-                             "lens_flare=screen", "tonemap=clamp", "tonemap=exponential", "tonemap=reinhard",
-                             "tonemap=reinhard_extended", "tonemap=aces_fitted", "tonemap=hable", "tonemap=agx",
-                             "tonemap=pbr_neutral", "aa reference (ssaa 4x4)", "aa none", "ssaa 2x2", "fxaa",
-                             "reflections, ray traced", "ssr=dda reflections", "ssr=linear reflections"})
+    for (const char* want : {"baseline",
+                             "ssr alone",
+                             "bloom alone",
+                             "lens_flare alone",
+                             "tonemap alone",
+                             "fxaa alone",
+                             "all",
+                             "all but ssr",
+                             "all but bloom",
+                             "all but lens_flare",
+                             "all but tonemap",
+                             "all but fxaa",
+                             "bloom=pyramid",
+                             "bloom=gaussian",
+                             "ssr=dda",
+                             "ssr=linear",
+                             "lens_flare=sprites",
+                             "lens_flare=screen",
+                             "tonemap=clamp",
+                             "tonemap=exponential",
+                             "tonemap=reinhard",
+                             "tonemap=reinhard_extended",
+                             "tonemap=aces_fitted",
+                             "tonemap=hable",
+                             "tonemap=agx",
+                             "tonemap=pbr_neutral",
+                             "aa reference (ssaa 4x4)",
+                             "aa none",
+                             "ssaa 2x2",
+                             "fxaa",
+                             "reflections, ray traced",
+                             "ssr=dda reflections",
+                             "ssr=linear reflections"})
         EXPECT_NE(std::find(names.begin(), names.end(), want), names.end()) << want;
     size_t cam1 = 0;
     for (const Json& e : j["entries"]) cam1 += e["camera"] == "cam1";
@@ -56,8 +82,8 @@ TEST(Study, SmallStudyReportsEveryEffectAndVariant) {
 
     // Reproducible: the same scene, settings and device give the same image metrics.
     std::string again = (dir.path / "again").string();
-    std::string cmd2 = std::string(AFTERGLOW_EXE) + " study " + (dir.path / "tiny.json").string() + " --width 48 --height 32 --cameras 2 -o " +
-                       again + " >/dev/null 2>&1";
+    std::string cmd2 = std::string(AFTERGLOW_EXE) + " study " + (dir.path / "tiny.json").string() +
+                       " --width 48 --height 32 --cameras 2 -o " + again + " >/dev/null 2>&1";
     ASSERT_EQ(std::system(cmd2.c_str()), 0);
     std::ifstream in2(dir.path / "again/results.json");
     Json k = Json::parse(in2);
@@ -71,8 +97,9 @@ class StudyReference : public GpuTest {};
 
 TEST_F(StudyReference, SupersamplingConverges) {
     // 3×3 (9 samples) is much closer to 4×4 (16) than 1 sample is.
-    Json doc = {{"models", {{{"shape", "sphere"}, {"scale", 1.5}, {"material", {{"base_color", {0.9, 0.9, 0.9}}}}},
-                            {{"shape", "box"}, {"position", {0.9, 0.2, -0.5}}, {"rotation", {10, 30, 20}}, {"scale", 0.6}}}},
+    Json doc = {{"models",
+                 {{{"shape", "sphere"}, {"scale", 1.5}, {"material", {{"base_color", {0.9, 0.9, 0.9}}}}},
+                  {{"shape", "box"}, {"position", {0.9, 0.2, -0.5}}, {"rotation", {10, 30, 20}}, {"scale", 0.6}}}},
                 {"lights", {{{"type", "directional"}, {"direction", {-0.5, -1, 0.7}}, {"intensity", 3.0}}}},
                 {"environment", {{"color", {0.1, 0.1, 0.15}}}},
                 {"camera", {{"position", {0, 0.5, -4}}, {"target", {0, 0, 0}}}}};

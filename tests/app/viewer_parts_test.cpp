@@ -111,10 +111,14 @@ struct ShownFields {
     std::vector<std::string> names;
     bool when(bool active) { return active; }
     template <class T, class... Rest>
-    void field(const char* k, T&, Rest...) { names.push_back(k); }
+    void field(const char* k, T&, Rest...) {
+        names.push_back(k);
+    }
     void choice(const char* k, int&, ChoiceNames) { names.push_back(k); }
     template <Choice E>
-    void choice(const char* k, E& x) { choiceByIndex(*this, k, x); }
+    void choice(const char* k, E& x) {
+        choiceByIndex(*this, k, x);
+    }
     bool has(const std::string& n) const { return std::find(names.begin(), names.end(), n) != names.end(); }
 };
 

@@ -1,17 +1,15 @@
 // The viewer under Xvfb on lavapipe with the validation layer: scripted sessions exit 0, the
 // screenshot matches `afterglow render` of the same camera, toggling an effect or moving the camera
 // changes the next one, and resizing / minimising keep it running without validation messages.
-#include <gtest/gtest.h>
-
-#include "core/sanitizer.h"
-
 #include <fmt/format.h>
+#include <gtest/gtest.h>
 
 #include <algorithm>
 #include <fstream>
 
 #include "analysis/metrics.h"
 #include "core/file.h"
+#include "core/sanitizer.h"
 #include "gpu/shader.h"
 #include "support/gpu_fixture.h"  // TempDir, floorRises
 
@@ -20,10 +18,12 @@ namespace fs = std::filesystem;
 
 namespace {
 
-int runViewer(const fs::path& dir, const std::string& script, const std::string& extra = "", const std::string& size = "--width 160 --height 96") {
+int runViewer(const fs::path& dir, const std::string& script, const std::string& extra = "",
+              const std::string& size = "--width 160 --height 96") {
     std::ofstream(dir / "script.json") << script;
-    std::string cmd = "xvfb-run -a -s '-screen 0 1024x768x24' " + std::string(AFTERGLOW_EXE) + " view demo " + size + " --validate --script " +
-                      (dir / "script.json").string() + " " + extra + " > " + (dir / "viewer.log").string() + " 2>&1";
+    std::string cmd = "xvfb-run -a -s '-screen 0 1024x768x24' " + std::string(AFTERGLOW_EXE) + " view demo " + size +
+                      " --validate --script " + (dir / "script.json").string() + " " + extra + " > " + (dir / "viewer.log").string() +
+                      " 2>&1";
     int rc = std::system(cmd.c_str());
     return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
 }
@@ -39,15 +39,20 @@ TEST(Viewer, ScreenshotMatchesHeadlessRenderAndChangesWithEffectsAndCamera) {
     test::TempDir dir;
     std::string d = dir.path.string() + "/";
     ASSERT_EQ(runViewer(dir.path, R"({"events": [
-        {"frame": 2, "screenshot": ")" + d + R"(a.png"},
+        {"frame": 2, "screenshot": ")" +
+                                      d + R"(a.png"},
         {"frame": 3, "toggle": "bloom"},
-        {"frame": 4, "screenshot": ")" + d + R"(b.png"},
+        {"frame": 4, "screenshot": ")" +
+                                      d + R"(b.png"},
         {"frame": 5, "toggle": "bloom"},
         {"frame": 5, "key": "w", "down": true},
         {"frame": 30, "key": "w", "down": false},
-        {"frame": 31, "screenshot": ")" + d + R"(c.png"},
+        {"frame": 31, "screenshot": ")" +
+                                      d + R"(c.png"},
         {"frame": 32, "print_camera": true},
-        {"frame": 33, "quit": true}]})"), 0) << log(dir.path);
+        {"frame": 33, "quit": true}]})"),
+              0)
+        << log(dir.path);
     std::string cmd = std::string(AFTERGLOW_EXE) + " render demo --width 160 --height 96 -o " + d + "ref.png";
     ASSERT_EQ(std::system(cmd.c_str()), 0);
     Image a = loadImage(d + "a.png"), b = loadImage(d + "b.png"), c = loadImage(d + "c.png"), ref = loadImage(d + "ref.png");
@@ -68,10 +73,14 @@ TEST(Viewer, SurvivesResizeAndMinimise) {
         {"frame": 9, "restore": true},
         {"frame": 10, "resize": [180, 100]},
         {"frame": 12, "split": true},
-        {"frame": 14, "window_screenshot": ")" + d + R"(w.png"},
+        {"frame": 14, "window_screenshot": ")" +
+                                      d + R"(w.png"},
         {"frame": 15, "set": "render.aa=ssaa"},
-        {"frame": 17, "screenshot": ")" + d + R"(s.png"},
-        {"frame": 18, "quit": true}]})"), 0) << log(dir.path);
+        {"frame": 17, "screenshot": ")" +
+                                      d + R"(s.png"},
+        {"frame": 18, "quit": true}]})"),
+              0)
+        << log(dir.path);
     Image w = loadImage(d + "w.png"), s = loadImage(d + "s.png");
     EXPECT_GT(w.width, 0);
     EXPECT_EQ(s.width, w.width) << "the frame follows the window size";
@@ -143,12 +152,18 @@ TEST(Viewer, SuccessfulShaderReloadsKeepRendering) {
     // Every successful reload used to crash (double free in Pipeline's move assignment).
     test::TempDir dir;
     std::string d = dir.path.string() + "/";
-    ASSERT_EQ(runViewer(dir.path, R"({"events": [
-        {"frame": 2, "screenshot": ")" + d + R"(a.png"},
+    ASSERT_EQ(runViewer(dir.path,
+                        R"({"events": [
+        {"frame": 2, "screenshot": ")" +
+                            d + R"(a.png"},
         {"frame": 3, "reload_shaders": true},
         {"frame": 5, "reload_shaders": true},
-        {"frame": 7, "screenshot": ")" + d + R"(b.png"},
-        {"frame": 8, "quit": true}]})", "--set render.aa=none"), 0) << log(dir.path);
+        {"frame": 7, "screenshot": ")" +
+                            d + R"(b.png"},
+        {"frame": 8, "quit": true}]})",
+                        "--set render.aa=none"),
+              0)
+        << log(dir.path);
     EXPECT_NE(log(dir.path).find("shaders reloaded"), std::string::npos) << log(dir.path);
     EXPECT_GT(analysis::psnr(loadImage(d + "a.png"), loadImage(d + "b.png")), 40.0) << "the same shaders, the same image";
 }
@@ -175,13 +190,14 @@ TEST(Viewer, HotReloadEditBreakAndFixEachApply) {
     // The shader cache is keyed by the preprocessed source: the copied shaders hit the shared
     // cache (a cold one costs a minute under ASan), and each edit is compiled anew.
     std::string cmd = "AFTERGLOW_SHADERS=" + shaders.string() + " xvfb-run -a -s '-screen 0 1024x768x24' " + std::string(AFTERGLOW_EXE) +
-                      " view demo --width 96 --height 64 --validate --set render.aa=none --script " + (dir.path / "script.json").string() + " 2>&1";
+                      " view demo --width 96 --height 64 --validate --set render.aa=none --script " + (dir.path / "script.json").string() +
+                      " 2>&1";
     FILE* p = popen(cmd.c_str(), "r");
     ASSERT_NE(p, nullptr);
     // Each step: the line to wait for, and the source to write when it comes.
-    const std::vector<std::pair<std::string, std::string>> steps = {
-        {"screenshot " + d + "a.png", dark}, {"screenshot " + d + "b.png", "this is not HLSL;\n"},
-        {"shader reload failed: post/tonemap.hlsl", original}};
+    const std::vector<std::pair<std::string, std::string>> steps = {{"screenshot " + d + "a.png", dark},
+                                                                    {"screenshot " + d + "b.png", "this is not HLSL;\n"},
+                                                                    {"shader reload failed: post/tonemap.hlsl", original}};
     // Saved as editors save: a new file renamed over the old one. Written in place, the watcher
     // could see the truncated file and then the finished one, and reload twice for one edit
     // (seen under ASan on a loaded machine).
@@ -223,15 +239,18 @@ TEST(Viewer, RecordsACameraPathThatRenderReplaysToFrames) {
         {"frame": 1, "key": "w", "down": true},
         {"frame": 31, "key": "w", "down": false},
         {"frame": 31, "add_keyframe": true},
-        {"frame": 32, "save_path": ")" + d + R"(path.json"},
-        {"frame": 33, "quit": true}]})"), 0) << log(dir.path);
+        {"frame": 32, "save_path": ")" +
+                                      d + R"(path.json"},
+        {"frame": 33, "quit": true}]})"),
+              0)
+        << log(dir.path);
     std::ifstream in(dir.path / "path.json");
     Json p = Json::parse(in);
     ASSERT_EQ(p["keyframes"].size(), 2u);
     EXPECT_NE(p["keyframes"][0]["position"], p["keyframes"][1]["position"]) << "the camera moved between keyframes";
     EXPECT_NEAR(p["keyframes"][1]["time"].get<double>(), 0.5, 0.05) << "30 frames at 1/60 s";
-    std::string cmd = std::string(AFTERGLOW_EXE) + " render demo --width 64 --height 36 --validate --camera-path " + d + "path.json --frames-dir " +
-                      d + "frames > /dev/null 2>&1";
+    std::string cmd = std::string(AFTERGLOW_EXE) + " render demo --width 64 --height 36 --validate --camera-path " + d +
+                      "path.json --frames-dir " + d + "frames > /dev/null 2>&1";
     ASSERT_EQ(std::system(cmd.c_str()), 0);
     int frames = 0;
     for (auto& e : fs::directory_iterator(dir.path / "frames")) frames += e.path().extension() == ".png";
@@ -248,8 +267,11 @@ TEST(Viewer, PathTimesCountFromTheFirstKeyframe) {
         {"frame": 30, "add_keyframe": true},
         {"frame": 30, "key": "d", "down": true},
         {"frame": 60, "add_keyframe": true},
-        {"frame": 61, "save_path": ")" + d + R"(path.json"},
-        {"frame": 62, "quit": true}]})"), 0) << log(dir.path);
+        {"frame": 61, "save_path": ")" +
+                                      d + R"(path.json"},
+        {"frame": 62, "quit": true}]})"),
+              0)
+        << log(dir.path);
     std::ifstream in(dir.path / "path.json");
     Json p = Json::parse(in);
     ASSERT_EQ(p["keyframes"].size(), 2u);
@@ -278,12 +300,18 @@ TEST(Viewer, SplitStartsAsACopyOfAWithADividerLine) {
     // line marks the boundary. 480x270: the panel stays left of the divider at x = 240.
     test::TempDir dir;
     std::string d = dir.path.string() + "/";
-    ASSERT_EQ(runViewer(dir.path, R"({"events": [
+    ASSERT_EQ(runViewer(dir.path,
+                        R"({"events": [
         {"frame": 2, "toggle": "tonemap"},
         {"frame": 3, "split": true},
-        {"frame": 5, "screenshot": ")" + d + R"(a.png"},
-        {"frame": 5, "window_screenshot": ")" + d + R"(w.png"},
-        {"frame": 6, "quit": true}]})", "--set render.aa=none", "--width 480 --height 270"), 0) << log(dir.path);
+        {"frame": 5, "screenshot": ")" +
+                            d + R"(a.png"},
+        {"frame": 5, "window_screenshot": ")" +
+                            d + R"(w.png"},
+        {"frame": 6, "quit": true}]})",
+                        "--set render.aa=none", "--width 480 --height 270"),
+              0)
+        << log(dir.path);
     Image a = loadImage(d + "a.png"), w = loadImage(d + "w.png");
     ASSERT_EQ(a.width, w.width);
     ASSERT_EQ(a.height, w.height);
@@ -313,12 +341,17 @@ TEST(Viewer, DebugViewShowsGraphResources) {
     test::TempDir dir;
     std::string d = dir.path.string() + "/";
     ASSERT_EQ(runViewer(dir.path, R"({"events": [
-        {"frame": 2, "screenshot": ")" + d + R"(image.png"},
+        {"frame": 2, "screenshot": ")" +
+                                      d + R"(image.png"},
         {"frame": 3, "debug_view": "lighting.normal"},
-        {"frame": 4, "screenshot": ")" + d + R"(normal.png"},
+        {"frame": 4, "screenshot": ")" +
+                                      d + R"(normal.png"},
         {"frame": 5, "debug_view": "bloom.down2"},
-        {"frame": 6, "screenshot": ")" + d + R"(bloom.png"},
-        {"frame": 7, "quit": true}]})"), 0) << log(dir.path);
+        {"frame": 6, "screenshot": ")" +
+                                      d + R"(bloom.png"},
+        {"frame": 7, "quit": true}]})"),
+              0)
+        << log(dir.path);
     Image image = loadImage(d + "image.png"), normal = loadImage(d + "normal.png"), bloom = loadImage(d + "bloom.png");
     EXPECT_LT(analysis::psnr(image, normal), 20.0);
     EXPECT_LT(analysis::psnr(normal, bloom), 20.0);

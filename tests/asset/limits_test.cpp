@@ -1,11 +1,12 @@
 // One test per limit: each gives a one-line error naming the file and the limit.
+#include "core/limits.h"
+
 #include <gtest/gtest.h>
 
 #include <fstream>
 
 #include "asset/scene.h"
 #include "core/error.h"
-#include "core/limits.h"
 #include "core/sanitizer.h"
 #include "support/gpu_fixture.h"  // TempDir, containedUnderAsan, errorOf
 
@@ -34,7 +35,10 @@ TEST(Limits, Vertices) {
     l.maxVertices = 100;
     ScopedLimits scope(l);
     EXPECT_EQ(test::errorOf([] { parseScene(shapes(30), "s.json"); }), "s.json: scene has 120 vertices, more than the limit of 100");
-    EXPECT_NE(test::errorOf([] { Scene s; importModel(s, "/usr/share/assimp/models/Collada/duck.dae"); }).find("more than the limit of 100 vertices"),
+    EXPECT_NE(test::errorOf([] {
+                  Scene s;
+                  importModel(s, "/usr/share/assimp/models/Collada/duck.dae");
+              }).find("more than the limit of 100 vertices"),
               std::string::npos);
 }
 
@@ -52,8 +56,10 @@ TEST(Limits, InstancesAndModels) {
     ScopedLimits scope(l);
     EXPECT_EQ(test::errorOf([] { parseScene(shapes(6), "s.json"); }), "s.json: scene has 6 model instances, more than the limit of 5");
     EXPECT_EQ(test::errorOf([] { parseScene(shapes(9), "s.json"); }), "s.json: models: more than the limit of 8 models");
-    EXPECT_NE(test::errorOf([] { Scene s; importModel(s, "/usr/share/assimp/models/glTF2/2CylinderEngine-glTF-Binary/2CylinderEngine.glb"); })
-                  .find("more than the limit of 5 mesh instances"),
+    EXPECT_NE(test::errorOf([] {
+                  Scene s;
+                  importModel(s, "/usr/share/assimp/models/glTF2/2CylinderEngine-glTF-Binary/2CylinderEngine.glb");
+              }).find("more than the limit of 5 mesh instances"),
               std::string::npos);
 }
 
@@ -64,7 +70,10 @@ TEST(Limits, ModelImportTime) {
     l.maxImportSeconds = 0.001;
     ScopedLimits scope(l);
     const char* glb = "/usr/share/assimp/models/glTF2/2CylinderEngine-glTF-Binary/2CylinderEngine.glb";
-    EXPECT_EQ(test::errorOf([&] { Scene s; importModel(s, glb); }),
+    EXPECT_EQ(test::errorOf([&] {
+                  Scene s;
+                  importModel(s, glb);
+              }),
               std::string(glb) + ": cannot import model: assimp did not finish within the limit of 0.001 s");
 }
 
@@ -75,7 +84,10 @@ TEST(Limits, ModelImportMemory) {
     l.maxImportSeconds = 10;  // see containedUnderAsan
     ScopedLimits scope(l);
     const char* glb = "/usr/share/assimp/models/glTF2/2CylinderEngine-glTF-Binary/2CylinderEngine.glb";
-    std::string e = test::errorOf([&] { Scene s; importModel(s, glb); });
+    std::string e = test::errorOf([&] {
+        Scene s;
+        importModel(s, glb);
+    });
     if (AFTERGLOW_ASAN && test::containedUnderAsan(e)) return;
     EXPECT_EQ(e, std::string(glb) + ": cannot import model: assimp ran out of memory (the import may use 1 MiB)");
 }

@@ -15,9 +15,7 @@ static std::string importError(const std::filesystem::path& p) {
     Scene s;
     try {
         importModel(s, p);
-    } catch (const Error& e) {
-        return e.what();
-    }
+    } catch (const Error& e) { return e.what(); }
     return "";
 }
 
@@ -86,9 +84,7 @@ TEST(Loaders, NodeSelection) {
     try {
         importModel(none, kModels + "Collada/duck.dae", "no-such-node");
         FAIL();
-    } catch (const Error& e) {
-        EXPECT_NE(std::string(e.what()).find("no node named 'no-such-node'"), std::string::npos);
-    }
+    } catch (const Error& e) { EXPECT_NE(std::string(e.what()).find("no node named 'no-such-node'"), std::string::npos); }
 }
 
 TEST(Loaders, BrokenModelsAreOneLineErrors) {

@@ -87,7 +87,10 @@ std::string importFuzzedModel(const char* name, const char* ext) {
     test::TempDir dir;
     std::filesystem::path f = dir.path / (std::string("input") + ext);
     writeFileAtomic(f, std::span<const uint8_t>(bytes.data() + 1, bytes.size() - 1));
-    return test::errorOf([&] { Scene s; importModel(s, f); });
+    return test::errorOf([&] {
+        Scene s;
+        importModel(s, f);
+    });
 }
 std::string importFuzzedPly(const char* name) { return importFuzzedModel(name, ".ply"); }
 }  // namespace

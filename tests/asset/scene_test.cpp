@@ -1,10 +1,11 @@
 // Scene files: valid documents parse, every kind of invalid one is one clear error naming the
 // JSON path.
+#include "asset/scene.h"
+
 #include <gtest/gtest.h>
 
 #include <fstream>
 
-#include "asset/scene.h"
 #include "core/error.h"
 #include "core/log.h"
 #include "support/gpu_fixture.h"  // TempDir
@@ -17,22 +18,20 @@ namespace {
 std::string errorOf(const Json& doc) {
     try {
         parseScene(doc, "scene.json");
-    } catch (const Error& e) {
-        return e.what();
-    }
+    } catch (const Error& e) { return e.what(); }
     return "";
 }
 
 }  // namespace
 
 TEST(SceneFile, ValidDocumentParses) {
-    Json doc = {{"name", "t"},
-                {"models", {{{"shape", "sphere"}, {"position", {1, 2, 3}}, {"scale", 2},
-                             {"material", {{"base_color", {1, 0, 0}}, {"roughness", 0.3}}}}}},
-                {"lights", {{{"type", "spot"}, {"position", {0, 3, 0}}, {"direction", {0, -2, 0}}, {"inner_angle", 10},
-                             {"outer_angle", 20}}}},
-                {"camera", {{"position", {0, 0, -5}}, {"yaw", 0}, {"pitch", 10}, {"fov", 60}}},
-                {"render", {{"aa", "msaa"}, {"msaa_samples", 4}}}};
+    Json doc = {
+        {"name", "t"},
+        {"models",
+         {{{"shape", "sphere"}, {"position", {1, 2, 3}}, {"scale", 2}, {"material", {{"base_color", {1, 0, 0}}, {"roughness", 0.3}}}}}},
+        {"lights", {{{"type", "spot"}, {"position", {0, 3, 0}}, {"direction", {0, -2, 0}}, {"inner_angle", 10}, {"outer_angle", 20}}}},
+        {"camera", {{"position", {0, 0, -5}}, {"yaw", 0}, {"pitch", 10}, {"fov", 60}}},
+        {"render", {{"aa", "msaa"}, {"msaa_samples", 4}}}};
     Scene s = parseScene(doc, "scene.json");
     ASSERT_EQ(s.instances.size(), 1u);
     EXPECT_EQ(s.materials[size_t(s.meshes[0].material)].roughness, 0.3f);
@@ -87,9 +86,7 @@ TEST(SceneFile, OverridesApplyBeforeParsing) {
     try {
         loadScene((dir.path / "s.json").string(), {"render.nope=1"});
         FAIL();
-    } catch (const Error& e) {
-        EXPECT_NE(std::string(e.what()).find("render.nope: unknown field"), std::string::npos) << e.what();
-    }
+    } catch (const Error& e) { EXPECT_NE(std::string(e.what()).find("render.nope: unknown field"), std::string::npos) << e.what(); }
 }
 
 TEST(SceneFile, MalformedJsonNamesFileAndPosition) {
@@ -184,5 +181,6 @@ TEST(SceneFile, RetiredRenderExposureLoadsWithAWarning) {
     log::setStrict(true);
     std::string err = test::errorOf([&] { loadScene(file.string(), {}); });
     log::setStrict(false);
-    EXPECT_EQ(err, file.string() + ": render.exposure: no longer used (post.tonemap.exposure sets the exposure); ignored (an error with --strict)");
+    EXPECT_EQ(err, file.string() +
+                       ": render.exposure: no longer used (post.tonemap.exposure sets the exposure); ignored (an error with --strict)");
 }

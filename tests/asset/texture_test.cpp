@@ -57,8 +57,8 @@ TEST(Textures, PercentEncodedGltfUrisAreDecoded) {
     copyPng(dir.path / "Cesium Logo\xC3\xA9.png");
     Scene s;
     // Both the image and the buffer (which assimp opens) have spaces and non-ASCII in their names.
-    importModel(s, boxWithSampler(dir.path, {{"wrapS", 10497}}, "Cesium%20Logo%C3%A9.png", "Box Textured\xC3\xA9.bin",
-                                  "Box%20Textured%C3%A9.bin"));
+    importModel(
+        s, boxWithSampler(dir.path, {{"wrapS", 10497}}, "Cesium%20Logo%C3%A9.png", "Box Textured\xC3\xA9.bin", "Box%20Textured%C3%A9.bin"));
     ASSERT_EQ(s.textures.size(), 1u);
     EXPECT_EQ(fs::path(s.textures[0].key).filename().string(), "Cesium Logo\xC3\xA9.png");
 }
@@ -70,11 +70,11 @@ TEST(Textures, WrongPathsAreFoundByNameNextToTheModel) {
     copyPng(dir.path / "Mixed.PNG");
     copyPng(dir.path / "up" / "models" / "OBJ" / "sibling.png");
     const std::pair<std::string, fs::path> cases[] = {
-        {"D:/projects/assets/beside.png", dir.path / "beside.png"},           // Windows absolute path
+        {"D:/projects/assets/beside.png", dir.path / "beside.png"},  // Windows absolute path
         {"D:\\projects\\assets\\beside.png", dir.path / "beside.png"},
         {"\\..\\elsewhere\\infolder.png", dir.path / "textures" / "infolder.png"},  // leading \..\, then textures/
         {"\\textures\\infolder.png", dir.path / "textures" / "infolder.png"},
-        {"file://C:/x/mixed.png", dir.path / "Mixed.PNG"},                    // file:// URL, another case
+        {"file://C:/x/mixed.png", dir.path / "Mixed.PNG"},  // file:// URL, another case
         {"D:\\work\\models\\OBJ\\sibling.png", dir.path / "up" / "models" / "OBJ" / "sibling.png"},
     };
     for (const auto& [reference, expected] : cases) {
@@ -153,7 +153,8 @@ TEST(Textures, GltfSamplerModesAreKept) {
     };
     const Case cases[] = {
         {Json::object(), {W::Repeat, W::Repeat, false, false, M::Linear}},  // glTF's defaults
-        {{{"wrapS", 10497}, {"wrapT", 33648}, {"magFilter", 9728}, {"minFilter", 9984}}, {W::Repeat, W::MirroredRepeat, true, true, M::Nearest}},
+        {{{"wrapS", 10497}, {"wrapT", 33648}, {"magFilter", 9728}, {"minFilter", 9984}},
+         {W::Repeat, W::MirroredRepeat, true, true, M::Nearest}},
         {{{"wrapS", 33071}, {"wrapT", 10497}, {"magFilter", 9729}, {"minFilter", 9729}}, {W::Clamp, W::Repeat, false, false, M::None}},
         {{{"wrapS", 33648}, {"wrapT", 33071}, {"minFilter", 9728}}, {W::MirroredRepeat, W::Clamp, false, true, M::None}},
         {{{"minFilter", 9987}}, {W::Repeat, W::Repeat, false, false, M::Linear}},
@@ -187,6 +188,9 @@ TEST(Textures, ATextureThatCannotBeDecodedNamesTheModel) {
     test::TempDir dir;
     std::ofstream(dir.path / "broken.png") << "\x89PNG\r\n\x1a\n not really";
     fs::path model = objWithTexture(dir.path, "m", "broken.png");
-    std::string err = test::errorOf([&] { Scene s; importModel(s, model); });
+    std::string err = test::errorOf([&] {
+        Scene s;
+        importModel(s, model);
+    });
     EXPECT_EQ(err.rfind(model.string() + ": texture " + (dir.path / "broken.png").string() + ": cannot decode image", 0), 0u) << err;
 }

@@ -1,6 +1,8 @@
 // The rules every output follows (docs/robustness.md, "Writing outputs"): never replace what is
 // not a regular file, never write over an input of the run, write through symlinks, create
 // missing folders; and inputs whose names are symlink loops say so.
+#include "core/file.h"
+
 #include <gtest/gtest.h>
 #include <sys/stat.h>
 
@@ -9,7 +11,6 @@
 
 #include "asset/image.h"
 #include "core/error.h"
-#include "core/file.h"
 #include "support/gpu_fixture.h"  // TempDir
 
 using namespace afterglow;

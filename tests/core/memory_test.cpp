@@ -1,12 +1,12 @@
 // The owned-heap count (core/memory.h): afterglow's own operator new allocations are counted and
 // given back when freed; malloc, which the C libraries (the Vulkan driver among them) use, is not.
+#include "core/memory.h"
+
 #include <gtest/gtest.h>
 
 #include <cstdlib>
 #include <memory>
 #include <vector>
-
-#include "core/memory.h"
 
 using namespace afterglow;
 

@@ -1,6 +1,6 @@
-#include <gtest/gtest.h>
-
 #include "core/settings.h"
+
+#include <gtest/gtest.h>
 
 using namespace afterglow;
 
@@ -40,8 +40,6 @@ TEST(Settings, TypedChoicesReadAndWriteTheirNames) {
     try {
         readSettings(Json{{"shape", "oval"}}, "vignette", "scene.json", settings);
         ADD_FAILURE() << "accepted 'oval'";
-    } catch (const Error& e) {
-        EXPECT_STREQ(e.what(), "scene.json: vignette.shape: 'oval' is not one of: round, square, star");
-    }
+    } catch (const Error& e) { EXPECT_STREQ(e.what(), "scene.json: vignette.shape: 'oval' is not one of: round, square, star"); }
     EXPECT_EQ(settings.shape, Shape::round) << "a rejected name leaves the value";
 }

@@ -1,11 +1,12 @@
 // Pipelines: moving one releases what the target held and leaves the source empty; the cache's
 // hot reload replaces pipelines in place, again and again, and keeps them when a shader breaks.
+#include "gpu/pipeline.h"
+
 #include <gtest/gtest.h>
 
 #include <fstream>
 
 #include "core/error.h"
-#include "gpu/pipeline.h"
 #include "gpu/shader.h"
 #include "support/gpu_fixture.h"
 
@@ -88,10 +89,12 @@ TEST_F(Pipelines, LayoutIsReflectedAndPushSizeMismatchFailsAtCreation) {
                                        << "[numthreads(1,1,1)] void main() { b[0] = pc.scale * t.Load(int3(0, 0, 0)).x; }\n";
     gpu::ShaderCompiler sc(dir.path, {});
     gpu::Pipeline p = gpu::Pipeline::compute(test::context(), sc, {"p.hlsl", "main", VK_SHADER_STAGE_COMPUTE_BIT, {}}, 12);
-    EXPECT_EQ(p.bindings(), (std::vector<VkDescriptorType>{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, gpu::kUnusedBinding,
-                                                           VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE}));
+    EXPECT_EQ(p.bindings(),
+              (std::vector<VkDescriptorType>{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, gpu::kUnusedBinding, VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE}));
     EXPECT_EQ(p.pushBytes(), 12u);
-    EXPECT_EQ(test::errorOf([&] { gpu::Pipeline::compute(test::context(), sc, {"p.hlsl", "main", VK_SHADER_STAGE_COMPUTE_BIT, {}}, 16); }),
+    EXPECT_EQ(test::errorOf([&] {
+                  gpu::Pipeline::compute(test::context(), sc, {"p.hlsl", "main", VK_SHADER_STAGE_COMPUTE_BIT, {}}, 16);
+              }),
               "p.hlsl:main: push constants: C++ fills 16 bytes, the shader declares 12");
 }
 

@@ -1,5 +1,7 @@
 // Every shader compiles; errors name file and line; the cache answers the second time; storage
 // images come out format-free (see gpu/shader.h).
+#include "gpu/shader.h"
+
 #include <gtest/gtest.h>
 
 #include <fstream>
@@ -8,7 +10,6 @@
 #include "core/error.h"
 #include "core/file.h"
 #include "gpu/pipeline.h"
-#include "gpu/shader.h"
 #include "support/gpu_fixture.h"  // TempDir
 
 using namespace afterglow;
@@ -35,9 +36,7 @@ TEST(Shaders, EveryShaderCompiles) {
             // No storage image keeps glslang's Rgba32f.
             for (size_t i = 5; i < spv.size();) {
                 uint32_t op = spv[i] & 0xffff, n = spv[i] >> 16;
-                if (op == 25 && n >= 9 && spv[i + 7] == 2) {
-                    EXPECT_EQ(spv[i + 8], 0u) << rel << ":" << s.entry;
-                }
+                if (op == 25 && n >= 9 && spv[i + 7] == 2) { EXPECT_EQ(spv[i + 8], 0u) << rel << ":" << s.entry; }
                 i += n;
             }
             ++compiled;

@@ -1,8 +1,9 @@
 // Graph compilation on mock pass lists, no GPU: culling, barrier derivation, aliasing.
+#include "graph/plan.h"
+
 #include <gtest/gtest.h>
 
 #include "core/error.h"
-#include "graph/plan.h"
 
 using namespace afterglow;
 using namespace afterglow::graph;

@@ -1,8 +1,9 @@
 // Bloom: a bright pixel spreads into a symmetric halo; the energy added stays within a stated
 // bound; the two variants at matched settings give halos of matching width.
+#include "post/bloom.h"
+
 #include <cmath>
 
-#include "post/bloom.h"
 #include "support/post_harness.h"
 
 using namespace afterglow;

@@ -18,9 +18,12 @@ Json only(const std::string& effect, Json settings = Json::object()) {
 
 Json mirrorScene(const Json& post) {
     return {{"models",
-             {{{"shape", "plane"}, {"scale", 20.0},
+             {{{"shape", "plane"},
+               {"scale", 20.0},
                {"material", {{"base_color", {0.02, 0.02, 0.02}}, {"roughness", 0.0}, {"reflectivity", 1.0}}}},
-              {{"shape", "box"}, {"position", {0, 0.6, 0}}, {"scale", 0.5},
+              {{"shape", "box"},
+               {"position", {0, 0.6, 0}},
+               {"scale", 0.5},
                {"material", {{"base_color", {0, 0, 0}}, {"emissive", {2, 0, 0}}}}}}},
             {"environment", {{"color", {0, 0, 0}}, {"ibl", false}}},
             {"render", {{"ambient", 0.0}}},
@@ -59,8 +62,8 @@ const glm::vec3 kLight(1.5f, 1.0f, 3.0f);
 Json flareScene(bool flare, glm::vec3 light, bool occluder, bool lamp = false) {
     Json models = Json::array();
     if (lamp)  // a small emissive cube around the light, as in the demo: its own lamp must not hide it
-        models.push_back({{"shape", "box"}, {"position", {light.x, light.y, light.z}}, {"scale", 0.25},
-                          {"material", {{"emissive", {5, 5, 5}}}}});
+        models.push_back(
+            {{"shape", "box"}, {"position", {light.x, light.y, light.z}}, {"scale", 0.25}, {"material", {{"emissive", {5, 5, 5}}}}});
     if (occluder)  // a box on the line of sight, halfway to the light
         models.push_back({{"shape", "box"}, {"position", {light.x * 0.5, light.y * 0.5, (light.z - 5) * 0.5}}, {"scale", 0.6}});
     return {{"models", models},
@@ -93,8 +96,9 @@ TEST_F(Effects, LensFlareVisibleOccludedAndOffScreen) {
     EXPECT_GT(flareEnergy(lampOn, lampOff), 0.5 * visible) << "the light's own lamp does not occlude it";
 
     glm::vec3 behind(0, 0, -8);  // behind the camera
-    EXPECT_LT(flareEnergy(renderWithPost(flareScene(true, behind, false), FW, FH), renderWithPost(flareScene(false, behind, false), FW, FH)),
-              0.01 * visible)
+    EXPECT_LT(
+        flareEnergy(renderWithPost(flareScene(true, behind, false), FW, FH), renderWithPost(flareScene(false, behind, false), FW, FH)),
+        0.01 * visible)
         << "gone with the light off screen";
 
     // Ghosts lie on the line from the light through the centre: ghost 2 (t = 2 × 0.4) is brighter
@@ -114,8 +118,11 @@ TEST_F(Effects, LensFlareVisibleOccludedAndOffScreen) {
 }
 
 TEST_F(Effects, LensFlareScreenVariantAddsLight) {
-    Json scene = {{"models", {{{"shape", "box"}, {"position", {1.2, 0.8, 0}}, {"scale", 0.3},
-                               {"material", {{"base_color", {0, 0, 0}}, {"emissive", {30, 30, 30}}}}}}},
+    Json scene = {{"models",
+                   {{{"shape", "box"},
+                     {"position", {1.2, 0.8, 0}},
+                     {"scale", 0.3},
+                     {"material", {{"base_color", {0, 0, 0}}, {"emissive", {30, 30, 30}}}}}}},
                   {"environment", {{"color", {0, 0, 0}}, {"ibl", false}}},
                   {"camera", {{"position", {0, 0, -5}}, {"target", {0, 0, 0}}}}};
     scene["post"] = only("none");
@@ -137,8 +144,11 @@ TEST_F(Effects, LensFlareScreenVariantAddsLight) {
 
 TEST_F(Effects, FxaaReducesEdgeErrorAgainstSupersampledReference) {
     auto edge = [](const std::string& aa, int factor, bool fxaa) {
-        Json doc = {{"models", {{{"shape", "box"}, {"rotation", {0, 0, 17}}, {"scale", {1.4, 1.0, 0.1}},
-                                 {"material", {{"base_color", {0, 0, 0}}, {"emissive", {1, 1, 1}}}}}}},
+        Json doc = {{"models",
+                     {{{"shape", "box"},
+                       {"rotation", {0, 0, 17}},
+                       {"scale", {1.4, 1.0, 0.1}},
+                       {"material", {{"base_color", {0, 0, 0}}, {"emissive", {1, 1, 1}}}}}}},
                     {"environment", {{"color", {0, 0, 0}}, {"ibl", false}}},
                     {"camera", {{"position", {0, 0, -3}}, {"target", {0, 0, 0}}, {"fov", 40.0}}},
                     {"render", {{"aa", aa}, {"ssaa_factor", factor}, {"ambient", 0.0}}},

@@ -3,11 +3,11 @@
 // pass's energy times the intensity, and is smooth: no blocks, no hard-edged colour bands.
 // (The defect: default settings covered the frame in saturated red, green and blue blocks where
 // the demo's emissive panels were in view; the old tests only checked that ghosts existed.)
-#include <gtest/gtest.h>
+#include "post/lens_flare.h"
 
 #include <fmt/format.h>
+#include <gtest/gtest.h>
 
-#include "post/lens_flare.h"
 #include "support/gpu_fixture.h"
 
 using namespace afterglow;
@@ -22,10 +22,10 @@ constexpr int kW = 160, kH = 90;
 float luma(glm::vec3 c) { return glm::dot(c, glm::vec3(0.2126f, 0.7152f, 0.0722f)); }
 
 struct FlareLayer {
-    double energy = 0;       // sum of the layer's luminance
-    double brightPass = 0;   // sum of max(luminance - threshold, 0) of the image without the flare
-    double roughness = 0;    // sum of squared neighbour differences / sum of squares (1/px²)
-    double negative = 0;     // luminance the flare took away (must be none)
+    double energy = 0;      // sum of the layer's luminance
+    double brightPass = 0;  // sum of max(luminance - threshold, 0) of the image without the flare
+    double roughness = 0;   // sum of squared neighbour differences / sum of squares (1/px²)
+    double negative = 0;    // luminance the flare took away (must be none)
 };
 
 FlareLayer measure(const Image& off, const Image& on, float threshold) {
@@ -58,7 +58,9 @@ TEST_F(LensFlareScreen, AddsBoundedSmoothLightFromSeveralCameras) {
         Json doc = demoSceneDocument();
         doc["camera"]["position"] = {cam.x, cam.y, cam.z};
         doc["render"] = {{"aa", "none"}};
-        doc["post"] = {{"ssr", {{"enabled", false}}}, {"bloom", {{"enabled", false}}}, {"fxaa", {{"enabled", false}}},
+        doc["post"] = {{"ssr", {{"enabled", false}}},
+                       {"bloom", {{"enabled", false}}},
+                       {"fxaa", {{"enabled", false}}},
                        {"lens_flare", {{"enabled", false}}}};
         Rendered off = renderWithPost(doc, kW, kH);
         doc["post"]["lens_flare"] = {{"enabled", true}, {"variant", "screen"}};

@@ -37,7 +37,9 @@ graph::ResourceId addInvert(post::PostContext& pc, graph::ResourceId ldr, const 
     const uint32_t w = pc.frame.width, h = pc.frame.height;
     const InvertSettings* sp = &s;  // read when recorded: a new amount needs no graph rebuild
     return post::addFullscreenPass(pc, "invert_test", pipe, {ldr}, "invert_test.ldr", w, h, VK_FORMAT_R8G8B8A8_UNORM,
-                                   post::pushWhenRecorded([sp, w, h] { return Push{{w, h}, sp->amount}; }));
+                                   post::pushWhenRecorded([sp, w, h] {
+                                       return Push{{w, h}, sp->amount};
+                                   }));
 }
 
 post::Effect invertEffect() {
@@ -63,8 +65,10 @@ graph::ResourceId addEcho(post::PostContext& pc, graph::ResourceId ldr, const Ec
     const uint32_t w = pc.frame.width, h = pc.frame.height;
     post::HistoryHandle history = post::readHistory(pc, "echo_test", w, h, VK_FORMAT_R8G8B8A8_UNORM);
     const bool* valid = history.valid;
-    graph::ResourceId out = post::addFullscreenPass(pc, "echo_test", pipe, {ldr, history.previous}, "echo_test.ldr", w, h, VK_FORMAT_R8G8B8A8_UNORM,
-                                                    post::pushWhenRecorded([valid, w, h] { return Push{{w, h}, *valid ? 0.5f : 0.0f}; }));
+    graph::ResourceId out = post::addFullscreenPass(pc, "echo_test", pipe, {ldr, history.previous}, "echo_test.ldr", w, h,
+                                                    VK_FORMAT_R8G8B8A8_UNORM, post::pushWhenRecorded([valid, w, h] {
+                                                        return Push{{w, h}, *valid ? 0.5f : 0.0f};
+                                                    }));
     post::keepHistory(pc, "echo_test", history, out);
     return out;
 }
@@ -86,9 +90,7 @@ TEST(EffectRegistry, AnEffectRegisteredInATestIsReadToggledOrderedAndListed) {
               "scene.json: post.invert_test.amout: unknown field");
     EXPECT_EQ(errorOf([] { post::readChainSettings(Json::parse(R"({"invert_test": {"amount": 2}})"), "scene.json"); }),
               "scene.json: post.invert_test.amount: 2 is out of range [0, 1]");
-    EXPECT_EQ(errorOf([] {
-                  post::readChainSettings(Json::parse(R"({"order": ["ssr", "invert_test", "tonemap"]})"), "scene.json");
-              }),
+    EXPECT_EQ(errorOf([] { post::readChainSettings(Json::parse(R"({"order": ["ssr", "invert_test", "tonemap"]})"), "scene.json"); }),
               "scene.json: post.order: 'invert_test' works on display values: it must come after tonemap");
 
     post::applyEffectList(s, "none");
@@ -156,7 +158,8 @@ TEST_F(EffectRegistryGpu, HistoryHoldsTheEffectsOutputOfThePreviousFrame) {
     req.camera = b;
     Image imgB = plain.render(req).ldr;
 
-    post::ScopedEffect echo(post::makeEffect<EchoSettings>("echo_test", post::Stage::Display, "mixes in its previous output (a test)", "", addEcho));
+    post::ScopedEffect echo(
+        post::makeEffect<EchoSettings>("echo_test", post::Stage::Display, "mixes in its previous output (a test)", "", addEcho));
     render::Renderer r(context(), compiler(), scene);
     post::applyEffectList(r.postSettings(), "tonemap,echo_test");
     req.camera = a;
@@ -180,6 +183,7 @@ TEST_F(EffectRegistryGpu, HistoryHoldsTheEffectsOutputOfThePreviousFrame) {
     plain.postSettings().setEnabled("tonemap", true);
     Image plainResized = plain.render(req).ldr;
     int worstResized = 0;
-    for (size_t i = 0; i < plainResized.u8.size(); ++i) worstResized = std::max(worstResized, std::abs(int(resized.ldr.u8[i]) - int(plainResized.u8[i])));
+    for (size_t i = 0; i < plainResized.u8.size(); ++i)
+        worstResized = std::max(worstResized, std::abs(int(resized.ldr.u8[i]) - int(plainResized.u8[i])));
     EXPECT_LE(worstResized, 1) << "after a resize the history is invalid and ignored";
 }

@@ -1,8 +1,9 @@
 // Tone mapping: each operator's values at known inputs against the published formulas (written
 // here independently of the shader), monotonic, black stays black; auto exposure converges.
+#include "post/tonemap.h"
+
 #include <cmath>
 
-#include "post/tonemap.h"
 #include "support/post_harness.h"
 
 using namespace afterglow;
@@ -70,15 +71,14 @@ glm::vec3 reference(const std::string& op, glm::vec3 c) {
     return glm::pow(glm::clamp(x, 0.0f, 1.0f), glm::vec3(2.2f));
 }
 
-const std::vector<glm::vec3> kInputs = {{0, 0, 0},       {0.01f, 0.01f, 0.01f}, {0.18f, 0.18f, 0.18f}, {0.5f, 0.5f, 0.5f},
-                                        {1, 1, 1},       {2, 2, 2},             {4, 4, 4},             {16, 16, 16},
-                                        {1.0f, 0.2f, 0.05f}, {0.05f, 0.3f, 2.0f}};
+const std::vector<glm::vec3> kInputs = {{0, 0, 0}, {0.01f, 0.01f, 0.01f}, {0.18f, 0.18f, 0.18f}, {0.5f, 0.5f, 0.5f}, {1, 1, 1}, {2, 2, 2},
+                                        {4, 4, 4}, {16, 16, 16},          {1.0f, 0.2f, 0.05f},   {0.05f, 0.3f, 2.0f}};
 
 std::vector<float> tonemapPixels(const std::vector<glm::vec3>& in, post::TonemapSettings s, int frames = 1) {
     std::vector<float> hdr;
     for (glm::vec3 c : in) hdr.insert(hdr.end(), {c.r, c.g, c.b, 1.0f});
-    return runEffect(hdr, uint32_t(in.size()), 1,
-                     [&](post::PostContext& pc, graph::ResourceId r) { return post::addTonemap(pc, r, s); }, frames);
+    return runEffect(
+        hdr, uint32_t(in.size()), 1, [&](post::PostContext& pc, graph::ResourceId r) { return post::addTonemap(pc, r, s); }, frames);
 }
 
 }  // namespace

@@ -43,7 +43,8 @@ TEST_F(DebugView, ExposureScalesHdrViewsWithoutRebuildingTheGraph) {
         if (graph.empty()) graph = r.graphText();
         EXPECT_EQ(r.graphText(), graph) << "the same graph at " << ev << " EV";
     }
-    EXPECT_GT(at[6.0f].first, 0.05) << "+6 EV saturates part of the frame: " << at[6.0f].first << " " << at[0.0f].first << " " << at[-6.0f].first;
+    EXPECT_GT(at[6.0f].first, 0.05) << "+6 EV saturates part of the frame: " << at[6.0f].first << " " << at[0.0f].first << " "
+                                    << at[-6.0f].first;
     EXPECT_GT(at[6.0f].first, 5.0 * at[0.0f].first);
     EXPECT_LE(at[-6.0f].first, at[0.0f].first);
     EXPECT_LT(at[-6.0f].second, 0.7 * at[0.0f].second) << "-6 EV darkens";

@@ -97,7 +97,8 @@ TEST_F(Frame, JitterMovesTheImageByThatManyPixels) {
         for (int y = 4; y < 32; ++y)
             for (int x = 4; x < 60; ++x) {
                 for (int c = 0; c < 3; ++c) {
-                    int m = moved.u8[(size_t(y + d.y) * 64 + size_t(x + d.x)) * 4 + size_t(c)], s = still.u8[(size_t(y) * 64 + size_t(x)) * 4 + size_t(c)];
+                    int m = moved.u8[(size_t(y + d.y) * 64 + size_t(x + d.x)) * 4 + size_t(c)],
+                        s = still.u8[(size_t(y) * 64 + size_t(x)) * 4 + size_t(c)];
                     diff += std::abs(m - s);
                     unmoved += std::abs(int(moved.u8[(size_t(y) * 64 + size_t(x)) * 4 + size_t(c)]) - s);
                 }

@@ -74,9 +74,9 @@ Stats compare(const Rendered& r, F expected) {
 class Lighting : public GpuTest {};
 
 TEST_F(Lighting, BlinnPhongSphereMatchesFormula) {
-    Rendered r = renderDoc(sphereScene({{"model", "blinn_phong"}, {"base_color", {kAlbedo.x, kAlbedo.y, kAlbedo.z}},
-                                        {"shininess", 32.0}, {"specular", 1.0}}),
-                           W, H);
+    Rendered r = renderDoc(
+        sphereScene({{"model", "blinn_phong"}, {"base_color", {kAlbedo.x, kAlbedo.y, kAlbedo.z}}, {"shininess", 32.0}, {"specular", 1.0}}),
+        W, H);
     Stats s = compare(r, [](glm::vec3 N, glm::vec3 V, glm::vec3 L) {
         // The thesis's model: texel * (ambient + diffuse) + white specular.
         float NoL = glm::dot(N, L);
@@ -94,8 +94,8 @@ TEST_F(Lighting, BlinnPhongSphereMatchesFormula) {
 
 TEST_F(Lighting, GgxSphereMatchesFormula) {
     const float rough = 0.5f, a = rough * rough;
-    Json doc = sphereScene({{"model", "metallic_roughness"}, {"base_color", {kAlbedo.x, kAlbedo.y, kAlbedo.z}},
-                            {"roughness", rough}, {"metallic", 0.0}});
+    Json doc = sphereScene(
+        {{"model", "metallic_roughness"}, {"base_color", {kAlbedo.x, kAlbedo.y, kAlbedo.z}}, {"roughness", rough}, {"metallic", 0.0}});
     doc["render"]["ambient"] = 0.0;
     Rendered r = renderDoc(doc, W, H);
     Stats s = compare(r, [&](glm::vec3 N, glm::vec3 V, glm::vec3 L) {
@@ -117,8 +117,11 @@ TEST_F(Lighting, GgxSphereMatchesFormula) {
 // projectToPixel predicts.
 TEST_F(Lighting, ProjectionPutsPointOnPredictedPixel) {
     const glm::vec3 where(1.2f, -0.7f, 1.0f);
-    Json doc = {{"models", {{{"shape", "box"}, {"position", {where.x, where.y, where.z}}, {"scale", 0.08},
-                             {"material", {{"base_color", {0, 0, 0}}, {"emissive", {1, 1, 1}}}}}}},
+    Json doc = {{"models",
+                 {{{"shape", "box"},
+                   {"position", {where.x, where.y, where.z}},
+                   {"scale", 0.08},
+                   {"material", {{"base_color", {0, 0, 0}}, {"emissive", {1, 1, 1}}}}}}},
                 {"environment", {{"color", {0, 0, 0}}, {"ibl", false}}},
                 {"render", {{"ambient", 0.0}}},
                 {"camera", {{"position", {0.5, 0.3, -4}}, {"target", {0, 0, 0}}, {"fov", 50.0}}}};
@@ -126,7 +129,11 @@ TEST_F(Lighting, ProjectionPutsPointOnPredictedPixel) {
     double sx = 0, sy = 0, n = 0;
     for (int y = 0; y < 96; ++y)
         for (int x = 0; x < 128; ++x)
-            if (hdrAt(r.frame.hdr, x, y).r > 0.5f) { sx += x + 0.5; sy += y + 0.5; n++; }
+            if (hdrAt(r.frame.hdr, x, y).r > 0.5f) {
+                sx += x + 0.5;
+                sy += y + 0.5;
+                n++;
+            }
     ASSERT_GT(n, 0);
     glm::vec3 px = projectToPixel(r.proj * r.view, where, 128, 96);
     EXPECT_NEAR(sx / n, px.x, 0.75);

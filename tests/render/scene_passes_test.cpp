@@ -10,8 +10,11 @@ namespace {
 
 // A white emissive quad, rotated about the view axis so its edges are slanted, on black.
 Json edgeScene(const std::string& aa, int samples, int factor) {
-    return {{"models", {{{"shape", "box"}, {"rotation", {0, 0, 17}}, {"scale", {1.4, 1.0, 0.1}},
-                         {"material", {{"base_color", {0, 0, 0}}, {"emissive", {1, 1, 1}}}}}}},
+    return {{"models",
+             {{{"shape", "box"},
+               {"rotation", {0, 0, 17}},
+               {"scale", {1.4, 1.0, 0.1}},
+               {"material", {{"base_color", {0, 0, 0}}, {"emissive", {1, 1, 1}}}}}}},
             {"environment", {{"color", {0, 0, 0}}, {"ibl", false}}},
             {"camera", {{"position", {0, 0, -3}}, {"target", {0, 0, 0}}, {"fov", 40.0}}},
             {"render", {{"aa", aa}, {"msaa_samples", samples}, {"ssaa_factor", factor}, {"ambient", 0.0}}}};
@@ -79,8 +82,8 @@ TEST_F(ScenePasses, NormalMapChangesShadingWhereTheMapSays) {
     glm::mat4 vp = flat.proj * flat.view;
     for (float u : {0.25f, 0.75f}) {
         // plane vertex (x, 0, z) with uv = (x + 0.5, z + 0.5), rotated -90° about X: z -> y
-        glm::vec3 world = glm::vec3(glm::rotate(glm::mat4(1), glm::radians(-90.0f), glm::vec3(1, 0, 0)) *
-                                    glm::vec4((u - 0.5f) * 2.0f, 0, 0.0f, 1));
+        glm::vec3 world =
+            glm::vec3(glm::rotate(glm::mat4(1), glm::radians(-90.0f), glm::vec3(1, 0, 0)) * glm::vec4((u - 0.5f) * 2.0f, 0, 0.0f, 1));
         glm::vec3 px = projectToPixel(vp, world, 64, 64);
         float a = hdrAt(flat.frame.hdr, int(px.x), int(px.y)).r, b = hdrAt(mapped.frame.hdr, int(px.x), int(px.y)).r;
         EXPECT_NEAR(a, 1.0f, 0.02f) << "flat plane faces the light";
@@ -90,9 +93,12 @@ TEST_F(ScenePasses, NormalMapChangesShadingWhereTheMapSays) {
 }
 
 TEST_F(ScenePasses, ShadowFallsWhereGeometrySays) {
-    Json doc = {{"models", {{{"shape", "box"}, {"scale", {10, 0.1, 10}}, {"position", {0, -0.05, 0}},
-                             {"material", {{"base_color", {0.8, 0.8, 0.8}}, {"roughness", 0.9}}}},
-                            {{"shape", "box"}, {"position", {0, 1.5, 0}}, {"scale", 1.0}}}},
+    Json doc = {{"models",
+                 {{{"shape", "box"},
+                   {"scale", {10, 0.1, 10}},
+                   {"position", {0, -0.05, 0}},
+                   {"material", {{"base_color", {0.8, 0.8, 0.8}}, {"roughness", 0.9}}}},
+                  {{"shape", "box"}, {"position", {0, 1.5, 0}}, {"scale", 1.0}}}},
                 {"lights", {{{"type", "directional"}, {"direction", {0, -1, 0}}, {"intensity", 3.0}, {"shadow", true}}}},
                 {"environment", {{"color", {0, 0, 0}}, {"ibl", false}}},
                 {"render", {{"ambient", 0.0}, {"shadow_map_size", 512}}},

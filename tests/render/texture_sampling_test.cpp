@@ -23,8 +23,8 @@ void append(std::string& bin, std::initializer_list<T> values) {
 void writeQuad(const fs::path& dir, const Json& sampler, glm::vec3 nodeScale = glm::vec3(1)) {
     std::string bin;
     append<float>(bin, {-1, -0.5f, 0, 1, -0.5f, 0, 1, 0.5f, 0, -1, 0.5f, 0});  // positions
-    append<float>(bin, {0, 0, -1, 0, 0, -1, 0, 0, -1, 0, 0, -1});               // normals
-    append<float>(bin, {0, 1, 2, 1, 2, 0, 0, 0});                               // uv
+    append<float>(bin, {0, 0, -1, 0, 0, -1, 0, 0, -1, 0, 0, -1});              // normals
+    append<float>(bin, {0, 1, 2, 1, 2, 0, 0, 0});                              // uv
     append<uint16_t>(bin, {0, 2, 1, 0, 3, 2});
     std::ofstream(dir / "quad.bin", std::ios::binary) << bin;
     Image rg;
@@ -46,8 +46,11 @@ void writeQuad(const fs::path& dir, const Json& sampler, glm::vec3 nodeScale = g
         {"samplers", {sampler}},
         {"textures", {{{"source", 0}, {"sampler", 0}}}},
         {"materials",
-         {{{"pbrMetallicRoughness", {{"baseColorFactor", {0, 0, 0, 1}}}}, {"emissiveFactor", {1, 1, 1}}, {"emissiveTexture", {{"index", 0}}}}}},
-        {"meshes", {{{"primitives", {{{"attributes", {{"POSITION", 0}, {"NORMAL", 1}, {"TEXCOORD_0", 2}}}, {"indices", 3}, {"material", 0}}}}}}},
+         {{{"pbrMetallicRoughness", {{"baseColorFactor", {0, 0, 0, 1}}}},
+           {"emissiveFactor", {1, 1, 1}},
+           {"emissiveTexture", {{"index", 0}}}}}},
+        {"meshes",
+         {{{"primitives", {{{"attributes", {{"POSITION", 0}, {"NORMAL", 1}, {"TEXCOORD_0", 2}}}, {"indices", 3}, {"material", 0}}}}}}},
         {"nodes", {{{"mesh", 0}, {"scale", {nodeScale.x, nodeScale.y, nodeScale.z}}}}},
         {"scenes", {{{"nodes", {0}}}}},
         {"scene", 0}};

@@ -16,7 +16,8 @@ gpu::Context& context() {
 }
 
 gpu::ShaderCompiler& compiler() {
-    static gpu::ShaderCompiler sc(gpu::ShaderCompiler::defaultRoot(), std::filesystem::temp_directory_path() / "afterglow-test-shader-cache");
+    static gpu::ShaderCompiler sc(gpu::ShaderCompiler::defaultRoot(),
+                                  std::filesystem::temp_directory_path() / "afterglow-test-shader-cache");
     return sc;
 }
 
@@ -32,8 +33,7 @@ Rendered renderDoc(const Json& doc, uint32_t width, uint32_t height, const std::
     Rendered out;
     out.frame = r.render(req);
     out.view = viewMatrix(scene.camera.position, scene.camera.target);
-    out.proj = perspectiveReversedZ(glm::radians(scene.camera.fov), float(width) / float(height), scene.camera.zNear,
-                                    scene.camera.zFar);
+    out.proj = perspectiveReversedZ(glm::radians(scene.camera.fov), float(width) / float(height), scene.camera.zNear, scene.camera.zFar);
     return out;
 }
 

@@ -28,8 +28,7 @@ struct Rendered {
 // Parses `doc` as a scene file (paths relative to `dir`) and renders one frame, reading back
 // both the HDR and the 8-bit image. With `postEffects` false (tests of the scene passes) every
 // post effect is off and tone mapping is a plain clamp, whatever the document says.
-Rendered renderDoc(const Json& doc, uint32_t width, uint32_t height, const std::filesystem::path& dir = {},
-                   bool postEffects = false);
+Rendered renderDoc(const Json& doc, uint32_t width, uint32_t height, const std::filesystem::path& dir = {}, bool postEffects = false);
 inline Rendered renderWithPost(const Json& doc, uint32_t width, uint32_t height) { return renderDoc(doc, width, height, {}, true); }
 
 // HDR pixel (linear RGB) and 8-bit pixel accessors.
@@ -39,9 +38,7 @@ glm::vec3 ldrAt(const Image& img, int x, int y);
 class GpuTest : public ::testing::Test {
 protected:
     void SetUp() override { before_ = context().validationMessages(); }
-    void TearDown() override {
-        EXPECT_EQ(context().validationMessages(), before_) << "validation messages during the test (see log)";
-    }
+    void TearDown() override { EXPECT_EQ(context().validationMessages(), before_) << "validation messages during the test (see log)"; }
 
 private:
     uint32_t before_ = 0;
@@ -51,9 +48,7 @@ private:
 inline std::string errorOf(const std::function<void()>& f) {
     try {
         f();
-    } catch (const Error& e) {
-        return e.what();
-    }
+    } catch (const Error& e) { return e.what(); }
     return "";
 }
 
