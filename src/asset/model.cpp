@@ -305,7 +305,7 @@ struct Importer {
 
     Assimp::Importer reader;  // owns `ai`, read back from the child process that imported the file
 
-    ImportedModel run() {
+    void importFile() {
         {
             std::ifstream in = openForRead(path);  // exists, a regular file, within the size limit
             rejectKnownHangs(in);
@@ -321,14 +321,40 @@ struct Importer {
                                       imp.SetIOHandler(new PercentDecodingIO);  // the importer owns it
                                   });
         if (ai->mFlags & AI_SCENE_FLAGS_INCOMPLETE) throw Error(path.string(), "model file is incomplete");
-        std::string ext = path.extension().string();
-        std::transform(ext.begin(), ext.end(), ext.begin(), ::tolower);
-        bool gltf = ext == ".gltf" || ext == ".glb";
+    }
 
-        int materialBase = int(scene.materials.size());
-        for (unsigned i = 0; i < ai->mNumMaterials; ++i) scene.materials.push_back(material(ai->mMaterials[i], gltf));
-        if (ai->mNumMaterials == 0) scene.materials.push_back(Material{});
+    // One triangle mesh as ours: finite positions, unit normals, indices in range, our tangents.
+    Mesh convertMesh(const aiMesh* am, int materialBase) const {
+        Mesh mesh;
+        mesh.name = am->mName.C_Str();
+        mesh.material = materialBase + int(std::min(am->mMaterialIndex, ai->mNumMaterials ? ai->mNumMaterials - 1 : 0));
+        mesh.vertices.resize(am->mNumVertices);
+        for (unsigned v = 0; v < am->mNumVertices; ++v) {
+            Vertex& o = mesh.vertices[v];
+            o.position = {am->mVertices[v].x, am->mVertices[v].y, am->mVertices[v].z};
+            o.normal = am->mNormals ? glm::vec3(am->mNormals[v].x, am->mNormals[v].y, am->mNormals[v].z) : glm::vec3(0, 1, 0);
+            if (!std::isfinite(o.normal.x + o.normal.y + o.normal.z) || glm::length(o.normal) < 1e-6f) o.normal = {0, 1, 0};
+            o.normal = glm::normalize(o.normal);
+            o.uv = am->mTextureCoords[0] ? glm::vec2(am->mTextureCoords[0][v].x, am->mTextureCoords[0][v].y) : glm::vec2(0);
+            if (!std::isfinite(o.position.x + o.position.y + o.position.z))
+                throw Error(path.string(), fmt::format("mesh '{}' has a non-finite vertex position", mesh.name));
+        }
+        for (unsigned f = 0; f < am->mNumFaces; ++f) {
+            const aiFace& face = am->mFaces[f];
+            if (face.mNumIndices != 3) continue;
+            for (int k = 0; k < 3; ++k) {
+                if (face.mIndices[k] >= am->mNumVertices) throw Error(path.string(), "index out of range");
+                mesh.indices.push_back(face.mIndices[k]);
+            }
+        }
+        // Tangents from UVs, ours rather than assimp's so handedness is always set.
+        computeTangents(mesh);
+        return mesh;
+    }
 
+    // Every triangle mesh into the scene (meshIndex maps assimp's to ours, -1 for the rest), within
+    // the vertex and index limits.
+    void convertMeshes(int materialBase) {
         size_t total = 0, totalIndices = 0;
         for (unsigned i = 0; i < ai->mNumMeshes; ++i) {
             const aiMesh* am = ai->mMeshes[i];
@@ -342,38 +368,12 @@ struct Importer {
             totalIndices += size_t(am->mNumFaces) * 3;
             if (totalIndices > limits().maxIndices)
                 throw Error(path.string(), fmt::format("more than the limit of {} indices", limits().maxIndices));
-            Mesh mesh;
-            mesh.name = am->mName.C_Str();
-            mesh.material = materialBase + int(std::min(am->mMaterialIndex, ai->mNumMaterials ? ai->mNumMaterials - 1 : 0));
-            mesh.vertices.resize(am->mNumVertices);
-            for (unsigned v = 0; v < am->mNumVertices; ++v) {
-                Vertex& o = mesh.vertices[v];
-                o.position = {am->mVertices[v].x, am->mVertices[v].y, am->mVertices[v].z};
-                o.normal = am->mNormals ? glm::vec3(am->mNormals[v].x, am->mNormals[v].y, am->mNormals[v].z) : glm::vec3(0, 1, 0);
-                if (!std::isfinite(o.normal.x + o.normal.y + o.normal.z) || glm::length(o.normal) < 1e-6f) o.normal = {0, 1, 0};
-                o.normal = glm::normalize(o.normal);
-                o.uv = am->mTextureCoords[0] ? glm::vec2(am->mTextureCoords[0][v].x, am->mTextureCoords[0][v].y) : glm::vec2(0);
-                if (!std::isfinite(o.position.x + o.position.y + o.position.z))
-                    throw Error(path.string(), fmt::format("mesh '{}' has a non-finite vertex position", mesh.name));
-            }
-            for (unsigned f = 0; f < am->mNumFaces; ++f) {
-                const aiFace& face = am->mFaces[f];
-                if (face.mNumIndices != 3) continue;
-                for (int k = 0; k < 3; ++k) {
-                    if (face.mIndices[k] >= am->mNumVertices) throw Error(path.string(), "index out of range");
-                    mesh.indices.push_back(face.mIndices[k]);
-                }
-            }
-            // Tangents from UVs, ours rather than assimp's so handedness is always set.
-            computeTangents(mesh);
-            scene.meshes.push_back(std::move(mesh));
+            scene.meshes.push_back(convertMesh(am, materialBase));
             meshIndex.push_back(int(scene.meshes.size() - 1));
         }
-        ImportedModel out;
-        nodes(ai->mRootNode, glm::mat4(1.0f), out, 0, nodeName.empty());
-        if (out.parts.empty())
-            throw Error(path.string(), nodeName.empty() ? "model has no triangle meshes"
-                                                        : fmt::format("no node named '{}' with triangle meshes", nodeName));
+    }
+
+    void setBounds(ImportedModel& out) const {
         glm::vec3 lo(1e30f), hi(-1e30f);
         for (auto& [mi, m] : out.parts)
             for (const Vertex& v : scene.meshes[size_t(mi)].vertices) {
@@ -383,8 +383,27 @@ struct Importer {
             }
         out.boundsMin = lo;
         out.boundsMax = hi;
+    }
+
+    ImportedModel run() {
+        importFile();
+        std::string ext = path.extension().string();
+        std::transform(ext.begin(), ext.end(), ext.begin(), ::tolower);
+        bool gltf = ext == ".gltf" || ext == ".glb";
+        int materialBase = int(scene.materials.size());
+        for (unsigned i = 0; i < ai->mNumMaterials; ++i) scene.materials.push_back(material(ai->mMaterials[i], gltf));
+        if (ai->mNumMaterials == 0) scene.materials.push_back(Material{});
+        convertMeshes(materialBase);
+
+        ImportedModel out;
+        nodes(ai->mRootNode, glm::mat4(1.0f), out, 0, nodeName.empty());
+        if (out.parts.empty())
+            throw Error(path.string(), nodeName.empty() ? "model has no triangle meshes"
+                                                        : fmt::format("no node named '{}' with triangle meshes", nodeName));
+        setBounds(out);
         log::debug("{}: {} meshes, {} instances, bounds ({:.3g}, {:.3g}, {:.3g}) .. ({:.3g}, {:.3g}, {:.3g})", path.string(),
-                   meshIndex.size(), out.parts.size(), lo.x, lo.y, lo.z, hi.x, hi.y, hi.z);
+                   meshIndex.size(), out.parts.size(), out.boundsMin.x, out.boundsMin.y, out.boundsMin.z, out.boundsMax.x, out.boundsMax.y,
+                   out.boundsMax.z);
         return out;
     }
 };

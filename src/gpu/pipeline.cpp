@@ -102,6 +102,78 @@ Pipeline Pipeline::compute(Context& ctx, ShaderCompiler& sc, const ShaderSource&
     return p;
 }
 
+namespace {
+
+// The fixed-function state of a graphics pipeline, built from its description; it holds every
+// struct the create info points to, so it lives (unmoved) until the pipeline is created.
+struct FixedFunction {
+    VkVertexInputBindingDescription vb{0, sizeof(Vertex), VK_VERTEX_INPUT_RATE_VERTEX};
+    VkVertexInputAttributeDescription va[4] = {
+        {0, 0, VK_FORMAT_R32G32B32_SFLOAT, offsetof(Vertex, position)},
+        {1, 0, VK_FORMAT_R32G32B32_SFLOAT, offsetof(Vertex, normal)},
+        {2, 0, VK_FORMAT_R32G32B32A32_SFLOAT, offsetof(Vertex, tangent)},
+        {3, 0, VK_FORMAT_R32G32_SFLOAT, offsetof(Vertex, uv)},
+    };
+    VkPipelineVertexInputStateCreateInfo vi{VK_STRUCTURE_TYPE_PIPELINE_VERTEX_INPUT_STATE_CREATE_INFO};
+    VkPipelineInputAssemblyStateCreateInfo ia{VK_STRUCTURE_TYPE_PIPELINE_INPUT_ASSEMBLY_STATE_CREATE_INFO};
+    VkPipelineViewportStateCreateInfo vp{VK_STRUCTURE_TYPE_PIPELINE_VIEWPORT_STATE_CREATE_INFO};
+    VkPipelineRasterizationStateCreateInfo rs{VK_STRUCTURE_TYPE_PIPELINE_RASTERIZATION_STATE_CREATE_INFO};
+    VkPipelineMultisampleStateCreateInfo ms{VK_STRUCTURE_TYPE_PIPELINE_MULTISAMPLE_STATE_CREATE_INFO};
+    VkPipelineDepthStencilStateCreateInfo ds{VK_STRUCTURE_TYPE_PIPELINE_DEPTH_STENCIL_STATE_CREATE_INFO};
+    std::vector<VkPipelineColorBlendAttachmentState> blends;
+    VkPipelineColorBlendStateCreateInfo cb{VK_STRUCTURE_TYPE_PIPELINE_COLOR_BLEND_STATE_CREATE_INFO};
+    std::vector<VkDynamicState> dyn = {VK_DYNAMIC_STATE_VIEWPORT, VK_DYNAMIC_STATE_SCISSOR};
+    VkPipelineDynamicStateCreateInfo dy{VK_STRUCTURE_TYPE_PIPELINE_DYNAMIC_STATE_CREATE_INFO};
+    VkPipelineRenderingCreateInfo ri{VK_STRUCTURE_TYPE_PIPELINE_RENDERING_CREATE_INFO};
+
+    explicit FixedFunction(const Pipeline::GraphicsDesc& d) : blends(d.colorFormats.size()) {
+        if (d.meshVertices) {
+            vi.vertexBindingDescriptionCount = 1;
+            vi.pVertexBindingDescriptions = &vb;
+            vi.vertexAttributeDescriptionCount = d.positionOnly ? 1 : 4;
+            vi.pVertexAttributeDescriptions = va;
+        }
+        ia.topology = VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST;
+        vp.viewportCount = 1;
+        vp.scissorCount = 1;
+        rs.polygonMode = VK_POLYGON_MODE_FILL;
+        rs.cullMode = d.cull;
+        rs.frontFace = VK_FRONT_FACE_COUNTER_CLOCKWISE;
+        rs.lineWidth = 1.0f;
+        rs.depthBiasEnable = d.depthBias;
+        ms.rasterizationSamples = d.samples;
+        ds.depthTestEnable = d.depthFormat != VK_FORMAT_UNDEFINED;
+        ds.depthWriteEnable = d.depthWrite;
+        ds.depthCompareOp = d.depthCompare;
+        for (auto& b : blends) b.colorWriteMask = 0xf;
+        cb.attachmentCount = uint32_t(blends.size());
+        cb.pAttachments = blends.data();
+        if (d.depthBias) dyn.push_back(VK_DYNAMIC_STATE_DEPTH_BIAS);
+        if (d.dynamicFrontFace) dyn.push_back(VK_DYNAMIC_STATE_FRONT_FACE);  // core in Vulkan 1.3
+        dy.dynamicStateCount = uint32_t(dyn.size());
+        dy.pDynamicStates = dyn.data();
+        ri.colorAttachmentCount = uint32_t(d.colorFormats.size());
+        ri.pColorAttachmentFormats = d.colorFormats.data();
+        ri.depthAttachmentFormat = d.depthFormat;
+    }
+    FixedFunction(const FixedFunction&) = delete;
+    FixedFunction& operator=(const FixedFunction&) = delete;
+
+    void fill(VkGraphicsPipelineCreateInfo& ci) const {
+        ci.pNext = &ri;
+        ci.pVertexInputState = &vi;
+        ci.pInputAssemblyState = &ia;
+        ci.pViewportState = &vp;
+        ci.pRasterizationState = &rs;
+        ci.pMultisampleState = &ms;
+        ci.pDepthStencilState = &ds;
+        ci.pColorBlendState = &cb;
+        ci.pDynamicState = &dy;
+    }
+};
+
+}  // namespace
+
 Pipeline Pipeline::graphics(Context& ctx, ShaderCompiler& sc, const GraphicsDesc& d) {
     Pipeline p;
     p.ctx_ = &ctx;
@@ -130,65 +202,11 @@ Pipeline Pipeline::graphics(Context& ctx, ShaderCompiler& sc, const GraphicsDesc
         throw;
     }
 
-    VkVertexInputBindingDescription vb{0, sizeof(Vertex), VK_VERTEX_INPUT_RATE_VERTEX};
-    VkVertexInputAttributeDescription va[4] = {
-        {0, 0, VK_FORMAT_R32G32B32_SFLOAT, offsetof(Vertex, position)},
-        {1, 0, VK_FORMAT_R32G32B32_SFLOAT, offsetof(Vertex, normal)},
-        {2, 0, VK_FORMAT_R32G32B32A32_SFLOAT, offsetof(Vertex, tangent)},
-        {3, 0, VK_FORMAT_R32G32_SFLOAT, offsetof(Vertex, uv)},
-    };
-    VkPipelineVertexInputStateCreateInfo vi{VK_STRUCTURE_TYPE_PIPELINE_VERTEX_INPUT_STATE_CREATE_INFO};
-    if (d.meshVertices) {
-        vi.vertexBindingDescriptionCount = 1;
-        vi.pVertexBindingDescriptions = &vb;
-        vi.vertexAttributeDescriptionCount = d.positionOnly ? 1 : 4;
-        vi.pVertexAttributeDescriptions = va;
-    }
-    VkPipelineInputAssemblyStateCreateInfo ia{VK_STRUCTURE_TYPE_PIPELINE_INPUT_ASSEMBLY_STATE_CREATE_INFO};
-    ia.topology = VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST;
-    VkPipelineViewportStateCreateInfo vp{VK_STRUCTURE_TYPE_PIPELINE_VIEWPORT_STATE_CREATE_INFO};
-    vp.viewportCount = 1;
-    vp.scissorCount = 1;
-    VkPipelineRasterizationStateCreateInfo rs{VK_STRUCTURE_TYPE_PIPELINE_RASTERIZATION_STATE_CREATE_INFO};
-    rs.polygonMode = VK_POLYGON_MODE_FILL;
-    rs.cullMode = d.cull;
-    rs.frontFace = VK_FRONT_FACE_COUNTER_CLOCKWISE;
-    rs.lineWidth = 1.0f;
-    rs.depthBiasEnable = d.depthBias;
-    VkPipelineMultisampleStateCreateInfo ms{VK_STRUCTURE_TYPE_PIPELINE_MULTISAMPLE_STATE_CREATE_INFO};
-    ms.rasterizationSamples = d.samples;
-    VkPipelineDepthStencilStateCreateInfo ds{VK_STRUCTURE_TYPE_PIPELINE_DEPTH_STENCIL_STATE_CREATE_INFO};
-    ds.depthTestEnable = d.depthFormat != VK_FORMAT_UNDEFINED;
-    ds.depthWriteEnable = d.depthWrite;
-    ds.depthCompareOp = d.depthCompare;
-    std::vector<VkPipelineColorBlendAttachmentState> blends(d.colorFormats.size());
-    for (auto& b : blends) b.colorWriteMask = 0xf;
-    VkPipelineColorBlendStateCreateInfo cb{VK_STRUCTURE_TYPE_PIPELINE_COLOR_BLEND_STATE_CREATE_INFO};
-    cb.attachmentCount = uint32_t(blends.size());
-    cb.pAttachments = blends.data();
-    std::vector<VkDynamicState> dyn = {VK_DYNAMIC_STATE_VIEWPORT, VK_DYNAMIC_STATE_SCISSOR};
-    if (d.depthBias) dyn.push_back(VK_DYNAMIC_STATE_DEPTH_BIAS);
-    if (d.dynamicFrontFace) dyn.push_back(VK_DYNAMIC_STATE_FRONT_FACE);  // core in Vulkan 1.3
-    VkPipelineDynamicStateCreateInfo dy{VK_STRUCTURE_TYPE_PIPELINE_DYNAMIC_STATE_CREATE_INFO};
-    dy.dynamicStateCount = uint32_t(dyn.size());
-    dy.pDynamicStates = dyn.data();
-    VkPipelineRenderingCreateInfo ri{VK_STRUCTURE_TYPE_PIPELINE_RENDERING_CREATE_INFO};
-    ri.colorAttachmentCount = uint32_t(d.colorFormats.size());
-    ri.pColorAttachmentFormats = d.colorFormats.data();
-    ri.depthAttachmentFormat = d.depthFormat;
-
+    FixedFunction fixed(d);
     VkGraphicsPipelineCreateInfo ci{VK_STRUCTURE_TYPE_GRAPHICS_PIPELINE_CREATE_INFO};
-    ci.pNext = &ri;
+    fixed.fill(ci);
     ci.stageCount = uint32_t(stages.size());
     ci.pStages = stages.data();
-    ci.pVertexInputState = &vi;
-    ci.pInputAssemblyState = &ia;
-    ci.pViewportState = &vp;
-    ci.pRasterizationState = &rs;
-    ci.pMultisampleState = &ms;
-    ci.pDepthStencilState = &ds;
-    ci.pColorBlendState = &cb;
-    ci.pDynamicState = &dy;
     ci.layout = p.layout_;
     VkResult r = vkCreateGraphicsPipelines(ctx.device(), VK_NULL_HANDLE, 1, &ci, nullptr, &p.pipeline_);
     for (auto m : modules) vkDestroyShaderModule(ctx.device(), m, nullptr);

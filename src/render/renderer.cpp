@@ -29,54 +29,11 @@ namespace {
 using shader::FrameConstants;
 using shader::InstanceData;
 using shader::LightData;
-using shader::MaterialData;
-static_assert(sizeof(FrameConstants) == 640 && sizeof(InstanceData) == 192 && sizeof(MaterialData) == 64 && sizeof(LightData) == 64);
+static_assert(sizeof(FrameConstants) == 640 && sizeof(InstanceData) == 192 && sizeof(LightData) == 64);
 
-constexpr uint32_t kMatBlinnPhong = shader::MAT_BLINN_PHONG, kMatAlphaMask = shader::MAT_ALPHA_MASK,
-                   kMatDoubleSided = shader::MAT_DOUBLE_SIDED;
 constexpr uint32_t kEnvBackground = shader::ENV_BACKGROUND, kEnvIbl = shader::ENV_IBL, kEnvHasMap = shader::ENV_HAS_MAP;
 
-gpu::Image solidTexture(gpu::Context& ctx, uint8_t r, uint8_t g, uint8_t b, uint8_t a, VkFormat fmt) {
-    gpu::ImageDesc d;
-    d.format = fmt;
-    d.usage = VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT;
-    gpu::Image img(ctx, d);
-    uint8_t px[4] = {r, g, b, a};
-    gpu::uploadImage(ctx, img, px);
-    return img;
-}
-
 }  // namespace
-
-// The material anisotropy: the scene's, or 16× on GPUs and off on CPU devices (where lavapipe's
-// anisotropic sampling costs ~15×), capped by the device.
-float materialAnisotropy(gpu::Context& ctx, const Scene& scene) {
-    float a = scene.render.anisotropy > 0 ? float(scene.render.anisotropy) : ctx.info().type == "cpu" ? 1.0f : 16.0f;
-    return std::min(a, ctx.maxAnisotropy());
-}
-
-// A texture's sampler as Vulkan's: glTF's wrap and filter modes map one to one (glTF 2.0 spec,
-// "Samplers"); "no mipmaps" samples the base level only (maxLod 0).
-VkSamplerCreateInfo samplerCreateInfo(const TextureSampler& s, float anisotropy) {
-    auto wrap = [](TextureSampler::Wrap w) {
-        return w == TextureSampler::Wrap::MirroredRepeat ? VK_SAMPLER_ADDRESS_MODE_MIRRORED_REPEAT
-               : w == TextureSampler::Wrap::Clamp        ? VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE
-                                                         : VK_SAMPLER_ADDRESS_MODE_REPEAT;
-    };
-    VkSamplerCreateInfo ci{VK_STRUCTURE_TYPE_SAMPLER_CREATE_INFO};
-    ci.magFilter = s.nearestMag ? VK_FILTER_NEAREST : VK_FILTER_LINEAR;
-    ci.minFilter = s.nearestMin ? VK_FILTER_NEAREST : VK_FILTER_LINEAR;
-    ci.mipmapMode = s.mip == TextureSampler::Mip::Nearest ? VK_SAMPLER_MIPMAP_MODE_NEAREST : VK_SAMPLER_MIPMAP_MODE_LINEAR;
-    ci.addressModeU = wrap(s.wrapU);
-    ci.addressModeV = ci.addressModeW = wrap(s.wrapV);
-    ci.maxLod = s.mip == TextureSampler::Mip::None ? 0.0f : VK_LOD_CLAMP_NONE;
-    // Anisotropy only where the texture is filtered linearly through its mips, as it was asked.
-    if (anisotropy > 1.0f && !s.nearestMin && s.mip == TextureSampler::Mip::Linear) {
-        ci.anisotropyEnable = VK_TRUE;
-        ci.maxAnisotropy = anisotropy;
-    }
-    return ci;
-}
 
 // The image --debug-view names. lighting.depth/normal/material (the single-sample copies MSAA
 // resolves for lighting) and gbuffer.depth/normal/material are the same images without MSAA, so
@@ -92,118 +49,11 @@ static graph::ResourceId debugViewSource(const graph::RenderGraph& gr, const std
     return id;
 }
 
-// The sampler of a texture, shared by every texture with the same description.
-static VkSampler materialSampler(gpu::Context& ctx, SceneGpu& g, const TextureSampler& s, float anisotropy) {
-    for (auto& [desc, sampler] : g.samplerKinds)
-        if (desc == s) return sampler.handle();
-    g.samplerKinds.emplace_back(s, gpu::Sampler(ctx, samplerCreateInfo(s, anisotropy)));
-    return g.samplerKinds.back().second.handle();
-}
-
 Renderer::Renderer(gpu::Context& ctx, gpu::ShaderCompiler& sc, const Scene& scene)
     : ctx_(ctx), scene_(scene), pipelines_(ctx, sc), samplers_(ctx, materialAnisotropy(ctx, scene)), gpu_(std::make_unique<SceneGpu>()) {
     post_ = post::readChainSettings(scene.post, scene.file.empty() ? "(built-in scene)" : scene.file.string());
     postState_ = std::make_unique<post::PostState>(ctx);
-    SceneGpu& g = *gpu_;
-
-    // Geometry: one vertex and one index buffer for the whole scene.
-    std::vector<Vertex> vertices;
-    std::vector<uint32_t> indices;
-    for (const Mesh& m : scene.meshes) {
-        g.meshes.push_back({uint32_t(indices.size()), uint32_t(m.indices.size()), int32_t(vertices.size())});
-        vertices.insert(vertices.end(), m.vertices.begin(), m.vertices.end());
-        indices.insert(indices.end(), m.indices.begin(), m.indices.end());
-    }
-    if (vertices.empty()) vertices.push_back({});
-    if (indices.empty()) indices.push_back(0);
-    g.vertices = gpu::uploadBuffer(ctx, {reinterpret_cast<const uint8_t*>(vertices.data()), vertices.size() * sizeof(Vertex)},
-                                   VK_BUFFER_USAGE_VERTEX_BUFFER_BIT);
-    g.indices =
-        gpu::uploadBuffer(ctx, {reinterpret_cast<const uint8_t*>(indices.data()), indices.size() * 4}, VK_BUFFER_USAGE_INDEX_BUFFER_BIT);
-
-    // Textures with full mip chains; colour-space per role.
-    for (const Texture& t : scene.textures) {
-        gpu::ImageDesc d;
-        d.format = t.srgb ? VK_FORMAT_R8G8B8A8_SRGB : VK_FORMAT_R8G8B8A8_UNORM;
-        d.width = uint32_t(t.image.width);
-        d.height = uint32_t(t.image.height);
-        d.mips = gpu::mipCount(d.width, d.height);
-        d.usage = VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT;
-        g.textures.emplace_back(ctx, d);
-        gpu::uploadImage(ctx, g.textures.back(), t.image.u8);
-        g.textureSamplers.push_back(materialSampler(ctx, g, t.sampler, materialAnisotropy(ctx, scene)));
-    }
-    g.white = solidTexture(ctx, 255, 255, 255, 255, VK_FORMAT_R8G8B8A8_UNORM);
-    g.flatNormal = solidTexture(ctx, 128, 128, 255, 255, VK_FORMAT_R8G8B8A8_UNORM);
-    g.black = solidTexture(ctx, 0, 0, 0, 255, VK_FORMAT_R8G8B8A8_UNORM);
-
-    std::vector<MaterialData> mats;
-    for (const Material& m : scene.materials) {
-        uint32_t flags = (m.model == ShadingModel::BlinnPhong ? kMatBlinnPhong : 0) | (m.alphaMask ? kMatAlphaMask : 0) |
-                         (m.doubleSided ? kMatDoubleSided : 0);
-        mats.push_back({m.baseColor,
-                        glm::vec4(m.emissive, 0),
-                        {m.roughness, m.metallic, m.specular, m.shininess},
-                        {m.reflectivity, m.alphaCutoff, float(flags), 0}});
-    }
-    g.materials = gpu::uploadBuffer(ctx, {reinterpret_cast<const uint8_t*>(mats.data()), mats.size() * sizeof(MaterialData)},
-                                    VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
-
-    // Environment: equirect RGBA16F with mips (the prefiltered specular lookup picks a mip by
-    // roughness), and its irradiance as SH.
-    const Environment& env = scene.environment;
-    if (!env.image.empty()) {
-        gpu::ImageDesc d;
-        d.format = VK_FORMAT_R16G16B16A16_SFLOAT;
-        d.width = uint32_t(env.image.width);
-        d.height = uint32_t(env.image.height);
-        d.mips = gpu::mipCount(d.width, d.height);
-        d.usage = VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT;
-        std::vector<uint16_t> half(env.image.f32.size());
-        for (size_t i = 0; i < half.size(); ++i) half[i] = glm::packHalf1x16(std::min(env.image.f32[i], 65000.0f));
-        g.env = gpu::Image(ctx, d);
-        gpu::uploadImage(ctx, g.env, {reinterpret_cast<const uint8_t*>(half.data()), half.size() * 2});
-        g.envMips = d.mips;
-        g.sh = projectSH(env.image, glm::radians(env.rotation));
-    } else {
-        gpu::ImageDesc d;
-        d.format = VK_FORMAT_R16G16B16A16_SFLOAT;
-        d.usage = VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT;
-        g.env = gpu::Image(ctx, d);
-        uint16_t px[4] = {0, 0, 0, 0};
-        gpu::uploadImage(ctx, g.env, {reinterpret_cast<const uint8_t*>(px), 8});
-        // A uniform sky of radiance c has irradiance π c: L00 = c·√(4π)·0.282095·... = c·2√π·0.282095·√π/... :
-        // projecting the constant c gives L00 = c · 4π · 0.282095.
-        g.sh[0] = env.color * float(4.0 * 3.14159265358979 * 0.282095);
-    }
-
-    gpu::ImageDesc sd;
-    sd.format = kDepthFormat;
-    sd.usage = VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT;
-    g.noShadow = gpu::Image(ctx, sd);
-    ctx.submitAndWait([&](VkCommandBuffer cmd) {
-        gpu::imageBarrier(cmd, g.noShadow, VK_PIPELINE_STAGE_2_NONE, 0, VK_PIPELINE_STAGE_2_CLEAR_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
-                          VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL);
-        VkClearDepthStencilValue zero{0.0f, 0};
-        VkImageSubresourceRange range{VK_IMAGE_ASPECT_DEPTH_BIT, 0, 1, 0, 1};
-        vkCmdClearDepthStencilImage(cmd, g.noShadow.handle(), VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, &zero, 1, &range);
-        gpu::imageBarrier(cmd, g.noShadow, VK_PIPELINE_STAGE_2_CLEAR_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
-                          VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, VK_ACCESS_2_SHADER_SAMPLED_READ_BIT, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
-                          VK_IMAGE_LAYOUT_READ_ONLY_OPTIMAL);
-    });
-
-    g.frameUbo = gpu::Buffer(ctx, sizeof(FrameConstants), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, true);
-    g.instances =
-        gpu::Buffer(ctx, std::max<size_t>(1, scene.instances.size()) * sizeof(InstanceData), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, true);
-    g.lights = gpu::Buffer(ctx, std::max<size_t>(1, scene.lights.size()) * sizeof(LightData), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, true);
-    for (size_t i = 0; i < scene.lights.size(); ++i)
-        if (scene.lights[i].type == Light::Type::Directional && scene.lights[i].shadow) {
-            g.hasShadow = !scene.instances.empty();
-            g.shadowLight = int(i);
-            break;
-        }
-    g.boundsMin = scene.boundsMin();
-    g.boundsMax = scene.boundsMax();
+    uploadScene(ctx, scene, *gpu_);
 }
 
 Renderer::~Renderer() { vkDeviceWaitIdle(ctx_.device()); }
@@ -216,16 +66,17 @@ glm::mat4 shadowViewProj(const SceneGpu& g, const Light& l) {
     return orthoReversedZ(-r, r, -r, r, 0.5f * r, 3.5f * r) * view;
 }
 
-void Renderer::updateFrameData(const FrameRequest& req) {
-    SceneGpu& g = *gpu_;
-    const RenderSettings& rs = scene_.render;
-    const Camera& cam = req.camera ? *req.camera : scene_.camera;
+namespace {
+
+// The frame's uniform block: camera (its projection moved by the request's sub-pixel jitter),
+// environment, shadow and anti-aliasing parameters.
+FrameConstants frameConstants(const SceneGpu& g, const Scene& scene, const Camera& cam, const FrameRequest& req,
+                              const glm::mat4& unjittered) {
+    const RenderSettings& rs = scene.render;
     uint32_t k = rs.aa == AntiAliasing::ssaa ? uint32_t(rs.ssaaFactor) : 1u;
     uint32_t rw = req.width * k, rh = req.height * k;
-
     FrameConstants f{};
     f.view = viewMatrix(cam.position, cam.target);
-    glm::mat4 unjittered = perspectiveReversedZ(glm::radians(cam.fov), float(req.width) / float(req.height), cam.zNear, cam.zFar);
     // The jitter moves clip space by whole NDC units per 2 pixels; on top of the projection.
     glm::mat4 shift =
         glm::translate(glm::mat4(1.0f), glm::vec3(2.0f * req.jitter.x / float(req.width), 2.0f * req.jitter.y / float(req.height), 0.0f));
@@ -236,18 +87,20 @@ void Renderer::updateFrameData(const FrameRequest& req) {
     f.viewport = {float(rw), float(rh), 1.0f / float(rw), 1.0f / float(rh)};
     f.cameraPosWorld = glm::vec4(cam.position, 1);
     f.ambient = glm::vec4(glm::vec3(rs.ambient), 0.0f);
-    const Environment& env = scene_.environment;
+    const Environment& env = scene.environment;
     uint32_t envFlags = (env.background ? kEnvBackground : 0) | (env.ibl ? kEnvIbl : 0) | (!env.image.empty() ? kEnvHasMap : 0);
     f.envParams = {env.intensity, glm::radians(env.rotation), float(g.envMips), float(envFlags)};
     f.envColor = glm::vec4(env.color, 0);
     f.shadowParams = {rs.shadowBias, float(rs.shadowPcf), 1.0f / float(rs.shadowMapSize), g.hasShadow ? float(g.shadowLight) : -1.0f};
-    if (g.hasShadow) f.shadowFromView = shadowViewProj(g, scene_.lights[size_t(g.shadowLight)]) * f.invView;
-    f.counts = {uint32_t(scene_.lights.size()), rs.aa == AntiAliasing::msaa ? uint32_t(rs.msaaSamples) : 1u, k, 0};
+    if (g.hasShadow) f.shadowFromView = shadowViewProj(g, scene.lights[size_t(g.shadowLight)]) * f.invView;
+    f.counts = {uint32_t(scene.lights.size()), rs.aa == AntiAliasing::msaa ? uint32_t(rs.msaaSamples) : 1u, k, 0};
     for (int i = 0; i < 9; ++i) f.sh[i] = glm::vec4(g.sh[size_t(i)], 0);
-    g.frameUbo.write(&f, sizeof(f));
+    return f;
+}
 
+void uploadInstances(SceneGpu& g, const Scene& scene, const FrameConstants& f) {
     std::vector<InstanceData> inst;
-    for (const Instance& i : scene_.instances) {
+    for (const Instance& i : scene.instances) {
         glm::mat4 mv = f.view * i.transform;
         glm::mat4 nv = glm::mat4(normalMatrix(mv));
         // A mirror reverses the bitangent's handedness too: the shader multiplies tangent.w by this.
@@ -255,9 +108,11 @@ void Renderer::updateFrameData(const FrameRequest& req) {
         inst.push_back({mv, nv, f.proj * mv});
     }
     if (!inst.empty()) g.instances.write(inst.data(), inst.size() * sizeof(InstanceData));
+}
 
+void uploadLights(SceneGpu& g, const Scene& scene, const FrameConstants& f) {
     std::vector<LightData> lights;
-    for (const Light& l : scene_.lights) {
+    for (const Light& l : scene.lights) {
         float type = l.type == Light::Type::Directional ? 0.0f : l.type == Light::Type::Point ? 1.0f : 2.0f;
         glm::vec3 p = glm::vec3(f.view * glm::vec4(l.position, 1));
         glm::vec3 d = glm::normalize(glm::vec3(f.view * glm::vec4(l.direction, 0)));
@@ -267,15 +122,18 @@ void Renderer::updateFrameData(const FrameRequest& req) {
                           {std::cos(glm::radians(l.outerAngle)), std::cos(glm::radians(l.innerAngle)), 0, 0}});
     }
     if (!lights.empty()) g.lights.write(lights.data(), lights.size() * sizeof(LightData));
+}
 
-    post::FrameInputs& fi = frameInputs_;
+// What the post chain reads of this frame (post::FrameInputs), the previous frame's camera kept.
+void updateFrameInputs(post::FrameInputs& fi, uint32_t& frameIndex, const SceneGpu& g, const Environment& env, const FrameRequest& req,
+                       const FrameConstants& f, const glm::mat4& unjittered) {
     // The previous frame's camera, before this frame's replaces it.
     post::FrameParams& fp = fi.params;
-    fp.hasPrevious = frameIndex_ > 0 && fi.width == req.width && fi.height == req.height;
-    fp.prevView = frameIndex_ > 0 ? fi.view : f.view;
-    fp.prevProj = frameIndex_ > 0 ? fp.projUnjittered : unjittered;
+    fp.hasPrevious = frameIndex > 0 && fi.width == req.width && fi.height == req.height;
+    fp.prevView = frameIndex > 0 ? fi.view : f.view;
+    fp.prevProj = frameIndex > 0 ? fp.projUnjittered : unjittered;
     fp.projUnjittered = unjittered;
-    fp.index = frameIndex_++;
+    fp.index = frameIndex++;
     fp.dt = req.frameTime;
     fp.jitter = req.jitter;
     fi.width = req.width;
@@ -290,12 +148,16 @@ void Renderer::updateFrameData(const FrameRequest& req) {
     fi.envMips = float(g.envMips);
     fi.envHasMap = !env.image.empty();
     fi.envColor = env.color;
-    // The lens flare follows the brightest point or spot light, else the first directional one.
+}
+
+// Where the lens flare's light is on screen: the brightest point or spot light, else the first
+// directional one.
+void placeFlare(post::FrameInputs& fi, const Scene& scene, const FrameConstants& f, const Camera& cam) {
     const Light* flare = nullptr;
-    for (const Light& l : scene_.lights)
+    for (const Light& l : scene.lights)
         if (l.type != Light::Type::Directional && (!flare || l.intensity > flare->intensity)) flare = &l;
     if (!flare)
-        for (const Light& l : scene_.lights)
+        for (const Light& l : scene.lights)
             if (l.type == Light::Type::Directional) {
                 flare = &l;
                 break;
@@ -315,6 +177,20 @@ void Renderer::updateFrameData(const FrameRequest& req) {
         }
         fi.lightColor = flare->color * flare->intensity;
     }
+}
+
+}  // namespace
+
+void Renderer::updateFrameData(const FrameRequest& req) {
+    SceneGpu& g = *gpu_;
+    const Camera& cam = req.camera ? *req.camera : scene_.camera;
+    glm::mat4 unjittered = perspectiveReversedZ(glm::radians(cam.fov), float(req.width) / float(req.height), cam.zNear, cam.zFar);
+    FrameConstants f = frameConstants(g, scene_, cam, req, unjittered);
+    g.frameUbo.write(&f, sizeof(f));
+    uploadInstances(g, scene_, f);
+    uploadLights(g, scene_, f);
+    updateFrameInputs(frameInputs_, frameIndex_, g, scene_.environment, req, f, unjittered);
+    placeFlare(frameInputs_, scene_, f, cam);
 }
 
 void Renderer::buildGraph(const FrameRequest& req) {

@@ -39,6 +39,14 @@ struct SceneGpu {
     glm::vec3 boundsMin{0}, boundsMax{0};
 };
 
+// Uploads `scene` into `g`: geometry, textures, materials, environment, per-frame buffers
+// (render/scene_upload.cpp).
+void uploadScene(gpu::Context& ctx, const Scene& scene, SceneGpu& g);
+
+// The material textures' anisotropy: the scene's, or 16× on GPUs and off on CPU devices (where
+// lavapipe's anisotropic sampling costs ~15×), capped by the device.
+float materialAnisotropy(gpu::Context& ctx, const Scene& scene);
+
 // The shadow-casting light's view-projection: an orthographic box around the scene's bounds.
 glm::mat4 shadowViewProj(const SceneGpu& g, const Light& l);
 
