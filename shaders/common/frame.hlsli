@@ -30,6 +30,19 @@ float3 viewPosition(float4x4 invProj, float2 uv, float depth) {
     return v.xyz / v.w;
 }
 
+// Texture coordinates of a clip-space position (uv = ndc·0.5 + 0.5, as viewPosition inverts).
+float2 clipToUv(float4 clip) { return clip.xy / clip.w * 0.5 + 0.5; }
+
+// The motion of a point at infinity seen at `uv` (the sky): only the camera's rotation moves it.
+// The direction through the pixel comes from this frame's jittered projection, as a drawn
+// surface's position does; it is projected without the jitter now and in the previous frame.
+// (The frame's matrices are passed one by one: glslang's HLSL cannot pass a cbuffer struct.)
+float2 skyVelocity(float4x4 invProj, float4x4 invView, float4x4 viewProjUnjittered, float4x4 prevViewProjUnjittered, float2 uv) {
+    float3 dirView = viewPosition(invProj, uv, 1.0);  // any depth: only the direction counts
+    float4 dirWorld = float4(mul((float3x3)invView, dirView), 0.0);
+    return clipToUv(mul(viewProjUnjittered, dirWorld)) - clipToUv(mul(prevViewProjUnjittered, dirWorld));
+}
+
 float luminance(float3 c) { return dot(c, float3(0.2126, 0.7152, 0.0722)); }
 
 // Display encoding, IEC 61966-2-1 (sRGB), of values clamped to [0, 1].

@@ -13,6 +13,10 @@ struct FrameConstants {
     float4x4 invView;
     float4x4 invProj;
     float4x4 shadowFromView;   // view space -> shadow map clip space
+    // Motion vectors: this frame's and the previous frame's world -> clip without the jitter
+    // (the previous one is this frame's on the first frame and after a resize).
+    float4x4 viewProjUnjittered;
+    float4x4 prevViewProjUnjittered;
     float4 viewport;           // width, height, 1/width, 1/height (of the pass's output)
     float4 cameraPosWorld;
     float4 ambient;            // rgb: constant ambient (the thesis's 0.2); a: unused
@@ -29,6 +33,10 @@ struct InstanceData {
     float4x4 modelView;
     float4x4 normalView;       // inverse transpose of modelView's 3x3 (in a 4x4)
     float4x4 modelViewProj;
+    // Object -> clip without the jitter, this frame and the previous one (the previous model and
+    // camera): the G-buffer's velocity is the difference of the two positions.
+    float4x4 modelViewProjUnjittered;
+    float4x4 prevModelViewProjUnjittered;
 };
 
 static const uint MAT_BLINN_PHONG = 1, MAT_ALPHA_MASK = 2, MAT_DOUBLE_SIDED = 4;

@@ -2,6 +2,8 @@
 //  0 HDR colour (scaled by the exposure, then Reinhard, sRGB)   1 display values as they are
 //  2 reversed-Z depth
 //  3 octahedral normal (n*0.5+0.5)   4 alpha channel (e.g. SSR confidence)
+//  5 velocity (UV units): hue is the direction of motion (red +x, towards yellow-green +y, i.e.
+//    down), brightness its length, full at 16 output pixels × 2^-EV; still pixels are black
 #include "common/frame.hlsli"
 
 BIND(0) Texture2D<float4> source;
@@ -10,6 +12,11 @@ BIND(2) RWTexture2D<float4> output;
 
 #include "render/debug_view_push.hlsli"
 [[vk::push_constant]] ConstantBuffer<DebugViewPush> pc;
+
+float3 hueColor(float h) {  // h in [0, 1): fully saturated hue
+    float3 k = abs(frac(h + float3(0.0, 2.0 / 3.0, 1.0 / 3.0)) * 6.0 - 3.0) - 1.0;
+    return saturate(k);
+}
 
 [numthreads(8, 8, 1)]
 void main(uint3 id : SV_DispatchThreadID) {
@@ -26,6 +33,11 @@ void main(uint3 id : SV_DispatchThreadID) {
     else if (pc.mode == 1) c = v.rgb;
     else if (pc.mode == 2) c = v.r > 0.0 ? saturate(v.r * pc.depthScale) : float3(0.0, 0.0, 0.1);  // sky tinted
     else if (pc.mode == 3) c = decodeNormal(v.rg) * 0.5 + 0.5;
+    else if (pc.mode == 5) {
+        float2 px = v.rg * float2(pc.size);
+        float len = length(px);
+        c = len > 0.0 ? hueColor(frac(atan2(px.y, px.x) / (2.0 * PI) + 1.0)) * saturate(len / 16.0 * pc.exposure) : 0.0;
+    }
     else c = v.aaa;
     output[id.xy] = float4(c, 1.0);
 }

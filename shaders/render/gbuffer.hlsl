@@ -6,6 +6,10 @@
 //                                    exponent Ns is recoverable), g metallic (GGX) or Ks / 4
 //                                    (Blinn-Phong), b reflectivity, a shading model (0 GGX, 1 BP)
 //   target 3  emissive  B10G11R11F   rgb emitted radiance
+//   target 4  velocity  RG16F        screen-space motion since the previous frame in UV units
+//                                    (this frame's position minus the previous one, jitter
+//                                    removed; × the image size gives pixels); 0 where nothing
+//                                    was drawn (lighting fills the sky's)
 //   depth     D32F, reversed Z
 #include "common/frame.hlsli"
 
@@ -41,6 +45,10 @@ struct VSOut {
     float3 normal : NORMAL;
     float4 tangent : TANGENT;
     float2 uv : TEXCOORD0;
+    // Unjittered clip positions now and in the previous frame, interpolated perspective-correctly
+    // (clip coordinates are linear on the triangle) and divided per fragment.
+    float4 clipNow : TEXCOORD1;
+    float4 clipPrev : TEXCOORD2;
 };
 
 VSOut vsMain(VSIn i) {
@@ -51,6 +59,8 @@ VSOut vsMain(VSIn i) {
     // normalView[3][3] is -1 for a mirroring instance, whose bitangent flips with it.
     o.tangent = float4(mul((float3x3)inst.modelView, i.tangent.xyz), i.tangent.w * inst.normalView[3][3]);
     o.uv = i.uv;
+    o.clipNow = mul(inst.modelViewProjUnjittered, float4(i.position, 1.0));
+    o.clipPrev = mul(inst.prevModelViewProjUnjittered, float4(i.position, 1.0));
     return o;
 }
 
@@ -59,6 +69,7 @@ struct PSOut {
     float2 normal : SV_Target1;
     float4 material : SV_Target2;
     float4 emissive : SV_Target3;
+    float2 velocity : SV_Target4;
 };
 
 PSOut psMain(VSOut i, bool front : SV_IsFrontFace) {
@@ -89,5 +100,6 @@ PSOut psMain(VSOut i, bool front : SV_IsFrontFace) {
     o.normal = encodeNormal(n);
     o.material = float4(saturate(roughness), saturate(second), m.params2.x, phong ? 1.0 : 0.0);
     o.emissive = float4(m.emissive.rgb * emissiveTex.Sample(emissiveSampler, i.uv).rgb, 1.0);
+    o.velocity = clipToUv(i.clipNow) - clipToUv(i.clipPrev);
     return o;
 }

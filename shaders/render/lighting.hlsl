@@ -5,6 +5,9 @@
 // With MSAA_SAMPLES > 1 the G-buffer is multisampled: pixels whose samples differ (edges) are
 // lit per sample and resolved with weights 1/(1+max(rgb)) so bright edges don't alias; the
 // others are lit once. Resolved depth / normal / material are written for the post chain.
+// Velocity is written complete for the post chain: the G-buffer's where a surface was drawn (with
+// MSAA, the nearest sample's, so an edge pixel moves with its foreground), the sky's motion from
+// the camera where nothing was.
 #include "common/brdf.hlsli"
 
 #ifndef MSAA_SAMPLES
@@ -35,7 +38,11 @@ BIND(11) RWTexture2D<float4> outColor;
 BIND(12) RWTexture2D<float4> outDepth;
 BIND(13) RWTexture2D<float4> outNormal;
 BIND(14) RWTexture2D<float4> outMaterial;
+BIND(15) Texture2DMS<float2> gVelocity;
+#else
+BIND(15) Texture2D<float2> gVelocity;
 #endif
+BIND(16) RWTexture2D<float4> outVelocity;
 
 struct Surface {
     float3 albedo;
@@ -143,6 +150,22 @@ float3 shade(Surface s, float2 uv) {
     return color + s.emissive.rgb;
 }
 
+// The pixel's motion: the nearest sample's surface, or the sky's when no sample has one.
+float2 velocity(int2 p, float2 uv) {
+    float2 skyMotion = skyVelocity(frame.invProj, frame.invView, frame.viewProjUnjittered, frame.prevViewProjUnjittered, uv);
+#if MSAA_SAMPLES > 1
+    int nearest = 0;
+    float d = gDepth.Load(p, 0);
+    for (int k = 1; k < MSAA_SAMPLES; ++k) {
+        float dk = gDepth.Load(p, k);
+        if (dk > d) d = dk, nearest = k;  // reversed Z: larger is nearer
+    }
+    return d > 0.0 ? gVelocity.Load(p, nearest) : skyMotion;
+#else
+    return gDepth.Load(int3(p, 0)) > 0.0 ? gVelocity.Load(int3(p, 0)) : skyMotion;
+#endif
+}
+
 [numthreads(8, 8, 1)]
 void main(uint3 id : SV_DispatchThreadID) {
     uint2 size = uint2(frame.viewport.xy);
@@ -150,6 +173,7 @@ void main(uint3 id : SV_DispatchThreadID) {
     int2 p = int2(id.xy);
     float2 uv = (float2(id.xy) + 0.5) * frame.viewport.zw;
     Surface s0 = fetch(p, 0);
+    outVelocity[id.xy] = float4(velocity(p, uv), 0.0, 0.0);
 #if MSAA_SAMPLES > 1
     // Classify with depth and normal only (the cheap fetches); fetch everything per sample only
     // on edges.

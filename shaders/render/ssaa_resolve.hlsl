@@ -1,7 +1,7 @@
 // SSAA, the thesis's method: the scene was rendered at k× width and height; filter it down to the
 // output size. HDR colour is averaged with weights 1/(1+max(rgb)) (so one bright sample does not
-// dominate an edge) and un-weighted; depth / normal / material take the sample nearest the
-// output pixel's centre.
+// dominate an edge) and un-weighted; depth / normal / material / velocity take the sample nearest
+// the output pixel's centre (velocity in UV units is the same at either size).
 #include "common/frame.hlsli"
 
 BIND(0) Texture2D<float4> hiColor;
@@ -12,6 +12,8 @@ BIND(4) RWTexture2D<float4> outColor;
 BIND(5) RWTexture2D<float4> outDepth;
 BIND(6) RWTexture2D<float4> outNormal;
 BIND(7) RWTexture2D<float4> outMaterial;
+BIND(8) Texture2D<float2> hiVelocity;
+BIND(9) RWTexture2D<float4> outVelocity;
 
 #include "render/ssaa_resolve_push.hlsli"
 [[vk::push_constant]] ConstantBuffer<SsaaResolvePush> pc;
@@ -35,4 +37,5 @@ void main(uint3 id : SV_DispatchThreadID) {
     outDepth[id.xy] = float4(hiDepth.Load(int3(centre, 0)), 0, 0, 0);
     outNormal[id.xy] = float4(hiNormal.Load(int3(centre, 0)), 0, 0);
     outMaterial[id.xy] = hiMaterial.Load(int3(centre, 0));
+    outVelocity[id.xy] = float4(hiVelocity.Load(int3(centre, 0)), 0, 0);
 }

@@ -30,6 +30,7 @@ struct FrameInputs {
     graph::ResourceId depth = -1;     // reversed-Z depth (R of a depth or R32F image)
     graph::ResourceId normal = -1;    // view-space normal, octahedral (RG)
     graph::ResourceId material = -1;  // roughness, metallic/Ks, reflectivity, model
+    graph::ResourceId velocity = -1;  // motion since the previous frame, UV units (RG), sky included
     uint32_t width = 0, height = 0;
     glm::mat4 view{1}, proj{1}, invProj{1}, invView{1};  // proj includes params.jitter
     // The environment, for reflections that leave the screen.

@@ -29,7 +29,7 @@ namespace {
 using shader::FrameConstants;
 using shader::InstanceData;
 using shader::LightData;
-static_assert(sizeof(FrameConstants) == 640 && sizeof(InstanceData) == 192 && sizeof(LightData) == 64);
+static_assert(sizeof(FrameConstants) == 768 && sizeof(InstanceData) == 320 && sizeof(LightData) == 64);
 
 constexpr uint32_t kEnvBackground = shader::ENV_BACKGROUND, kEnvIbl = shader::ENV_IBL, kEnvHasMap = shader::ENV_HAS_MAP;
 
@@ -98,14 +98,19 @@ FrameConstants frameConstants(const SceneGpu& g, const Scene& scene, const Camer
     return f;
 }
 
-void uploadInstances(SceneGpu& g, const Scene& scene, const FrameConstants& f) {
+// `prevModels`: each instance's transform in the previous frame (for its motion), or empty when
+// there is none to compare with (then it did not move).
+void uploadInstances(SceneGpu& g, const Scene& scene, const FrameConstants& f, const std::vector<glm::mat4>& prevModels) {
     std::vector<InstanceData> inst;
-    for (const Instance& i : scene.instances) {
-        glm::mat4 mv = f.view * i.transform;
+    const bool hasPrev = prevModels.size() == scene.instances.size();
+    for (size_t k = 0; k < scene.instances.size(); ++k) {
+        const glm::mat4& model = scene.instances[k].transform;
+        glm::mat4 mv = f.view * model;
         glm::mat4 nv = glm::mat4(normalMatrix(mv));
         // A mirror reverses the bitangent's handedness too: the shader multiplies tangent.w by this.
-        nv[3][3] = glm::determinant(glm::mat3(i.transform)) < 0.0f ? -1.0f : 1.0f;
-        inst.push_back({mv, nv, f.proj * mv});
+        nv[3][3] = glm::determinant(glm::mat3(model)) < 0.0f ? -1.0f : 1.0f;
+        glm::mat4 prevModel = hasPrev ? prevModels[k] : model;
+        inst.push_back({mv, nv, f.proj * mv, f.viewProjUnjittered * model, f.prevViewProjUnjittered * prevModel});
     }
     if (!inst.empty()) g.instances.write(inst.data(), inst.size() * sizeof(InstanceData));
 }
@@ -186,9 +191,17 @@ void Renderer::updateFrameData(const FrameRequest& req) {
     const Camera& cam = req.camera ? *req.camera : scene_.camera;
     glm::mat4 unjittered = perspectiveReversedZ(glm::radians(cam.fov), float(req.width) / float(req.height), cam.zNear, cam.zFar);
     FrameConstants f = frameConstants(g, scene_, cam, req, unjittered);
+    // Motion is measured against the previous frame when it is this frame's predecessor at the
+    // same size; otherwise nothing moved.
+    const bool continues = frameIndex_ > 0 && frameInputs_.width == req.width && frameInputs_.height == req.height;
+    f.viewProjUnjittered = unjittered * f.view;
+    f.prevViewProjUnjittered = continues ? prevViewProj_ : f.viewProjUnjittered;
     g.frameUbo.write(&f, sizeof(f));
-    uploadInstances(g, scene_, f);
+    uploadInstances(g, scene_, f, continues ? prevModels_ : std::vector<glm::mat4>{});
     uploadLights(g, scene_, f);
+    prevViewProj_ = f.viewProjUnjittered;
+    prevModels_.clear();
+    for (const Instance& i : scene_.instances) prevModels_.push_back(i.transform);
     updateFrameInputs(frameInputs_, frameIndex_, g, scene_.environment, req, f, unjittered);
     placeFlare(frameInputs_, scene_, f, cam);
 }
@@ -205,6 +218,7 @@ void Renderer::buildGraph(const FrameRequest& req) {
     frameInputs_.depth = lit.depth;
     frameInputs_.normal = lit.normal;
     frameInputs_.material = lit.material;
+    frameInputs_.velocity = lit.velocity;
     frameInputs_.width = shape.width;
     frameInputs_.height = shape.height;
     post::PostContext pc{ctx_, *postState_, pipelines_, samplers_, *graph_, frameInputs_};
@@ -228,7 +242,7 @@ ResourceId Renderer::addDebugView(const std::string& name, uint32_t w, uint32_t 
                     fmt::format("{} '{}' in this frame; the single-sample images are: {}",
                                 src < 0 ? "no resource named" : "cannot show the multisampled", name, fmt::join(names, ", ")));
     }
-    // The shader's modes: 0 HDR colour, 1 display values, 2 depth, 3 normal, 4 alpha.
+    // The shader's modes: 0 HDR colour, 1 display values, 2 depth, 3 normal, 4 alpha, 5 velocity.
     const graph::ResourceDecl& d = gr.resource(src);
     graph::ViewAs as = d.viewAs;
     if (as == graph::ViewAs::Auto)
@@ -236,11 +250,12 @@ ResourceId Renderer::addDebugView(const std::string& name, uint32_t w, uint32_t 
              : d.format == VK_FORMAT_D32_SFLOAT || d.format == VK_FORMAT_R32_SFLOAT      ? graph::ViewAs::Depth
              : d.format == VK_FORMAT_R16G16_SFLOAT                                       ? graph::ViewAs::Normal
                                                                                          : graph::ViewAs::HdrColor;
-    const uint32_t mode = as == graph::ViewAs::Display  ? 1u
-                          : as == graph::ViewAs::Depth  ? 2u
-                          : as == graph::ViewAs::Normal ? 3u
-                          : as == graph::ViewAs::Alpha  ? 4u
-                                                        : 0u;
+    const uint32_t mode = as == graph::ViewAs::Display    ? 1u
+                          : as == graph::ViewAs::Depth    ? 2u
+                          : as == graph::ViewAs::Normal   ? 3u
+                          : as == graph::ViewAs::Alpha    ? 4u
+                          : as == graph::ViewAs::Velocity ? 5u
+                                                          : 0u;
     using Push = shader::DebugViewPush;
     const gpu::Pipeline& pipe = pipelines_.compute({"render/debug_view.hlsl", "main", VK_SHADER_STAGE_COMPUTE_BIT, {}}, sizeof(Push));
     const float* ev = &debugExposure_;  // numeric: read when the pass runs, never a graph rebuild
@@ -274,11 +289,14 @@ void Renderer::addReadback(const FrameRequest& req, const post::ChainOutputs& ou
         ResourceId id = gr.find(req.readResource);
         if (id < 0) throw Error("read resource", fmt::format("no resource named '{}' in this frame", req.readResource));
         const graph::ResourceDecl& d = gr.resource(id);
-        if (d.format != VK_FORMAT_R16G16B16A16_SFLOAT || d.width != w || d.height != h || d.samples != VK_SAMPLE_COUNT_1_BIT)
+        const bool rgba = d.format == VK_FORMAT_R16G16B16A16_SFLOAT, rg = d.format == VK_FORMAT_R16G16_SFLOAT;
+        if (!(rgba || rg) || d.width != w || d.height != h || d.samples != VK_SAMPLE_COUNT_1_BIT)
             throw Error("read resource",
-                        fmt::format("'{}' is not a single-sample RGBA16F image of the output size {}x{}", req.readResource, w, h));
+                        fmt::format("'{}' is not a single-sample RGBA16F or RG16F image of the output size {}x{}", req.readResource, w, h));
         resourceOut_ = id;
-        resourceReadback_ = std::make_unique<gpu::Buffer>(ctx_, size_t(w) * h * 8, VK_BUFFER_USAGE_TRANSFER_DST_BIT, true);
+        resourceChannels_ = rgba ? 4 : 2;
+        resourceReadback_ =
+            std::make_unique<gpu::Buffer>(ctx_, size_t(w) * h * 2 * resourceChannels_, VK_BUFFER_USAGE_TRANSFER_DST_BIT, true);
     }
     ResourceId ldrId = ldrOut_, hdrId = hdrOut_, resId = resourceOut_;
     gpu::Buffer* ldrBuf = ldrReadback_.get();
@@ -373,18 +391,20 @@ FrameResult Renderer::render(const FrameRequest& req) {
         r.ldr.u8.resize(size_t(req.width) * req.height * 4);
         std::memcpy(r.ldr.u8.data(), ldrReadback_->mapped(), r.ldr.u8.size());
     }
-    auto halfImage = [&](const gpu::Buffer& b) {
+    // Half floats, `channels` per pixel, to RGBA floats (absent channels 0).
+    auto halfImage = [&](const gpu::Buffer& b, size_t channels) {
         Image img;
         img.width = int(req.width);
         img.height = int(req.height);
         img.type = Image::Type::F32;
-        img.f32.resize(size_t(req.width) * req.height * 4);
+        img.f32.assign(size_t(req.width) * req.height * 4, 0.0f);
         const uint16_t* h = static_cast<const uint16_t*>(b.mapped());
-        for (size_t i = 0; i < img.f32.size(); ++i) img.f32[i] = glm::unpackHalf1x16(h[i]);
+        for (size_t px = 0; px < size_t(req.width) * req.height; ++px)
+            for (size_t c = 0; c < channels; ++c) img.f32[px * 4 + c] = glm::unpackHalf1x16(h[px * channels + c]);
         return img;
     };
-    if (hdrOut_ >= 0) r.hdr = halfImage(*hdrReadback_);
-    if (resourceOut_ >= 0) r.resource = halfImage(*resourceReadback_);
+    if (hdrOut_ >= 0) r.hdr = halfImage(*hdrReadback_, 4);
+    if (resourceOut_ >= 0) r.resource = halfImage(*resourceReadback_, resourceChannels_);
     return r;
 }
 

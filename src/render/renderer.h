@@ -30,7 +30,8 @@ struct FrameRequest {
     // Per-pass timing: GPU timestamps, or (serial) each pass submitted alone and timed on the
     // host, for CPU devices whose timestamps don't bracket compute work.
     bool serialTiming = false;
-    // Also read back this graph resource (RGBA16F, output size), e.g. "ssr.reflection".
+    // Also read back this graph resource (RGBA16F or RG16F, output size), e.g. "ssr.reflection"
+    // or "lighting.velocity".
     std::string readResource;
     // Show this graph resource instead of the final image (mapped for display by its kind).
     std::string debugView;
@@ -45,7 +46,7 @@ struct FrameRequest {
 
 struct FrameResult {
     Image ldr, hdr;
-    Image resource;                          // FrameRequest::readResource, as floats (empty if it did not run)
+    Image resource;                          // FrameRequest::readResource, as RGBA floats (empty if it did not run)
     std::vector<graph::PassTiming> timings;  // ms per pass (GPU timestamps, or serial wall time)
     bool serialTiming = false;
     double gpuMs = 0.0;  // first pass start to last pass end
@@ -96,9 +97,13 @@ private:
     graph::ResourceId ldrOut_ = -1, hdrOut_ = -1;
     std::unique_ptr<gpu::Buffer> ldrReadback_, hdrReadback_, resourceReadback_;
     graph::ResourceId resourceOut_ = -1;
+    size_t resourceChannels_ = 4;  // RGBA16F or RG16F
     post::FrameInputs frameInputs_;
     std::unique_ptr<post::PostState> postState_;
     uint32_t frameIndex_ = 0;
+    // The previous frame's world -> clip (unjittered) and instance transforms: motion vectors.
+    glm::mat4 prevViewProj_{1.0f};
+    std::vector<glm::mat4> prevModels_;
     uint32_t graphBuilds_ = 0;
     float debugExposure_ = 0.0f;  // this frame's FrameRequest::debugExposure, read when passes run
 };

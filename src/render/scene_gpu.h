@@ -15,6 +15,8 @@ inline constexpr VkFormat kAlbedoFormat = VK_FORMAT_R8G8B8A8_SRGB;
 inline constexpr VkFormat kNormalFormat = VK_FORMAT_R16G16_SFLOAT;
 inline constexpr VkFormat kMaterialFormat = VK_FORMAT_R8G8B8A8_UNORM;
 inline constexpr VkFormat kEmissiveFormat = VK_FORMAT_B10G11R11_UFLOAT_PACK32;
+// Motion since the previous frame in UV units (shaders/render/gbuffer.hlsl says how it is made).
+inline constexpr VkFormat kVelocityFormat = VK_FORMAT_R16G16_SFLOAT;
 inline constexpr VkFormat kDepthFormat = VK_FORMAT_D32_SFLOAT;
 inline constexpr VkFormat kHdrFormat = VK_FORMAT_R16G16B16A16_SFLOAT;
 

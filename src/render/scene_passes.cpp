@@ -113,7 +113,7 @@ static std::array<const gpu::Pipeline*, 2> gbufferPipelines(gpu::PipelineCache& 
         gpu::Pipeline::GraphicsDesc d;
         d.vertex = {"render/gbuffer.hlsl", "vsMain", VK_SHADER_STAGE_VERTEX_BIT, {}};
         d.fragment = {"render/gbuffer.hlsl", "psMain", VK_SHADER_STAGE_FRAGMENT_BIT, {}};
-        d.colorFormats = {kAlbedoFormat, kNormalFormat, kMaterialFormat, kEmissiveFormat};
+        d.colorFormats = {kAlbedoFormat, kNormalFormat, kMaterialFormat, kEmissiveFormat, kVelocityFormat};
         d.depthFormat = kDepthFormat;
         d.samples = samples;
         d.cull = twoSided ? VK_CULL_MODE_NONE : VK_CULL_MODE_BACK_BIT;
@@ -174,10 +174,13 @@ GBuffer addGBufferPass(ScenePassContext& sp, const FrameShape& f) {
                      g.material = b.create("gbuffer.material", rw, rh, kMaterialFormat, Usage::ColorAttachment, 1, f.samples);
                      g.emissive = b.create("gbuffer.emissive", rw, rh, kEmissiveFormat, Usage::ColorAttachment, 1, f.samples);
                      g.depth = b.create("gbuffer.depth", rw, rh, kDepthFormat, Usage::DepthAttachment, 1, f.samples);
+                     g.velocity = b.create("gbuffer.velocity", rw, rh, kVelocityFormat, Usage::ColorAttachment, 1, f.samples);
+                     b.viewAs(g.velocity, graph::ViewAs::Velocity);
                  })
         .execute([=](graph::PassContext& p) {
             beginRendering(p.cmd,
-                           {p.image(g.albedo).view(), p.image(g.normal).view(), p.image(g.material).view(), p.image(g.emissive).view()},
+                           {p.image(g.albedo).view(), p.image(g.normal).view(), p.image(g.material).view(), p.image(g.emissive).view(),
+                            p.image(g.velocity).view()},
                            p.image(g.depth).view(), rw, rh);
             bindSceneGeometry(p.cmd, *sg);
             const gpu::Pipeline* bound = nullptr;
@@ -196,7 +199,7 @@ LitFrame addLightingPass(ScenePassContext& sp, const FrameShape& f, const GBuffe
     const bool msaa = f.msaa();
     const gpu::Pipeline& pipe = sp.pipelines.compute(
         {"render/lighting.hlsl", "main", VK_SHADER_STAGE_COMPUTE_BIT, {{"MSAA_SAMPLES", std::to_string(int(f.samples))}}});
-    LitFrame lit{-1, g.depth, g.normal, g.material};
+    LitFrame lit{-1, g.depth, g.normal, g.material, -1};
     VkSampler shadowSampler = sp.samplers.shadowCompare.handle(), envSampler = sp.samplers.linearWrapU.handle();
     gpu::Context* ctx = &sp.ctx;
     const SceneGpu* sg = &sp.gpu;
@@ -204,8 +207,10 @@ LitFrame addLightingPass(ScenePassContext& sp, const FrameShape& f, const GBuffe
     sp.graph
         .addPass("lighting", PassKind::Compute,
                  [&](graph::PassBuilder& b) {
-                     for (ResourceId r : {g.albedo, g.normal, g.material, g.emissive, g.depth, shadow}) b.read(r);
+                     for (ResourceId r : {g.albedo, g.normal, g.material, g.emissive, g.depth, g.velocity, shadow}) b.read(r);
                      lit.hdr = b.create(f.ssaa() ? "lighting.hdr_hires" : "lighting.hdr", rw, rh, kHdrFormat, Usage::StorageWrite);
+                     lit.velocity = b.create("lighting.velocity", rw, rh, kVelocityFormat, Usage::StorageWrite);
+                     b.viewAs(lit.velocity, graph::ViewAs::Velocity);
                      if (msaa) {
                          lit.depth = b.create("lighting.depth", w, h, VK_FORMAT_R32_SFLOAT, Usage::StorageWrite);
                          lit.normal = b.create("lighting.normal", w, h, kNormalFormat, Usage::StorageWrite);
@@ -226,7 +231,9 @@ LitFrame addLightingPass(ScenePassContext& sp, const FrameShape& f, const GBuffe
                 .sampler(8, shadowSampler)
                 .sampled(9, sg->env.view())
                 .sampler(10, envSampler)
-                .storage(11, p.image(lit.hdr).view());
+                .storage(11, p.image(lit.hdr).view())
+                .sampled(15, p.image(g.velocity).view())
+                .storage(16, p.image(lit.velocity).view());
             if (msaa)
                 d.storage(12, p.image(lit.depth).view()).storage(13, p.image(lit.normal).view()).storage(14, p.image(lit.material).view());
             d.push(*ctx, p.cmd, pipe);
@@ -241,15 +248,17 @@ LitFrame addSsaaResolvePass(ScenePassContext& sp, const FrameShape& f, const GBu
     LitFrame out;
     gpu::Context* ctx = &sp.ctx;
     const uint32_t w = f.width, h = f.height, k = f.k;
-    const ResourceId hiColor = hires.hdr, depth = g.depth, normal = g.normal, material = g.material;
+    const ResourceId hiColor = hires.hdr, depth = g.depth, normal = g.normal, material = g.material, velocity = hires.velocity;
     sp.graph
         .addPass("ssaa.resolve", PassKind::Compute,
                  [&](graph::PassBuilder& b) {
-                     for (ResourceId r : {hiColor, depth, normal, material}) b.read(r);
+                     for (ResourceId r : {hiColor, depth, normal, material, velocity}) b.read(r);
                      out.hdr = b.create("ssaa.hdr", w, h, kHdrFormat, Usage::StorageWrite);
                      out.depth = b.create("ssaa.depth", w, h, VK_FORMAT_R32_SFLOAT, Usage::StorageWrite);
                      out.normal = b.create("ssaa.normal", w, h, kNormalFormat, Usage::StorageWrite);
                      out.material = b.create("ssaa.material", w, h, kMaterialFormat, Usage::StorageWrite);
+                     out.velocity = b.create("ssaa.velocity", w, h, kVelocityFormat, Usage::StorageWrite);
+                     b.viewAs(out.velocity, graph::ViewAs::Velocity);
                  })
         .execute([=, &pipe](graph::PassContext& p) {
             gpu::bindPipeline(p.cmd, pipe);
@@ -262,6 +271,8 @@ LitFrame addSsaaResolvePass(ScenePassContext& sp, const FrameShape& f, const GBu
                 .storage(5, p.image(out.depth).view())
                 .storage(6, p.image(out.normal).view())
                 .storage(7, p.image(out.material).view())
+                .sampled(8, p.image(velocity).view())
+                .storage(9, p.image(out.velocity).view())
                 .push(*ctx, p.cmd, pipe);
             gpu::pushConstants(p.cmd, pipe, Push{{w, h}, k});
             gpu::dispatch2D(p.cmd, w, h);

@@ -36,12 +36,13 @@ FrameShape frameShape(const gpu::Context& ctx, const RenderSettings& rs, uint32_
 
 struct GBuffer {
     graph::ResourceId albedo = -1, normal = -1, material = -1, emissive = -1, depth = -1;
+    graph::ResourceId velocity = -1;  // 0 where nothing was drawn
 };
 
 // The lit image and the surface it shows, single-sample at the output size once resolved: what
-// the post chain reads.
+// the post chain reads. Its velocity is complete (the sky's motion included).
 struct LitFrame {
-    graph::ResourceId hdr = -1, depth = -1, normal = -1, material = -1;
+    graph::ResourceId hdr = -1, depth = -1, normal = -1, material = -1, velocity = -1;
 };
 
 // The shadow-casting light's depth map, or the 1×1 "everything lit" stand-in without one.
