@@ -14,6 +14,8 @@ struct RenderOptions {
     std::string debugView;                     // a graph resource to output instead of the image
     int width = 1280, height = 720;
     int frames = 1;
+    float time = 0.0f;  // the scene's time (s) at the first frame; each further frame is 1/fps later
+    float fps = 60.0f;
     bool printTimings = false;
     std::vector<std::string> overrides;
     gpu::ContextOptions gpu;

@@ -82,13 +82,18 @@ void addRender(CLI::App& app, Commands& c) {
     render->add_flag("--print-timings", ro.printTimings, "print per-pass GPU timings");
     render->add_option("--effects", ro.effects, effectListHelp());
     render->add_option("--camera-path", ro.cameraPath, "render this camera path (JSON keyframes) to --frames-dir");
-    render->add_option("--frames-dir", ro.framesDir, "folder for the path's frames (frame_00000.png …)");
+    render->add_option("--frames-dir", ro.framesDir,
+                       "write every frame here (frame_00000.png …): the camera path's, or --frames of the scene");
     render->add_option("--video", ro.video, "also encode the frames to this MP4 with ffmpeg");
     render->add_option("--debug-view", ro.debugView,
                        "output this graph resource instead (e.g. lighting.depth, lighting.normal, ssr.reflection, bloom.down2; a wrong "
                        "name lists the frame's)");
     render->add_option("--graph", ro.graphDot, "write the render graph as Graphviz dot");
-    render->add_option("--frames", ro.frames, "frames to render (timings are the last frame's)")->check(CLI::Range(1, 100000));
+    render->add_option("--frames", ro.frames, "frames to render, 1/fps apart in the scene's time (the output and timings are the last's)")
+        ->check(CLI::Range(1, 100000));
+    render->add_option("--time", ro.time, "the scene's time at the first frame, in seconds (animations)")->check(CLI::Range(0.0, 1e6));
+    render->add_option("--fps", ro.fps, "frames per second of scene time for --frames (a camera path has its own)")
+        ->check(CLI::Range(1.0, 1000.0));
     render->add_option("--max-gpu-memory", ro.maxGpuMemoryMiB, "fail cleanly beyond this much device memory (MiB)");
 }
 

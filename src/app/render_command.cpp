@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <optional>
 
 #include "app/commands.h"
 #include "app/gpu_session.h"
@@ -23,38 +24,45 @@ static gpu::ContextOptions contextOptions(const RenderOptions& o) {
     return c;
 }
 
-static int renderCameraPath(const RenderOptions& o, render::Renderer& renderer, const app::GpuSession& gpu) {
-    CameraPath path = loadCameraPath(o.cameraPath);
-    if (o.framesDir.empty()) throw Error("--camera-path", "needs --frames-dir");
+static void encodeVideo(const RenderOptions& o, float fps) {
+    namespace fs = std::filesystem;
+    if (std::system("command -v ffmpeg >/dev/null 2>&1") != 0) throw Error(o.video, "ffmpeg not found (Debian: apt-get install ffmpeg)");
+    fs::path target = checkOutputPath(o.video);
+    fs::path tmp = target;
+    tmp += ".tmp.mp4";
+    std::string cmd = fmt::format("ffmpeg -loglevel error -y -framerate {} -i '{}/frame_%05d.png' -c:v libx264 -pix_fmt yuv420p '{}'", fps,
+                                  o.framesDir, tmp.string());
+    if (std::system(cmd.c_str()) != 0) {
+        std::error_code ec;
+        fs::remove(tmp, ec);
+        throw Error(o.video, "ffmpeg failed to encode the frames");
+    }
+    fs::rename(tmp, target);
+}
+
+// The frames of a camera path (its times and rate) or of --frames at --fps, each at its scene
+// time, to --frames-dir and, with --video, to an MP4.
+static int renderSequence(const RenderOptions& o, Scene& scene, render::Renderer& renderer, const app::GpuSession& gpu) {
+    std::optional<CameraPath> path;
+    if (!o.cameraPath.empty()) path = loadCameraPath(o.cameraPath);
     namespace fs = std::filesystem;
     fs::create_directories(o.framesDir);
-    int frames = std::max(1, int(std::floor(path.duration() * path.fps)) + 1);
+    const float fps = path ? path->fps : o.fps;
+    const int frames = path ? std::max(1, int(std::floor(path->duration() * path->fps)) + 1) : o.frames;
     render::FrameRequest req;
     req.width = uint32_t(o.width);
     req.height = uint32_t(o.height);
+    req.frameTime = 1.0f / fps;
     for (int i = 0; i < frames; ++i) {
-        req.camera = path.at(float(i) / path.fps);
+        if (path) req.camera = path->at(float(i) / fps);
+        animateScene(scene, o.time + float(i) / fps);
         render::FrameResult f = renderer.render(req);
         writePng(fs::path(o.framesDir) / fmt::format("frame_{:05d}.png", i), f.ldr);
         std::fprintf(stderr, "\rframe %d/%d", i + 1, frames);
     }
     std::fprintf(stderr, "\n");
     gpu.checkValidation();
-    if (!o.video.empty()) {
-        if (std::system("command -v ffmpeg >/dev/null 2>&1") != 0)
-            throw Error(o.video, "ffmpeg not found (Debian: apt-get install ffmpeg)");
-        fs::path target = checkOutputPath(o.video);
-        fs::path tmp = target;
-        tmp += ".tmp.mp4";
-        std::string cmd = fmt::format("ffmpeg -loglevel error -y -framerate {} -i '{}/frame_%05d.png' -c:v libx264 -pix_fmt yuv420p '{}'",
-                                      path.fps, o.framesDir, tmp.string());
-        if (std::system(cmd.c_str()) != 0) {
-            std::error_code ec;
-            fs::remove(tmp, ec);
-            throw Error(o.video, "ffmpeg failed to encode the frames");
-        }
-        fs::rename(tmp, target);
-    }
+    if (!o.video.empty()) encodeVideo(o, fps);
     std::printf("rendered %d frames to %s%s\n", frames, o.framesDir.c_str(), o.video.empty() ? "" : (" and " + o.video).c_str());
     return 0;
 }
@@ -113,7 +121,7 @@ void checkOutputs(const RenderOptions& o) {
         if (!out.empty()) (void)checkOutputPath(out);
 }
 
-StillRender renderFrames(const RenderOptions& o, render::Renderer& renderer, const gpu::Context& ctx) {
+StillRender renderFrames(const RenderOptions& o, Scene& scene, render::Renderer& renderer, const gpu::Context& ctx) {
     render::FrameRequest req;
     req.width = uint32_t(o.width);
     req.height = uint32_t(o.height);
@@ -122,9 +130,13 @@ StillRender renderFrames(const RenderOptions& o, render::Renderer& renderer, con
     req.debugView = o.debugView;
     // lavapipe's timestamps don't bracket compute work: time passes one by one on the host there.
     req.serialTiming = ctx.info().type == "cpu";
+    req.frameTime = 1.0f / o.fps;
     StillRender r;
     auto t0 = std::chrono::steady_clock::now();
-    for (int i = 0; i < o.frames; ++i) r.result = renderer.render(req);
+    for (int i = 0; i < o.frames; ++i) {
+        animateScene(scene, o.time + float(i) / o.fps);
+        r.result = renderer.render(req);
+    }
     r.wallMsPerFrame = Ms(std::chrono::steady_clock::now() - t0).count() / o.frames;
     return r;
 }
@@ -132,11 +144,12 @@ StillRender renderFrames(const RenderOptions& o, render::Renderer& renderer, con
 }  // namespace
 
 int runRender(const RenderOptions& o) {
-    if (!o.cameraPath.empty()) {
-        (void)loadCameraPath(o.cameraPath);  // validate before the GPU starts
+    if (!o.cameraPath.empty() || !o.framesDir.empty()) {
+        if (o.framesDir.empty()) throw Error("--camera-path", "needs --frames-dir");
+        if (!o.cameraPath.empty()) (void)loadCameraPath(o.cameraPath);  // validate before the GPU starts
         Scene scene = loadScene(o.scene, o.overrides);
         app::GpuSession gpu(contextOptions(o));
-        return renderCameraPath(o, *gpu.renderer(scene, o.effects), gpu);
+        return renderSequence(o, scene, *gpu.renderer(scene, o.effects), gpu);
     }
     checkOutputs(o);
     auto t0 = std::chrono::steady_clock::now();
@@ -144,7 +157,7 @@ int runRender(const RenderOptions& o) {
     double sceneLoadMs = Ms(std::chrono::steady_clock::now() - t0).count();
     app::GpuSession gpu(contextOptions(o));
     std::unique_ptr<render::Renderer> renderer = gpu.renderer(scene, o.effects);
-    StillRender r = renderFrames(o, *renderer, gpu.ctx);
+    StillRender r = renderFrames(o, scene, *renderer, gpu.ctx);
     r.sceneLoadMs = sceneLoadMs;
     gpu.checkValidation();
 

@@ -83,6 +83,7 @@ struct Loop {
             req.camera = st.recorder.path.at(st.playTime);
             if (st.playTime >= st.recorder.path.duration()) st.playing = false;
         }
+        if (!st.scene.animations.empty()) animateScene(st.scene, st.animating ? st.sceneTime += float(dt) : st.sceneTime);
         req.readLdr = true;
         req.readHdr = st.shotExr && !st.pendingShot.empty();
         req.debugView = st.debugView;

@@ -58,6 +58,10 @@ void scenePassesUi(ViewerState& st) {
         st.rebuildIfRenderChanged(before);
     }
     if (!st.scene.lights.empty()) ImGui::DragFloat("light 0 intensity", &st.scene.lights[0].intensity, 0.05f, 0.0f, 1e4f);
+    if (st.scene.animations.empty()) return;
+    ImGui::Checkbox("animate", &st.animating);
+    ImGui::SameLine();
+    ImGui::SliderFloat("time (s)", &st.sceneTime, 0.0f, std::max(sceneDuration(st.scene), 1e-3f), "%.2f");
 }
 
 void debugViewUi(ViewerState& st) {

@@ -56,6 +56,8 @@ struct ViewerState {
     PathRecorder recorder;
     bool playing = false;
     float playTime = 0.0f;
+    float sceneTime = 0.0f;  // the scene's animations run in real time while `animating`
+    bool animating = true;
     double clock = 0.0;  // seconds of viewer time (scripts: 1/60 per frame)
     std::string status;
     FrameStats stats;

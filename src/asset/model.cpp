@@ -19,6 +19,7 @@
 #include <optional>
 
 #include "asset/assimp_import.h"
+#include "asset/model_animation.h"
 #include "asset/scene.h"
 #include "asset/texture_lookup.h"
 #include "core/error.h"
@@ -251,16 +252,23 @@ struct Importer {
         return out;
     }
 
-    void nodes(const aiNode* n, const glm::mat4& parent, ImportedModel& out, int depth, bool selected) {
+    // Walks the hierarchy: every node goes into `tree` (animations move them), each selected
+    // node's meshes become parts with the node's rest transform.
+    void nodes(const aiNode* n, int parent, const glm::mat4& parentGlobal, ImportedModel& out, NodeTree& tree, int depth, bool selected) {
         if (depth > 256) throw Error(path.string(), "node hierarchy deeper than 256 levels");
-        glm::mat4 m = parent * toGlm(n->mTransformation);
+        const int index = int(tree.nodes.size());
+        tree.nodes.push_back({n->mName.C_Str(), parent, toGlm(n->mTransformation)});
+        glm::mat4 m = parentGlobal * tree.nodes.back().local;
         if (!selected && !nodeFound && nodeName == n->mName.C_Str()) selected = nodeFound = true;  // first match only
         if (selected)
             for (unsigned i = 0; i < n->mNumMeshes; ++i)
-                if (n->mMeshes[i] < meshIndex.size() && meshIndex[n->mMeshes[i]] >= 0) out.parts.push_back({meshIndex[n->mMeshes[i]], m});
-        if (out.parts.size() > limits().maxInstances)
-            throw Error(path.string(), fmt::format("more than the limit of {} mesh instances", limits().maxInstances));
-        for (unsigned i = 0; i < n->mNumChildren; ++i) nodes(n->mChildren[i], m, out, depth + 1, selected);
+                if (n->mMeshes[i] < meshIndex.size() && meshIndex[n->mMeshes[i]] >= 0) {
+                    out.parts.push_back({meshIndex[n->mMeshes[i]], m});
+                    out.partNodes.push_back(index);
+                }
+        if (out.parts.size() > limits().maxInstances || tree.nodes.size() > limits().maxInstances)
+            throw Error(path.string(), fmt::format("more than the limit of {} mesh instances or nodes", limits().maxInstances));
+        for (unsigned i = 0; i < n->mNumChildren; ++i) nodes(n->mChildren[i], index, m, out, tree, depth + 1, selected);
     }
 
     // assimp 5.2's PLY reader never returns on two kinds of header (both found by fuzzing): one
@@ -396,7 +404,10 @@ struct Importer {
         convertMeshes(materialBase);
 
         ImportedModel out;
-        nodes(ai->mRootNode, glm::mat4(1.0f), out, 0, nodeName.empty());
+        auto tree = std::make_shared<NodeTree>();
+        nodes(ai->mRootNode, -1, glm::mat4(1.0f), out, *tree, 0, nodeName.empty());
+        out.clips = importClips(ai, *tree, path);
+        out.tree = std::move(tree);
         if (out.parts.empty())
             throw Error(path.string(), nodeName.empty() ? "model has no triangle meshes"
                                                         : fmt::format("no node named '{}' with triangle meshes", nodeName));

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "asset/animation.h"
 #include "asset/image.h"
 #include "core/limits.h"
 #include "core/settings.h"
@@ -140,6 +141,7 @@ struct Scene {
     std::vector<Material> materials;
     std::vector<Texture> textures;
     std::vector<Instance> instances;
+    std::vector<Animation> animations;  // what moves instances over time (asset/animation.h)
     std::vector<Light> lights;
     Environment environment;
     Camera camera;
@@ -170,8 +172,11 @@ void warnIfUnlit(const Scene& s, const std::string& file);
 // Models: appends meshes, materials and textures to `scene`, returns the mesh indices, with
 // the node transforms of the file applied through the returned local transforms.
 struct ImportedModel {
-    std::vector<std::pair<int, glm::mat4>> parts;  // mesh index, transform within the model
-    glm::vec3 boundsMin{0}, boundsMax{0};          // of the parts, in model space
+    std::vector<std::pair<int, glm::mat4>> parts;    // mesh index, transform within the model
+    std::vector<int> partNodes;                      // each part's node in `tree`
+    std::shared_ptr<const NodeTree> tree;            // the file's nodes (asset/animation.h)
+    std::vector<std::shared_ptr<const Clip>> clips;  // the file's animations, in its order
+    glm::vec3 boundsMin{0}, boundsMax{0};            // of the parts, in model space
 };
 // `node`: import only the node of that name and its children (empty = the whole file).
 ImportedModel importModel(Scene& scene, const std::filesystem::path& path, const std::string& node = {});

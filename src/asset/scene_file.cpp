@@ -153,38 +153,94 @@ struct Parser {
         return im.variants.emplace(variant, std::move(parts)).first->second;
     }
 
+    // "scale": one number for all axes or three; never zero.
+    void readScale(JsonObject& o, glm::vec3& scale) {
+        const Json* s = o.find("scale");
+        if (!s) return;
+        if (s->is_number()) scale = glm::vec3(toFloatInRange(s->get<double>(), [&](const std::string& why) { o.fail("scale", why); }));
+        else o.read("scale", scale);
+        if (scale.x == 0 || scale.y == 0 || scale.z == 0) o.fail("scale", "must be non-zero");
+    }
+
+    // The entry's placement: position, rotation (degrees about Y, then X, then Z) and scale.
+    struct Placement {
+        glm::vec3 position{0.0f}, rotation{0.0f}, scale{1.0f};
+        glm::mat4 matrix() const { return modelMatrix(position, rotation, scale); }
+    };
+    Placement readPlacement(JsonObject& o) {
+        Placement p;
+        o.read("position", p.position);
+        o.read("rotation", p.rotation);
+        readScale(o, p.scale);
+        return p;
+    }
+
+    // "animation": {"clip": name, "play": bool, "loop": bool, "keyframes": [{time, position,
+    // rotation, scale}, …]}. `im` is the entry's imported file (null for a shape). Returns
+    // whether anything moves: the file's clip or the keyframes.
+    bool readAnimation(JsonObject& o, const ImportedModel* im, Animation& a) {
+        const Json* j = o.find("animation");
+        bool play = im && !im->clips.empty();
+        if (!j) {
+            if (play) a.clip = im->clips.front();
+            return play;
+        }
+        JsonObject ao(*j, o.pathOf("animation"), fname());
+        std::string clip;
+        ao.read("play", play);
+        ao.read("loop", a.loop);
+        if (ao.read("clip", clip)) {
+            if (!im) ao.fail("clip", "a shape has no clips");
+            auto it = std::find_if(im->clips.begin(), im->clips.end(), [&](const auto& c) { return c->name == clip; });
+            std::vector<std::string> names;
+            for (const auto& c : im->clips) names.push_back("'" + c->name + "'");
+            if (it == im->clips.end())
+                ao.fail("clip", fmt::format("no clip named '{}' in the file; it has {}", clip,
+                                            names.empty() ? std::string("none") : fmt::format("{}", fmt::join(names, ", "))));
+            a.clip = play ? *it : nullptr;
+        } else if (play && im && !im->clips.empty()) {
+            a.clip = im->clips.front();
+        }
+        if (const Json* keys = ao.find("keyframes")) readKeyframes(ao, *keys, a.keyframes);
+        ao.finish();
+        return a.clip || !a.keyframes.empty();
+    }
+
+    void readKeyframes(JsonObject& ao, const Json& keys, Track& track) {
+        if (!keys.is_array() || keys.empty()) ao.fail("keyframes", "expected a non-empty array");
+        float last = -1.0f;
+        for (size_t i = 0; i < keys.size(); ++i) {
+            JsonObject k(keys[i], ao.pathOf(fmt::format("keyframes[{}]", i)), fname());
+            float t = 0.0f;
+            if (!k.read("time", t, 0.0f, 1e6f)) k.fail("time", "required");
+            if (t <= last) k.fail("time", fmt::format("keyframe times must increase ({} after {})", t, last));
+            last = t;
+            glm::vec3 v;
+            if (k.read("position", v)) track.position.push_back({t, v});
+            if (k.read("rotation", v)) track.rotation.push_back({t, glm::quat_cast(glm::mat3(modelMatrix({}, v, glm::vec3(1.0f))))});
+            if (k.find("scale")) {
+                glm::vec3 sc(1.0f);
+                readScale(k, sc);
+                track.scale.push_back({t, sc});
+            }
+            k.finish();
+        }
+    }
+
     void readModel(const Json& j, const std::string& path) {
         JsonObject o(j, path, fname());
         std::string modelPath, shape;
         bool hasPath = o.read("path", modelPath);
         bool hasShape = o.readChoice("shape", shape, {"sphere", "box", "plane"});
         if (hasPath == hasShape) o.fail("path", "a model needs exactly one of \"path\" or \"shape\"");
-        glm::vec3 pos(0), rot(0), scale(1);
-        o.read("position", pos);
-        o.read("rotation", rot);
-        if (const Json* s = o.find("scale")) {
-            if (s->is_number()) scale = glm::vec3(toFloatInRange(s->get<double>(), [&](const std::string& why) { o.fail("scale", why); }));
-            else o.read("scale", scale);
-            if (scale.x == 0 || scale.y == 0 || scale.z == 0) o.fail("scale", "must be non-zero");
-        }
-        int segments = 64;
-        o.read("segments", segments, 3, 1024);
-        glm::mat4 world = modelMatrix(pos, rot, scale);
-        const Json* mat = o.find("material");
+        Placement place = readPlacement(o);
+        const size_t firstInstance = scene.instances.size();
+        Animation anim;
+        anim.placement = place.matrix();
         if (hasShape) {
-            Mesh mesh = shape == "sphere" ? makeSphere(segments, segments / 2) : shape == "box" ? makeBox() : makePlane();
-            Material m;
-            if (mat) {
-                JsonObject mo(*mat, o.pathOf("material"), fname());
-                readMaterial(mo, m);
-                mo.finish();
-            }
-            m.name = fmt::format("{}#{}", path, shape);
-            scene.materials.push_back(m);
-            mesh.material = int(scene.materials.size() - 1);
-            mesh.name = shape;
-            scene.meshes.push_back(std::move(mesh));
-            scene.instances.push_back({int(scene.meshes.size() - 1), world});
+            addShape(o, path, shape, anim.placement);
+            anim.parts = {{firstInstance, -1}};
+            if (readAnimation(o, nullptr, anim)) scene.animations.push_back(std::move(anim));
         } else {
             std::string node, origin = "file";
             o.read("node", node);
@@ -193,11 +249,33 @@ struct Parser {
             if (origin == "bottom_center") {
                 // Move the model so the centre of its bounds' bottom face sits at its position.
                 glm::vec3 c = (im.model.boundsMin + im.model.boundsMax) * 0.5f;
-                world = world * glm::translate(glm::mat4(1.0f), -glm::vec3(c.x, im.model.boundsMin.y, c.z));
+                anim.pivot = glm::translate(glm::mat4(1.0f), -glm::vec3(c.x, im.model.boundsMin.y, c.z));
             }
-            for (auto& [mesh, local] : partsWithMaterial(im, o, mat)) scene.instances.push_back({mesh, world * local});
+            const glm::mat4 world = anim.placement * anim.pivot;
+            for (auto& [mesh, local] : partsWithMaterial(im, o, o.find("material"))) scene.instances.push_back({mesh, world * local});
+            anim.tree = im.model.tree;
+            for (size_t k = 0; k < im.model.partNodes.size(); ++k) anim.parts.push_back({firstInstance + k, im.model.partNodes[k]});
+            if (readAnimation(o, &im.model, anim)) scene.animations.push_back(std::move(anim));
         }
         o.finish();
+    }
+
+    void addShape(JsonObject& o, const std::string& path, const std::string& shape, const glm::mat4& world) {
+        int segments = 64;
+        o.read("segments", segments, 3, 1024);
+        Mesh mesh = shape == "sphere" ? makeSphere(segments, segments / 2) : shape == "box" ? makeBox() : makePlane();
+        Material m;
+        if (const Json* mat = o.find("material")) {
+            JsonObject mo(*mat, o.pathOf("material"), fname());
+            readMaterial(mo, m);
+            mo.finish();
+        }
+        m.name = fmt::format("{}#{}", path, shape);
+        scene.materials.push_back(m);
+        mesh.material = int(scene.materials.size() - 1);
+        mesh.name = shape;
+        scene.meshes.push_back(std::move(mesh));
+        scene.instances.push_back({int(scene.meshes.size() - 1), world});
     }
 
     void readRender(const Json& j) {
@@ -333,6 +411,7 @@ Scene parseScene(const Json& doc, const fs::path& file) {
     Parser p{scene, file, file.empty() ? fs::path() : file.parent_path()};
     p.parse(doc);
     if (scene.name.empty()) scene.name = file.empty() ? "scene" : file.stem().string();
+    animateScene(scene, 0.0f);  // a scene loads as it is at time 0
     return scene;
 }
 

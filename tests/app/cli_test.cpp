@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 
@@ -194,4 +195,40 @@ TEST(Cli, MessagesSayWhatIsActuallyWrong) {
     Result wrong = run("render demo --debug-view lighting.dept" + o);
     expectCleanFailure(wrong, "debug view: no resource named 'lighting.dept' in this frame; the single-sample images are: ", out);
     EXPECT_NE(wrong.err.find("lighting.normal"), std::string::npos) << wrong.err;
+}
+
+namespace {
+
+// The mean x of the pixels brighter than half (the emissive box's centre), in pixels.
+double brightCentreX(const fs::path& png) {
+    afterglow::Image img = afterglow::loadImage(png);
+    double sum = 0, n = 0;
+    for (int y = 0; y < img.height; ++y)
+        for (int x = 0; x < img.width; ++x)
+            if (img.u8[(size_t(y) * img.width + x) * 4 + 1] > 128) sum += x, ++n;
+    return n > 0 ? sum / n : -1.0;
+}
+
+}  // namespace
+
+TEST(Cli, FramesAdvanceTheScenesTime) {
+    afterglow::test::TempDir dir;
+    std::ofstream(dir.path / "moving.json") << R"({
+      "models": [{"shape": "box", "scale": 0.5, "material": {"base_color": [0, 0, 0], "emissive": [1, 1, 1]},
+                  "animation": {"loop": false, "keyframes": [{"time": 0, "position": [-1, 0, 0]}, {"time": 1, "position": [1, 0, 0]}]}}],
+      "environment": {"color": [0, 0, 0], "ibl": false},
+      "camera": {"position": [0, 0, -4], "target": [0, 0, 0], "fov": 40},
+      "render": {"aa": "none"}
+    })";
+    std::string scene = (dir.path / "moving.json").string(), d = dir.path.string() + "/";
+    Result seq = run("render " + scene + " --width 64 --height 36 --effects none --validate --frames 3 --fps 2 --frames-dir " + d + "f");
+    ASSERT_EQ(seq.code, 0) << seq.err;
+    double x0 = brightCentreX(dir.path / "f/frame_00000.png"), x1 = brightCentreX(dir.path / "f/frame_00001.png"),
+           x2 = brightCentreX(dir.path / "f/frame_00002.png");
+    EXPECT_NEAR(x1, 31.5, 1.0) << "at 0.5 s the box is in the middle";
+    EXPECT_GT(std::abs(x1 - x0), 8.0) << "it moves by about a fifth of the view each half second";
+    EXPECT_NEAR(x2 - x1, x1 - x0, 1.0);
+    Result still = run("render " + scene + " --width 64 --height 36 --effects none --time 1 -o " + d + "t1.png");
+    ASSERT_EQ(still.code, 0) << still.err;
+    EXPECT_NEAR(brightCentreX(dir.path / "t1.png"), x2, 0.5) << "--time 1 renders the scene at 1 s";
 }
