@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <array>
 #include <cstddef>
 #include <utility>
 
@@ -247,28 +248,33 @@ Descriptors& Descriptors::buffer(uint32_t binding, VkBuffer b, VkDeviceSize size
 }
 
 void Descriptors::push(Context& ctx, VkCommandBuffer cmd, const Pipeline& p) {
-    std::vector<VkWriteDescriptorSet> writes;
-    writes.reserve(entries_.size());
-    std::vector<bool> given(p.bindings().size(), false);
+    // Once per pass per frame: on the stack, no allocation. A set of more than 64 bindings is a
+    // shader that needs this raised.
+    constexpr size_t kMaxBindings = 64;
+    if (p.bindings().size() > kMaxBindings || entries_.size() > kMaxBindings)
+        throw Error(p.name(), fmt::format("more than {} descriptor bindings", kMaxBindings));
+    std::array<VkWriteDescriptorSet, kMaxBindings> writes;
+    uint32_t count = 0;
+    uint64_t given = 0;  // bit i: binding i was given
     for (Entry& e : entries_) {
         VkDescriptorType want = e.binding < p.bindings().size() ? p.bindings()[e.binding] : kUnusedBinding;
         if (want == kUnusedBinding) continue;  // an entry point that does not read it (two share a file)
         if (want != e.type)
             throw Error(p.name(), fmt::format("binding {}: given a {}, the shader declares a {}", e.binding, descriptorName(e.type),
                                               descriptorName(want)));
-        given[e.binding] = true;
+        given |= uint64_t(1) << e.binding;
         VkWriteDescriptorSet w{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
         w.dstBinding = e.binding;
         w.descriptorCount = 1;
         w.descriptorType = e.type;
         if (e.type == VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER || e.type == VK_DESCRIPTOR_TYPE_STORAGE_BUFFER) w.pBufferInfo = &e.buf;
         else w.pImageInfo = &e.image;
-        writes.push_back(w);
+        writes[count++] = w;
     }
-    for (size_t i = 0; i < given.size(); ++i)
-        if (!given[i] && p.bindings()[i] != kUnusedBinding)
+    for (size_t i = 0; i < p.bindings().size(); ++i)
+        if (!(given >> i & 1) && p.bindings()[i] != kUnusedBinding)
             throw Error(p.name(), fmt::format("binding {} (a {}) was not given", i, descriptorName(p.bindings()[i])));
-    ctx.cmdPushDescriptorSet(cmd, p.bindPoint(), p.layout(), 0, uint32_t(writes.size()), writes.data());
+    ctx.cmdPushDescriptorSet(cmd, p.bindPoint(), p.layout(), 0, count, writes.data());
 }
 
 void bindPipeline(VkCommandBuffer cmd, const Pipeline& p) { vkCmdBindPipeline(cmd, p.bindPoint(), p.handle()); }

@@ -31,8 +31,6 @@ using shader::InstanceData;
 using shader::LightData;
 static_assert(sizeof(FrameConstants) == 768 && sizeof(InstanceData) == 320 && sizeof(LightData) == 64);
 
-constexpr uint32_t kEnvBackground = shader::ENV_BACKGROUND, kEnvIbl = shader::ENV_IBL, kEnvHasMap = shader::ENV_HAS_MAP;
-
 }  // namespace
 
 // The image --debug-view names. lighting.depth/normal/material (the single-sample copies MSAA
@@ -88,7 +86,8 @@ FrameConstants frameConstants(const SceneGpu& g, const Scene& scene, const Camer
     f.cameraPosWorld = glm::vec4(cam.position, 1);
     f.ambient = glm::vec4(glm::vec3(rs.ambient), 0.0f);
     const Environment& env = scene.environment;
-    uint32_t envFlags = (env.background ? kEnvBackground : 0) | (env.ibl ? kEnvIbl : 0) | (!env.image.empty() ? kEnvHasMap : 0);
+    uint32_t envFlags =
+        (env.background ? shader::ENV_BACKGROUND : 0) | (env.ibl ? shader::ENV_IBL : 0) | (!env.image.empty() ? shader::ENV_HAS_MAP : 0);
     f.envParams = {env.intensity, glm::radians(env.rotation), float(g.envMips), float(envFlags)};
     f.envColor = glm::vec4(env.color, 0);
     f.shadowParams = {rs.shadowBias, float(rs.shadowPcf), 1.0f / float(rs.shadowMapSize), g.hasShadow ? float(g.shadowLight) : -1.0f};

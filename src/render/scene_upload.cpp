@@ -93,12 +93,10 @@ void uploadTextures(gpu::Context& ctx, const Scene& scene, float anisotropy, Sce
 }
 
 void uploadMaterials(gpu::Context& ctx, const Scene& scene, SceneGpu& g) {
-    constexpr uint32_t kMatBlinnPhong = shader::MAT_BLINN_PHONG, kMatAlphaMask = shader::MAT_ALPHA_MASK,
-                       kMatDoubleSided = shader::MAT_DOUBLE_SIDED;
     std::vector<MaterialData> mats;
     for (const Material& m : scene.materials) {
-        uint32_t flags = (m.model == ShadingModel::BlinnPhong ? kMatBlinnPhong : 0) | (m.alphaMask ? kMatAlphaMask : 0) |
-                         (m.doubleSided ? kMatDoubleSided : 0);
+        uint32_t flags = (m.model == ShadingModel::BlinnPhong ? shader::MAT_BLINN_PHONG : 0) | (m.alphaMask ? shader::MAT_ALPHA_MASK : 0) |
+                         (m.doubleSided ? shader::MAT_DOUBLE_SIDED : 0);
         mats.push_back({m.baseColor,
                         glm::vec4(m.emissive, 0),
                         {m.roughness, m.metallic, m.specular, m.shininess},

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <glm/gtc/matrix_transform.hpp>
 
+#include "asset/model_animation.h"
 #include "asset/scene.h"
 #include "core/error.h"
 #include "support/gpu_fixture.h"
@@ -112,4 +113,21 @@ TEST(Animation, ANestedFileAnimationTurnsEachBoxByTheKeyedAngle) {
     EXPECT_NEAR(turned(box1, 1.0f, 2.0f), degreesPerSecond, 0.5f);
     EXPECT_NEAR(turned(box1, 1.0f, 4.0f), 3.0f * degreesPerSecond, 0.5f);
     EXPECT_NEAR(turned(box2, 1.0f, 2.0f), 2.0f * degreesPerSecond, 0.5f) << "a child turns with its parent";
+}
+
+TEST(Animation, AChannelNamingAMissingNodeIsAnErrorNamingTheFileAndTheNode) {
+    NodeTree tree;
+    tree.nodes.push_back({"root", -1, glm::mat4(1.0f)});
+    aiScene ai;  // frees what is attached to it
+    ai.mNumAnimations = 1;
+    ai.mAnimations = new aiAnimation* [1] { new aiAnimation };
+    aiAnimation& an = *ai.mAnimations[0];
+    an.mName = aiString(std::string("spin"));
+    an.mNumChannels = 1;
+    an.mChannels = new aiNodeAnim* [1] { new aiNodeAnim };
+    an.mChannels[0]->mNodeName = aiString(std::string("ghost"));
+    EXPECT_EQ(test::errorOf([&] { importClips(&ai, tree, "model.gltf"); }),
+              "model.gltf: animation 'spin' moves a node named 'ghost', which the file does not have");
+    an.mChannels[0]->mNodeName = aiString(std::string("root"));
+    EXPECT_EQ(importClips(&ai, tree, "model.gltf").size(), 1u) << "a node the file has";
 }
