@@ -150,9 +150,9 @@ float3 shade(Surface s, float2 uv) {
     return color + s.emissive.rgb;
 }
 
-// The pixel's motion: the nearest sample's surface, or the sky's when no sample has one.
+// The pixel's motion: the nearest sample's surface, or the sky's when no sample has one (worked
+// out only there: most pixels have a surface).
 float2 velocity(int2 p, float2 uv) {
-    float2 skyMotion = skyVelocity(frame.invProj, frame.invView, frame.viewProjUnjittered, frame.prevViewProjUnjittered, uv);
 #if MSAA_SAMPLES > 1
     int nearest = 0;
     float d = gDepth.Load(p, 0);
@@ -160,10 +160,11 @@ float2 velocity(int2 p, float2 uv) {
         float dk = gDepth.Load(p, k);
         if (dk > d) d = dk, nearest = k;  // reversed Z: larger is nearer
     }
-    return d > 0.0 ? gVelocity.Load(p, nearest) : skyMotion;
+    if (d > 0.0) return gVelocity.Load(p, nearest);
 #else
-    return gDepth.Load(int3(p, 0)) > 0.0 ? gVelocity.Load(int3(p, 0)) : skyMotion;
+    if (gDepth.Load(int3(p, 0)) > 0.0) return gVelocity.Load(int3(p, 0));
 #endif
+    return skyVelocity(frame.invProj, frame.invView, frame.viewProjUnjittered, frame.prevViewProjUnjittered, uv);
 }
 
 [numthreads(8, 8, 1)]

@@ -129,11 +129,12 @@ void uploadLights(SceneGpu& g, const Scene& scene, const FrameConstants& f) {
 }
 
 // What the post chain reads of this frame (post::FrameInputs), the previous frame's camera kept.
+// `hasPrevious`: the last frame was this one's predecessor at the same size.
 void updateFrameInputs(post::FrameInputs& fi, uint32_t& frameIndex, const SceneGpu& g, const Environment& env, const FrameRequest& req,
-                       const FrameConstants& f, const glm::mat4& unjittered) {
+                       const FrameConstants& f, const glm::mat4& unjittered, bool hasPrevious) {
     // The previous frame's camera, before this frame's replaces it.
     post::FrameParams& fp = fi.params;
-    fp.hasPrevious = frameIndex > 0 && fi.width == req.width && fi.height == req.height;
+    fp.hasPrevious = hasPrevious;
     fp.prevView = frameIndex > 0 ? fi.view : f.view;
     fp.prevProj = frameIndex > 0 ? fp.projUnjittered : unjittered;
     fp.projUnjittered = unjittered;
@@ -192,16 +193,16 @@ void Renderer::updateFrameData(const FrameRequest& req) {
     FrameConstants f = frameConstants(g, scene_, cam, req, unjittered);
     // Motion is measured against the previous frame when it is this frame's predecessor at the
     // same size; otherwise nothing moved.
-    const bool continues = frameIndex_ > 0 && frameInputs_.width == req.width && frameInputs_.height == req.height;
+    const bool hasPrevious = frameIndex_ > 0 && frameInputs_.width == req.width && frameInputs_.height == req.height;
     f.viewProjUnjittered = unjittered * f.view;
-    f.prevViewProjUnjittered = continues ? prevViewProj_ : f.viewProjUnjittered;
+    f.prevViewProjUnjittered = hasPrevious ? prevViewProj_ : f.viewProjUnjittered;
     g.frameUbo.write(&f, sizeof(f));
-    uploadInstances(g, scene_, f, continues ? prevModels_ : std::vector<glm::mat4>{});
+    uploadInstances(g, scene_, f, hasPrevious ? prevModels_ : std::vector<glm::mat4>{});
     uploadLights(g, scene_, f);
     prevViewProj_ = f.viewProjUnjittered;
     prevModels_.clear();
     for (const Instance& i : scene_.instances) prevModels_.push_back(i.transform);
-    updateFrameInputs(frameInputs_, frameIndex_, g, scene_.environment, req, f, unjittered);
+    updateFrameInputs(frameInputs_, frameIndex_, g, scene_.environment, req, f, unjittered, hasPrevious);
     placeFlare(frameInputs_, scene_, f, cam);
 }
 
