@@ -135,6 +135,9 @@ void addView(CLI::App& app, Commands& c) {
     cmd->add_flag("!--no-vsync", vo.vsync, "present with mailbox/immediate instead of FIFO");
     cmd->add_option("--script", vo.script, "JSON file of events by frame (keys, mouse, screenshot, toggle, set, resize, quit)");
     cmd->add_option("--screenshot-dir", vo.screenshotDir, "where F12 screenshots go");
+    cmd->add_option("--target-frame-ms", vo.targetFrameMs,
+                    "dynamic resolution: hold this frame time by moving render.resolution_scale (turns TAA on)")
+        ->check(CLI::Range(0.0f, 10000.0f));
 }
 
 std::string commandLine(int argc, char** argv) {

@@ -162,6 +162,7 @@ struct Loop {
         present(fa);
         st.stats.frameMs.push_back(std::chrono::duration<float, std::milli>(Clock::now() - t0).count());
         if (st.stats.frameMs.size() > 240) st.stats.frameMs.pop_front();
+        st.holdFrameTime(st.stats.frameMs.back());
     }
 };
 
@@ -185,9 +186,9 @@ int run(const Options& o) {
         ViewerState st(o, scene, ctx, compiler);
         Loop loop{st, window, sc, ui, presenter, script, 0, haveSwapchain, gpu::ShaderWatcher(compiler.root())};
         while (!st.quit) loop.frame();
-        std::printf("%d frames at %ux%u on %s; frame time median %.1f ms over the last %zu; %d swapchain rebuilds\n", st.frame,
-                    sc.extent.width, sc.extent.height, ctx.info().name.c_str(), st.stats.medianFrameMs(), st.stats.frameMs.size(),
-                    st.swapchainRebuilds);
+        std::printf("%d frames at %ux%u on %s; frame time median %.1f ms over the last %zu; %d swapchain rebuilds; resolution scale %.2f\n",
+                    st.frame, sc.extent.width, sc.extent.height, ctx.info().name.c_str(), st.stats.medianFrameMs(), st.stats.frameMs.size(),
+                    st.swapchainRebuilds, double(st.scene.render.resolutionScale));
     }
     if (uint32_t n = gpu.validationMessages(); n > 0) {
         std::fprintf(stderr, "error: validation: %u validation message(s); see the log above\n", n);

@@ -15,6 +15,7 @@ struct Options {
     std::string script;  // JSON file of timed events (see docs/viewer.md)
     std::string screenshotDir = ".";
     std::vector<std::string> overrides;
+    float targetFrameMs = 0.0f;  // dynamic resolution's target (0 = off)
     gpu::ContextOptions gpu;
 };
 

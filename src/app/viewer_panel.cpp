@@ -57,6 +57,9 @@ void scenePassesUi(ViewerState& st) {
         st.scene.render = r;
         st.rebuildIfRenderChanged(before);
     }
+    float target = st.dynamicResolution.targetMs;
+    if (ImGui::DragFloat("target frame ms (0 = off)", &target, 1.0f, 0.0f, 1000.0f, "%.0f")) st.setTargetFrameMs(target);
+    if (target > 0.0f) ImGui::Text("dynamic resolution: scale %.2f", double(st.scene.render.resolutionScale));
     if (!st.scene.lights.empty()) ImGui::DragFloat("light 0 intensity", &st.scene.lights[0].intensity, 0.05f, 0.0f, 1e4f);
     if (st.scene.animations.empty()) return;
     ImGui::Checkbox("animate", &st.animating);

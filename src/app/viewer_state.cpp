@@ -37,6 +37,21 @@ ViewerState::ViewerState(const Options& o, Scene& s, gpu::Context& c, gpu::Shade
     renderer = std::make_unique<render::Renderer>(ctx, compiler, scene);
     settingsB = renderer->postSettings();
     memory.reserve(1024);
+    if (o.targetFrameMs > 0.0f) setTargetFrameMs(o.targetFrameMs);
+}
+
+void ViewerState::setTargetFrameMs(float ms) {
+    dynamicResolution.targetMs = ms;
+    if (ms <= 0.0f) return;
+    dynamicResolution.scale = scene.render.resolutionScale;
+    post::selectAntiAliasing(renderer->postSettings(), "taa");
+    post::selectAntiAliasing(settingsB, "taa");
+    status = fmt::format("dynamic resolution: holding {:.0f} ms (TAA on)", ms);
+}
+
+void ViewerState::holdFrameTime(float frameMs) {
+    // The renderer reads the scale every frame: changing it rebuilds the graph, not the renderer.
+    if (dynamicResolution.update(frameMs)) scene.render.resolutionScale = dynamicResolution.scale;
 }
 
 void ViewerState::setSplit(bool on) {
@@ -55,7 +70,11 @@ void ViewerState::play() {
 }
 
 void ViewerState::rebuildIfRenderChanged(const Json& before) {
-    if (writeSettings(scene.render) == before) return;
+    // The scale is read by the renderer every frame: moving it needs no new renderer.
+    Json now = writeSettings(scene.render), was = before;
+    now.erase("resolution_scale");
+    was.erase("resolution_scale");
+    if (now == was) return;
     post::ChainSettings keep = renderer->postSettings();
     vkDeviceWaitIdle(ctx.device());
     rendererB.reset();

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "app/camera_control.h"
+#include "app/dynamic_resolution.h"
 #include "app/path_recorder.h"
 #include "app/viewer.h"
 #include "core/memory.h"
@@ -61,10 +62,15 @@ struct ViewerState {
     double clock = 0.0;  // seconds of viewer time (scripts: 1/60 per frame)
     std::string status;
     FrameStats stats;
+    DynamicResolution dynamicResolution;
     std::vector<MemorySample> memory;
     int frame = 0, swapchainRebuilds = 0;
 
     void setSplit(bool on);  // B starts from A's current settings
+    // Dynamic resolution on (ms > 0: TAA turned on, the scale moves from the scene's) or off.
+    void setTargetFrameMs(float ms);
+    // After each frame: the scale dynamic resolution wants, applied to the scene.
+    void holdFrameTime(float frameMs);
     void addKeyframe();
     void play();
     // Rebuilds the renderers when the scene passes' settings differ from `before` (post settings kept).

@@ -117,6 +117,9 @@ struct RenderSettings {
     int shadowPcf = 2;   // PCF kernel radius in texels: (2r+1)² taps
     int anisotropy = 0;  // material texture filtering: 0 = auto (16× on GPUs; off on CPU
                          // devices, where lavapipe's anisotropic sampling costs ~15×), 1..16
+    // The scene and the HDR effects before TAA run at this fraction of the output size; TAA
+    // (post.taa) reconstructs the output size from the jittered frames.
+    float resolutionScale = 1.0f;
 
     bool msaa() const { return aa == AntiAliasing::msaa && msaaSamples > 1; }
     bool ssaa() const { return aa == AntiAliasing::ssaa && ssaaFactor > 1; }
@@ -131,6 +134,7 @@ struct RenderSettings {
         v.field("shadow_bias", shadowBias, 0.0f, 1.0f);
         v.field("shadow_pcf", shadowPcf, 0, 4);
         v.field("anisotropy", anisotropy, 0, 16);
+        v.field("resolution_scale", resolutionScale, 0.5f, 1.0f);
     }
 };
 

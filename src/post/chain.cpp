@@ -98,8 +98,21 @@ ChainSettings readChainSettings(const Json& post, const std::string& file) {
     }
     for (auto& [name, settings] : s.entries())
         if (const Json* j = o.find(name)) readSettings(*j, "post." + name, file, *settings);
+    if (const Json* aa = o.find("aa")) {
+        std::vector<std::string> names{"none"};
+        for (const Effect& e : effects())
+            if (e.antiAliasing) names.push_back(e.name);
+        if (!aa->is_string() || !contains(names, aa->get<std::string>()))
+            o.fail("aa", fmt::format("expected one of {}", fmt::join(names, ", ")));
+        selectAntiAliasing(s, aa->get<std::string>());
+    }
     o.finish();
     return s;
+}
+
+void selectAntiAliasing(ChainSettings& s, const std::string& method) {
+    for (const Effect& e : effects())
+        if (e.antiAliasing) s.setEnabled(e.name, e.name == method);
 }
 
 Json writeChainSettings(const ChainSettings& s) {
@@ -148,16 +161,39 @@ void applyEffectList(ChainSettings& s, const std::string& list) {
     }
 }
 
+const Effect* upscalingEffect(const ChainSettings& s) {
+    for (const std::string& name : s.order) {
+        const Effect* e = findEffect(name);
+        if (e && e->upscales && s.enabled(name)) return e;
+    }
+    return nullptr;
+}
+
+glm::vec2 chainJitter(const ChainSettings& s, uint32_t frame, float scale) {
+    for (const std::string& name : s.order) {
+        const Effect* e = findEffect(name);
+        if (e && e->jitter && s.enabled(name)) return e->jitter(s.at(name), frame, scale);
+    }
+    return glm::vec2(0.0f);
+}
+
 ChainOutputs addPostChain(PostContext& pc, const ChainSettings& s) {
     ChainOutputs out;
     graph::ResourceId cur = pc.frame.hdr;
+    // After an upscaling effect the frame is the output size: the later effects see that.
+    const bool scaled = pc.frame.width != pc.frame.outputWidth || pc.frame.height != pc.frame.outputHeight;
+    if (scaled && (!pc.atOutput || !upscalingEffect(s)))
+        throw Error("post", "the render size differs from the output size but no enabled effect upscales");
+    PostContext atOutput{pc.ctx, pc.state, pc.pipelines, pc.samplers, pc.graph, scaled ? *pc.atOutput : pc.frame, pc.atOutput};
+    PostContext* at = &pc;
     for (const std::string& name : s.order) {
         const Effect* e = findEffect(name);
         const EffectSettings* settings = s.find(name);
         if (!e || !settings) throw Error("post", fmt::format("effect '{}' is not registered", name));
         if (e->stage == Stage::Tonemap) out.hdr = cur;
         if (!settings->enabled() && !e->runsWhenOff) continue;
-        cur = e->add(pc, cur, *settings);
+        cur = e->add(*at, cur, *settings);
+        if (e->upscales) at = &atOutput;
     }
     if (out.hdr < 0) out.hdr = cur;
     out.ldr = cur;

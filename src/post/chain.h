@@ -60,6 +60,13 @@ Json writeChainSettings(const ChainSettings& s);
 std::string chainShapeKey(const ChainSettings& s);
 // "all", "none" or a comma-separated list of effect names: enables exactly those.
 void applyEffectList(ChainSettings& s, const std::string& list);
+// The post block's "aa": turns image-space anti-aliasing effect `method` on and the others
+// (Effect::antiAliasing) off; "none" turns them all off.
+void selectAntiAliasing(ChainSettings& s, const std::string& method);
+// The first enabled effect in the order that upscales (Effect::upscales), nullptr if none.
+const Effect* upscalingEffect(const ChainSettings& s);
+// This frame's projection offset: the first enabled effect's with a jitter, else none.
+glm::vec2 chainJitter(const ChainSettings& s, uint32_t frame, float scale);
 
 struct ChainOutputs {
     graph::ResourceId hdr = -1;  // HDR after every HDR effect (for EXR output)

@@ -26,12 +26,14 @@ struct FrameParams {
 };
 
 struct FrameInputs {
-    graph::ResourceId hdr = -1;       // linear HDR colour (RGBA16F)
-    graph::ResourceId depth = -1;     // reversed-Z depth (R of a depth or R32F image)
-    graph::ResourceId normal = -1;    // view-space normal, octahedral (RG)
-    graph::ResourceId material = -1;  // roughness, metallic/Ks, reflectivity, model
-    graph::ResourceId velocity = -1;  // motion since the previous frame, UV units (RG), sky included
-    uint32_t width = 0, height = 0;
+    graph::ResourceId hdr = -1;                          // linear HDR colour (RGBA16F)
+    graph::ResourceId depth = -1;                        // reversed-Z depth (R of a depth or R32F image)
+    graph::ResourceId normal = -1;                       // view-space normal, octahedral (RG)
+    graph::ResourceId material = -1;                     // roughness, metallic/Ks, reflectivity, model
+    graph::ResourceId velocity = -1;                     // motion since the previous frame, UV units (RG), sky included
+    uint32_t width = 0, height = 0;                      // what the effects work at: the render size, or
+                                                         // the output size after an upscaling effect
+    uint32_t outputWidth = 0, outputHeight = 0;          // the final image's size (render.resolution_scale)
     glm::mat4 view{1}, proj{1}, invProj{1}, invView{1};  // proj includes params.jitter
     // The environment, for reflections that leave the screen.
     VkImageView envMap = VK_NULL_HANDLE;
@@ -78,6 +80,9 @@ struct PostContext {
     gpu::Samplers& samplers;
     graph::RenderGraph& graph;
     const FrameInputs& frame;
+    // The same frame at the output size (width, height = outputWidth, outputHeight), for the
+    // effects after an upscaling one; kept as long as `frame` (recorded passes read both).
+    const FrameInputs* atOutput = nullptr;
 };
 
 // Fills push constants when the pass is recorded (each frame, from that frame's values);

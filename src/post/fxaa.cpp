@@ -16,7 +16,10 @@ graph::ResourceId addFxaa(PostContext& pc, graph::ResourceId ldr, const FxaaSett
 }
 
 Effect fxaaEffect() {
-    return makeEffect<FxaaSettings>("fxaa", Stage::Display, "fast approximate anti-aliasing (Lottes 2009) on display values", "", addFxaa);
+    Effect e =
+        makeEffect<FxaaSettings>("fxaa", Stage::Display, "fast approximate anti-aliasing (Lottes 2009) on display values", "", addFxaa);
+    e.antiAliasing = true;
+    return e;
 }
 
 }  // namespace afterglow::post

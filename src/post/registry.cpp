@@ -8,8 +8,8 @@ namespace afterglow::post {
 
 // The built-in effects, in their default order. Each unit exports its entry; adding an effect
 // adds its function to this list.
-Effect ssrEffect(), bloomEffect(), lensFlareEffect(), tonemapEffect(), fxaaEffect();
-static const std::vector<Effect (*)()> kBuiltIn = {ssrEffect, bloomEffect, lensFlareEffect, tonemapEffect, fxaaEffect};
+Effect ssrEffect(), taaEffect(), bloomEffect(), lensFlareEffect(), tonemapEffect(), fxaaEffect();
+static const std::vector<Effect (*)()> kBuiltIn = {ssrEffect, taaEffect, bloomEffect, lensFlareEffect, tonemapEffect, fxaaEffect};
 
 const char* stageName(Stage s) {
     switch (s) {
@@ -36,7 +36,8 @@ static void checkEntry(const Effect& e, const std::vector<Effect>& have) {
     bool nameOk = !e.name.empty() && std::all_of(e.name.begin(), e.name.end(),
                                                  [](char c) { return (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_'; });
     if (!nameOk) fail("a name is lower-case letters, digits and '_'");
-    if (e.name == "all" || e.name == "none" || e.name == "order") fail("the name is a keyword of --effects or the post block");
+    if (e.name == "all" || e.name == "none" || e.name == "order" || e.name == "aa")
+        fail("the name is a keyword of --effects or the post block");
     if (!e.makeSettings || !e.add) fail("needs its settings and its add-passes function");
     for (const Effect& h : have) {
         if (h.name == e.name) fail("registered twice");

@@ -6,6 +6,7 @@
 // effect is its unit (post/<effect>.h/.cpp, exporting `Effect <name>Effect()`), its shaders, its
 // test, its line in registry.cpp and its docs entry (docs/effects.md).
 #include <functional>
+#include <glm/glm.hpp>
 #include <memory>
 #include <string>
 #include <typeinfo>
@@ -80,12 +81,21 @@ struct Effect {
     std::string variantKey;  // the choice that picks the method ("variant", "operator"), "" if one
     VariantComparison comparison;
     bool runsWhenOff = false;  // the tone mapper: off means the baseline (clamp + encode), still a pass
+    // Image-space anti-aliasing (fxaa, taa): the post block's "aa" picks one of these and turns
+    // the others off.
+    bool antiAliasing = false;
+    // Writes its image at the output size from the render size (temporal upscaling,
+    // render.resolution_scale < 1); the effects after it work at the output size.
+    bool upscales = false;
     std::function<std::unique_ptr<EffectSettings>()> makeSettings;
     // Adds the effect's passes reading `input`; returns the image it writes.
     std::function<graph::ResourceId(PostContext&, graph::ResourceId input, const EffectSettings&)> add;
     // The settings of variant `v` made from the chain's settings of this effect. Default: the
     // choice set to `v`; bloom's gaussian also matches the pyramid's radius.
     std::function<void(EffectSettings&, const std::string& v)> selectVariant;
+    // When on, moves the projection by this sub-pixel offset (render pixels, +x right, +y down)
+    // in the renderer's frame `index` (TAA's jitter); `scale` is render.resolution_scale.
+    std::function<glm::vec2(const EffectSettings&, uint32_t index, float scale)> jitter;
 
     std::vector<std::string> variants() const;  // the options of `variantKey`, empty if none
 };

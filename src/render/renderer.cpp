@@ -66,18 +66,26 @@ glm::mat4 shadowViewProj(const SceneGpu& g, const Light& l) {
 
 namespace {
 
+// The size the scene renders at before any supersampling: the output's, or its
+// render.resolution_scale fraction (TAA reconstructs the output size).
+glm::uvec2 sceneSize(const FrameRequest& req, const RenderSettings& rs) {
+    if (rs.resolutionScale >= 1.0f) return {req.width, req.height};
+    auto scaled = [&](uint32_t n) { return std::max(1u, uint32_t(std::lround(float(n) * rs.resolutionScale))); };
+    return {scaled(req.width), scaled(req.height)};
+}
+
 // The frame's uniform block: camera (its projection moved by the request's sub-pixel jitter),
 // environment, shadow and anti-aliasing parameters.
 FrameConstants frameConstants(const SceneGpu& g, const Scene& scene, const Camera& cam, const FrameRequest& req,
                               const glm::mat4& unjittered) {
     const RenderSettings& rs = scene.render;
     uint32_t k = rs.aa == AntiAliasing::ssaa ? uint32_t(rs.ssaaFactor) : 1u;
-    uint32_t rw = req.width * k, rh = req.height * k;
+    const glm::uvec2 size = sceneSize(req, rs);
+    uint32_t rw = size.x * k, rh = size.y * k;
     FrameConstants f{};
     f.view = viewMatrix(cam.position, cam.target);
     // The jitter moves clip space by whole NDC units per 2 pixels; on top of the projection.
-    glm::mat4 shift =
-        glm::translate(glm::mat4(1.0f), glm::vec3(2.0f * req.jitter.x / float(req.width), 2.0f * req.jitter.y / float(req.height), 0.0f));
+    glm::mat4 shift = glm::translate(glm::mat4(1.0f), glm::vec3(2.0f * req.jitter / glm::vec2(size), 0.0f));
     f.proj = shift * unjittered;
     f.viewProj = f.proj * f.view;
     f.invView = glm::inverse(f.view);
@@ -131,7 +139,7 @@ void uploadLights(SceneGpu& g, const Scene& scene, const FrameConstants& f) {
 // What the post chain reads of this frame (post::FrameInputs), the previous frame's camera kept.
 // `hasPrevious`: the last frame was this one's predecessor at the same size.
 void updateFrameInputs(post::FrameInputs& fi, uint32_t& frameIndex, const SceneGpu& g, const Environment& env, const FrameRequest& req,
-                       const FrameConstants& f, const glm::mat4& unjittered, bool hasPrevious) {
+                       glm::uvec2 size, const FrameConstants& f, const glm::mat4& unjittered, bool hasPrevious) {
     // The previous frame's camera, before this frame's replaces it.
     post::FrameParams& fp = fi.params;
     fp.hasPrevious = hasPrevious;
@@ -141,8 +149,10 @@ void updateFrameInputs(post::FrameInputs& fi, uint32_t& frameIndex, const SceneG
     fp.index = frameIndex++;
     fp.dt = req.frameTime;
     fp.jitter = req.jitter;
-    fi.width = req.width;
-    fi.height = req.height;
+    fi.width = size.x;
+    fi.height = size.y;
+    fi.outputWidth = req.width;
+    fi.outputHeight = req.height;
     fi.view = f.view;
     fi.proj = f.proj;
     fi.invProj = f.invProj;
@@ -193,7 +203,10 @@ void Renderer::updateFrameData(const FrameRequest& req) {
     FrameConstants f = frameConstants(g, scene_, cam, req, unjittered);
     // Motion is measured against the previous frame when it is this frame's predecessor at the
     // same size; otherwise nothing moved.
-    const bool hasPrevious = frameIndex_ > 0 && frameInputs_.width == req.width && frameInputs_.height == req.height;
+    const glm::uvec2 size = sceneSize(req, scene_.render);
+    // (A new render size alone keeps it: motion is in UV units and TAA's history at the output
+    // size, so dynamic resolution moves the scale without a reset.)
+    const bool hasPrevious = frameIndex_ > 0 && frameInputs_.outputWidth == req.width && frameInputs_.outputHeight == req.height;
     f.viewProjUnjittered = unjittered * f.view;
     f.prevViewProjUnjittered = hasPrevious ? prevViewProj_ : f.viewProjUnjittered;
     g.frameUbo.write(&f, sizeof(f));
@@ -202,12 +215,16 @@ void Renderer::updateFrameData(const FrameRequest& req) {
     prevViewProj_ = f.viewProjUnjittered;
     prevModels_.clear();
     for (const Instance& i : scene_.instances) prevModels_.push_back(i.transform);
-    updateFrameInputs(frameInputs_, frameIndex_, g, scene_.environment, req, f, unjittered, hasPrevious);
+    updateFrameInputs(frameInputs_, frameIndex_, g, scene_.environment, req, size, f, unjittered, hasPrevious);
     placeFlare(frameInputs_, scene_, f, cam);
+    frameInputsAtOutput_ = frameInputs_;
+    frameInputsAtOutput_.width = req.width;
+    frameInputsAtOutput_.height = req.height;
 }
 
 void Renderer::buildGraph(const FrameRequest& req) {
-    FrameShape shape = frameShape(ctx_, scene_.render, req.width, req.height);
+    const glm::uvec2 size = sceneSize(req, scene_.render);
+    FrameShape shape = frameShape(ctx_, scene_.render, size.x, size.y);
     graph_ = std::make_unique<graph::RenderGraph>(ctx_);
     ScenePassContext sp{ctx_, pipelines_, samplers_, *graph_, *gpu_, scene_};
     ResourceId shadow = addShadowPass(sp, uint32_t(scene_.render.shadowMapSize));
@@ -219,11 +236,14 @@ void Renderer::buildGraph(const FrameRequest& req) {
     frameInputs_.normal = lit.normal;
     frameInputs_.material = lit.material;
     frameInputs_.velocity = lit.velocity;
-    frameInputs_.width = shape.width;
-    frameInputs_.height = shape.height;
-    post::PostContext pc{ctx_, *postState_, pipelines_, samplers_, *graph_, frameInputs_};
+    frameInputsAtOutput_.hdr = frameInputs_.hdr;
+    frameInputsAtOutput_.depth = frameInputs_.depth;
+    frameInputsAtOutput_.normal = frameInputs_.normal;
+    frameInputsAtOutput_.material = frameInputs_.material;
+    frameInputsAtOutput_.velocity = frameInputs_.velocity;
+    post::PostContext pc{ctx_, *postState_, pipelines_, samplers_, *graph_, frameInputs_, &frameInputsAtOutput_};
     post::ChainOutputs out = post::addPostChain(pc, post_);
-    if (!req.debugView.empty()) out.ldr = addDebugView(req.debugView, shape.width, shape.height);
+    if (!req.debugView.empty()) out.ldr = addDebugView(req.debugView, req.width, req.height);
     addReadback(req, out);
     graph_->compile();
 }
@@ -359,12 +379,20 @@ FrameResult Renderer::render(const FrameRequest& req) {
     if (req.width == 0 || req.height == 0 || req.width > uint32_t(limits().maxOutputSize) || req.height > uint32_t(limits().maxOutputSize))
         throw Error("render", fmt::format("output size {}x{} is out of range (1..{})", req.width, req.height, limits().maxOutputSize));
     const RenderSettings& rs = scene_.render;
+    if (rs.resolutionScale < 1.0f && !post::upscalingEffect(post_))
+        throw Error("render.resolution_scale",
+                    fmt::format("{} needs an effect that reconstructs the output size: enable post.taa (or set 1)", rs.resolutionScale));
     // The graph is rebuilt only when its shape changes (sizes, anti-aliasing, which effects run
     // and their variants); per-frame data (camera, lights, the flare's light) and every numeric
     // setting are read when the passes are recorded, each frame, from the latest values.
-    std::string key = fmt::format("{}x{}|{}|{}|{}|{}|{}|{}|{}|{}|{}", req.width, req.height, nameOf(rs.aa), rs.msaaSamples, rs.ssaaFactor,
-                                  rs.shadowMapSize, req.readLdr, req.readHdr, post::chainShapeKey(post_), req.readResource, req.debugView);
-    updateFrameData(req);
+    const glm::uvec2 size = sceneSize(req, rs);
+    std::string key =
+        fmt::format("{}x{}|{}x{}|{}|{}|{}|{}|{}|{}|{}|{}|{}", req.width, req.height, size.x, size.y, nameOf(rs.aa), rs.msaaSamples,
+                    rs.ssaaFactor, rs.shadowMapSize, req.readLdr, req.readHdr, post::chainShapeKey(post_), req.readResource, req.debugView);
+    // An effect that wants the projection jittered (TAA) adds its offset to the request's.
+    FrameRequest jittered = req;
+    jittered.jitter += post::chainJitter(post_, frameIndex_, rs.resolutionScale);
+    updateFrameData(jittered);
     debugExposure_ = req.debugExposure;
     if (!graph_ || key != graphKey_) {
         graph_.reset();

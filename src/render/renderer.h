@@ -40,7 +40,9 @@ struct FrameRequest {
     // Seconds since the previous frame: auto exposure adapts by it (the viewer passes real time;
     // render, bench and study a nominal 1/60 s).
     float frameTime = 1.0f / 60.0f;
-    // Sub-pixel offset of the projection in pixels (+x right, +y down): the image moves by it.
+    // Sub-pixel offset of the projection in pixels of the scene's size (the output's, or its
+    // render.resolution_scale fraction), +x right, +y down: the image moves by it. An enabled
+    // effect's jitter (TAA's Halton sequence) is added.
     glm::vec2 jitter{0.0f};
 };
 
@@ -99,6 +101,7 @@ private:
     graph::ResourceId resourceOut_ = -1;
     size_t resourceChannels_ = 4;  // RGBA16F or RG16F
     post::FrameInputs frameInputs_;
+    post::FrameInputs frameInputsAtOutput_;  // the same at the output size (after TAA upscales)
     std::unique_ptr<post::PostState> postState_;
     uint32_t frameIndex_ = 0;
     // The previous frame's world -> clip (unjittered) and instance transforms: motion vectors.

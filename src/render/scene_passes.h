@@ -23,7 +23,7 @@ struct ScenePassContext {
 
 // The sizes and sample count of this frame's scene passes.
 struct FrameShape {
-    uint32_t width = 0, height = 0;              // the output
+    uint32_t width = 0, height = 0;              // the lit image: the output, or its resolution_scale fraction
     uint32_t k = 1;                              // SSAA factor (1 without SSAA)
     uint32_t renderWidth = 0, renderHeight = 0;  // width·k × height·k
     VkSampleCountFlagBits samples = VK_SAMPLE_COUNT_1_BIT;

@@ -71,7 +71,9 @@ TEST(Bench, ShortRunReportsEveryPass) {
     }
     std::vector<std::string> comparisons;
     for (const Json& v : j["variants"]) comparisons.push_back(v["comparison"]);
-    EXPECT_EQ(comparisons.size(), 4u);
+    size_t compared = 1;  // the geometry passes by MSAA, then each effect with methods to compare
+    for (const post::Effect& e : post::effects()) compared += e.comparison.bench && e.variants().size() >= 2;
+    EXPECT_EQ(comparisons.size(), compared);
     EXPECT_EQ(j["scaling"].size(), 3u);
 }
 

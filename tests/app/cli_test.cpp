@@ -232,3 +232,43 @@ TEST(Cli, FramesAdvanceTheScenesTime) {
     ASSERT_EQ(still.code, 0) << still.err;
     EXPECT_NEAR(brightCentreX(dir.path / "t1.png"), x2, 0.5) << "--time 1 renders the scene at 1 s";
 }
+
+// A camera path through TAA: one renderer renders every frame, so the history carries over and a
+// still view converges toward supersampling frame by frame; ffmpeg (in ./run's packages) encodes
+// the frames to an MP4 of that many frames at that size.
+TEST(Cli, TaaFramesConvergeAndEncodeToMp4) {
+    afterglow::test::TempDir dir;
+    std::ofstream(dir.path / "edge.json") << R"({
+      "models": [{"shape": "box", "rotation": [0, 0, 17], "scale": [1.4, 0.7, 0.1], "material": {"base_color": [0, 0, 0], "emissive": [1, 1, 1]}}],
+      "environment": {"color": [0, 0, 0], "ibl": false},
+      "camera": {"position": [0, 0, -3], "target": [0, 0, 0], "fov": 40},
+      "render": {"aa": "none"}
+    })";
+    std::ofstream(dir.path / "still.json") << R"({"fps": 8, "keyframes": [
+      {"time": 0, "position": [0, 0, -3], "target": [0, 0, 0], "fov": 40}, {"time": 1.875, "position": [0, 0, -3], "target": [0, 0, 0], "fov": 40}]})";
+    std::string scene = (dir.path / "edge.json").string(), d = dir.path.string() + "/";
+    Result seq = run("render " + scene + " --width 64 --height 36 --effects tonemap,taa --validate --camera-path " + d +
+                     "still.json --frames-dir " + d + "f --video " + d + "v.mp4");
+    ASSERT_EQ(seq.code, 0) << seq.err;
+    Result ref = run("render " + scene + " --width 64 --height 36 --effects tonemap --set render.aa=ssaa --set render.ssaa_factor=4 -o " +
+                     d + "ref.png");
+    ASSERT_EQ(ref.code, 0) << ref.err;
+    afterglow::Image r = afterglow::loadImage(dir.path / "ref.png");
+    auto error = [&](const fs::path& p) {
+        afterglow::Image a = afterglow::loadImage(p);
+        double s = 0.0;
+        for (size_t i = 0; i < a.u8.size(); i += 4) s += std::abs(int(a.u8[i]) - int(r.u8[i]));
+        return s / double(a.u8.size() / 4);
+    };
+    double first = error(dir.path / "f/frame_00000.png"), last = error(dir.path / "f/frame_00015.png");
+    EXPECT_LT(last, 0.5 * first) << "frame 16 accumulates the 15 before it: " << last << " vs " << first;
+    ASSERT_GT(fs::file_size(dir.path / "v.mp4"), 0u);
+    std::string probe =
+        "ffprobe -v error -count_frames -select_streams v:0 -show_entries stream=codec_name,width,height,nb_read_frames -of csv=p=0 '" +
+        (dir.path / "v.mp4").string() + "'";
+    FILE* p = popen(probe.c_str(), "r");
+    std::array<char, 256> buf{};
+    std::string out(buf.data(), fread(buf.data(), 1, buf.size() - 1, p));
+    pclose(p);
+    EXPECT_EQ(out, "h264,64,36,16\n");
+}

@@ -1,5 +1,5 @@
-// The viewer's parts that need no window: motion by real time (FrameClock), path times from the
-// first keyframe, what F frames, the panel's size, and the settings panel itself drawn by Dear
+// The viewer's parts that need no window: motion by real time (FrameClock), dynamic resolution
+// holding a frame time, path times from the first keyframe, what F frames, the panel's size, and the settings panel itself drawn by Dear
 // ImGui without a back end (labels fit; only the fields of the current variant are shown).
 #include <gtest/gtest.h>
 #include <imgui.h>
@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "app/camera_control.h"
+#include "app/dynamic_resolution.h"
 #include "app/frame_clock.h"
 #include "app/path_recorder.h"
 #include "app/settings_ui.h"
@@ -187,4 +188,29 @@ TEST(SettingsPanel, ShowsOnlyTheFieldsOfTheCurrentVariant) {
     // The scene file still reads and writes every field, whatever the variant.
     Json j = writeSettings(bloom);
     EXPECT_TRUE(j.contains("iterations") && j.contains("knee"));
+}
+
+// A frame that costs 20 ms plus 180 ms at full resolution (pixel-bound, so × scale²), with ±5%
+// noise: the scale settles where the frame holds 100 ms and stays there.
+TEST(DynamicResolution, SettlesWhereTheFrameHoldsItsTargetAndStays) {
+    DynamicResolution d;
+    d.targetMs = 100.0f;
+    auto cost = [](float scale, int i) { return (20.0f + 180.0f * scale * scale) * (1.0f + 0.05f * float((i * 7919) % 21 - 10) / 10.0f); };
+    int changes = 0, lastChange = 0;
+    for (int i = 0; i < 200; ++i)
+        if (d.update(cost(d.scale, i))) {
+            ++changes;
+            lastChange = i;
+        }
+    float settled = 20.0f + 180.0f * d.scale * d.scale;
+    EXPECT_GE(settled, 85.0f) << "scale " << d.scale;
+    EXPECT_LE(settled, 110.0f) << "scale " << d.scale;
+    EXPECT_LE(changes, 4) << "it does not hunt";
+    EXPECT_LT(lastChange, 50);
+    // Lighter frames: back up to full resolution, never past it.
+    for (int i = 0; i < 100; ++i) d.update(30.0f);
+    EXPECT_EQ(d.scale, 1.0f);
+    // Off: nothing moves.
+    d.targetMs = 0.0f;
+    EXPECT_FALSE(d.update(1000.0f));
 }

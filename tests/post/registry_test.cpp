@@ -105,13 +105,14 @@ TEST(EffectRegistry, AnEffectRegisteredInATestIsReadToggledOrderedAndListed) {
 }
 
 TEST(EffectRegistry, RefusesANameTwiceAndASecondToneMapper) {
+    const size_t builtIn = post::effects().size();
     EXPECT_EQ(errorOf([] { post::registerEffect(post::makeEffect<InvertSettings>("bloom", post::Stage::Hdr, "", "", addInvert)); }),
               "effect registry: effect 'bloom': registered twice");
     EXPECT_EQ(errorOf([] { post::registerEffect(post::makeEffect<InvertSettings>("tm2", post::Stage::Tonemap, "", "", addInvert)); }),
               "effect registry: effect 'tm2': the chain has one tone mapper ('tonemap')");
     EXPECT_EQ(errorOf([] { post::registerEffect(post::makeEffect<InvertSettings>("x", post::Stage::Hdr, "", "variant", addInvert)); }),
               "effect registry: effect 'x': its settings have no choice 'variant'");
-    EXPECT_EQ(post::effects().size(), 5u) << "nothing was added";
+    EXPECT_EQ(post::effects().size(), builtIn) << "nothing was added";
 }
 
 class EffectRegistryGpu : public GpuTest {};

@@ -24,6 +24,8 @@ std::vector<float> runEffect(const std::vector<float>& hdr, uint32_t w, uint32_t
     post::FrameInputs fi;
     fi.width = w;
     fi.height = h;
+    fi.outputWidth = w;
+    fi.outputHeight = h;
     graph::RenderGraph g(ctx);
     graph::ResourceId in = g.import("input", input, VK_IMAGE_LAYOUT_READ_ONLY_OPTIMAL);
     fi.hdr = in;
