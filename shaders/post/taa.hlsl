@@ -13,11 +13,12 @@
 BIND(0) Texture2D<float4> current;        // render size, linear HDR
 BIND(1) Texture2D<float> depthTex;        // render size, reversed Z
 BIND(2) Texture2D<float2> velocityTex;    // render size, UV units, current minus previous
-BIND(3) Texture2D<float4> historyColor;   // output size, linear HDR
+BIND(3) Texture2D<float4> historyColor;   // output size, tone-mapped (toWeighted) RGB
 BIND(4) Texture2D<float2> historyState;   // output size: distance from the camera, weight held
 BIND(5) SamplerState linearClamp;
 BIND(6) RWTexture2D<float4> outColor;
 BIND(7) RWTexture2D<float4> outState;
+BIND(8) RWTexture2D<float4> outHistory;   // this frame's result, tone-mapped: the next frame's history
 
 #include "post/taa_push.hlsli"
 [[vk::push_constant]] ConstantBuffer<TaaPush> pc;
@@ -28,7 +29,8 @@ float3 toYCoCg(float3 c) { return float3(0.25 * c.r + 0.5 * c.g + 0.25 * c.b, 0.
 float3 fromYCoCg(float3 c) { return float3(c.x + c.y - c.z, c.x + c.z, c.x - c.y - c.z); }
 float distanceOf(float d) { return pc.proj.w / (d + pc.proj.z); }  // reversed-Z depth -> -view z
 
-// The history at `uv`: bilinear, or Catmull-Rom's 4×4 taps as five bilinear ones (the two middle
+// The history at `uv` (kept tone-mapped, so that resampling a bright edge cannot smear it into
+// its neighbours as linear HDR would): bilinear, or Catmull-Rom's 4×4 taps as five bilinear ones (the two middle
 // taps of each axis merged; weights of the cubic with tension 0.5).
 float3 sampleHistory(float2 uv) {
 #if HISTORY_FILTER == 0
@@ -65,7 +67,8 @@ float3 clipToBox(float3 h, float3 lo, float3 hi) {
 
 struct Neighbourhood {
     float3 centre, lo, hi, mean, sigma;
-    int2 nearest;  // the pixel of the 3×3 nearest the camera: its motion is the pixel's
+    int2 nearest;     // the pixel of the 3×3 nearest the camera: its motion is the pixel's
+    float depth[9];   // reversed-Z depth of the 3×3, row by row
 };
 
 Neighbourhood neighbourhood(int2 ip) {
@@ -86,6 +89,7 @@ Neighbourhood neighbourhood(int2 ip) {
             n.hi = max(n.hi, c);
             if (dx == 0 && dy == 0) n.centre = c;
             float d = depthTex.Load(int3(p, 0));
+            n.depth[(dy + 1) * 3 + dx + 1] = d;
             if (d > nearestDepth) {  // reversed Z: larger is nearer
                 nearestDepth = d;
                 n.nearest = p;
@@ -101,7 +105,7 @@ Neighbourhood neighbourhood(int2 ip) {
 // (distances moved by the camera's motion). Matching any of the nine keeps an edge pixel, whose
 // sample flips between the two sides under the jitter; a surface that has left the
 // neighbourhood (what a moving object uncovers) matches none.
-bool sameSurface(int2 ip, float2 samplePos, float2 prevUv) {
+bool sameSurface(Neighbourhood n, int2 ip, float2 samplePos, float2 prevUv) {
     if ((pc.flags & TAA_DEPTH_REJECTION) == 0) return true;
     int2 t = clamp(int2(prevUv * float2(pc.outputSize)), int2(0, 0), int2(pc.outputSize) - 1);
     float before = historyState.Load(int3(t, 0)).x;
@@ -109,7 +113,7 @@ bool sameSurface(int2 ip, float2 samplePos, float2 prevUv) {
     for (int dy = -1; dy <= 1; ++dy)
         for (int dx = -1; dx <= 1; ++dx) {
             int2 p = clamp(ip + int2(dx, dy), int2(0, 0), int2(pc.renderSize) - 1);
-            float dist = distanceOf(depthTex.Load(int3(p, 0)));
+            float dist = distanceOf(n.depth[(dy + 1) * 3 + dx + 1]);
             float2 ndc = (samplePos + float2(p - ip)) / float2(pc.renderSize) * 2.0 - 1.0;
             float3 pv = float3(ndc.x * dist / pc.proj.x, ndc.y * dist / pc.proj.y, -dist);
             float expected = -mul(pc.viewToPrevView, float4(pv, 1.0)).z;
@@ -133,13 +137,13 @@ void main(uint3 id : SV_DispatchThreadID) {
     Neighbourhood n = neighbourhood(ip);
     float2 prevUv = uv - velocityTex.Load(int3(n.nearest, 0));
     bool onScreen = all(prevUv >= 0.0) && all(prevUv <= 1.0);
-    bool keep = (pc.flags & TAA_HISTORY) != 0 && onScreen && sameSurface(ip, samplePos, prevUv);
+    bool keep = (pc.flags & TAA_HISTORY) != 0 && onScreen && sameSurface(n, ip, samplePos, prevUv);
 
     float held = 0.0;
     float3 h = n.centre;
     if (keep) {
         held = min(historyState.SampleLevel(linearClamp, prevUv, 0).y, 1.0 / pc.minBlend - 1.0);
-        h = toYCoCg(toWeighted(sampleHistory(prevUv)));
+        h = toYCoCg(saturate(sampleHistory(prevUv)));
 #if NEIGHBOURHOOD == 1
         h = clamp(h, n.lo, n.hi);
 #elif NEIGHBOURHOOD == 2
@@ -148,6 +152,8 @@ void main(uint3 id : SV_DispatchThreadID) {
     }
     float alpha = held + w > 0.0 ? w / (held + w) : 1.0;
     float3 c = lerp(h, n.centre, alpha);
-    outColor[id.xy] = float4(fromWeighted(fromYCoCg(c)), 1.0);
-    outState[id.xy] = float4(distanceOf(depthTex.Load(int3(ip, 0))), held + w, 0.0, 0.0);
+    float3 rgb = saturate(fromYCoCg(c));
+    outColor[id.xy] = float4(fromWeighted(rgb), 1.0);
+    outHistory[id.xy] = float4(rgb, 1.0);
+    outState[id.xy] = float4(distanceOf(n.depth[4]), held + w, 0.0, 0.0);
 }

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <tuple>
 
 namespace afterglow::analysis {
 
@@ -52,6 +53,17 @@ Json toJson(const StudyReport& r) {
                            {"settings", e.settings}});
     }
     j["entries"] = entries;
+    Json temporal = Json::array();
+    for (const TemporalRow& t : r.temporal)
+        temporal.push_back({{"method", t.method},
+                            {"error", t.error},
+                            {"flip", t.flip},
+                            {"flicker", t.flicker},
+                            {"ghosting", t.ghosting},
+                            {"gpu_ms", t.gpuMs},
+                            {"settings", t.settings}});
+    j["temporal"] = {
+        {"frames", r.temporalFrames}, {"measured_frames", r.temporalMeasured}, {"path", r.temporalPath}, {"methods", temporal}};
     return j;
 }
 
@@ -99,6 +111,53 @@ std::string barChart(const std::string& title, const std::vector<std::pair<std::
         s += fmt::format("<text x=\"{:.1f}\" y=\"{}\" font-size=\"11\">{:.4g} {}</text>", labelW + barW * v / maxv + 4, y + 12, v, unit);
     }
     return s + "</svg>";
+}
+
+// Points (label, x, y) on linear axes from 0, as inline SVG: one method per point.
+std::string scatterChart(const std::string& title, const std::vector<std::tuple<std::string, double, double>>& points,
+                         const std::string& xLabel, const std::string& yLabel) {
+    double maxX = 1e-9, maxY = 1e-9;
+    for (auto& [label, x, y] : points) {
+        maxX = std::max(maxX, x);
+        maxY = std::max(maxY, y);
+    }
+    const int w = 520, h = 320, left = 50, bottom = 40, top = 24, right = 150;
+    auto px = [&](double x) { return left + (w - left - right) * x / (maxX * 1.05); };
+    auto py = [&](double y) { return h - bottom - (h - bottom - top) * y / (maxY * 1.1); };
+    std::string s = fmt::format(
+        "<svg class=\"chart\" width=\"{0}\" height=\"{1}\" xmlns=\"http://www.w3.org/2000/svg\">"
+        "<text x=\"0\" y=\"14\" font-weight=\"bold\">{2}</text>"
+        "<line x1=\"{3}\" y1=\"{4}\" x2=\"{5}\" y2=\"{4}\" stroke=\"#888\"/><line x1=\"{3}\" y1=\"{6}\" x2=\"{3}\" y2=\"{4}\" "
+        "stroke=\"#888\"/>"
+        "<text x=\"{5}\" y=\"{7}\" font-size=\"11\" text-anchor=\"end\">{8} (0–{9:.3g})</text>"
+        "<text x=\"4\" y=\"{6}\" font-size=\"11\">{10} (0–{11:.3g})</text>",
+        w, h, esc(title), left, h - bottom, w - right, top, h - bottom + 16, esc(xLabel), maxX * 1.05, esc(yLabel), maxY * 1.1);
+    for (auto& [label, x, y] : points)
+        s += fmt::format(
+            "<circle cx=\"{:.1f}\" cy=\"{:.1f}\" r=\"4\" fill=\"#c2497a\"/><text x=\"{:.1f}\" y=\"{:.1f}\" font-size=\"11\">{}</text>",
+            px(x), py(y), px(x) + 6, py(y) + 4, esc(label));
+    return s + "</svg>";
+}
+
+std::string temporalSection(const StudyReport& r) {
+    if (r.temporal.empty()) return "";
+    std::string h = fmt::format(
+        "<h2>Stability over time</h2><p>Each anti-aliasing method along {} frames ({}), measured over the last {}, each frame "
+        "against the same frame supersampled 4×4. <b>error</b>: mean |difference| (of 255); <b>flicker</b>: mean per-pixel luma "
+        "change between consecutive frames beyond the reference's own change (of 255); <b>ghosting</b>: mean |difference| over "
+        "the pixels the reference marks as newly uncovered (motion off screen, or a previous pixel that moved otherwise). "
+        "Temporal methods carry their history from frame to frame.</p>",
+        r.temporalFrames, esc(r.temporalPath), r.temporalMeasured);
+    h += "<table><tr><th>method</th><th>error</th><th>FLIP</th><th>flicker</th><th>ghosting</th><th>GPU ms</th></tr>";
+    std::vector<std::tuple<std::string, double, double>> err, flick;
+    for (const TemporalRow& t : r.temporal) {
+        h += fmt::format("<tr><td>{}</td><td>{:.3f}</td><td>{:.4f}</td><td>{:.3f}</td><td>{:.3f}</td><td>{:.3f}</td></tr>", esc(t.method),
+                         t.error, t.flip, t.flicker, t.ghosting, t.gpuMs);
+        err.emplace_back(t.method, t.gpuMs, t.error);
+        flick.emplace_back(t.method, t.gpuMs, t.flicker);
+    }
+    return h + "</table><div class=\"grid\">" + scatterChart("error vs cost", err, "GPU ms", "error") +
+           scatterChart("flicker vs cost", flick, "GPU ms", "flicker") + "</div>";
 }
 
 }  // namespace
@@ -165,6 +224,7 @@ figure{margin:0}figcaption{font-size:12px;max-width:340px}img{image-rendering:pi
         }
         h += "</div>";
     }
+    h += temporalSection(r);
     h += "<h2>Settings</h2><pre>" + esc(r.entries.empty() ? "" : r.entries.front().settings.dump(1)) + "</pre>";
     return h + "</body></html>\n";
 }

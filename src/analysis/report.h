@@ -26,11 +26,25 @@ struct StudyEntry {
     Json settings;
 };
 
+// One anti-aliasing method along the temporal study's camera path (app/temporal_study.h).
+struct TemporalRow {
+    std::string method;   // "none", "fxaa", "taa=variance_clip", "taa=variance_clip, scale 0.5", "msaa 4x" …
+    double error = 0;     // mean |difference| from the per-frame SSAA 4×4 reference (display values, of 255)
+    double flip = 0;      // mean FLIP against it
+    double flicker = 0;   // mean per-pixel luma change between frames beyond the reference's own (of 255)
+    double ghosting = 0;  // mean |difference| over the pixels the reference marks as disoccluded (of 255)
+    double gpuMs = 0;     // median per frame
+    Json settings;
+};
+
 struct StudyReport {
     std::string scene, device, driver, commandLine, date, timing;
     int width = 0, height = 0;
     double pixelsPerDegree = 67.0;
     std::vector<StudyEntry> entries;
+    std::vector<TemporalRow> temporal;             // empty without --temporal-frames
+    int temporalFrames = 0, temporalMeasured = 0;  // frames rendered, frames measured (after warm-up)
+    std::string temporalPath;                      // how the camera and the scene moved
 };
 
 Json toJson(const StudyReport& r);

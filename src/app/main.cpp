@@ -10,6 +10,7 @@
 
 #include "app/bench.h"
 #include "app/commands.h"
+#include "app/quality_presets.h"
 #include "app/study.h"
 #include "app/viewer.h"
 #include "asset/scene.h"
@@ -18,12 +19,14 @@
 #include "post/registry.h"
 
 static bool strictInputs = false;
+static std::string qualityPreset;  // --preset: its overrides go before the command's --set
 
 // The options every scene-rendering subcommand shares.
 static void addSceneOptions(CLI::App* cmd, std::string& scene, std::vector<std::string>& overrides, afterglow::gpu::ContextOptions& gpu) {
     cmd->add_option("scene", scene, "scene file (JSON) or built-in name (demo)")->required();
     cmd->add_flag("--strict", strictInputs, "treat every warning about an input (a texture not found) as an error");
     cmd->add_option("--set", overrides, "override a setting: path=value (e.g. render.aa=msaa, bloom.variant=gaussian)");
+    cmd->add_option("--preset", qualityPreset, "quality preset low|medium|high|ultra (docs/quality-presets.md); --set refines it");
     cmd->add_flag("--validate", gpu.validate, "enable the Khronos validation layer; any message fails the run");
     cmd->add_option("--device", gpu.device, "pick the GPU whose name contains this");
 }
@@ -122,6 +125,11 @@ void addStudy(CLI::App& app, Commands& c) {
     CLI::Option* h = cmd->add_option("--height", so.height, "image height")->check(CLI::Range(16, 8192));
     c.sizes.push_back({w, h, &so.width, &so.height, study::Options{}.width, study::Options{}.height});
     cmd->add_option("--cameras", so.cameras, "cameras: the scene's, then orbits about its target")->check(CLI::Range(1, 16));
+    cmd->add_option("--temporal-frames", so.temporalFrames,
+                    "frames of the temporal part (each anti-aliasing method along an orbit; 0 skips it)")
+        ->check(CLI::Range(0, 240));
+    cmd->add_option("--temporal-degrees", so.temporalDegreesPerFrame, "the temporal part's orbit speed, degrees a frame")
+        ->check(CLI::Range(0.0f, 30.0f));
     cmd->add_option("--ppd", so.pixelsPerDegree, "FLIP viewing condition, pixels per degree")->check(CLI::Range(1.0, 1000.0));
 }
 
@@ -201,11 +209,15 @@ int main(int argc, char** argv) {
     // The scene and --set of a scene-rendering subcommand, for naming a --set in an error.
     const bool sceneCommand = *c.renderCmd || *c.viewCmd || *c.studyCmd || *c.benchCmd;
     const std::string& scene = *c.renderCmd ? c.render.scene : *c.viewCmd ? c.view.scene : *c.studyCmd ? c.study.scene : c.bench.scene;
-    const std::vector<std::string>& overrides = *c.renderCmd  ? c.render.overrides
-                                                : *c.viewCmd  ? c.view.overrides
-                                                : *c.studyCmd ? c.study.overrides
-                                                              : c.bench.overrides;
+    std::vector<std::string>& overrides = *c.renderCmd  ? c.render.overrides
+                                          : *c.viewCmd  ? c.view.overrides
+                                          : *c.studyCmd ? c.study.overrides
+                                                        : c.bench.overrides;
     try {
+        if (!qualityPreset.empty()) {
+            const std::vector<std::string>& preset = app::presetOverrides(qualityPreset);
+            overrides.insert(overrides.begin(), preset.begin(), preset.end());
+        }
         return runCommand(c, argc, argv);
     } catch (const Error& e) {
         std::fprintf(stderr, "error: %s\n", sceneCommand ? describe(e, scene, overrides).c_str() : e.what());

@@ -13,6 +13,7 @@
 #include "analysis/raytrace.h"
 #include "analysis/report.h"
 #include "app/gpu_session.h"
+#include "app/temporal_study.h"
 #include "asset/scene.h"
 #include "core/error.h"
 #include "core/file.h"
@@ -244,6 +245,27 @@ struct StudyRun {
         }
     }
 
+    // Every anti-aliasing method along an orbit of the scene's camera (app/temporal_study.h).
+    void temporal() {
+        TemporalOptions t;
+        t.scene = o.scene;
+        t.overrides = o.overrides;
+        t.width = o.width;
+        t.height = o.height;
+        t.frames = o.temporalFrames;
+        t.degreesPerFrame = o.temporalDegreesPerFrame;
+        t.pixelsPerDegree = o.pixelsPerDegree;
+        t.serialTiming = serial;
+        report.temporalFrames = t.frames;
+        report.temporalMeasured = temporalMeasuredFrames(t.frames);
+        report.temporalPath = fmt::format("the scene's camera orbiting its target at {}° a frame, the scene's time at {} frames a second",
+                                          t.degreesPerFrame, t.fps);
+        report.temporal = temporalStudy(ctx, compiler, t, [&](const std::string& what) {
+            progress(done, total, what);
+            ++done;
+        });
+    }
+
     void write() {
         progress(done, total, "writing report");
         if (ctx.validationEnabled() && ctx.validationMessages() > 0)
@@ -262,12 +284,14 @@ int run(const Options& o) {
     if (o.width < 16 || o.height < 16 || o.width > 8192 || o.height > 8192)
         throw Error("study", fmt::format("size {}x{} out of range (16..8192)", o.width, o.height));
     if (o.cameras < 1 || o.cameras > 16) throw Error("--cameras", "1..16");
+    if (o.temporalFrames == 1)
+        throw Error("--temporal-frames", "1: flicker compares a frame with the one before it (0 skips the part, else 2..240)");
     Scene base = loadScene(o.scene, o.overrides);  // validates everything before the GPU starts
     app::GpuSession gpu(o.gpu);
     StudyRun s{o, base, gpu.ctx, gpu.compiler, gpu.ctx.info().type == "cpu", post::readChainSettings(base.post, o.scene), {}};
     s.header();
     std::vector<Config> configs = configurations(gpu.ctx);
-    s.total = (configs.size() + 3) * size_t(o.cameras);
+    s.total = (configs.size() + 3) * size_t(o.cameras) + (o.temporalFrames > 0 ? temporalSteps(gpu.ctx) : 0);
     for (int cam = 0; cam < o.cameras; ++cam) {
         std::string camName = fmt::format("cam{}", cam);
         Camera camera = orbit(base.camera, cam);
@@ -275,6 +299,7 @@ int run(const Options& o) {
         s.configurationsFrom(camName, camera, configs, index);
         s.reflectionsFrom(camName, camera);
     }
+    if (o.temporalFrames > 0) s.temporal();
     gpu.checkValidation();
     s.write();
     return 0;

@@ -13,6 +13,8 @@ struct Options {
     std::string output = "study";
     int width = 320, height = 180;
     int cameras = 1;
+    int temporalFrames = 16;  // the temporal part's path length (0: skip it)
+    float temporalDegreesPerFrame = 1.0f;
     double pixelsPerDegree = 67.0;
     std::vector<std::string> overrides;
     std::string commandLine;

@@ -7,6 +7,7 @@
 #include <cfloat>
 #include <filesystem>
 
+#include "app/quality_presets.h"
 #include "app/settings_ui.h"
 #include "post/tonemap.h"
 
@@ -56,6 +57,15 @@ void scenePassesUi(ViewerState& st) {
     if (settingsUi("render", r)) {
         st.scene.render = r;
         st.rebuildIfRenderChanged(before);
+    }
+    if (ImGui::BeginCombo("quality preset", "apply…")) {
+        for (const app::QualityPreset& p : app::qualityPresets())
+            if (ImGui::Selectable(p.name.c_str())) {
+                st.applySettings(p.overrides, "preset " + p.name);
+                st.dynamicResolution.scale = st.scene.render.resolutionScale;
+                st.status = "preset " + p.name + ": " + p.summary;
+            }
+        ImGui::EndCombo();
     }
     float target = st.dynamicResolution.targetMs;
     if (ImGui::DragFloat("target frame ms (0 = off)", &target, 1.0f, 0.0f, 1000.0f, "%.0f")) st.setTargetFrameMs(target);

@@ -82,10 +82,12 @@ void ViewerState::rebuildIfRenderChanged(const Json& before) {
     renderer->postSettings() = keep;
 }
 
-void ViewerState::applySetting(const std::string& assignment, const std::string& source) {
+void ViewerState::applySetting(const std::string& assignment, const std::string& source) { applySettings({assignment}, source); }
+
+void ViewerState::applySettings(const std::vector<std::string>& assignments, const std::string& source) {
     Json before = writeSettings(scene.render);
     Json doc = {{"render", before}, {"post", post::writeChainSettings(renderer->postSettings())}};
-    applyOverride(doc, assignment, "post", {"render", "post"});
+    for (const std::string& a : assignments) applyOverride(doc, a, "post", {"render", "post"});
     readSettings(doc["render"], "render", source, scene.render);
     renderer->postSettings() = post::readChainSettings(doc["post"], source);
     rebuildIfRenderChanged(before);

@@ -76,6 +76,8 @@ struct ViewerState {
     // Rebuilds the renderers when the scene passes' settings differ from `before` (post settings kept).
     void rebuildIfRenderChanged(const Json& before);
     void applySetting(const std::string& assignment, const std::string& source);  // "path=value"
+    // Several at once, one renderer rebuild (a quality preset: app/quality_presets.h).
+    void applySettings(const std::vector<std::string>& assignments, const std::string& source);
     void reloadShaders();
     bool saveText(const std::string& file, const std::string& text);  // the status line says how it went
     void savePath(const std::string& file);

@@ -43,7 +43,8 @@ shader::TaaPush taaPush(const FrameInputs& f, const TaaSettings& s, bool history
 }
 
 struct ResolveOutputs {
-    graph::ResourceId color = -1, state = -1;
+    graph::ResourceId color = -1, state = -1;  // linear HDR for the chain; distance and weight held
+    graph::ResourceId history = -1;            // the result tone-mapped: the next frame's history
 };
 
 ResolveOutputs addResolve(PostContext& pc, graph::ResourceId hdr, const TaaSettings& s, const HistoryHandle& color,
@@ -67,6 +68,7 @@ ResolveOutputs addResolve(PostContext& pc, graph::ResourceId hdr, const TaaSetti
                      for (graph::ResourceId r : {hdr, depth, velocity, color.previous, state.previous}) b.read(r);
                      out.color = b.create("taa.hdr", ow, oh, kColorFormat, graph::Usage::StorageWrite);
                      out.state = b.create("taa.state", ow, oh, kStateFormat, graph::Usage::StorageWrite);
+                     out.history = b.create("taa.tonemapped", ow, oh, kColorFormat, graph::Usage::StorageWrite);
                  })
         .execute([=, &pipe](graph::PassContext& p) {
             gpu::bindPipeline(p.cmd, pipe);
@@ -79,6 +81,7 @@ ResolveOutputs addResolve(PostContext& pc, graph::ResourceId hdr, const TaaSetti
                 .sampler(5, linear)
                 .storage(6, p.image(out.color).view())
                 .storage(7, p.image(out.state).view())
+                .storage(8, p.image(out.history).view())
                 .push(*ctx, p.cmd, pipe);
             shader::TaaPush push = taaPush(*fp, *sp, *color.valid && *state.valid);
             gpu::pushConstants(p.cmd, pipe, &push, sizeof(push));
@@ -94,7 +97,7 @@ graph::ResourceId addTaa(PostContext& pc, graph::ResourceId hdr, const TaaSettin
     HistoryHandle color = readHistory(pc, "taa.color", ow, oh, kColorFormat);
     HistoryHandle state = readHistory(pc, "taa.state", ow, oh, kStateFormat);
     ResolveOutputs r = addResolve(pc, hdr, s, color, state);
-    keepHistory(pc, "taa.color", color, r.color);
+    keepHistory(pc, "taa.color", color, r.history);
     keepHistory(pc, "taa.state", state, r.state);
     if (!s.sharpen) return r.color;
     using Push = shader::TaaSharpenPush;

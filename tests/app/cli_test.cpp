@@ -44,6 +44,13 @@ void expectCleanFailure(const Result& r, const std::string& prefix, const fs::pa
 
 }  // namespace
 
+TEST(Cli, AnUnknownPresetFailsCleanly) {
+    afterglow::test::TempDir dir;
+    fs::path out = dir.path / "out.png";
+    Result r = run("render demo --width 32 --height 18 --preset max -o " + out.string());
+    expectCleanFailure(r, "--preset: no preset 'max' (have: low, medium, high, ultra)", out);
+}
+
 TEST(Cli, BadInputsFailCleanly) {
     afterglow::test::TempDir dir;
     fs::path out = dir.path / "out.png";

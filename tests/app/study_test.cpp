@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <map>
 
 #include "analysis/metrics.h"
 #include "core/settings.h"
@@ -24,7 +25,7 @@ TEST(Study, SmallStudyReportsEveryEffectAndVariant) {
       "render": {"shadow_map_size": 256}})";
     std::string out = (dir.path / "report").string();
     std::string cmd = std::string(AFTERGLOW_EXE) + " study " + (dir.path / "tiny.json").string() +
-                      " --width 48 --height 32 --cameras 2 --validate -o " + out + " >/dev/null 2>&1";
+                      " --width 48 --height 32 --cameras 2 --temporal-frames 6 --validate -o " + out + " >/dev/null 2>&1";
     ASSERT_EQ(std::system(cmd.c_str()), 0);
     for (const char* f : {"index.html", "results.json", "results.csv"}) EXPECT_TRUE(std::filesystem::exists(dir.path / "report" / f)) << f;
     std::ifstream in(dir.path / "report/results.json");
@@ -80,10 +81,30 @@ TEST(Study, SmallStudyReportsEveryEffectAndVariant) {
     for (const Json& e : j["entries"]) cam1 += e["camera"] == "cam1";
     EXPECT_EQ(cam1, names.size()) << "every configuration for every camera";
 
+    // The temporal part: every anti-aliasing method along the orbit, measured over the frames
+    // after the warm-up; supersampling is closer to the 4×4 reference than no anti-aliasing.
+    const Json& t = j["temporal"];
+    EXPECT_EQ(t["frames"], 6);
+    EXPECT_EQ(t["measured_frames"], 3);
+    std::map<std::string, Json> methods;
+    for (const Json& m : t["methods"]) methods[m["method"]] = m;
+    for (const char* want : {"none", "fxaa", "taa=none", "taa=clamp", "taa=variance_clip", "taa, scale 0.75", "taa, scale 0.5", "ssaa 2x2"})
+        ASSERT_TRUE(methods.count(want)) << want;
+    for (auto& [name, m] : methods) {
+        for (const char* k : {"error", "flip", "flicker", "ghosting", "gpu_ms"})
+            EXPECT_TRUE(m[k].is_number() && std::isfinite(m[k].get<double>()) && m[k].get<double>() >= 0.0) << name << " " << k;
+        EXPECT_GT(m["gpu_ms"].get<double>(), 0.0) << name;
+    }
+    EXPECT_LT(methods["ssaa 2x2"]["error"].get<double>(), methods["none"]["error"].get<double>());
+    std::ifstream html(dir.path / "report/index.html");
+    std::string page((std::istreambuf_iterator<char>(html)), std::istreambuf_iterator<char>());
+    for (const char* want : {"Stability over time", "error vs cost", "flicker vs cost"})
+        EXPECT_NE(page.find(want), std::string::npos) << want;
+
     // Reproducible: the same scene, settings and device give the same image metrics.
     std::string again = (dir.path / "again").string();
     std::string cmd2 = std::string(AFTERGLOW_EXE) + " study " + (dir.path / "tiny.json").string() +
-                       " --width 48 --height 32 --cameras 2 -o " + again + " >/dev/null 2>&1";
+                       " --width 48 --height 32 --cameras 2 --temporal-frames 6 -o " + again + " >/dev/null 2>&1";
     ASSERT_EQ(std::system(cmd2.c_str()), 0);
     std::ifstream in2(dir.path / "again/results.json");
     Json k = Json::parse(in2);
@@ -91,6 +112,10 @@ TEST(Study, SmallStudyReportsEveryEffectAndVariant) {
     for (size_t i = 0; i < j["entries"].size(); ++i)
         for (const char* m : {"psnr_db", "ssim", "flip"})
             EXPECT_EQ(j["entries"][i][m], k["entries"][i][m]) << j["entries"][i]["name"] << " " << m;
+    ASSERT_EQ(k["temporal"]["methods"].size(), t["methods"].size());
+    for (size_t i = 0; i < t["methods"].size(); ++i)
+        for (const char* m : {"error", "flip", "flicker", "ghosting"})
+            EXPECT_EQ(t["methods"][i][m], k["temporal"]["methods"][i][m]) << t["methods"][i]["method"] << " " << m;
 }
 
 class StudyReference : public GpuTest {};

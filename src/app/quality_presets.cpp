@@ -1,0 +1,43 @@
+#include "app/quality_presets.h"
+
+#include <fmt/format.h>
+
+#include "core/error.h"
+
+namespace afterglow::app {
+
+// Each preset sets every knob that trades time for quality, so that a preset means the same
+// whatever the scene file chose. TAA is the anti-aliasing of all four (the only one that also
+// upscales); `ultra` adds MSAA under it.
+const std::vector<QualityPreset>& qualityPresets() {
+    static const std::vector<QualityPreset> presets = {
+        {"low",
+         "half resolution upscaled by TAA, small soft shadows, short SSR rays, a short bloom pyramid",
+         {"render.aa=none", "render.resolution_scale=0.5", "post.aa=taa", "render.shadow_map_size=512", "render.shadow_pcf=0",
+          "ssr.max_steps=16", "ssr.refine=1", "bloom.levels=4", "lens_flare.ghosts=2"}},
+        {"medium",
+         "three-quarter resolution upscaled by TAA, 1024² shadows, SSR at 32 steps",
+         {"render.aa=none", "render.resolution_scale=0.75", "post.aa=taa", "render.shadow_map_size=1024", "render.shadow_pcf=1",
+          "ssr.max_steps=32", "ssr.refine=2", "bloom.levels=5", "lens_flare.ghosts=4"}},
+        {"high",
+         "full resolution with TAA, 2048² shadows, SSR at 64 steps (the defaults)",
+         {"render.aa=none", "render.resolution_scale=1", "post.aa=taa", "render.shadow_map_size=2048", "render.shadow_pcf=2",
+          "ssr.max_steps=64", "ssr.refine=4", "bloom.levels=6", "lens_flare.ghosts=4"}},
+        {"ultra",
+         "MSAA 4× under TAA, 4096² shadows, SSR at 128 steps",
+         {"render.aa=msaa", "render.msaa_samples=4", "render.resolution_scale=1", "post.aa=taa", "render.shadow_map_size=4096",
+          "render.shadow_pcf=3", "ssr.max_steps=128", "ssr.refine=8", "bloom.levels=7", "lens_flare.ghosts=6"}},
+    };
+    return presets;
+}
+
+const std::vector<std::string>& presetOverrides(const std::string& name) {
+    std::vector<std::string> names;
+    for (const QualityPreset& p : qualityPresets()) {
+        if (p.name == name) return p.overrides;
+        names.push_back(p.name);
+    }
+    throw Error("--preset", fmt::format("no preset '{}' (have: {})", name, fmt::join(names, ", ")));
+}
+
+}  // namespace afterglow::app
