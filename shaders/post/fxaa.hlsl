@@ -29,10 +29,11 @@ void main(uint3 id : SV_DispatchThreadID) {
 
     float NW = lumaAt(uv + float2(-texel.x, -texel.y)), NE = lumaAt(uv + float2(texel.x, -texel.y));
     float SW = lumaAt(uv + float2(-texel.x, texel.y)), SE = lumaAt(uv + float2(texel.x, texel.y));
-    // Second differences across rows vs across columns.
+    // Second differences down the columns (edgeH: luma changes vertically, so an edge runs
+    // horizontally) vs along the rows (edgeV); Lottes's horzSpan = edgeHorz >= edgeVert.
     float edgeH = abs(NW - 2.0 * W + SW) + 2.0 * abs(N - 2.0 * M + S) + abs(NE - 2.0 * E + SE);
     float edgeV = abs(NW - 2.0 * N + NE) + 2.0 * abs(W - 2.0 * M + E) + abs(SW - 2.0 * S + SE);
-    bool horizontal = edgeV >= edgeH;  // luma changes vertically: the edge runs horizontally
+    bool horizontal = edgeH >= edgeV;
 
     float l1 = horizontal ? N : W, l2 = horizontal ? S : E;
     float g1 = abs(l1 - M), g2 = abs(l2 - M);

@@ -8,7 +8,8 @@ namespace afterglow::app {
 
 // Each preset sets every knob that trades time for quality, so that a preset means the same
 // whatever the scene file chose. TAA is the anti-aliasing of all four (the only one that also
-// upscales); `ultra` adds MSAA under it.
+// upscales). None puts MSAA or SSAA under it: each already box-filters the pixel, and TAA's jitter
+// filters it again (a 2-pixel tent, measurably softer than either alone: docs/quality-presets.md).
 const std::vector<QualityPreset>& qualityPresets() {
     static const std::vector<QualityPreset> presets = {
         {"low",
@@ -24,9 +25,10 @@ const std::vector<QualityPreset>& qualityPresets() {
          {"render.aa=none", "render.resolution_scale=1", "post.aa=taa", "render.shadow_map_size=2048", "render.shadow_pcf=2",
           "ssr.max_steps=64", "ssr.refine=4", "bloom.levels=6", "lens_flare.ghosts=4"}},
         {"ultra",
-         "MSAA 4× under TAA, 4096² shadows, SSR at 128 steps",
-         {"render.aa=msaa", "render.msaa_samples=4", "render.resolution_scale=1", "post.aa=taa", "render.shadow_map_size=4096",
-          "render.shadow_pcf=3", "ssr.max_steps=128", "ssr.refine=8", "bloom.levels=7", "lens_flare.ghosts=6"}},
+         "TAA over 32 jitter phases with a longer history, 4096² shadows, SSR at 128 steps",
+         {"render.aa=none", "render.resolution_scale=1", "post.aa=taa", "taa.jitter_samples=32", "taa.min_blend=0.05",
+          "render.shadow_map_size=4096", "render.shadow_pcf=3", "ssr.max_steps=128", "ssr.refine=8", "bloom.levels=7",
+          "lens_flare.ghosts=6"}},
     };
     return presets;
 }

@@ -46,6 +46,17 @@ History& PostState::history(const std::string& name, uint32_t w, uint32_t h, VkF
     return *hist;
 }
 
+gpu::Image& PostState::image(const std::string& name, const gpu::ImageDesc& d, std::span<const uint8_t> pixels) {
+    for (auto& [n, img] : images_)
+        if (n == name) return *img;
+    gpu::ImageDesc desc = d;
+    desc.usage |= VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT;
+    auto img = std::make_unique<gpu::Image>(ctx_, desc);
+    gpu::uploadImage(ctx_, *img, pixels);  // leaves it in READ_ONLY_OPTIMAL
+    images_.emplace_back(name, std::move(img));
+    return *images_.back().second;
+}
+
 HistoryHandle readHistory(PostContext& pc, const std::string& name, uint32_t w, uint32_t h, VkFormat format) {
     History& hist = pc.state.history(name, w, h, format);
     HistoryHandle hh;

@@ -6,6 +6,7 @@
 #include <functional>
 #include <glm/glm.hpp>
 #include <memory>
+#include <span>
 #include <string>
 
 #include "gpu/pipeline.h"
@@ -57,8 +58,8 @@ struct History {
     bool valid = false;  // holds a previous frame's output (false when new or re-created)
 };
 
-// State that outlives a frame (auto exposure's adaptation, history): buffers and history images
-// by name, created on first use and zero-filled.
+// State that outlives a frame (auto exposure's adaptation, history, look-up tables): buffers and
+// images by name, created on first use (buffers and history images zero-filled).
 class PostState {
 public:
     explicit PostState(gpu::Context& ctx) : ctx_(ctx) {}
@@ -66,11 +67,16 @@ public:
     gpu::Buffer* find(const std::string& name);  // nullptr if no effect made it
     // Re-created, cleared and marked invalid when its size or format differs from the last call.
     History& history(const std::string& name, uint32_t width, uint32_t height, VkFormat format);
+    // A constant image (a look-up table): created from `d` and uploaded from `pixels` on the
+    // first call with `name`, then returned as it is. It rests in READ_ONLY_OPTIMAL: import it
+    // into a frame's graph with that layout and only read it.
+    gpu::Image& image(const std::string& name, const gpu::ImageDesc& d, std::span<const uint8_t> pixels);
 
 private:
     gpu::Context& ctx_;
     std::vector<std::pair<std::string, std::unique_ptr<gpu::Buffer>>> buffers_;
     std::vector<std::pair<std::string, std::unique_ptr<History>>> histories_;
+    std::vector<std::pair<std::string, std::unique_ptr<gpu::Image>>> images_;
 };
 
 struct PostContext {

@@ -26,7 +26,7 @@ TEST_F(QualityPresets, EachRendersTheDemoAtWhatItSays) {
         int shadowMapSize;
     };
     for (const Want& w : {Want{"low", 32, "none", 512}, Want{"medium", 48, "none", 1024}, Want{"high", 64, "none", 2048},
-                          Want{"ultra", 64, "msaa", 4096}}) {
+                          Want{"ultra", 64, "none", 4096}}) {
         Scene scene = loadScene("demo", app::presetOverrides(w.preset));
         EXPECT_EQ(nameOf(scene.render.aa), std::string(w.aa)) << w.preset;
         EXPECT_EQ(scene.render.shadowMapSize, w.shadowMapSize) << w.preset;

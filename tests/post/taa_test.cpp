@@ -260,7 +260,7 @@ TEST_F(Taa, UpscalingFromHalfSizeConvergesNearTheFullSizeImage) {
 TEST_F(Taa, EveryAntiAliasingCombinationRendersCleanly) {
     Json doc = edgeScene();
     for (Json render : {Json{{"aa", "none"}}, Json{{"aa", "msaa"}, {"msaa_samples", 4}}, Json{{"aa", "ssaa"}, {"ssaa_factor", 2}}})
-        for (const char* method : {"none", "fxaa", "taa"})
+        for (const char* method : {"none", "fxaa", "smaa", "taa"})
             for (double scale : {1.0, 0.75}) {
                 if (scale < 1.0 && std::string(method) != "taa") continue;
                 Json d = withRender(doc, render);
@@ -285,8 +285,9 @@ TEST_F(Taa, BadSettingsAreOneLineErrors) {
     doc["render"]["resolution_scale"] = 0.3;
     EXPECT_EQ(test::errorOf([&] { parseScene(doc, "s.json"); }), "s.json: render.resolution_scale: 0.3 is out of range [0.5, 1]");
     doc["render"]["resolution_scale"] = 0.5;
-    doc["post"] = {{"aa", "smaa"}};
-    EXPECT_EQ(test::errorOf([&] { post::readChainSettings(doc["post"], "s.json"); }), "s.json: post.aa: expected one of none, taa, fxaa");
+    doc["post"] = {{"aa", "mlaa"}};
+    EXPECT_EQ(test::errorOf([&] { post::readChainSettings(doc["post"], "s.json"); }),
+              "s.json: post.aa: expected one of none, taa, fxaa, smaa");
     doc["post"] = {{"aa", "fxaa"}};
     Scene scene = parseScene(doc, "s.json");
     render::Renderer r(test::context(), test::compiler(), scene);

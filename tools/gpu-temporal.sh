@@ -1,0 +1,36 @@
+#!/usr/bin/env bash
+# On the NVIDIA machine (shared/GPU.md): the GPU test suite, then `afterglow bench` of the demo at
+# 1920×1080 for the anti-aliasing choices and the quality presets, all in one run (same card, same
+# clocks), then one before/after round of the default chain against an earlier build (the cost of
+# what changed in the scene passes). Carry `.gl`, `.gpu.tar.xz` (tools/gpu-bundle.sh) and
+# `.gpu-before.tar.xz` (see tools/gpu-before-after.sh). Reports land in $OUT.
+set -uo pipefail
+for f in .gl/*.deb; do dpkg -x "$f" /; done; ldconfig
+export VK_DRIVER_FILES=/usr/local/nvidia/share/vulkan/icd.d/nvidia_icd.json
+tar -xJf .gpu.tar.xz && cp -r .gpu/assets/usr /
+[ -f .gpu-before.tar.xz ] && tar -xJf .gpu-before.tar.xz
+mkdir -p /work build/release && ln -sfn "$PWD" /work/main && ln -sf ../../.gpu/bin/afterglow build/release/afterglow
+export VK_LAYER_PATH=$PWD/.gpu/layer LD_LIBRARY_PATH=$PWD/.gpu/lib
+AG=.gpu/bin/afterglow
+timeout 300 .gpu/bin/afterglow_tests --gtest_brief=1 > "$OUT/tests.txt" 2>&1
+echo "tests rc $?: $(tail -3 "$OUT/tests.txt" | tr '\n' ' ')"
+ARGS="demo --resolutions ${RESOLUTION:-1920x1080} --frames ${FRAMES:-200} --warmup 20 --no-variants --no-scaling"
+bench() {  # name, then --set/--preset arguments
+  local name=$1; shift
+  $AG bench $ARGS "$@" -o "$OUT/bench_$name.json" > "$OUT/bench_$name.txt" 2>&1
+  echo "$name: $(grep -E 'frame GPU' "$OUT/bench_$name.txt" | head -1)"
+  grep -E 'taa|smaa|fxaa' "$OUT/bench_$name.txt" | head -8
+}
+bench default
+bench taa --set post.aa=taa
+bench taa_msaa --set post.aa=taa --set render.aa=msaa
+bench taa_half --set post.aa=taa --set render.resolution_scale=0.5
+bench taa_3q --set post.aa=taa --set render.resolution_scale=0.75
+$AG effects --names | grep -qx smaa && bench smaa --set post.aa=smaa
+for p in low medium high ultra; do bench "preset_$p" --preset "$p"; done
+if [ -d .gpu-before ]; then
+  for i in 1 2; do
+    AFTERGLOW_SHADERS=$PWD/.gpu-before/shaders .gpu-before/bin/afterglow bench $ARGS -o "$OUT/before_$i.json" | grep -E "frame GPU" | head -2
+    $AG bench $ARGS -o "$OUT/after_$i.json" | grep -E "frame GPU" | head -2
+  done
+fi
