@@ -74,17 +74,7 @@ Image renderDocFrames(const Json& doc, const std::string& effects, int frames,
     return renderFrames(scene, effects, frames, tweak);
 }
 
-// Mean absolute difference over RGB (0..255), over the pixels `mask` selects (all if empty).
-double meanError(const Image& a, const Image& b, const std::vector<bool>& mask = {}) {
-    double sum = 0.0;
-    size_t n = 0;
-    for (size_t px = 0; px < size_t(a.width) * a.height; ++px) {
-        if (!mask.empty() && !mask[px]) continue;
-        for (size_t c = 0; c < 3; ++c) sum += std::abs(int(a.u8[px * 4 + c]) - int(b.u8[px * 4 + c]));
-        ++n;
-    }
-    return n ? sum / double(3 * n) : 0.0;
-}
+double meanError(const Image& a, const Image& b, const std::vector<bool>& mask = {}) { return test::meanRgbError(a, b, mask); }
 
 }  // namespace
 

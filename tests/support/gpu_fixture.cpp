@@ -47,6 +47,17 @@ glm::vec3 ldrAt(const Image& img, int x, int y) {
     return glm::vec3(p[0], p[1], p[2]) / 255.0f;
 }
 
+double meanRgbError(const Image& a, const Image& b, const std::vector<bool>& mask) {
+    double sum = 0.0;
+    size_t n = 0;
+    for (size_t px = 0; px < size_t(a.width) * a.height; ++px) {
+        if (!mask.empty() && !mask[px]) continue;
+        for (size_t c = 0; c < 3; ++c) sum += std::abs(int(a.u8[px * 4 + c]) - int(b.u8[px * 4 + c]));
+        ++n;
+    }
+    return n ? sum / double(3 * n) : 0.0;
+}
+
 TempDir::TempDir() {
     char tmpl[] = "/tmp/afterglow-test-XXXXXX";
     path = mkdtemp(tmpl);

@@ -34,6 +34,9 @@ inline Rendered renderWithPost(const Json& doc, uint32_t width, uint32_t height)
 // HDR pixel (linear RGB) and 8-bit pixel accessors.
 glm::vec3 hdrAt(const Image& img, int x, int y);
 glm::vec3 ldrAt(const Image& img, int x, int y);
+// Mean absolute difference of two 8-bit images over RGB (of 255), over the pixels `mask`
+// selects (all when empty).
+double meanRgbError(const Image& a, const Image& b, const std::vector<bool>& mask = {});
 
 class GpuTest : public ::testing::Test {
 protected:
