@@ -29,12 +29,20 @@ void JsonObject::finish() const {
         if (std::find(used_.begin(), used_.end(), it.key()) == used_.end()) fail(it.key(), "unknown field");
 }
 
+// Judged as the float it will be stored as: the double 0.001 lies below the float 0.001f, and
+// a bound written in the code must be accepted when a file writes it.
+static bool outsideFloatRange(double d, float lo, float hi) {
+    if (!std::isfinite(d) || std::abs(d) > double(std::numeric_limits<float>::max())) return true;
+    float f = float(d);
+    return f < lo || f > hi;
+}
+
 bool JsonObject::read(const std::string& key, float& out, float lo, float hi) {
     const Json* v = find(key);
     if (!v) return false;
     if (!v->is_number()) fail(key, "expected a number");
     double d = v->get<double>();
-    if (!std::isfinite(d) || d < lo || d > hi) fail(key, fmt::format("{} is out of range [{}, {}]", d, lo, hi));
+    if (outsideFloatRange(d, lo, hi)) fail(key, fmt::format("{} is out of range [{}, {}]", d, lo, hi));
     out = toFloatInRange(d, [&](const std::string& why) { fail(key, why); });
     return true;
 }

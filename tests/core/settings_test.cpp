@@ -43,3 +43,27 @@ TEST(Settings, TypedChoicesReadAndWriteTheirNames) {
     } catch (const Error& e) { EXPECT_STREQ(e.what(), "scene.json: vignette.shape: 'oval' is not one of: round, square, star"); }
     EXPECT_EQ(settings.shape, Shape::round) << "a rejected name leaves the value";
 }
+
+namespace {
+struct ToleranceSettings {
+    float tolerance = 0.1f;
+    template <class V>
+    void visit(V& v) {
+        v.field("tolerance", tolerance, 0.001f, 10.0f);
+    }
+};
+}  // namespace
+
+// A bound is accepted as written: 0.001 (a double just below the float 0.001f) and 10 are in
+// [0.001, 10]; just outside either is refused, naming the value and the range.
+TEST(Settings, FloatBoundsAcceptTheValuesTheyName) {
+    ToleranceSettings t;
+    readSettings(Json{{"tolerance", 0.001}}, "taa", "s.json", t);
+    EXPECT_FLOAT_EQ(t.tolerance, 0.001f);
+    readSettings(Json{{"tolerance", 10}}, "taa", "s.json", t);
+    EXPECT_FLOAT_EQ(t.tolerance, 10.0f);
+    for (double bad : {0.0009, 10.001, 1e300}) try {
+            readSettings(Json{{"tolerance", bad}}, "taa", "s.json", t);
+            ADD_FAILURE() << "accepted " << bad;
+        } catch (const Error& e) { EXPECT_NE(std::string(e.what()).find("s.json: taa.tolerance: "), std::string::npos) << e.what(); }
+}
