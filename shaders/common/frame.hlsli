@@ -72,4 +72,9 @@ float3 skyRadiance(Texture2D<float4> map, SamplerState s, bool hasMap, float3 di
 // bright sample does not take over an edge pixel.
 float resolveWeight(float3 c) { return 1.0 / (1.0 + max(c.r, max(c.g, c.b))); }
 
+// The space TAA blends, bounds and keeps its history in (Karis 2014): c scaled by that weight,
+// below 1 whatever c's brightness, and its inverse.
+float3 toWeighted(float3 c) { return c * resolveWeight(c); }
+float3 fromWeighted(float3 c) { return c / max(1.0 - max(c.r, max(c.g, c.b)), 1e-4); }
+
 #endif

@@ -23,8 +23,6 @@ BIND(8) RWTexture2D<float4> outHistory;   // this frame's result, tone-mapped: t
 #include "post/taa_push.hlsli"
 [[vk::push_constant]] ConstantBuffer<TaaPush> pc;
 
-float3 toWeighted(float3 c) { return c / (1.0 + max(c.r, max(c.g, c.b))); }
-float3 fromWeighted(float3 c) { return c / max(1.0 - max(c.r, max(c.g, c.b)), 1e-4); }
 float3 toYCoCg(float3 c) { return float3(0.25 * c.r + 0.5 * c.g + 0.25 * c.b, 0.5 * c.r - 0.5 * c.b, -0.25 * c.r + 0.5 * c.g - 0.25 * c.b); }
 float3 fromYCoCg(float3 c) { return float3(c.x + c.y - c.z, c.x + c.z, c.x - c.y - c.z); }
 float distanceOf(float d) { return pc.proj.w / (d + pc.proj.z); }  // reversed-Z depth -> -view z

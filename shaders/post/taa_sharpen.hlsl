@@ -9,8 +9,6 @@ BIND(2) RWTexture2D<float4> output;
 #include "post/taa_push.hlsli"
 [[vk::push_constant]] ConstantBuffer<TaaSharpenPush> pc;
 
-float3 toWeighted(float3 c) { return c / (1.0 + max(c.r, max(c.g, c.b))); }
-float3 fromWeighted(float3 c) { return c / max(1.0 - max(c.r, max(c.g, c.b)), 1e-4); }
 float3 at(int2 p) { return toWeighted(max(source.Load(int3(clamp(p, int2(0, 0), int2(pc.size) - 1), 0)).rgb, 0.0)); }
 
 [numthreads(8, 8, 1)]

@@ -161,20 +161,22 @@ void applyEffectList(ChainSettings& s, const std::string& list) {
     }
 }
 
-const Effect* upscalingEffect(const ChainSettings& s) {
+// The first enabled effect in the order for which `has` holds, nullptr if none.
+static const Effect* firstEnabled(const ChainSettings& s, bool (*has)(const Effect&)) {
     for (const std::string& name : s.order) {
         const Effect* e = findEffect(name);
-        if (e && e->upscales && s.enabled(name)) return e;
+        if (e && has(*e) && s.enabled(name)) return e;
     }
     return nullptr;
 }
 
+const Effect* upscalingEffect(const ChainSettings& s) {
+    return firstEnabled(s, [](const Effect& e) { return e.upscales; });
+}
+
 glm::vec2 chainJitter(const ChainSettings& s, uint32_t frame, float scale) {
-    for (const std::string& name : s.order) {
-        const Effect* e = findEffect(name);
-        if (e && e->jitter && s.enabled(name)) return e->jitter(s.at(name), frame, scale);
-    }
-    return glm::vec2(0.0f);
+    const Effect* e = firstEnabled(s, [](const Effect& e) { return bool(e.jitter); });
+    return e ? e->jitter(s.at(e->name), frame, scale) : glm::vec2(0.0f);
 }
 
 ChainOutputs addPostChain(PostContext& pc, const ChainSettings& s) {

@@ -165,6 +165,14 @@ void updateFrameInputs(post::FrameInputs& fi, uint32_t& frameIndex, const SceneG
     fi.envColor = env.color;
 }
 
+// The frame as the effects after an upscaling one see it: the same inputs at the output size.
+post::FrameInputs atOutputSize(const post::FrameInputs& fi, const FrameRequest& req) {
+    post::FrameInputs out = fi;
+    out.width = req.width;
+    out.height = req.height;
+    return out;
+}
+
 // Where the lens flare's light is on screen: the brightest point or spot light, else the first
 // directional one.
 void placeFlare(post::FrameInputs& fi, const Scene& scene, const FrameConstants& f, const Camera& cam) {
@@ -217,9 +225,6 @@ void Renderer::updateFrameData(const FrameRequest& req) {
     for (const Instance& i : scene_.instances) prevModels_.push_back(i.transform);
     updateFrameInputs(frameInputs_, frameIndex_, g, scene_.environment, req, size, f, unjittered, hasPrevious);
     placeFlare(frameInputs_, scene_, f, cam);
-    frameInputsAtOutput_ = frameInputs_;
-    frameInputsAtOutput_.width = req.width;
-    frameInputsAtOutput_.height = req.height;
 }
 
 void Renderer::buildGraph(const FrameRequest& req) {
@@ -236,11 +241,7 @@ void Renderer::buildGraph(const FrameRequest& req) {
     frameInputs_.normal = lit.normal;
     frameInputs_.material = lit.material;
     frameInputs_.velocity = lit.velocity;
-    frameInputsAtOutput_.hdr = frameInputs_.hdr;
-    frameInputsAtOutput_.depth = frameInputs_.depth;
-    frameInputsAtOutput_.normal = frameInputs_.normal;
-    frameInputsAtOutput_.material = frameInputs_.material;
-    frameInputsAtOutput_.velocity = frameInputs_.velocity;
+    frameInputsAtOutput_ = atOutputSize(frameInputs_, req);  // the ids just set, for the effects' building
     post::PostContext pc{ctx_, *postState_, pipelines_, samplers_, *graph_, frameInputs_, &frameInputsAtOutput_};
     post::ChainOutputs out = post::addPostChain(pc, post_);
     if (!req.debugView.empty()) out.ldr = addDebugView(req.debugView, req.width, req.height);
@@ -400,6 +401,7 @@ FrameResult Renderer::render(const FrameRequest& req) {
         ++graphBuilds_;
         graphKey_ = key;
     }
+    frameInputsAtOutput_ = atOutputSize(frameInputs_, req);  // this frame's values, for recording
     if (spdlog::should_log(spdlog::level::debug)) log::debug("{}", graph_->text());
     FrameResult r;
     r.serialTiming = req.serialTiming;

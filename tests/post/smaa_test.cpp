@@ -49,13 +49,7 @@ Json edgeScene(const Json& render = Json::object()) {
 // One frame with exactly `effects` on (the tone mapper off: clamp and encode).
 Image renderWith(const Json& doc, const std::string& effects, const std::function<void(post::ChainSettings&)>& tweak = {}) {
     Scene scene = parseScene(doc, "");
-    render::Renderer r(test::context(), test::compiler(), scene);
-    post::applyEffectList(r.postSettings(), effects);
-    if (tweak) tweak(r.postSettings());
-    render::FrameRequest req;
-    req.width = kW;
-    req.height = kH;
-    return r.render(req).ldr;
+    return test::renderEffects(scene, kW, kH, effects, 1, tweak);
 }
 
 double meanError(const Image& a, const Image& b, const std::vector<bool>& mask = {}) { return test::meanRgbError(a, b, mask); }

@@ -54,18 +54,7 @@ Json withRender(Json doc, const Json& render) {
 // off: clamp and encode) and returns the last.
 Image renderFrames(Scene& scene, const std::string& effects, int frames, const std::function<void(post::ChainSettings&)>& tweak = {},
                    const std::function<void(int)>& beforeFrame = {}) {
-    render::Renderer r(test::context(), test::compiler(), scene);
-    post::applyEffectList(r.postSettings(), effects);
-    if (tweak) tweak(r.postSettings());
-    render::FrameRequest req;
-    req.width = kW;
-    req.height = kH;
-    render::FrameResult f;
-    for (int i = 0; i < frames; ++i) {
-        if (beforeFrame) beforeFrame(i);
-        f = r.render(req);
-    }
-    return f.ldr;
+    return test::renderEffects(scene, kW, kH, effects, frames, tweak, beforeFrame);
 }
 
 Image renderDocFrames(const Json& doc, const std::string& effects, int frames,

@@ -47,6 +47,22 @@ glm::vec3 ldrAt(const Image& img, int x, int y) {
     return glm::vec3(p[0], p[1], p[2]) / 255.0f;
 }
 
+Image renderEffects(Scene& scene, uint32_t width, uint32_t height, const std::string& effects, int frames,
+                    const std::function<void(post::ChainSettings&)>& tweak, const std::function<void(int)>& beforeFrame) {
+    render::Renderer r(context(), compiler(), scene);
+    post::applyEffectList(r.postSettings(), effects);
+    if (tweak) tweak(r.postSettings());
+    render::FrameRequest req;
+    req.width = width;
+    req.height = height;
+    render::FrameResult f;
+    for (int i = 0; i < frames; ++i) {
+        if (beforeFrame) beforeFrame(i);
+        f = r.render(req);
+    }
+    return f.ldr;
+}
+
 double meanRgbError(const Image& a, const Image& b, const std::vector<bool>& mask) {
     double sum = 0.0;
     size_t n = 0;

@@ -31,6 +31,12 @@ struct Rendered {
 Rendered renderDoc(const Json& doc, uint32_t width, uint32_t height, const std::filesystem::path& dir = {}, bool postEffects = false);
 inline Rendered renderWithPost(const Json& doc, uint32_t width, uint32_t height) { return renderDoc(doc, width, height, {}, true); }
 
+// Renders `frames` frames of `scene` at width × height with exactly the post effects in
+// `effects` on (the tone mapper off: clamp and encode) and returns the last display image.
+// `tweak` adjusts the chain's settings first; `beforeFrame(i)` runs before frame i (motion).
+Image renderEffects(Scene& scene, uint32_t width, uint32_t height, const std::string& effects, int frames = 1,
+                    const std::function<void(post::ChainSettings&)>& tweak = {}, const std::function<void(int)>& beforeFrame = {});
+
 // HDR pixel (linear RGB) and 8-bit pixel accessors.
 glm::vec3 hdrAt(const Image& img, int x, int y);
 glm::vec3 ldrAt(const Image& img, int x, int y);
