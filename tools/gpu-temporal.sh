@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # On the NVIDIA machine (shared/GPU.md): the GPU test suite, then `afterglow bench` of the demo at
-# 1920×1080 for the anti-aliasing choices and the quality presets, all in one run (same card, same
+# 1920×1080 for the anti-aliasing choices, ambient occlusion (GTAO full and half resolution,
+# SSAO) and the quality presets, all in one run (same card, same
 # clocks), then one before/after round of the default chain against an earlier build (the cost of
 # what changed in the scene passes). Carry `.gl`, `.gpu.tar.xz` (tools/gpu-bundle.sh) and
 # `.gpu-before.tar.xz` (see tools/gpu-before-after.sh). Reports land in $OUT.
@@ -19,9 +20,14 @@ bench() {  # name, then --set/--preset arguments
   local name=$1; shift
   $AG bench $ARGS "$@" -o "$OUT/bench_$name.json" > "$OUT/bench_$name.txt" 2>&1
   echo "$name: $(grep -E 'frame GPU' "$OUT/bench_$name.txt" | head -1)"
-  grep -E 'taa|smaa|fxaa' "$OUT/bench_$name.txt" | head -8
+  grep -E 'taa|smaa|fxaa|ao\.' "$OUT/bench_$name.txt" | head -12
 }
 bench default
+bench ao_off --set render.aa=none --set post.ao.enabled=false
+bench ao_gtao --set render.aa=none --set post.ao.enabled=true
+bench ao_gtao_half --set render.aa=none --set post.ao.enabled=true --set post.ao.half_resolution=true
+bench ao_ssao --set render.aa=none --set post.ao.enabled=true --set post.ao.variant=ssao
+bench ao_gtao_taa --set render.aa=none --set post.ao.enabled=true --set post.aa=taa
 bench taa --set post.aa=taa
 bench taa_msaa --set post.aa=taa --set render.aa=msaa
 bench taa_half --set post.aa=taa --set render.resolution_scale=0.5

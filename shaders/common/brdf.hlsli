@@ -63,4 +63,11 @@ float3 shIrradiance(float4 sh[9], float3 n) {
         + c1 * sh[8].rgb * (n.x * n.x - n.y * n.y));
 }
 
+// Lagarde & de Rousiers 2014 ("Moving Frostbite to PBR", specular occlusion from ambient
+// occlusion), with alpha = roughness^2: what the IBL specular is multiplied by, from the
+// visibility of the diffuse ambient. 1 when the visibility is 1.
+float specularOcclusion(float NoV, float visibility, float alpha) {
+    return saturate(pow(NoV + visibility, exp2(-16.0 * alpha - 1.0)) - 1.0 + visibility);
+}
+
 #endif

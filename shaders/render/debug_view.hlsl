@@ -4,6 +4,7 @@
 //  3 octahedral normal (n*0.5+0.5)   4 alpha channel (e.g. SSR confidence)
 //  5 velocity (UV units): hue is the direction of motion (red +x, towards yellow-green +y, i.e.
 //    down), brightness its length, full at 16 output pixels × 2^-EV; still pixels are black
+//  6 R as a grey level, as it is (a visibility such as ao.visibility)
 #include "common/frame.hlsli"
 
 BIND(0) Texture2D<float4> source;
@@ -38,6 +39,7 @@ void main(uint3 id : SV_DispatchThreadID) {
         float len = length(px);
         c = len > 0.0 ? hueColor(frac(atan2(px.y, px.x) / (2.0 * PI) + 1.0)) * saturate(len / 16.0 * pc.exposure) : 0.0;
     }
+    else if (pc.mode == 6) c = v.rrr;
     else c = v.aaa;
     output[id.xy] = float4(c, 1.0);
 }

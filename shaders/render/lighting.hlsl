@@ -1,7 +1,9 @@
 // Lighting (compute): reads the G-buffer and writes HDR colour (RGBA16F).
 // Blinn-Phong (the thesis's terms) or metallic-roughness GGX per pixel; directional, point and spot
 // lights; PCF-filtered shadow map for one directional light; HDR equirect sky as background and
-// image-based ambient (SH irradiance + mip-filtered specular).
+// image-based ambient (SH irradiance + mip-filtered specular). The ambient and image-based light
+// (never the direct light) are multiplied by the scene inputs' visibility (ambient occlusion):
+// R for the diffuse part, and the IBL specular by the specular occlusion derived from G.
 // With MSAA_SAMPLES > 1 the G-buffer is multisampled: pixels whose samples differ (edges) are
 // lit per sample and resolved with weights 1/(1+max(rgb)) so bright edges don't alias; the
 // others are lit once. Resolved depth / normal / material are written for the post chain.
@@ -43,6 +45,8 @@ BIND(15) Texture2DMS<float2> gVelocity;
 BIND(15) Texture2D<float2> gVelocity;
 #endif
 BIND(16) RWTexture2D<float4> outVelocity;
+BIND(17) Texture2D<float2> ambientVisibility;  // at the G-buffer's size, or 1×1 of 1 (no AO)
+BIND(18) SamplerState pointClamp;
 
 struct Surface {
     float3 albedo;
@@ -143,9 +147,10 @@ float3 shade(Surface s, float2 uv) {
         float3 diffuse = shIrradiance(frame.sh, Nw) * frame.envParams.x * s.albedo * (1.0 - second) / PI;
         float lod = roughness * (frame.envParams.z - 1.0);
         float3 specular = sky(R, lod) * envBRDFApprox(f0, roughness, NoV);
-        color += (diffuse + specular) * s.ao;
+        float2 vis = ambientVisibility.SampleLevel(pointClamp, uv, 0.0);
+        color += (diffuse * vis.r + specular * specularOcclusion(NoV, vis.g, roughness * roughness)) * s.ao;
     } else {
-        color += frame.ambient.rgb * s.albedo * s.ao;  // the thesis's constant ambient
+        color += frame.ambient.rgb * s.albedo * s.ao * ambientVisibility.SampleLevel(pointClamp, uv, 0.0).r;  // the thesis's constant ambient
     }
     return color + s.emissive.rgb;
 }

@@ -4,8 +4,10 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <glm/gtc/constants.hpp>
+#include <thread>
 
 #include "core/error.h"
 #include "core/math.h"
@@ -252,13 +254,117 @@ private:
     std::array<glm::vec3, 9> sh_{};
 };
 
+// The camera ray through the centre of pixel (x, y) (top-left origin), with the rasterizer's own
+// view and reversed-Z projection (core/math.h), so a traced pixel is the GPU's pixel.
+class CameraRays {
+public:
+    CameraRays(const Camera& cam, int w, int h)
+        : origin_(cam.position),
+          w_(w),
+          h_(h),
+          inv_(glm::inverse(perspectiveReversedZ(glm::radians(cam.fov), float(w) / float(h), cam.zNear, cam.zFar) *
+                            viewMatrix(cam.position, cam.target))) {}
+    glm::vec3 origin() const { return origin_; }
+    glm::vec3 direction(int x, int y) const {
+        glm::vec2 ndc((x + 0.5f) / w_ * 2 - 1, (y + 0.5f) / h_ * 2 - 1);
+        glm::vec4 farP = inv_ * glm::vec4(ndc, 0.5f, 1.0f);
+        return glm::normalize(glm::vec3(farP) / farP.w - origin_);
+    }
+
+private:
+    glm::vec3 origin_;
+    int w_, h_;
+    glm::mat4 inv_;
+};
+
+// PCG hash (Jarzynski & Olano 2020): decorrelates neighbouring pixels' sample rotations.
+uint32_t pcgHash(uint32_t v) {
+    uint32_t state = v * 747796405u + 2891336453u;
+    uint32_t word = ((state >> ((state >> 28u) + 4u)) ^ state) * 277803737u;
+    return (word >> 22u) ^ word;
+}
+
+// The Hammersley set of n points in [0,1)^2: (i + 1/2) / n beside the base-2 radical inverse of i.
+std::vector<glm::vec2> hammersley(int n) {
+    std::vector<glm::vec2> pts(static_cast<size_t>(n));
+    for (uint32_t i = 0; i < uint32_t(n); ++i) {
+        uint32_t b = i;
+        b = (b << 16u) | (b >> 16u);
+        b = ((b & 0x55555555u) << 1u) | ((b & 0xAAAAAAAAu) >> 1u);
+        b = ((b & 0x33333333u) << 2u) | ((b & 0xCCCCCCCCu) >> 2u);
+        b = ((b & 0x0F0F0F0Fu) << 4u) | ((b & 0xF0F0F0F0u) >> 4u);
+        b = ((b & 0x00FF00FFu) << 8u) | ((b & 0xFF00FF00u) >> 8u);
+        pts[i] = {(float(i) + 0.5f) / float(n), float(b >> 8u) * 0x1p-24f};
+    }
+    return pts;
+}
+
+// A cosine-weighted direction about +Z (Malley): the point of the unit disk that Shirley and
+// Chiu's concentric map gives for u (area-preserving, so uniform points stay uniform and
+// low-discrepancy), lifted onto the hemisphere.
+glm::vec3 cosineHemisphere(glm::vec2 u) {
+    float a = 2 * u.x - 1, b = 2 * u.y - 1;
+    if (a == 0 && b == 0) return {0, 0, 1};
+    float r, phi;
+    if (std::abs(a) > std::abs(b)) {
+        r = a, phi = glm::quarter_pi<float>() * (b / a);
+    } else {
+        r = b, phi = glm::half_pi<float>() - glm::quarter_pi<float>() * (a / b);
+    }
+    glm::vec2 d = r * glm::vec2(std::cos(phi), std::sin(phi));
+    return {d, std::sqrt(std::max(0.0f, 1 - glm::dot(d, d)))};
+}
+
+// A direction in the frame about unit normal n (Duff et al. 2017, "Building an Orthonormal
+// Basis, Revisited"): no singularity, unlike cross products with a fixed axis.
+glm::vec3 toFrame(glm::vec3 n, glm::vec3 v) {
+    float sign = std::copysign(1.0f, n.z), a = -1.0f / (sign + n.z), b = n.x * n.y * a;
+    glm::vec3 t(1 + sign * n.x * n.x * a, sign * b, -sign * n.x), s(b, sign + n.y * n.y * a, -n.y);
+    return t * v.x + s * v.y + n * v.z;
+}
+
+// The fraction of the rotated points whose cosine-weighted rays from the hit escape radius.
+float hitVisibility(const Tracer& tracer, const Tracer::Hit& hit, const std::vector<glm::vec2>& pts, glm::vec2 shift, float radius) {
+    // Lift the origin off the surface by more than the hit point's rounding error (which grows
+    // with the ray length and the coordinates' size), so a flat surface does not occlude itself.
+    glm::vec3 p = glm::abs(hit.p);
+    glm::vec3 o = hit.p + hit.n * (1e-4f * hit.t + 1e-6f * std::max({1.0f, p.x, p.y, p.z}));
+    int open = 0;
+    for (glm::vec2 u : pts) {
+        u += shift;  // Cranley-Patterson rotation, wrapped into [0,1)
+        u -= glm::vec2(glm::greaterThanEqual(u, glm::vec2(1.0f)));
+        open += !tracer.occluded(o, toFrame(hit.n, cosineHemisphere(u)), radius);
+    }
+    return float(open) / float(pts.size());
+}
+
+void checkAmbientOcclusionParameters(int w, int h, float radius, int rays) {
+    const char* where = "traceAmbientOcclusion";
+    if (w < 1) throw Error(where, fmt::format("width must be at least 1, got {}", w));
+    if (h < 1) throw Error(where, fmt::format("height must be at least 1, got {}", h));
+    if (!(radius > 0) || !std::isfinite(radius)) throw Error(where, fmt::format("radius must be positive and finite, got {}", radius));
+    if (rays < 1 || rays > 65536) throw Error(where, fmt::format("raysPerPixel must be in 1..65536, got {}", rays));
+}
+
+// Calls row(y) for every y in [0, h) on all hardware threads; rows are taken from a shared
+// counter, so the split balances itself and each row is still computed exactly once.
+template <class Row>
+void forEachRowInParallel(int h, const Row& row) {
+    std::atomic<int> next{0};
+    auto work = [&] {
+        for (int y = next++; y < h; y = next++) row(y);
+    };
+    std::vector<std::thread> threads(std::clamp(int(std::thread::hardware_concurrency()), 1, h) - 1);
+    for (std::thread& t : threads) t = std::thread(work);
+    work();
+    for (std::thread& t : threads) t.join();
+}
+
 }  // namespace
 
 ReflectionReference traceReflections(const Scene& scene, const Camera& cam, int w, int h) {
     Tracer tracer(scene);
-    glm::mat4 view = viewMatrix(cam.position, cam.target);
-    glm::mat4 proj = perspectiveReversedZ(glm::radians(cam.fov), float(w) / float(h), cam.zNear, cam.zFar);
-    glm::mat4 inv = glm::inverse(proj * view);
+    CameraRays rays(cam, w, h);
     ReflectionReference out;
     out.reflection.width = w;
     out.reflection.height = h;
@@ -267,10 +373,8 @@ ReflectionReference traceReflections(const Scene& scene, const Camera& cam, int 
     out.reflectivity.assign(size_t(w) * h, 0.0f);
     for (int y = 0; y < h; ++y)
         for (int x = 0; x < w; ++x) {
-            glm::vec2 ndc((x + 0.5f) / w * 2 - 1, (y + 0.5f) / h * 2 - 1);
-            glm::vec4 farP = inv * glm::vec4(ndc, 0.5f, 1.0f);
-            glm::vec3 d = glm::normalize(glm::vec3(farP) / farP.w - cam.position);
-            Tracer::Hit hit = tracer.intersect(cam.position, d);
+            glm::vec3 d = rays.direction(x, y);
+            Tracer::Hit hit = tracer.intersect(rays.origin(), d);
             if (!hit.hit || hit.m->reflectivity <= 0.0f) continue;
             glm::vec3 r = glm::normalize(glm::reflect(d, hit.n));
             Tracer::Hit second = tracer.intersect(hit.p + hit.n * 1e-3f, r);
@@ -282,6 +386,25 @@ ReflectionReference traceReflections(const Scene& scene, const Camera& cam, int 
             p[3] = 1.0f;
             out.reflectivity[size_t(y) * w + x] = hit.m->reflectivity;
         }
+    return out;
+}
+
+AmbientOcclusionReference traceAmbientOcclusion(const Scene& scene, const Camera& cam, int w, int h, float radius, int raysPerPixel) {
+    checkAmbientOcclusionParameters(w, h, radius, raysPerPixel);
+    Tracer tracer(scene);
+    CameraRays rays(cam, w, h);
+    const std::vector<glm::vec2> pts = hammersley(raysPerPixel);
+    AmbientOcclusionReference out{w, h, std::vector<float>(size_t(w) * h, 1.0f), std::vector<float>(size_t(w) * h, 0.0f)};
+    forEachRowInParallel(h, [&](int y) {
+        for (int x = 0; x < w; ++x) {
+            Tracer::Hit hit = tracer.intersect(rays.origin(), rays.direction(x, y));
+            if (!hit.hit) continue;
+            uint32_t h1 = pcgHash(uint32_t(x) + pcgHash(uint32_t(y))), h2 = pcgHash(h1);
+            glm::vec2 shift(float(h1 >> 8u) * 0x1p-24f, float(h2 >> 8u) * 0x1p-24f);
+            out.visibility[size_t(y) * w + x] = hitVisibility(tracer, hit, pts, shift, radius);
+            out.coverage[size_t(y) * w + x] = 1.0f;
+        }
+    });
     return out;
 }
 

@@ -4,6 +4,8 @@
 // reflection of the camera ray is traced and what it hits is shaded with the renderer's own
 // lighting model (emissive + every light with ray-traced shadows + ambient / image-based light),
 // or the environment on a miss; so what SSR cannot see (off screen, hidden) is there too.
+// The same tracer gives the ambient-occlusion ground truth. Both trace pixel (x, y) through the
+// centre of the GPU rasterizer's pixel (x, y), top row first.
 #include <vector>
 
 #include "asset/scene.h"
@@ -16,5 +18,20 @@ struct ReflectionReference {
 };
 
 ReflectionReference traceReflections(const Scene& scene, const Camera& camera, int width, int height);
+
+// Ray-traced ambient occlusion: for each pixel's camera-ray hit, the cosine-weighted fraction of
+// the hemisphere about the surface normal whose rays travel `radius` world units without hitting
+// anything (a hard cutoff). The ground truth for the screen-space AO variants.
+struct AmbientOcclusionReference {
+    int width = 0, height = 0;
+    std::vector<float> visibility;  // per pixel, row-major, top row first as the GPU's; 1 where the camera ray hits nothing
+    std::vector<float> coverage;    // 1 where the camera ray hits a surface, 0 on the sky
+};
+
+// raysPerPixel cosine-weighted rays per pixel from a low-discrepancy set, rotated per pixel
+// (deterministic: the same output every run, whatever the thread count). Throws Error unless
+// radius > 0 and finite, 1 <= raysPerPixel <= 65536 and width, height >= 1.
+AmbientOcclusionReference traceAmbientOcclusion(const Scene& scene, const Camera& camera, int width, int height, float radius,
+                                                int raysPerPixel);
 
 }  // namespace afterglow::analysis

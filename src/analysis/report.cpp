@@ -67,11 +67,19 @@ Json toJson(const StudyReport& r) {
     return j;
 }
 
+// A number an entry's settings carry (the AO part's bias, MAE, AO ms), NaN when absent.
+static double setting(const StudyEntry& e, const char* key) {
+    return e.settings.is_object() && e.settings.contains(key) && e.settings[key].is_number() ? e.settings[key].get<double>() : NAN;
+}
+
 std::string toCsv(const StudyReport& r) {
-    std::string s = "camera,name,group,reference,psnr_db,ssim,flip,gpu_ms\n";
+    // bias and mae: the AO visibility's against the ray-traced one (empty for other entries).
+    std::string s = "camera,name,group,reference,psnr_db,ssim,flip,gpu_ms,bias,mae\n";
+    auto opt = [](double v) { return std::isfinite(v) ? fmt::format("{:.6f}", v) : ""; };
     for (const StudyEntry& e : r.entries)
-        s += fmt::format("{},\"{}\",{},\"{}\",{},{:.6f},{:.6f},{:.4f}\n", e.camera, e.name, e.group, e.reference,
-                         std::isfinite(e.psnr) ? fmt::format("{:.4f}", e.psnr) : "inf", e.ssim, e.flip, e.gpuMs);
+        s += fmt::format("{},\"{}\",{},\"{}\",{},{:.6f},{:.6f},{:.4f},{},{}\n", e.camera, e.name, e.group, e.reference,
+                         std::isfinite(e.psnr) ? fmt::format("{:.4f}", e.psnr) : "inf", e.ssim, e.flip, e.gpuMs, opt(setting(e, "bias")),
+                         opt(setting(e, "mae")));
     return s;
 }
 
@@ -160,6 +168,71 @@ std::string temporalSection(const StudyReport& r) {
            scatterChart("flicker vs cost", flick, "GPU ms", "flicker") + "</div>";
 }
 
+bool isAoGroup(const std::string& g) { return g.rfind("ao_", 0) == 0; }
+
+std::string dbText(double psnr) { return std::isfinite(psnr) ? fmt::format("{:.2f}", psnr) : "∞"; }
+
+// An image with its caption, and below it the FLIP map and |difference| when it has a reference.
+std::string aoFigure(const StudyEntry& e, const std::string& caption) {
+    std::string h = fmt::format("<figure><img src=\"{}\">", dataUri(e.image));
+    if (!e.flipMap.empty())
+        h += fmt::format("<div class=\"grid\"><img src=\"{}\" title=\"FLIP error (magma)\"><img src=\"{}\" title=\"|difference|\"></div>",
+                         dataUri(e.flipMap), dataUri(e.diffMap));
+    return h + "<figcaption><b>" + esc(e.name) + "</b>" + caption + "</figcaption></figure>";
+}
+
+// Each AO variant's visibility against the ray-traced one: numbers, then the maps side by side.
+std::string aoVisibilityPart(const std::vector<const StudyEntry*>& cam) {
+    std::string table =
+        "<table><tr><th>variant</th><th>resolution</th><th>PSNR dB</th><th>FLIP</th><th>bias</th><th>MAE</th><th>AO ms</th>"
+        "<th>frame ms</th></tr>";
+    std::string images = "<div class=\"grid\">";
+    for (const StudyEntry* e : cam) {
+        if (e->group == "ao_reference") images += aoFigure(*e, ": the truth");
+        if (e->group != "ao_vs_ray_traced") continue;
+        std::string variant = e->settings.value("variant", std::string("?"));
+        bool half = e->settings.value("half_resolution", false);
+        table += fmt::format(
+            "<tr><td>{}</td><td>{}</td><td>{}</td><td>{:.4f}</td><td>{:+.4f}</td><td>{:.4f}</td><td>{:.3f}</td><td>{:.3f}</td></tr>",
+            esc(variant), half ? "half" : "full", dbText(e->psnr), e->flip, setting(*e, "bias"), setting(*e, "mae"), setting(*e, "ao_ms"),
+            e->gpuMs);
+        images +=
+            aoFigure(*e, fmt::format(": bias {:+.3f}, MAE {:.3f}; below: FLIP map, |difference|", setting(*e, "bias"), setting(*e, "mae")));
+    }
+    return table + "</table>" + images + "</div>";
+}
+
+// The final frame with each variant (and without AO) against the frame lit with ray-traced AO.
+std::string aoFinalPart(const std::vector<const StudyEntry*>& cam) {
+    std::string table = "<table><tr><th>final image</th><th>PSNR dB</th><th>SSIM</th><th>FLIP</th><th>AO ms</th><th>frame ms</th></tr>";
+    std::string images = "<div class=\"grid\">";
+    for (const StudyEntry* e : cam) {
+        if (e->group == "ao_final_reference") images += aoFigure(*e, ": the reference");
+        if (e->group != "ao_final") continue;
+        double aoMs = setting(*e, "ao_ms");
+        table += fmt::format("<tr><td>{}</td><td>{}</td><td>{:.4f}</td><td>{:.4f}</td><td>{}</td><td>{:.3f}</td></tr>", esc(e->name),
+                             dbText(e->psnr), e->ssim, e->flip, aoMs > 0 ? fmt::format("{:.3f}", aoMs) : "–", e->gpuMs);
+        images += aoFigure(*e, fmt::format(": FLIP {:.4f}, PSNR {} dB", e->flip, dbText(e->psnr)));
+    }
+    return table + "</table>" + images + "</div>";
+}
+
+std::string aoSection(const StudyReport& r) {
+    std::map<std::string, std::vector<const StudyEntry*>> byCamera;
+    for (const StudyEntry& e : r.entries)
+        if (isAoGroup(e.group)) byCamera[e.camera].push_back(&e);
+    if (byCamera.empty()) return "";
+    std::string h =
+        "<h2>Ambient occlusion vs ray tracing</h2><p>Each AO variant's visibility (<code>ao.visibility</code>, R; only AO on, "
+        "intensity and power 1) against Embree ray-traced AO with the scene's radius, over the pixels with a surface. Maps are "
+        "grey v·255 (no transfer curve, as the debug view shows them): black is fully occluded. <b>bias</b>: mean(variant − "
+        "truth), negative means too dark; <b>MAE</b>: mean |variant − truth|. <b>AO ms</b>: the <code>ao.*</code> passes; "
+        "<b>frame ms</b>: the whole frame. Then the final image (the scene's chain) with each variant, and with no AO, against "
+        "the final image lit with the ray-traced AO.</p>";
+    for (auto& [cam, entries] : byCamera) h += "<h3>Camera " + esc(cam) + "</h3>" + aoVisibilityPart(entries) + aoFinalPart(entries);
+    return h;
+}
+
 }  // namespace
 
 std::string toHtml(const StudyReport& r) {
@@ -201,7 +274,7 @@ figure{margin:0}figcaption{font-size:12px;max-width:340px}img{image-rendering:pi
              "</div>";
         h += "<div class=\"grid\">";
         for (const StudyEntry& e : r.entries) {
-            if (e.camera != cam) continue;
+            if (e.camera != cam || isAoGroup(e.group)) continue;  // the AO section shows those
             const StudyEntry* ref = byName.count(e.reference) ? byName[e.reference] : nullptr;
             h += "<figure>";
             if (ref) {
@@ -224,6 +297,7 @@ figure{margin:0}figcaption{font-size:12px;max-width:340px}img{image-rendering:pi
         }
         h += "</div>";
     }
+    h += aoSection(r);
     h += temporalSection(r);
     h += "<h2>Settings</h2><pre>" + esc(r.entries.empty() ? "" : r.entries.front().settings.dump(1)) + "</pre>";
     return h + "</body></html>\n";

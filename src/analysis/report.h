@@ -1,6 +1,7 @@
 #pragma once
 // The study's report: every number in JSON and CSV, and a self-contained HTML page (images
-// inline, A/B sliders, metric tables, cost and error bar charts as inline SVG) that opens offline.
+// inline, A/B sliders, metric tables, cost and error bar charts as inline SVG, the AO variants
+// beside ray-traced AO) that opens offline.
 #include <string>
 #include <vector>
 
@@ -17,13 +18,14 @@ struct PassCost {
 struct StudyEntry {
     std::string camera;     // "cam0", ...
     std::string name;       // e.g. "bloom alone", "all but ssr", "tonemap=agx", "msaa4"
-    std::string group;      // baseline | alone | all | all_but | variant | aa | reference
+    std::string group;      // baseline | alone | all | all_but | variant | aa | reference | ssr_reference |
+                            // ssr_vs_ray_traced | ao_reference | ao_vs_ray_traced | ao_final_reference | ao_final
     std::string reference;  // the entry it is measured against ("" for none)
     double psnr = 0, ssim = 0, flip = 0;
     double gpuMs = 0;
     std::vector<PassCost> passes;
     Image image, flipMap, diffMap;  // diff/flip empty when there is no reference
-    Json settings;
+    Json settings;                  // what ran; the AO part adds variant, half_resolution, bias, mae, ao_ms
 };
 
 // One anti-aliasing method along the temporal study's camera path (app/temporal_study.h).

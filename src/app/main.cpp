@@ -91,6 +91,11 @@ void addRender(CLI::App& app, Commands& c) {
     render->add_option("--debug-view", ro.debugView,
                        "output this graph resource instead (e.g. lighting.depth, lighting.normal, ssr.reflection, bloom.down2; a wrong "
                        "name lists the frame's)");
+    render
+        ->add_option("--ao-rays", ro.aoRays,
+                     "light the ambient with Embree ray-traced ambient occlusion of this many rays per pixel at post.ao's radius, "
+                     "instead of the screen-space AO (its ground truth)")
+        ->check(CLI::Range(1, 65536));
     render->add_option("--graph", ro.graphDot, "write the render graph as Graphviz dot");
     render->add_option("--frames", ro.frames, "frames to render, 1/fps apart in the scene's time (the output and timings are the last's)")
         ->check(CLI::Range(1, 100000));

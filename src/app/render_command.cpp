@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <optional>
 
+#include "app/ao_reference.h"
 #include "app/commands.h"
 #include "app/gpu_session.h"
 #include "asset/camera_path.h"
@@ -131,6 +132,17 @@ StillRender renderFrames(const RenderOptions& o, Scene& scene, render::Renderer&
     // lavapipe's timestamps don't bracket compute work: time passes one by one on the host there.
     req.serialTiming = ctx.info().type == "cpu";
     req.frameTime = 1.0f / o.fps;
+    // The ground truth of the AO: traced once, for the scene as it is in the last frame (the one
+    // written), at the output's pixels.
+    Image tracedAo;
+    if (o.aoRays > 0) {
+        animateScene(scene, o.time + float(o.frames - 1) / o.fps);
+        if (scene.render.aa == AntiAliasing::ssaa || scene.render.resolutionScale < 1.0f)
+            throw Error("--ao-rays", "traces at the output's pixels: not with render.aa = ssaa or render.resolution_scale < 1");
+        tracedAo =
+            app::tracedLitVisibility(scene, scene.camera, o.width, o.height, o.aoRays, renderer.postSettings().get<post::AoSettings>());
+        req.ambientOcclusion = &tracedAo;
+    }
     StillRender r;
     auto t0 = std::chrono::steady_clock::now();
     for (int i = 0; i < o.frames; ++i) {

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -12,12 +13,14 @@
 #include "analysis/metrics.h"
 #include "analysis/raytrace.h"
 #include "analysis/report.h"
+#include "app/ao_reference.h"
 #include "app/gpu_session.h"
 #include "app/temporal_study.h"
 #include "asset/scene.h"
 #include "core/error.h"
 #include "core/file.h"
 #include "gpu/shader.h"
+#include "post/ao.h"
 #include "post/ssr.h"
 #include "render/renderer.h"
 
@@ -101,6 +104,41 @@ void progress(size_t done, size_t total, const std::string& what) {
     if (done == total) std::fprintf(stderr, "\n");
 }
 
+// ---- ambient occlusion helpers
+
+// Visibility as 8-bit grey, v·255 with no transfer curve: what the debug view of ao.visibility
+// shows, so PSNR and FLIP measure the map as one sees it there.
+Image greyImage(const std::vector<float>& v, int w, int h) {
+    Image img;
+    img.width = w;
+    img.height = h;
+    img.u8.resize(size_t(w) * size_t(h) * 4, 255);
+    for (size_t i = 0; i < v.size(); ++i)
+        for (size_t c = 0; c < 3; ++c) img.u8[i * 4 + c] = uint8_t(std::lround(std::clamp(v[i], 0.0f, 1.0f) * 255.0f));
+    return img;
+}
+
+// Channel c of an RGBA float image (a read-back graph resource).
+std::vector<float> channel(const Image& rgba, size_t c) {
+    std::vector<float> out(size_t(rgba.width) * size_t(rgba.height));
+    for (size_t i = 0; i < out.size(); ++i) out[i] = rgba.f32[i * 4 + c];
+    return out;
+}
+
+std::string aoLabel(const std::string& variant, bool half) { return "ao=" + variant + (half ? ", half resolution" : ""); }
+
+// The AO passes' time: every pass the effect adds is named "ao.*".
+double aoMs(const render::FrameResult& f) {
+    double ms = 0;
+    for (const auto& t : f.timings)
+        if (t.name.rfind("ao.", 0) == 0) ms += t.ms;
+    return ms;
+}
+
+size_t coveredPixels(const analysis::AmbientOcclusionReference& rt) {
+    return size_t(std::count_if(rt.coverage.begin(), rt.coverage.end(), [](float c) { return c > 0; }));
+}
+
 // One study run: its machine, the base scene and chain, the report it fills, and its steps.
 struct StudyRun {
     const Options& o;
@@ -141,13 +179,15 @@ struct StudyRun {
     }
 
     // The second of two frames: the first builds pipelines and settles auto exposure one step.
-    render::FrameResult renderTwice(render::Renderer& r, const Camera& camera, const std::string& readResource = "") {
+    render::FrameResult renderTwice(render::Renderer& r, const Camera& camera, const std::string& readResource = "",
+                                    const Image* ambientOcclusion = nullptr) {
         render::FrameRequest req;
         req.width = uint32_t(o.width);
         req.height = uint32_t(o.height);
         req.camera = camera;
         req.serialTiming = serial;
         req.readResource = readResource;
+        req.ambientOcclusion = ambientOcclusion;
         r.render(req);
         return r.render(req);
     }
@@ -189,6 +229,7 @@ struct StudyRun {
 
     // Reflections: each SSR variant's reflection against the ray-traced one (Embree), on the
     // reflective pixels only.
+    static size_t reflectionSteps() { return 1 + post::findEffect("ssr")->variants().size(); }
     void reflectionsFrom(const std::string& camName, const Camera& camera) {
         progress(done, total, camName + " ray-traced reflections");
         auto rtStart = std::chrono::steady_clock::now();
@@ -245,6 +286,154 @@ struct StudyRun {
         }
     }
 
+    // ---- Ambient occlusion: each AO variant's visibility against ray-traced AO (Embree, the
+    // scene's radius), and the final frame lit with each against the frame lit with ray-traced AO.
+    static constexpr const char* kAoTruth = "ao, ray traced";
+    static constexpr const char* kAoFinalTruth = "final, ray-traced ao";
+    // The reference's own noise at 256 cosine-weighted rays is at most 0.5/√256 ≈ 0.03 per pixel
+    // (at v = 0.5), under the variants' errors; it costs 0.4-0.9 s at 320×180 on two cores.
+    static constexpr int kAoRays = 256;
+
+    // Steps of ambientOcclusionFrom: the trace, each variant's visibility at full and half
+    // resolution, the ray-traced final frame, each variant's final frame, and the one without AO.
+    static size_t ambientOcclusionSteps() { return 3 + 4 * post::findEffect("ao")->variants().size(); }
+
+    void ambientOcclusionFrom(const std::string& camName, const Camera& camera) {
+        analysis::AmbientOcclusionReference rt = traceAo(camName, camera);
+        const Image truth = report.entries.back().image;  // a copy: entries grow below
+        for (const std::string& variant : post::findEffect("ao")->variants())
+            for (bool half : {false, true}) aoVisibility(camName, camera, rt, truth, variant, half);
+        aoFinals(camName, camera, rt);
+    }
+
+    analysis::AmbientOcclusionReference traceAo(const std::string& camName, const Camera& camera) {
+        progress(done, total, camName + " ray-traced ao");
+        const float radius = baseChain.get<post::AoSettings>().radius;
+        auto start = std::chrono::steady_clock::now();
+        analysis::AmbientOcclusionReference rt = analysis::traceAmbientOcclusion(base, camera, o.width, o.height, radius, kAoRays);
+        double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+        analysis::StudyEntry truth;
+        truth.camera = camName;
+        truth.name = kAoTruth;
+        truth.group = "ao_reference";
+        truth.image = greyImage(rt.visibility, o.width, o.height);
+        truth.settings = {{"method",
+                           "Embree 3 ray tracing on the CPU: the cosine-weighted fraction of the hemisphere about each pixel's "
+                           "surface normal whose rays travel the radius unoccluded (hard cutoff)"},
+                          {"radius", radius},
+                          {"rays_per_pixel", kAoRays},
+                          {"covered_pixels", coveredPixels(rt)},
+                          {"encoding", "visibility v as grey v*255, no transfer curve (as the GPU debug view shows ao.visibility)"},
+                          {"cpu_ms", ms}};
+        report.entries.push_back(std::move(truth));
+        ++done;
+        return rt;
+    }
+
+    // The AO part renders at the traced pixels: the output size, without SSAA or a resolution
+    // scale, which would put the visibility at another size than the ray tracer's.
+    std::vector<std::string> aoRenderOverrides() const {
+        std::vector<std::string> ov;
+        if (base.render.ssaa()) ov.push_back("render.aa=none");
+        if (base.render.resolutionScale != 1.0f) ov.push_back("render.resolution_scale=1");
+        return ov;
+    }
+
+    // The base chain with AO on as `variant`. `alone`: only AO runs (nothing else changes the
+    // visibility, and no TAA jitter moves it off the traced pixel centres), with intensity and
+    // power 1, since the reference is the bare visibility.
+    post::ChainSettings aoChain(const std::string& variant, bool half, bool alone) const {
+        post::ChainSettings s = baseChain;
+        if (alone) post::applyEffectList(s, "ao");
+        s.setEnabled("ao", true);
+        post::AoSettings& ao = s.get<post::AoSettings>();
+        parseChoice(variant, ao.variant);
+        ao.halfResolution = half;
+        if (alone) ao.intensity = ao.power = 1.0f;
+        return s;
+    }
+
+    void aoVisibility(const std::string& camName, const Camera& camera, const analysis::AmbientOcclusionReference& rt, const Image& truth,
+                      const std::string& variant, bool half) {
+        std::string label = aoLabel(variant, half);
+        progress(done, total, camName + " " + label + " vs ray traced");
+        render::Renderer& r = *rendererFor(aoRenderOverrides()).second;
+        r.postSettings() = aoChain(variant, half, true);
+        render::FrameResult f = renderTwice(r, camera, "ao.visibility");
+        std::vector<float> v = channel(f.resource, 0);
+        analysis::StudyEntry e = frameEntry(camName, label + " visibility", "ao_vs_ray_traced", kAoTruth, f, r);
+        e.image = greyImage(v, o.width, o.height);
+        // PSNR and FLIP over the pixels with a surface only (the sky has no occlusion to get right).
+        e.psnr = analysis::psnrMasked(e.image, truth, rt.coverage);
+        e.ssim = analysis::ssim(e.image, truth);
+        analysis::FlipResult fl = analysis::flip(truth, e.image, o.pixelsPerDegree);
+        e.flip = analysis::maskedMean(fl.map, rt.coverage);
+        e.flipMap = analysis::colourMap(fl.map, o.width, o.height);
+        e.diffMap = analysis::differenceHeatmap(e.image, truth);
+        std::vector<float> diff(v.size()), absDiff(v.size());
+        for (size_t i = 0; i < v.size(); ++i) {
+            diff[i] = v[i] - rt.visibility[i];
+            absDiff[i] = std::abs(diff[i]);
+        }
+        e.settings["variant"] = variant;
+        e.settings["half_resolution"] = half;
+        e.settings["bias"] = analysis::maskedMean(diff, rt.coverage);  // < 0: darker than the truth
+        e.settings["mae"] = analysis::maskedMean(absDiff, rt.coverage);
+        e.settings["ao_ms"] = aoMs(f);
+        report.entries.push_back(std::move(e));
+        ++done;
+    }
+
+    // The final frame lit with the ray-traced AO, then with each variant and with none, each
+    // against it: what each variant's error does to the image, and what AO adds at all.
+    void aoFinals(const std::string& camName, const Camera& camera, const analysis::AmbientOcclusionReference& rt) {
+        progress(done, total, camName + " " + kAoFinalTruth);
+        render::Renderer& r = *rendererFor(aoRenderOverrides()).second;
+        r.postSettings() = baseChain;
+        r.postSettings().setEnabled("ao", false);
+        const post::AoSettings& ao = baseChain.get<post::AoSettings>();
+        Image given = app::litVisibility(rt, ao);
+        render::FrameResult f = renderTwice(r, camera, "", &given);
+        size_t ref = report.entries.size();
+        report.entries.push_back(frameEntry(camName, kAoFinalTruth, "ao_final_reference", "", f, r));
+        report.entries.back().settings["ambient_occlusion"] =
+            "ray traced (ao, ray traced), shaped by the scene's intensity, power and specular occlusion";
+        ++done;
+        for (const std::string& variant : post::findEffect("ao")->variants())
+            for (bool half : {false, true})
+                aoFinal(camName, camera, "final, " + aoLabel(variant, half), aoChain(variant, half, false), ref);
+        post::ChainSettings off = baseChain;
+        off.setEnabled("ao", false);
+        aoFinal(camName, camera, "final, ao off", off, ref);
+    }
+
+    void aoFinal(const std::string& camName, const Camera& camera, const std::string& name, const post::ChainSettings& chain, size_t ref) {
+        progress(done, total, camName + " " + name);
+        render::Renderer& r = *rendererFor(aoRenderOverrides()).second;
+        r.postSettings() = chain;
+        render::FrameResult f = renderTwice(r, camera);
+        analysis::StudyEntry e = frameEntry(camName, name, "ao_final", kAoFinalTruth, f, r);
+        compare(e, report.entries.at(ref), o.pixelsPerDegree, o.width, o.height);
+        e.settings["ao_ms"] = aoMs(f);
+        report.entries.push_back(std::move(e));
+        ++done;
+    }
+
+    // An entry of a rendered frame: its display image, time and passes, and the chain it ran.
+    static analysis::StudyEntry frameEntry(const std::string& camName, const std::string& name, const std::string& group,
+                                           const std::string& reference, render::FrameResult& f, const render::Renderer& r) {
+        analysis::StudyEntry e;
+        e.camera = camName;
+        e.name = name;
+        e.group = group;
+        e.reference = reference;
+        e.image = std::move(f.ldr);
+        e.gpuMs = f.gpuMs;
+        for (auto& t : f.timings) e.passes.push_back({t.name, t.ms});
+        e.settings = {{"post", post::writeChainSettings(r.postSettings())}};
+        return e;
+    }
+
     // Every anti-aliasing method along an orbit of the scene's camera (app/temporal_study.h).
     void temporal() {
         TemporalOptions t;
@@ -291,13 +480,15 @@ int run(const Options& o) {
     StudyRun s{o, base, gpu.ctx, gpu.compiler, gpu.ctx.info().type == "cpu", post::readChainSettings(base.post, o.scene), {}};
     s.header();
     std::vector<Config> configs = configurations(gpu.ctx);
-    s.total = (configs.size() + 3) * size_t(o.cameras) + (o.temporalFrames > 0 ? temporalSteps(gpu.ctx) : 0);
+    size_t perCamera = configs.size() + StudyRun::reflectionSteps() + StudyRun::ambientOcclusionSteps();
+    s.total = perCamera * size_t(o.cameras) + (o.temporalFrames > 0 ? temporalSteps(gpu.ctx) : 0);
     for (int cam = 0; cam < o.cameras; ++cam) {
         std::string camName = fmt::format("cam{}", cam);
         Camera camera = orbit(base.camera, cam);
         std::map<std::string, size_t> index;
         s.configurationsFrom(camName, camera, configs, index);
         s.reflectionsFrom(camName, camera);
+        s.ambientOcclusionFrom(camName, camera);
     }
     if (o.temporalFrames > 0) s.temporal();
     gpu.checkValidation();

@@ -72,6 +72,8 @@ Json demoSceneDocument() {
         {"environment", {{"path", skies + "/sunset.exr"}, {"intensity", 0.6}}},
         {"camera", {{"position", {0.0, 2.2, -10.0}}, {"target", {0.0, 0.6, 0.0}}, {"fov", 45.0}}},
         {"render", {{"aa", "msaa"}, {"msaa_samples", 4}}},
+        // Ambient occlusion, so that the objects sit on the floor (off by default elsewhere).
+        {"post", {{"ao", {{"enabled", true}}}}},
     };
 }
 

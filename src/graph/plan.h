@@ -30,7 +30,7 @@ struct Access {
 
 // How a debug view shows an image. Auto decides by format: 8-bit as display values, depth and
 // R32F as depth, RG16F as an octahedral normal, the rest as HDR colour.
-enum class ViewAs { Auto, HdrColor, Display, Depth, Normal, Alpha, Velocity };
+enum class ViewAs { Auto, HdrColor, Display, Depth, Normal, Alpha, Velocity, Gray };  // Gray: R as a grey level
 
 struct ResourceDecl {
     std::string name;

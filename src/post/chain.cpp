@@ -65,7 +65,7 @@ bool ChainSettings::enabled(const std::string& e) const {
 
 void ChainSettings::setEnabled(const std::string& e, bool on) { at(e).setEnabled(on); }
 
-// HDR effects before the tone mapper, display-space effects after it.
+// Scene inputs and HDR effects before the tone mapper, display-space effects after it.
 static void checkOrder(JsonObject& o, const std::vector<std::string>& order) {
     auto pos = [&](const std::string& n) { return std::find(order.begin(), order.end(), n) - order.begin(); };
     std::string tonemapper;
@@ -74,7 +74,7 @@ static void checkOrder(JsonObject& o, const std::vector<std::string>& order) {
     if (!contains(order, tonemapper)) o.fail("order", fmt::format("must contain {0} (disable it with {0}.enabled = false)", tonemapper));
     for (const std::string& name : order) {
         Stage st = findEffect(name)->stage;
-        if (st == Stage::Hdr && pos(name) > pos(tonemapper))
+        if ((st == Stage::Hdr || st == Stage::Scene) && pos(name) > pos(tonemapper))
             o.fail("order", fmt::format("'{}' works on HDR: it must come before {}", name, tonemapper));
         if (st == Stage::Display && pos(name) < pos(tonemapper))
             o.fail("order", fmt::format("'{}' works on display values: it must come after {}", name, tonemapper));
@@ -179,6 +179,19 @@ glm::vec2 chainJitter(const ChainSettings& s, uint32_t frame, float scale) {
     return e ? e->jitter(s.at(e->name), frame, scale) : glm::vec2(0.0f);
 }
 
+bool chainAccumulates(const ChainSettings& s) {
+    return firstEnabled(s, [](const Effect& e) { return bool(e.jitter); }) != nullptr;
+}
+
+graph::ResourceId addSceneInputs(PostContext& pc, const ChainSettings& s) {
+    graph::ResourceId cur = -1;
+    for (const std::string& name : s.order) {
+        const Effect* e = findEffect(name);
+        if (e && e->stage == Stage::Scene && s.enabled(name)) cur = e->add(pc, cur, *s.find(name));
+    }
+    return cur;
+}
+
 ChainOutputs addPostChain(PostContext& pc, const ChainSettings& s) {
     ChainOutputs out;
     graph::ResourceId cur = pc.frame.hdr;
@@ -193,7 +206,7 @@ ChainOutputs addPostChain(PostContext& pc, const ChainSettings& s) {
         const EffectSettings* settings = s.find(name);
         if (!e || !settings) throw Error("post", fmt::format("effect '{}' is not registered", name));
         if (e->stage == Stage::Tonemap) out.hdr = cur;
-        if (!settings->enabled() && !e->runsWhenOff) continue;
+        if (e->stage == Stage::Scene || (!settings->enabled() && !e->runsWhenOff)) continue;
         cur = e->add(*at, cur, *settings);
         if (e->upscales) at = &atOutput;
     }

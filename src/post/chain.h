@@ -1,7 +1,8 @@
 #pragma once
 // The post chain: the registered effects (post/registry.h) run in a configured order. The default
 // order is the registry's: HDR effects, then the tone mapper turning HDR into display values,
-// then the display-space effects. The scene's "post" block may reorder or disable effects and
+// then the display-space effects; scene inputs (ambient occlusion) run before lighting, through
+// addSceneInputs. The scene's "post" block may reorder or disable effects and
 // sets each effect's parameters; `--effects` picks which run.
 #include <memory>
 #include <string>
@@ -67,6 +68,16 @@ void selectAntiAliasing(ChainSettings& s, const std::string& method);
 const Effect* upscalingEffect(const ChainSettings& s);
 // This frame's projection offset: the first enabled effect's with a jitter, else none.
 glm::vec2 chainJitter(const ChainSettings& s, uint32_t frame, float scale);
+
+// Whether an enabled effect accumulates jittered frames (TAA): a scene input may then vary its
+// noise per frame and accumulate too.
+bool chainAccumulates(const ChainSettings& s);
+
+// The enabled scene-input effects (Stage::Scene) in order, on a frame whose inputs are the
+// G-buffer's (pc.frame.hdr is -1, its surface images may be multisampled: frame.samples). Returns
+// the ambient visibility lighting reads (RG16F at frame.width×height: R for diffuse ambient and
+// image-based light, G what the IBL specular's occlusion derives from), or -1 when none runs.
+graph::ResourceId addSceneInputs(PostContext& pc, const ChainSettings& s);
 
 struct ChainOutputs {
     graph::ResourceId hdr = -1;  // HDR after every HDR effect (for EXR output)

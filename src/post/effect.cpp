@@ -89,7 +89,7 @@ void keepHistory(PostContext& pc, const std::string& name, const HistoryHandle& 
 
 graph::ResourceId addFullscreenPass(PostContext& pc, const std::string& name, const gpu::Pipeline& pipe,
                                     const std::vector<graph::ResourceId>& inputs, const std::string& output, uint32_t w, uint32_t h,
-                                    VkFormat format, PushFn push) {
+                                    VkFormat format, PushFn push, graph::ViewAs viewAs) {
     graph::ResourceId out = -1;
     gpu::Context* ctx = &pc.ctx;
     VkSampler sampler = pc.samplers.linearClamp.handle();
@@ -98,6 +98,7 @@ graph::ResourceId addFullscreenPass(PostContext& pc, const std::string& name, co
                  [&](graph::PassBuilder& b) {
                      for (graph::ResourceId r : inputs) b.read(r);
                      out = b.create(output, w, h, format, graph::Usage::StorageWrite);
+                     b.viewAs(out, viewAs);
                  })
         .execute([=, &pipe](graph::PassContext& p) {
             gpu::bindPipeline(p.cmd, pipe);

@@ -35,6 +35,8 @@ struct FrameInputs {
     uint32_t width = 0, height = 0;                      // what the effects work at: the render size, or
                                                          // the output size after an upscaling effect
     uint32_t outputWidth = 0, outputHeight = 0;          // the final image's size (render.resolution_scale)
+    uint32_t samples = 1;                                // of depth/normal/material/velocity: >1 only for scene inputs under MSAA
+    bool accumulates = false;                            // an enabled effect accumulates jittered frames (chainAccumulates)
     glm::mat4 view{1}, proj{1}, invProj{1}, invView{1};  // proj includes params.jitter
     // The environment, for reflections that leave the screen.
     VkImageView envMap = VK_NULL_HANDLE;
@@ -107,10 +109,11 @@ PushFn pushWhenRecorded(F make) {
 }
 
 // A full-screen compute pass: reads `inputs` (sampled, bindings 0..n-1), the linear-clamp
-// sampler at n, writes one new image `output` (w×h, `format`) at n+1.
+// sampler at n, writes one new image `output` (w×h, `format`, shown by debug views as `viewAs`)
+// at n+1.
 graph::ResourceId addFullscreenPass(PostContext& pc, const std::string& name, const gpu::Pipeline& pipe,
                                     const std::vector<graph::ResourceId>& inputs, const std::string& output, uint32_t w, uint32_t h,
-                                    VkFormat format, PushFn push);
+                                    VkFormat format, PushFn push, graph::ViewAs viewAs = graph::ViewAs::Auto);
 
 // History: "my output of the previous frame". readHistory imports it into this frame's graph as
 // "<name>.history" (read it with Usage::Sampled); `*valid` says, when the passes are recorded,

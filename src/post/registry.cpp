@@ -8,12 +8,14 @@ namespace afterglow::post {
 
 // The built-in effects, in their default order. Each unit exports its entry; adding an effect
 // adds its function to this list.
-Effect ssrEffect(), taaEffect(), bloomEffect(), lensFlareEffect(), tonemapEffect(), fxaaEffect(), smaaEffect();
-static const std::vector<Effect (*)()> kBuiltIn = {ssrEffect,     taaEffect,  bloomEffect, lensFlareEffect,
-                                                   tonemapEffect, fxaaEffect, smaaEffect};
+Effect aoEffect(), ssrEffect(), taaEffect(), bloomEffect(), lensFlareEffect(), tonemapEffect(), fxaaEffect(), smaaEffect();
+static const std::vector<Effect (*)()> kBuiltIn = {aoEffect,        ssrEffect,     taaEffect,  bloomEffect,
+                                                   lensFlareEffect, tonemapEffect, fxaaEffect, smaaEffect};
 
 const char* stageName(Stage s) {
     switch (s) {
+        case Stage::Scene:
+            return "scene";
         case Stage::Hdr:
             return "hdr";
         case Stage::Tonemap:

@@ -18,9 +18,11 @@
 
 namespace afterglow::post {
 
-// Where in the frame an effect works. The chain's order must keep HDR effects before the tone
-// mapper and display-space effects after it.
-enum class Stage { Hdr, Tonemap, Display };
+// Where in the frame an effect works. Scene inputs run after the G-buffer and before lighting,
+// which reads what they make (ambient occlusion): their `add` gets the previous scene input's
+// image (-1 for the first) and returns the image lighting reads in its place. The chain's order
+// must keep scene inputs and HDR effects before the tone mapper, display-space effects after it.
+enum class Stage { Scene, Hdr, Tonemap, Display };
 const char* stageName(Stage s);
 
 // One effect's settings with its type erased: the chain holds one per registered effect.

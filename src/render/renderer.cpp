@@ -173,6 +173,21 @@ post::FrameInputs atOutputSize(const post::FrameInputs& fi, const FrameRequest& 
     return out;
 }
 
+// The frame as the scene inputs (AO) see it, before lighting: this frame's values on the
+// G-buffer's images, size and sample count (those of `surface`).
+post::FrameInputs beforeLighting(const post::FrameInputs& fi, const post::FrameInputs& surface) {
+    post::FrameInputs out = fi;
+    out.hdr = -1;
+    out.depth = surface.depth;
+    out.normal = surface.normal;
+    out.material = surface.material;
+    out.velocity = surface.velocity;
+    out.width = surface.width;
+    out.height = surface.height;
+    out.samples = surface.samples;
+    return out;
+}
+
 // Where the lens flare's light is on screen: the brightest point or spot light, else the first
 // directional one.
 void placeFlare(post::FrameInputs& fi, const Scene& scene, const FrameConstants& f, const Camera& cam) {
@@ -234,7 +249,17 @@ void Renderer::buildGraph(const FrameRequest& req) {
     ScenePassContext sp{ctx_, pipelines_, samplers_, *graph_, *gpu_, scene_};
     ResourceId shadow = addShadowPass(sp, uint32_t(scene_.render.shadowMapSize));
     GBuffer gbuffer = addGBufferPass(sp, shape);
-    LitFrame lit = addLightingPass(sp, shape, gbuffer, shadow);
+    post::FrameInputs surface;
+    surface.depth = gbuffer.depth;
+    surface.normal = gbuffer.normal;
+    surface.material = gbuffer.material;
+    surface.velocity = gbuffer.velocity;
+    surface.width = shape.renderWidth;
+    surface.height = shape.renderHeight;
+    surface.samples = uint32_t(shape.samples);
+    frameInputs_.accumulates = post::chainAccumulates(post_);
+    ResourceId ambient = addAmbientVisibility(req, surface);
+    LitFrame lit = addLightingPass(sp, shape, gbuffer, shadow, ambient);
     if (shape.ssaa()) lit = addSsaaResolvePass(sp, shape, gbuffer, lit);
     frameInputs_.hdr = lit.hdr;
     frameInputs_.depth = lit.depth;
@@ -247,6 +272,39 @@ void Renderer::buildGraph(const FrameRequest& req) {
     if (!req.debugView.empty()) out.ldr = addDebugView(req.debugView, req.width, req.height);
     addReadback(req, out);
     graph_->compile();
+}
+
+// ---- ambient visibility: the scene inputs' (AO), the request's, or none (1 everywhere)
+ResourceId Renderer::addAmbientVisibility(const FrameRequest& req, const post::FrameInputs& surface) {
+    if (req.ambientOcclusion) return graph_->import("ao.given", *aoOverride_, VK_IMAGE_LAYOUT_READ_ONLY_OPTIMAL);  // render() uploads it
+    frameInputsScene_ = beforeLighting(frameInputs_, surface);
+    post::PostContext pc{ctx_, *postState_, pipelines_, samplers_, *graph_, frameInputsScene_, nullptr};
+    ResourceId v = post::addSceneInputs(pc, post_);
+    return v >= 0 ? v : graph_->import("ao.none", gpu_->white, VK_IMAGE_LAYOUT_READ_ONLY_OPTIMAL);
+}
+
+// FrameRequest::ambientOcclusion into aoOverride_ (made again when its size changes, which
+// changes the graph's shape too).
+void Renderer::uploadAmbientOcclusion(const Image& v, glm::uvec2 size) {
+    if (v.type != Image::Type::F32 || v.f32.size() != size_t(v.width) * size_t(v.height) * 4 || uint32_t(v.width) != size.x ||
+        uint32_t(v.height) != size.y)
+        throw Error("ambient occlusion",
+                    fmt::format("the given visibility is not an RGBA float image of the lit size {}x{}", size.x, size.y));
+    if (!aoOverride_ || aoOverride_->desc().width != uint32_t(v.width) || aoOverride_->desc().height != uint32_t(v.height)) {
+        vkDeviceWaitIdle(ctx_.device());  // a frame in flight may still read the old one
+        gpu::ImageDesc d;
+        d.format = VK_FORMAT_R16G16_SFLOAT;
+        d.width = uint32_t(v.width);
+        d.height = uint32_t(v.height);
+        d.usage = VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT;
+        aoOverride_ = std::make_unique<gpu::Image>(ctx_, d);
+    }
+    std::vector<uint16_t> rg(size_t(v.width) * size_t(v.height) * 2);
+    for (size_t i = 0; i < rg.size() / 2; ++i) {
+        rg[i * 2] = glm::packHalf1x16(v.f32[i * 4]);
+        rg[i * 2 + 1] = glm::packHalf1x16(v.f32[i * 4 + 1]);
+    }
+    gpu::uploadImage(ctx_, *aoOverride_, std::span(reinterpret_cast<const uint8_t*>(rg.data()), rg.size() * 2));
 }
 
 // ---- debug view: any single-sample image, mapped for display, in place of the final image
@@ -263,7 +321,7 @@ ResourceId Renderer::addDebugView(const std::string& name, uint32_t w, uint32_t 
                     fmt::format("{} '{}' in this frame; the single-sample images are: {}",
                                 src < 0 ? "no resource named" : "cannot show the multisampled", name, fmt::join(names, ", ")));
     }
-    // The shader's modes: 0 HDR colour, 1 display values, 2 depth, 3 normal, 4 alpha, 5 velocity.
+    // The shader's modes: 0 HDR colour, 1 display values, 2 depth, 3 normal, 4 alpha, 5 velocity, 6 grey.
     const graph::ResourceDecl& d = gr.resource(src);
     graph::ViewAs as = d.viewAs;
     if (as == graph::ViewAs::Auto)
@@ -276,6 +334,7 @@ ResourceId Renderer::addDebugView(const std::string& name, uint32_t w, uint32_t 
                           : as == graph::ViewAs::Normal   ? 3u
                           : as == graph::ViewAs::Alpha    ? 4u
                           : as == graph::ViewAs::Velocity ? 5u
+                          : as == graph::ViewAs::Gray     ? 6u
                                                           : 0u;
     using Push = shader::DebugViewPush;
     const gpu::Pipeline& pipe = pipelines_.compute({"render/debug_view.hlsl", "main", VK_SHADER_STAGE_COMPUTE_BIT, {}}, sizeof(Push));
@@ -387,14 +446,18 @@ FrameResult Renderer::render(const FrameRequest& req) {
     // and their variants); per-frame data (camera, lights, the flare's light) and every numeric
     // setting are read when the passes are recorded, each frame, from the latest values.
     const glm::uvec2 size = sceneSize(req, rs);
-    std::string key =
-        fmt::format("{}x{}|{}x{}|{}|{}|{}|{}|{}|{}|{}|{}|{}", req.width, req.height, size.x, size.y, nameOf(rs.aa), rs.msaaSamples,
-                    rs.ssaaFactor, rs.shadowMapSize, req.readLdr, req.readHdr, post::chainShapeKey(post_), req.readResource, req.debugView);
+    std::string key = fmt::format("{}x{}|{}x{}|{}|{}|{}|{}|{}|{}|{}|{}|{}|{}", req.width, req.height, size.x, size.y, nameOf(rs.aa),
+                                  rs.msaaSamples, rs.ssaaFactor, rs.shadowMapSize, req.readLdr, req.readHdr, post::chainShapeKey(post_),
+                                  req.readResource, req.debugView, req.ambientOcclusion != nullptr);
     // An effect that wants the projection jittered (TAA) adds its offset to the request's.
     FrameRequest jittered = req;
     jittered.jitter += post::chainJitter(post_, frameIndex_, rs.resolutionScale);
     updateFrameData(jittered);
     debugExposure_ = req.debugExposure;
+    if (req.ambientOcclusion) {
+        const uint32_t k = rs.aa == AntiAliasing::ssaa ? uint32_t(rs.ssaaFactor) : 1u;
+        uploadAmbientOcclusion(*req.ambientOcclusion, size * k);
+    }
     if (!graph_ || key != graphKey_) {
         graph_.reset();
         buildGraph(req);
@@ -402,6 +465,7 @@ FrameResult Renderer::render(const FrameRequest& req) {
         graphKey_ = key;
     }
     frameInputsAtOutput_ = atOutputSize(frameInputs_, req);  // this frame's values, for recording
+    frameInputsScene_ = beforeLighting(frameInputs_, frameInputsScene_);
     if (spdlog::should_log(spdlog::level::debug)) log::debug("{}", graph_->text());
     FrameResult r;
     r.serialTiming = req.serialTiming;

@@ -44,6 +44,11 @@ struct FrameRequest {
     // render.resolution_scale fraction), +x right, +y down: the image moves by it. An enabled
     // effect's jitter (TAA's Halton sequence) is added.
     glm::vec2 jitter{0.0f};
+    // In place of the scene inputs' ambient visibility (post::addSceneInputs; ao.visibility): an
+    // RGBA32F image at the lit image's size (the scene size, times the SSAA factor), R for the
+    // diffuse ambient and IBL, G for the IBL specular's occlusion. The study lights with the
+    // ray-traced AO through it.
+    const Image* ambientOcclusion = nullptr;
 };
 
 struct FrameResult {
@@ -84,6 +89,8 @@ public:
 
 private:
     void buildGraph(const FrameRequest& req);
+    graph::ResourceId addAmbientVisibility(const FrameRequest& req, const post::FrameInputs& surface);
+    void uploadAmbientOcclusion(const Image& visibility, glm::uvec2 litSize);
     graph::ResourceId addDebugView(const std::string& name, uint32_t width, uint32_t height);
     void addReadback(const FrameRequest& req, const post::ChainOutputs& out);
     void updateFrameData(const FrameRequest& req);
@@ -101,7 +108,9 @@ private:
     graph::ResourceId resourceOut_ = -1;
     size_t resourceChannels_ = 4;  // RGBA16F or RG16F
     post::FrameInputs frameInputs_;
-    post::FrameInputs frameInputsAtOutput_;  // the same at the output size (after TAA upscales)
+    post::FrameInputs frameInputsAtOutput_;   // the same at the output size (after TAA upscales)
+    post::FrameInputs frameInputsScene_;      // the same on the G-buffer, for the scene inputs (AO)
+    std::unique_ptr<gpu::Image> aoOverride_;  // FrameRequest::ambientOcclusion, uploaded
     std::unique_ptr<post::PostState> postState_;
     uint32_t frameIndex_ = 0;
     // The previous frame's world -> clip (unjittered) and instance transforms: motion vectors.

@@ -195,19 +195,20 @@ GBuffer addGBufferPass(ScenePassContext& sp, const FrameShape& f) {
     return g;
 }
 
-LitFrame addLightingPass(ScenePassContext& sp, const FrameShape& f, const GBuffer& g, ResourceId shadow) {
+LitFrame addLightingPass(ScenePassContext& sp, const FrameShape& f, const GBuffer& g, ResourceId shadow, ResourceId ambient) {
     const bool msaa = f.msaa();
     const gpu::Pipeline& pipe = sp.pipelines.compute(
         {"render/lighting.hlsl", "main", VK_SHADER_STAGE_COMPUTE_BIT, {{"MSAA_SAMPLES", std::to_string(int(f.samples))}}});
     LitFrame lit{-1, g.depth, g.normal, g.material, -1};
-    VkSampler shadowSampler = sp.samplers.shadowCompare.handle(), envSampler = sp.samplers.linearWrapU.handle();
+    VkSampler shadowSampler = sp.samplers.shadowCompare.handle(), envSampler = sp.samplers.linearWrapU.handle(),
+              pointSampler = sp.samplers.pointClamp.handle();
     gpu::Context* ctx = &sp.ctx;
     const SceneGpu* sg = &sp.gpu;
     const uint32_t w = f.width, h = f.height, rw = f.renderWidth, rh = f.renderHeight;
     sp.graph
         .addPass("lighting", PassKind::Compute,
                  [&](graph::PassBuilder& b) {
-                     for (ResourceId r : {g.albedo, g.normal, g.material, g.emissive, g.depth, g.velocity, shadow}) b.read(r);
+                     for (ResourceId r : {g.albedo, g.normal, g.material, g.emissive, g.depth, g.velocity, shadow, ambient}) b.read(r);
                      lit.hdr = b.create(f.ssaa() ? "lighting.hdr_hires" : "lighting.hdr", rw, rh, kHdrFormat, Usage::StorageWrite);
                      lit.velocity = b.create("lighting.velocity", rw, rh, kVelocityFormat, Usage::StorageWrite);
                      b.viewAs(lit.velocity, graph::ViewAs::Velocity);
@@ -233,7 +234,9 @@ LitFrame addLightingPass(ScenePassContext& sp, const FrameShape& f, const GBuffe
                 .sampler(10, envSampler)
                 .storage(11, p.image(lit.hdr).view())
                 .sampled(15, p.image(g.velocity).view())
-                .storage(16, p.image(lit.velocity).view());
+                .storage(16, p.image(lit.velocity).view())
+                .sampled(17, p.image(ambient).view())
+                .sampler(18, pointSampler);
             if (msaa)
                 d.storage(12, p.image(lit.depth).view()).storage(13, p.image(lit.normal).view()).storage(14, p.image(lit.material).view());
             d.push(*ctx, p.cmd, pipe);

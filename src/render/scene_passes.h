@@ -49,7 +49,9 @@ struct LitFrame {
 graph::ResourceId addShadowPass(ScenePassContext& sp, uint32_t mapSize);
 GBuffer addGBufferPass(ScenePassContext& sp, const FrameShape& f);
 // With MSAA also resolves depth, normal and material to single-sample images for the post chain.
-LitFrame addLightingPass(ScenePassContext& sp, const FrameShape& f, const GBuffer& g, graph::ResourceId shadow);
+// `ambient`: the visibility of ambient and image-based light (RG, post::addSceneInputs), at the
+// G-buffer's size or a 1×1 image of 1.
+LitFrame addLightingPass(ScenePassContext& sp, const FrameShape& f, const GBuffer& g, graph::ResourceId shadow, graph::ResourceId ambient);
 // Filters the k×-size lit image and surface down to the output size.
 LitFrame addSsaaResolvePass(ScenePassContext& sp, const FrameShape& f, const GBuffer& g, const LitFrame& hires);
 

@@ -1,5 +1,6 @@
 // Quality presets (app/quality_presets.h): each applies to the demo and renders cleanly at what
-// it says (the render size, the anti-aliasing, the shadow map), and --set still refines it.
+// it says (the render size, the anti-aliasing, the shadow map, ambient occlusion), and --set still
+// refines it.
 #include "app/quality_presets.h"
 
 #include <gtest/gtest.h>
@@ -39,6 +40,8 @@ TEST_F(QualityPresets, EachRendersTheDemoAtWhatItSays) {
         EXPECT_EQ(r.frameInputs().width, w.renderWidth) << w.preset;
         EXPECT_EQ(f.ldr.width, 64) << w.preset;
         EXPECT_TRUE(ran(f, "taa.resolve")) << w.preset << ": every preset anti-aliases with TAA";
+        EXPECT_TRUE(ran(f, "ao.gtao")) << w.preset << ": every preset has GTAO";
+        EXPECT_EQ(ran(f, "ao.upsample"), w.renderWidth < 64) << w.preset << ": half-resolution AO below high";
         EXPECT_FALSE(ran(f, "fxaa")) << w.preset;
     }
 }

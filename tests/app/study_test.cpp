@@ -1,12 +1,15 @@
 // The study: a small run on a tiny scene produces a report with every effect and variant and
-// finite numbers; the supersampling reference converges.
+// finite numbers, AO variants close to ray-traced AO; the supersampling reference converges.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <fstream>
 #include <map>
 
 #include "analysis/metrics.h"
+#include "asset/scene.h"
 #include "core/settings.h"
+#include "post/chain.h"
 #include "support/gpu_fixture.h"
 
 using namespace afterglow;
@@ -34,7 +37,7 @@ TEST(Study, SmallStudyReportsEveryEffectAndVariant) {
     for (const Json& e : j["entries"]) {
         if (e["camera"] == "cam0") names.push_back(e["name"]);
         EXPECT_TRUE(e["gpu_ms"].is_number()) << e["name"];
-        if (e["group"] != "ssr_reference") {  // that one is CPU ray tracing
+        if (e["group"] != "ssr_reference" && e["group"] != "ao_reference") {  // those are CPU ray tracing
             EXPECT_GT(e["gpu_ms"].get<double>(), 0.0) << e["name"];
         }
         if (e["reference"] != "") {
@@ -75,11 +78,42 @@ TEST(Study, SmallStudyReportsEveryEffectAndVariant) {
                              "fxaa",
                              "reflections, ray traced",
                              "ssr=dda reflections",
-                             "ssr=linear reflections"})
+                             "ssr=linear reflections",
+                             "ao, ray traced",
+                             "ao=ssao visibility",
+                             "ao=ssao, half resolution visibility",
+                             "ao=gtao visibility",
+                             "ao=gtao, half resolution visibility",
+                             "final, ray-traced ao",
+                             "final, ao=ssao",
+                             "final, ao=gtao, half resolution",
+                             "final, ao off"})
         EXPECT_NE(std::find(names.begin(), names.end(), want), names.end()) << want;
     size_t cam1 = 0;
     for (const Json& e : j["entries"]) cam1 += e["camera"] == "cam1";
     EXPECT_EQ(cam1, names.size()) << "every configuration for every camera";
+
+    // Ambient occlusion against ray tracing: every variant's visibility is close to the truth on
+    // average (the red box resting on the floor makes the creases), and lighting with AO brings
+    // the final image closer to the one lit with ray-traced AO than no AO does.
+    std::map<std::string, Json> ao;
+    for (const Json& e : j["entries"])
+        if (e["camera"] == "cam0") ao[e["name"]] = e;
+    for (const char* v : {"ao=ssao", "ao=ssao, half resolution", "ao=gtao", "ao=gtao, half resolution"}) {
+        const Json& s = ao[std::string(v) + " visibility"]["settings"];
+        ASSERT_TRUE(s["bias"].is_number() && s["mae"].is_number()) << v;
+        double bias = s["bias"], mae = s["mae"];
+        EXPECT_TRUE(std::isfinite(bias) && std::abs(bias) < 0.2) << v << " bias " << bias;
+        // Measured 0.014..0.019 at 48×32, where GTAO's is not below SSAO's (it is on the demo at
+        // 320×180: 0.024 vs 0.036), so only a bound is asserted.
+        EXPECT_LT(mae, 0.05) << v << " MAE";
+        EXPECT_GT(s["ao_ms"].get<double>(), 0.0) << v;
+    }
+    EXPECT_GT(ao["ao, ray traced"]["settings"]["covered_pixels"].get<int>(), 0);
+    double offPsnr = ao["final, ao off"]["psnr_db"].is_number() ? ao["final, ao off"]["psnr_db"].get<double>() : 1e9;
+    EXPECT_LT(offPsnr, 60.0) << "the ray-traced AO changed the final image";
+    for (const char* v : {"final, ao=ssao", "final, ao=gtao"})
+        EXPECT_GT(ao[v]["psnr_db"].get<double>(), offPsnr) << v << " closer to the ray-traced-AO image than no AO";
 
     // The temporal part: every anti-aliasing method along the orbit, measured over the frames
     // after the warm-up; supersampling is closer to the 4×4 reference than no anti-aliasing.
@@ -98,8 +132,13 @@ TEST(Study, SmallStudyReportsEveryEffectAndVariant) {
     EXPECT_LT(methods["ssaa 2x2"]["error"].get<double>(), methods["none"]["error"].get<double>());
     std::ifstream html(dir.path / "report/index.html");
     std::string page((std::istreambuf_iterator<char>(html)), std::istreambuf_iterator<char>());
-    for (const char* want : {"Stability over time", "error vs cost", "flicker vs cost"})
+    for (const char* want : {"Stability over time", "error vs cost", "flicker vs cost", "Ambient occlusion vs ray tracing"})
         EXPECT_NE(page.find(want), std::string::npos) << want;
+
+    std::ifstream csv(dir.path / "report/results.csv");
+    std::string header;
+    std::getline(csv, header);
+    EXPECT_EQ(header, "camera,name,group,reference,psnr_db,ssim,flip,gpu_ms,bias,mae");
 
     // Reproducible: the same scene, settings and device give the same image metrics.
     std::string again = (dir.path / "again").string();
@@ -116,6 +155,14 @@ TEST(Study, SmallStudyReportsEveryEffectAndVariant) {
     for (size_t i = 0; i < t["methods"].size(); ++i)
         for (const char* m : {"error", "flip", "flicker", "ghosting"})
             EXPECT_EQ(t["methods"][i][m], k["temporal"]["methods"][i][m]) << t["methods"][i]["method"] << " " << m;
+}
+
+// The scene made for the AO study (creases and contact: a corner, a box against a wall, a sphere
+// and a teapot on the floor) loads, with AO on.
+TEST(Study, AoCornerSceneLoads) {
+    Scene s = loadScene(std::string(AFTERGLOW_SOURCE_DIR) + "/scenes/ao-corner.json", {});
+    EXPECT_GE(s.instances.size(), 6u);
+    EXPECT_TRUE(post::readChainSettings(s.post, "ao-corner").enabled("ao"));
 }
 
 class StudyReference : public GpuTest {};
