@@ -65,6 +65,8 @@ public:
     // An image owned elsewhere, arriving in `layout`; it is left in its last used layout
     // (lastLayout() tells which).
     ResourceId import(const std::string& name, gpu::Image& image, VkImageLayout layout);
+    // How debug views show `r` (as PassBuilder::viewAs, for an imported image).
+    void viewAs(ResourceId r, ViewAs v) { resources_[size_t(r)].viewAs = v; }
     PassRecord& addPass(const std::string& name, PassKind kind, const std::function<void(PassBuilder&)>& setup);
 
     void compile(bool alias = true);

@@ -276,7 +276,11 @@ void Renderer::buildGraph(const FrameRequest& req) {
 
 // ---- ambient visibility: the scene inputs' (AO), the request's, or none (1 everywhere)
 ResourceId Renderer::addAmbientVisibility(const FrameRequest& req, const post::FrameInputs& surface) {
-    if (req.ambientOcclusion) return graph_->import("ao.given", *aoOverride_, VK_IMAGE_LAYOUT_READ_ONLY_OPTIMAL);  // render() uploads it
+    if (req.ambientOcclusion) {  // render() uploads it
+        ResourceId given = graph_->import("ao.given", *aoOverride_, VK_IMAGE_LAYOUT_READ_ONLY_OPTIMAL);
+        graph_->viewAs(given, graph::ViewAs::Gray);
+        return given;
+    }
     frameInputsScene_ = beforeLighting(frameInputs_, surface);
     post::PostContext pc{ctx_, *postState_, pipelines_, samplers_, *graph_, frameInputsScene_, nullptr};
     ResourceId v = post::addSceneInputs(pc, post_);
