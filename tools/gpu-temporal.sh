@@ -32,7 +32,7 @@ bench taa --set post.aa=taa
 bench taa_msaa --set post.aa=taa --set render.aa=msaa
 bench taa_half --set post.aa=taa --set render.resolution_scale=0.5
 bench taa_3q --set post.aa=taa --set render.resolution_scale=0.75
-$AG effects --names | grep -qx smaa && bench smaa --set post.aa=smaa
+$AG effects --names | tr " " "\n" | grep -qx smaa && bench smaa --set post.aa=smaa
 for p in low medium high ultra; do bench "preset_$p" --preset "$p"; done
 if [ -d .gpu-before ]; then
   for i in 1 2; do
