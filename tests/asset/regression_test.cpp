@@ -2,6 +2,7 @@
 // do again: each must now give a clean error.
 #include <gtest/gtest.h>
 
+#include "asset/cube_lut.h"
 #include "asset/scene.h"
 #include "core/error.h"
 #include "core/file.h"
@@ -125,4 +126,11 @@ TEST(Regression, DaeThatAllocatesWithoutBoundIsStoppedByTheImportMemoryLimit) {
 TEST(Regression, PlyWithCapitalisedMagicIsCheckedToo) {
     // "Ply" without end_header: assimp reads "ply" in any case, and never returned on it.
     EXPECT_NE(importFuzzedPly("model-ply-capitalised-magic-hang.bin").find("PLY header without end_header"), std::string::npos);
+}
+
+TEST(Regression, CubeLutKeywordWithAWordTooManyIsAnError) {
+    // The parser kept a line's first four words and read a fifth past them to name the word too
+    // many after DOMAIN_MIN's three numbers (ASan: stack-buffer-overflow).
+    std::filesystem::path f = regression("cube-lut-keyword-extra-word.bin");
+    EXPECT_EQ(test::errorOf([&] { loadCubeLut(f); }), f.string() + ": line 2: DOMAIN_MIN needs 3 numbers; found more: '-0.1\\xd4\\xca'");
 }
