@@ -1,5 +1,6 @@
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cstdio>
 
 #include "app/commands.h"
@@ -12,11 +13,14 @@ int runEffects(bool namesOnly) {
         std::printf("%s\n", fmt::format("{}", fmt::join(post::effectNames(), " ")).c_str());
         return 0;
     }
-    // In the default order: the name, the stage and what it does, then its variants.
+    // In the default order: the name, the stage and what it does, then its variants; the name
+    // column as wide as the longest name.
+    size_t width = 0;
+    for (const post::Effect& e : post::effects()) width = std::max(width, e.name.size());
     for (const post::Effect& e : post::effects()) {
-        std::printf("%-12s %-8s %s\n", e.name.c_str(), post::stageName(e.stage), e.summary.c_str());
+        std::printf("%s\n", fmt::format("{:<{}} {:<8} {}", e.name, width, post::stageName(e.stage), e.summary).c_str());
         if (!e.variants().empty())
-            std::printf("%-21s %s: %s\n", "", e.variantKey.c_str(), fmt::format("{}", fmt::join(e.variants(), ", ")).c_str());
+            std::printf("%s\n", fmt::format("{:<{}} {}: {}", "", width + 9, e.variantKey, fmt::join(e.variants(), ", ")).c_str());
     }
     return 0;
 }

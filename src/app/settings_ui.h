@@ -6,6 +6,7 @@
 #include <imgui.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <glm/glm.hpp>
 #include <string>
@@ -51,6 +52,16 @@ struct UiVisitor {
     }
     void field(const char* k, glm::vec3& x) {
         changed |= ImGui::DragFloat3(label(k), &x.x, 0.01f);
+        checkFits(k);
+    }
+    // A path applies when Enter is pressed (a half-typed name would be opened at every key).
+    void field(const char* k, FilePath& x) {
+        std::array<char, 1024> text{};
+        x.path.copy(text.data(), text.size() - 1);
+        if (ImGui::InputText(label(k), text.data(), text.size(), ImGuiInputTextFlags_EnterReturnsTrue)) {
+            changed |= x.path != text.data();
+            x.path = text.data();
+        }
         checkFits(k);
     }
     void choice(const char* k, int& x, ChoiceNames names) {

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <filesystem>
 #include <limits>
 #include <optional>
 
@@ -70,6 +71,21 @@ bool JsonObject::read(const std::string& key, std::string& out) {
     if (!v) return false;
     if (!v->is_string()) fail(key, "expected a string");
     out = v->get<std::string>();
+    return true;
+}
+
+std::string resolveAgainst(const std::string& file, const std::string& written) {
+    std::string s = written;
+    std::replace(s.begin(), s.end(), '\\', '/');
+    std::filesystem::path p(s);
+    if (s.empty() || p.is_absolute() || file.empty()) return s;
+    return (std::filesystem::path(file).parent_path() / p).lexically_normal().string();
+}
+
+bool JsonObject::read(const std::string& key, FilePath& out) {
+    std::string written;
+    if (!read(key, written)) return false;
+    out.path = resolveAgainst(file_, written);
     return true;
 }
 

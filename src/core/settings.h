@@ -17,6 +17,15 @@ namespace afterglow {
 
 using Json = nlohmann::json;
 
+// A setting that names a file (a LUT, a dirt image). Read from a scene file, a relative path is
+// taken relative to that file's folder (backslashes read as '/'); empty means none.
+struct FilePath {
+    std::string path;
+    bool empty() const { return path.empty(); }
+};
+// `written` as a path: relative ones against the folder of `file` (a JSON file, may be empty).
+std::string resolveAgainst(const std::string& file, const std::string& written);
+
 // An error at one place of a JSON document: the file, the JSON path ("models[0].position") and
 // the reason, so a caller can tell which --set override put the value there.
 class JsonError : public Error {
@@ -83,6 +92,7 @@ public:
     bool read(const std::string& key, int& out, int lo = -(1 << 30), int hi = 1 << 30);
     bool read(const std::string& key, bool& out);
     bool read(const std::string& key, std::string& out);
+    bool read(const std::string& key, FilePath& out);  // resolved against the file (resolveAgainst)
     bool read(const std::string& key, glm::vec3& out);
     bool readChoice(const std::string& key, int& index, ChoiceNames names);
     bool readChoice(const std::string& key, std::string& out, const std::vector<std::string>& options);
@@ -105,6 +115,7 @@ struct JsonReadVisitor {
     void field(const char* k, int& x, int lo = -(1 << 30), int hi = 1 << 30) { obj.read(k, x, lo, hi); }
     void field(const char* k, bool& x) { obj.read(k, x); }
     void field(const char* k, glm::vec3& x) { obj.read(k, x); }
+    void field(const char* k, FilePath& x) { obj.read(k, x); }
     void choice(const char* k, int& x, ChoiceNames names) { obj.readChoice(k, x, names); }
     template <Choice E>
     void choice(const char* k, E& x) {
@@ -119,6 +130,7 @@ struct JsonWriteVisitor {
     void field(const char* k, int& x, int = 0, int = 0) { out[k] = x; }
     void field(const char* k, bool& x) { out[k] = x; }
     void field(const char* k, glm::vec3& x) { out[k] = {x.x, x.y, x.z}; }
+    void field(const char* k, FilePath& x) { out[k] = x.path; }
     void choice(const char* k, int& x, ChoiceNames names) { out[k] = names[size_t(x)]; }
     template <Choice E>
     void choice(const char* k, E& x) {
@@ -136,6 +148,7 @@ struct SettingsVisitor {
     virtual void field(const char* k, int& x, int lo = -(1 << 30), int hi = 1 << 30) = 0;
     virtual void field(const char* k, bool& x) = 0;
     virtual void field(const char* k, glm::vec3& x) = 0;
+    virtual void field(const char* k, FilePath& x) = 0;
     virtual void choice(const char* k, int& index, ChoiceNames names) = 0;
     template <Choice E>
     void choice(const char* k, E& x) {
@@ -152,6 +165,7 @@ struct SettingsVisitorOf final : SettingsVisitor {
     void field(const char* k, int& x, int lo, int hi) override { v.field(k, x, lo, hi); }
     void field(const char* k, bool& x) override { v.field(k, x); }
     void field(const char* k, glm::vec3& x) override { v.field(k, x); }
+    void field(const char* k, FilePath& x) override { v.field(k, x); }
     void choice(const char* k, int& x, ChoiceNames names) override { v.choice(k, x, names); }
 };
 

@@ -296,7 +296,7 @@ namespace afterglow::gpu {
 static std::string keyOf(const ShaderSource& s) {
     std::string k = s.file + "|" + s.entry + "|" + std::to_string(int(s.stage));
     for (auto& [a, b] : s.defines) k += "|" + a + "=" + b;
-    return k;
+    return k + "|" + s.prelude;
 }
 
 const Pipeline& PipelineCache::compute(const ShaderSource& src, uint32_t pushBytes) {

@@ -90,6 +90,7 @@ fs::path ShaderCompiler::defaultCacheDir() {
 std::vector<uint32_t> ShaderCompiler::compile(const ShaderSource& src) {
     fs::path file = root_ / src.file;
     std::string text = readTextFile(file);
+    if (!src.prelude.empty()) text = src.prelude + "\n#line 1\n" + text;
     shaderc::Compiler compiler;
     shaderc::CompileOptions opts;
     opts.SetSourceLanguage(shaderc_source_language_hlsl);

@@ -16,6 +16,9 @@ struct ShaderSource {
     std::string entry = "main";
     VkShaderStageFlagBits stage = VK_SHADER_STAGE_COMPUTE_BIT;
     std::vector<std::pair<std::string, std::string>> defines;
+    // Text compiled before the file (the chain's fused passes: which steps to include and call);
+    // the file's own lines keep their numbers in messages.
+    std::string prelude;
 };
 
 class ShaderCompiler {

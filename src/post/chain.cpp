@@ -128,6 +128,7 @@ struct ShapeKeyVisitor {
     bool when(bool) { return true; }
     void field(const char*, float&, float = 0, float = 0) {}
     void field(const char*, glm::vec3&) {}
+    void field(const char* k, FilePath& x) { key += fmt::format("{}={};", k, x.path); }  // a new file is a new image
     void field(const char* k, int& x, int = 0, int = 0) { key += fmt::format("{}={};", k, x); }
     void field(const char* k, bool& x) { key += fmt::format("{}={};", k, x); }
     void choice(const char* k, int& x, ChoiceNames names) { key += fmt::format("{}={};", k, names[size_t(x)]); }
@@ -201,15 +202,26 @@ ChainOutputs addPostChain(PostContext& pc, const ChainSettings& s) {
         throw Error("post", "the render size differs from the output size but no enabled effect upscales");
     PostContext atOutput{pc.ctx, pc.state, pc.pipelines, pc.samplers, pc.graph, scaled ? *pc.atOutput : pc.frame, pc.atOutput};
     PostContext* at = &pc;
+    std::vector<PointwiseStep> fused;  // enabled pointwise effects of one stage, waiting to run as one pass
+    auto runFused = [&] {
+        if (!fused.empty()) cur = addPointwisePass(*at, cur, fused);
+        fused.clear();
+    };
     for (const std::string& name : s.order) {
         const Effect* e = findEffect(name);
         const EffectSettings* settings = s.find(name);
         if (!e || !settings) throw Error("post", fmt::format("effect '{}' is not registered", name));
-        if (e->stage == Stage::Tonemap) out.hdr = cur;
         if (e->stage == Stage::Scene || (!settings->enabled() && !e->runsWhenOff)) continue;
+        if (!fused.empty() && (!e->pointwise || fused.back().effect->stage != e->stage)) runFused();
+        if (e->stage == Stage::Tonemap) out.hdr = cur;
+        if (e->pointwise) {
+            fused.push_back({e, settings});
+            continue;
+        }
         cur = e->add(*at, cur, *settings);
         if (e->upscales) at = &atOutput;
     }
+    runFused();
     if (out.hdr < 0) out.hdr = cur;
     out.ldr = cur;
     return out;

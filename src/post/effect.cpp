@@ -46,6 +46,12 @@ History& PostState::history(const std::string& name, uint32_t w, uint32_t h, VkF
     return *hist;
 }
 
+bool PostState::hasImage(const std::string& name) const {
+    for (auto& [n, img] : images_)
+        if (n == name) return true;
+    return false;
+}
+
 gpu::Image& PostState::image(const std::string& name, const gpu::ImageDesc& d, std::span<const uint8_t> pixels) {
     for (auto& [n, img] : images_)
         if (n == name) return *img;

@@ -73,6 +73,7 @@ public:
     // first call with `name`, then returned as it is. It rests in READ_ONLY_OPTIMAL: import it
     // into a frame's graph with that layout and only read it.
     gpu::Image& image(const std::string& name, const gpu::ImageDesc& d, std::span<const uint8_t> pixels);
+    bool hasImage(const std::string& name) const;  // made by image() already
 
 private:
     gpu::Context& ctx_;

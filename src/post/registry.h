@@ -8,6 +8,7 @@
 #include <functional>
 #include <glm/glm.hpp>
 #include <memory>
+#include <optional>
 #include <string>
 #include <typeinfo>
 #include <vector>
@@ -76,6 +77,24 @@ struct VariantComparison {
     std::string note;   // what the comparison holds fixed, shown in the bench's label
 };
 
+// A per-pixel effect (grading, vignette, film grain): a function of each pixel's colour, its
+// position and the frame, written as an HLSL function in `include`:
+//     float3 <function>(float3 c, Pixel p, uint at)   // its parameters: params[at], params[at + 1] ...
+// (Pixel and params: shaders/post/pointwise_common.hlsli). The chain runs consecutive enabled
+// pointwise effects of one stage as one fused pass (post/pointwise.h): one read and one write
+// of the image for all of them.
+struct Pointwise {
+    std::string include;   // e.g. "post/vignette.hlsli"
+    std::string function;  // e.g. "vignette"
+    uint32_t vectors = 0;  // float4 parameters it reads
+    // Fills its `vectors` float4s when the pass is recorded, from the live settings and the frame.
+    std::function<void(const EffectSettings&, const FrameInputs&, glm::vec4* out)> params;
+    // Constant images it reads (a LUT), made when the graph is built; its include declares them at
+    // the bindings named by the macros in `bindings` (one per image), which the chain defines.
+    std::vector<std::string> bindings;
+    std::function<std::vector<graph::ResourceId>(PostContext&, const EffectSettings&)> images;
+};
+
 struct Effect {
     std::string name;  // the JSON key under "post", the `--effects` name, the pass-name prefix
     Stage stage = Stage::Hdr;
@@ -98,6 +117,9 @@ struct Effect {
     // When on, moves the projection by this sub-pixel offset (render pixels, +x right, +y down)
     // in the renderer's frame `index` (TAA's jitter); `scale` is render.resolution_scale.
     std::function<glm::vec2(const EffectSettings&, uint32_t index, float scale)> jitter;
+    // Set for per-pixel effects, which the chain fuses with their pointwise neighbours (`add` runs
+    // the effect alone).
+    std::optional<Pointwise> pointwise;
 
     std::vector<std::string> variants() const;  // the options of `variantKey`, empty if none
 };
@@ -116,10 +138,44 @@ Effect makeEffect(std::string name, Stage stage, std::string summary, std::strin
     return e;
 }
 
+const Effect* findEffect(const std::string& name);  // nullptr if none
+
+// The fused pass of consecutive pointwise effects (post/pointwise.cpp).
+struct PointwiseStep {
+    const Effect* effect;
+    const EffectSettings* settings;  // read when the pass is recorded: live as long as the graph
+};
+graph::ResourceId addPointwisePass(PostContext& pc, graph::ResourceId input, const std::vector<PointwiseStep>& steps);
+
+// An entry for a per-pixel effect: its HLSL function, its parameter count and how they are made.
+// `images` may be null (no images).
+template <class S>
+Effect makePointwiseEffect(std::string name, Stage stage, std::string summary, std::string include, std::string function, uint32_t vectors,
+                           void (*params)(const S&, const FrameInputs&, glm::vec4*), std::vector<std::string> bindings = {},
+                           std::vector<graph::ResourceId> (*images)(PostContext&, const S&) = nullptr) {
+    Effect e;
+    e.name = std::move(name);
+    e.stage = stage;
+    e.summary = std::move(summary);
+    e.makeSettings = [] { return std::make_unique<SettingsOf<S>>(); };
+    Pointwise p{std::move(include),
+                std::move(function),
+                vectors,
+                [params](const EffectSettings& s, const FrameInputs& f, glm::vec4* out) { params(settingsAs<S>(s), f, out); },
+                std::move(bindings),
+                nullptr};
+    if (images) p.images = [images](PostContext& pc, const EffectSettings& s) { return images(pc, settingsAs<S>(s)); };
+    e.pointwise = std::move(p);
+    std::string self = e.name;
+    e.add = [self](PostContext& pc, graph::ResourceId in, const EffectSettings& s) {
+        return addPointwisePass(pc, in, {PointwiseStep{findEffect(self), &s}});
+    };
+    return e;
+}
+
 // Every registered effect in its default order: stage by stage, registration order within one.
 const std::vector<Effect>& effects();
-const Effect* findEffect(const std::string& name);  // nullptr if none
-std::vector<std::string> effectNames();             // effects()' names
+std::vector<std::string> effectNames();  // effects()' names
 // Turns `s`, effect `e`'s settings, into variant `v` (through e.selectVariant if it has one), on.
 void selectVariant(const Effect& e, EffectSettings& s, const std::string& v);
 // Registers an effect after the built-in ones (tests and extensions); the name must be new.

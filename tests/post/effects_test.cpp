@@ -1,5 +1,7 @@
 // Facts about pixels for SSR, the lens flare and FXAA, and every on/off combination of the
 // chain rendering cleanly.
+#include <random>
+
 #include "core/math.h"
 #include "support/gpu_fixture.h"
 
@@ -172,7 +174,19 @@ TEST_F(Effects, EveryOnOffCombinationRendersCleanly) {
     req.height = 27;
     const std::vector<std::string> effects = post::effectNames();  // every registered effect
     ASSERT_GE(effects.size(), 5u);
-    for (int mask = 0; mask < (1 << effects.size()); ++mask) {
+    // Every combination while there are few effects; beyond 8 (256 renders), each effect alone,
+    // all but each, all, none and 128 combinations drawn with a fixed seed.
+    std::vector<uint32_t> masks;
+    const uint32_t all = (1u << effects.size()) - 1;
+    if (effects.size() <= 8) {
+        for (uint32_t m = 0; m <= all; ++m) masks.push_back(m);
+    } else {
+        masks = {0, all};
+        for (size_t i = 0; i < effects.size(); ++i) masks.insert(masks.end(), {1u << i, all & ~(1u << i)});
+        std::mt19937 rng(20261220);
+        for (int i = 0; i < 128; ++i) masks.push_back(rng() & all);
+    }
+    for (uint32_t mask : masks) {
         for (size_t i = 0; i < effects.size(); ++i) r.postSettings().setEnabled(effects[i], mask & (1 << i));
         render::FrameResult f = r.render(req);
         size_t passes = f.timings.size();

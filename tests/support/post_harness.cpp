@@ -6,7 +6,8 @@
 namespace afterglow::test {
 
 std::vector<float> runEffect(const std::vector<float>& hdr, uint32_t w, uint32_t h,
-                             const std::function<graph::ResourceId(post::PostContext&, graph::ResourceId)>& effect, int frames) {
+                             const std::function<graph::ResourceId(post::PostContext&, graph::ResourceId)>& effect, int frames,
+                             uint32_t frameIndex, const PrepareFrame& prepare) {
     gpu::Context& ctx = context();
     gpu::PipelineCache pipelines(ctx, compiler());
     gpu::Samplers samplers(ctx);
@@ -29,6 +30,8 @@ std::vector<float> runEffect(const std::vector<float>& hdr, uint32_t w, uint32_t
     graph::RenderGraph g(ctx);
     graph::ResourceId in = g.import("input", input, VK_IMAGE_LAYOUT_READ_ONLY_OPTIMAL);
     fi.hdr = in;
+    fi.params.index = frameIndex;
+    if (prepare) prepare(g, fi);
     post::PostContext pc{ctx, state, pipelines, samplers, g, fi};
     graph::ResourceId out = effect(pc, in);
     VkFormat fmt = g.resource(out).format;
@@ -54,6 +57,21 @@ std::vector<float> runEffect(const std::vector<float>& hdr, uint32_t w, uint32_t
         for (size_t i = 0; i < result.size(); ++i) result[i] = glm::unpackHalf1x16(p[i]);
     }
     return result;
+}
+
+std::vector<float> runPointwise(const std::vector<float>& hdr, uint32_t w, uint32_t h,
+                                const std::vector<std::pair<std::string, const post::EffectSettings*>>& steps, uint32_t frameIndex) {
+    std::vector<post::PointwiseStep> list;
+    for (auto& [name, settings] : steps) list.push_back({post::findEffect(name), settings});
+    return runEffect(
+        hdr, w, h, [&](post::PostContext& pc, graph::ResourceId r) { return post::addPointwisePass(pc, r, list); }, 1, frameIndex);
+}
+
+std::vector<float> uniformImage(uint32_t w, uint32_t h, glm::vec3 c) {
+    std::vector<float> img;
+    img.reserve(size_t(w) * h * 4);
+    for (size_t i = 0; i < size_t(w) * h; ++i) img.insert(img.end(), {c.r, c.g, c.b, 1.0f});
+    return img;
 }
 
 }  // namespace afterglow::test
