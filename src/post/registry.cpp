@@ -9,9 +9,9 @@ namespace afterglow::post {
 // The built-in effects, in their default order. Each unit exports its entry; adding an effect
 // adds its function to this list.
 Effect aoEffect(), ssrEffect(), taaEffect(), bloomEffect(), lensFlareEffect(), tonemapEffect(), fxaaEffect(), smaaEffect(),
-    vignetteEffect();
-static const std::vector<Effect (*)()> kBuiltIn = {aoEffect,      ssrEffect,  taaEffect,  bloomEffect,   lensFlareEffect,
-                                                   tonemapEffect, fxaaEffect, smaaEffect, vignetteEffect};
+    vignetteEffect(), filmGrainEffect();
+static const std::vector<Effect (*)()> kBuiltIn = {aoEffect,      ssrEffect,  taaEffect,  bloomEffect,    lensFlareEffect,
+                                                   tonemapEffect, fxaaEffect, smaaEffect, vignetteEffect, filmGrainEffect};
 
 const char* stageName(Stage s) {
     switch (s) {
