@@ -146,7 +146,13 @@ void Parser::keyword(const Words& w, std::string_view text) {
     }
 }
 
+// The spec quotes the title; some writers do not (TITLE Warm look), and the title changes no
+// colour, so an unquoted one is taken as the rest of the line. Half-quoted ones are refused.
 void Parser::title(std::string_view rest) {
+    if (rest.find('"') == std::string_view::npos) {
+        lut_.title = std::string(rest);
+        return;
+    }
     if (rest.size() < 2 || rest.front() != '"' || rest.back() != '"') fail("TITLE needs a string in double quotes: TITLE \"...\"");
     std::string_view inner = rest.substr(1, rest.size() - 2);
     if (inner.find('"') != std::string_view::npos) fail("TITLE has a '\"' inside its quotes");

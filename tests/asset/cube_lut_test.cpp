@@ -91,6 +91,8 @@ TEST(CubeLut, ReadsTitleCommentsCrlfAndAByteOrderMark) {
     EXPECT_EQ(range.domainMax, glm::vec3(4.0f));
     EXPECT_EQ(parseCubeLut("LUT_3D_SIZE 2\n" + rows(7) + "1e-400 -1e-50 3e-39\n", "tiny.cube").table[7], glm::vec3(0.0f, -0.0f, 3e-39f))
         << "an underflow reads as (nearly) 0";
+    EXPECT_EQ(parseCubeLut("TITLE Warm look\n" + cubeText(identityCubeLut(2)), "bare.cube").title, "Warm look")
+        << "some writers leave the title unquoted";
 }
 
 TEST(CubeLut, TheIdentityReturnsItsInput) {
@@ -223,7 +225,6 @@ TEST(CubeLut, MalformedFilesAreOneLineErrorsNamingTheLine) {
         {size2 + rows(1) + "DOMAIN_MAX 2 2 2\n" + rows(7), 3, "DOMAIN_MAX after the table data"},
         {"LUT_IN_VIDEO_RANGE\n" + size2, 1, "unknown keyword 'LUT_IN_VIDEO_RANGE'"},
         {size2 + "abc 0 0\n", 2, "unknown keyword 'abc'"},
-        {"TITLE Unquoted\n", 1, "TITLE needs a string in double quotes"},
         {"TITLE \"a\" b\n", 1, "TITLE needs a string in double quotes"},
         {"DOMAIN_MIN 0 0 0\nLUT_3D_INPUT_RANGE 0 1\n", 2, "both set the domain"},
         {size2 + "0 0 \x01\x7f\n", 2, "'\\x01\\x7f' is not a number"},
