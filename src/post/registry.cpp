@@ -8,10 +8,11 @@ namespace afterglow::post {
 
 // The built-in effects, in their default order. Each unit exports its entry; adding an effect
 // adds its function to this list.
-Effect aoEffect(), fogEffect(), ssrEffect(), taaEffect(), bloomEffect(), lensFlareEffect(), tonemapEffect(), fxaaEffect(), smaaEffect(),
-    gradingEffect(), vignetteEffect(), filmGrainEffect();
-static const std::vector<Effect (*)()> kBuiltIn = {aoEffect,      fogEffect,  ssrEffect,  taaEffect,     bloomEffect,    lensFlareEffect,
-                                                   tonemapEffect, fxaaEffect, smaaEffect, gradingEffect, vignetteEffect, filmGrainEffect};
+Effect aoEffect(), fogEffect(), ssrEffect(), taaEffect(), bloomEffect(), lensFlareEffect(), chromaticAberrationEffect(), tonemapEffect(),
+    fxaaEffect(), smaaEffect(), gradingEffect(), vignetteEffect(), filmGrainEffect();
+static const std::vector<Effect (*)()> kBuiltIn = {
+    aoEffect,      fogEffect,  ssrEffect,  taaEffect,     bloomEffect,    lensFlareEffect, chromaticAberrationEffect,
+    tonemapEffect, fxaaEffect, smaaEffect, gradingEffect, vignetteEffect, filmGrainEffect};
 
 const char* stageName(Stage s) {
     switch (s) {
