@@ -9,8 +9,9 @@
 
 BIND(0) Texture2D<float4> inputA;
 BIND(1) Texture2D<float4> inputB;
-BIND(2) SamplerState linearClamp;
-BIND(3) RWTexture2D<float4> output;
+BIND(2) Texture2D<float4> lensDirt;  // its luminance modulates the composite's bloom
+BIND(3) SamplerState linearClamp;
+BIND(4) RWTexture2D<float4> output;
 
 #include "post/bloom_push.hlsli"
 [[vk::push_constant]] ConstantBuffer<BloomPush> pc;
@@ -94,6 +95,7 @@ void composite(uint3 id : SV_DispatchThreadID) {
     float2 uv = uvOf(id.xy);
     float3 c = inputA.Load(int3(id.xy, 0)).rgb;
     float3 b = inputB.SampleLevel(linearClamp, uv, 0).rgb;
+    b *= 1.0 + pc.dirt * luminance(lensDirt.SampleLevel(linearClamp, uv, 0).rgb);
     float3 r = pc.mode == 0 ? c + b * pc.intensity : lerp(c, b * pc.scale, pc.intensity);
     output[id.xy] = float4(r, 1.0);
 }

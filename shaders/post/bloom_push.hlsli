@@ -14,6 +14,8 @@ struct BloomPush {
     float scale;        // upsample: tent radius in texels of inputA; composite: 1/levels
     uint firstLevel;    // downsample: apply threshold + Karis average
     uint mode;          // composite: 0 add (gaussian), 1 lerp (pyramid)
+    float dirt;         // composite: lens dirt intensity (post/lens_dirt.h)
+    uint pad0, pad1, pad2;
 };
 SHADER_INTERFACE_END
 

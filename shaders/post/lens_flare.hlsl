@@ -14,8 +14,9 @@
 
 BIND(0) Texture2D<float4> inputA;
 BIND(1) Texture2D<float4> inputB;
-BIND(2) SamplerState linearClamp;
-BIND(3) RWTexture2D<float4> output;
+BIND(2) Texture2D<float4> lensDirt;  // screen composite: its luminance modulates the flare
+BIND(3) SamplerState linearClamp;
+BIND(4) RWTexture2D<float4> output;
 
 #include "post/lens_flare_push.hlsli"
 [[vk::push_constant]] ConstantBuffer<LensFlarePush> pc;
@@ -158,5 +159,6 @@ void composite(uint3 id : SV_DispatchThreadID) {
     float2 d = (uv - 0.5) * float2(pc.aspect, 1.0);
     float ang = atan2(d.y, d.x);
     float burst = 0.6 + 0.4 * pow(abs(sin(ang * 6.0)), 8.0) + 0.2 * pow(abs(sin(ang * 17.0 + 1.3)), 16.0);
-    output[id.xy] = float4(c + f * burst * pc.intensity, 1.0);
+    float dirt = 1.0 + pc.dirt * luminance(lensDirt.SampleLevel(linearClamp, uv, 0).rgb);
+    output[id.xy] = float4(c + f * burst * dirt * pc.intensity, 1.0);
 }

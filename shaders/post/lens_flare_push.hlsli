@@ -21,6 +21,7 @@ struct LensFlarePush {
     float2 projZ;       // P[2][2], P[3][2]: reversed-Z depth -> view z
     float occlusionBias; // geometry this close in front of the light (its own lamp) does not hide it
     float blurX, blurY;  // screen: the blur pass's direction (one texel along x or y)
+    float dirt;          // screen composite: lens dirt intensity (post/lens_dirt.h)
 };
 SHADER_INTERFACE_END
 

@@ -42,6 +42,8 @@ graph::ResourceId addBloom(PostContext& pc, graph::ResourceId hdr, const BloomSe
     // pass's own fields from them.
     using Fill = void (*)(Push&, const BloomSettings&);
     const BloomSettings* sp = &s;
+    // Every entry of bloom.hlsl reads two images and the dirt (only the composite uses it).
+    const graph::ResourceId dirt = importLensDirt(pc, s.dirt, "bloom.dirt");
     auto pass = [&](const std::string& name, const char* entry, graph::ResourceId a, graph::ResourceId b, uint32_t ow, uint32_t oh,
                     Push fixed, Fill fill) {
         const graph::ResourceDecl& in = pc.graph.resource(a);
@@ -49,12 +51,13 @@ graph::ResourceId addBloom(PostContext& pc, graph::ResourceId hdr, const BloomSe
         fixed.outSize[1] = oh;
         fixed.texelA[0] = 1.0f / float(in.width);
         fixed.texelA[1] = 1.0f / float(in.height);
-        return addFullscreenPass(pc, "bloom." + name, pipe(entry), {a, b}, "bloom." + name, ow, oh, kFormat,
+        return addFullscreenPass(pc, "bloom." + name, pipe(entry), {a, b, dirt}, "bloom." + name, ow, oh, kFormat,
                                  pushWhenRecorded([sp, fixed, fill] {
                                      Push p = fixed;
                                      p.threshold = sp->threshold;
                                      p.knee = sp->pyramid.knee;
                                      p.intensity = sp->intensity;
+                                     p.dirt = sp->dirt.intensity;
                                      if (fill) fill(p, *sp);
                                      return p;
                                  }));

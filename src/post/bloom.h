@@ -4,6 +4,7 @@
 #include <string>
 
 #include "post/effect.h"
+#include "post/lens_dirt.h"
 #include "post/registry.h"
 
 namespace afterglow::post {
@@ -27,6 +28,7 @@ struct BloomSettings {
     struct Gaussian {
         int iterations = 2;  // H+V blur repeats (widen the radius)
     } gaussian;
+    LensDirt dirt;  // the bloom's light × (1 + dirt_intensity × dirt)
 
     template <class V>
     void visit(V& v) {
@@ -38,6 +40,7 @@ struct BloomSettings {
         if (v.when(variant == BloomVariant::pyramid)) v.field("levels", pyramid.levels, 1, 12);
         v.field("radius", radius, 0.0f, 16.0f);
         if (v.when(variant == BloomVariant::gaussian)) v.field("iterations", gaussian.iterations, 1, 64);
+        dirt.visit(v);
     }
 };
 

@@ -36,16 +36,19 @@ graph::ResourceId addLensFlare(PostContext& pc, graph::ResourceId hdr, const Len
         push.occlusionBias = s.sprites.occlusionBias;
         push.blurX = blur.x;
         push.blurY = blur.y;
+        push.dirt = s.dirt.intensity;
         return push;
     };
     const FrameInputs& f = pc.frame;
     auto pipe = [&](const char* entry) -> const gpu::Pipeline& {
         return pc.pipelines.compute({"post/lens_flare.hlsl", entry, VK_SHADER_STAGE_COMPUTE_BIT, {}}, sizeof(Push));
     };
+    // Every entry of lens_flare.hlsl reads two images and the dirt (only the screen composite uses it).
+    const graph::ResourceId dirt = importLensDirt(pc, s.dirt, "lens_flare.dirt");
     auto pass = [&](const std::string& name, const char* entry, graph::ResourceId a, graph::ResourceId b, uint32_t w, uint32_t h,
                     glm::vec2 blur = {}) {
-        return addFullscreenPass(pc, "lens_flare." + name, pipe(entry), {a, b}, "lens_flare." + name, w, h, VK_FORMAT_R16G16B16A16_SFLOAT,
-                                 pushWhenRecorded([makePush, w, h, blur] { return makePush(w, h, blur); }));
+        return addFullscreenPass(pc, "lens_flare." + name, pipe(entry), {a, b, dirt}, "lens_flare." + name, w, h,
+                                 VK_FORMAT_R16G16B16A16_SFLOAT, pushWhenRecorded([makePush, w, h, blur] { return makePush(w, h, blur); }));
     };
     if (s.variant == LensFlareVariant::sprites) {
         graph::ResourceId vis = pass("visibility", "visibility", hdr, f.depth, 1, 1);

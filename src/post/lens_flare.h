@@ -4,6 +4,7 @@
 #include <string>
 
 #include "post/effect.h"
+#include "post/lens_dirt.h"
 #include "post/registry.h"
 
 namespace afterglow::post {
@@ -25,6 +26,7 @@ struct LensFlareSettings {
     struct Sprites {
         float occlusionBias = 0.5f;  // geometry within this distance in front of the light (its lamp) doesn't hide it
     } sprites;
+    LensDirt dirt;  // screen: the flare's light × (1 + dirt_intensity × dirt)
 
     template <class V>
     void visit(V& v) {
@@ -37,6 +39,7 @@ struct LensFlareSettings {
         if (v.when(variant == LensFlareVariant::screen)) v.field("threshold", screen.threshold, 0.0f, 1e4f);
         if (v.when(variant == LensFlareVariant::screen)) v.field("distortion", screen.distortion, 0.0f, 64.0f);
         if (v.when(variant == LensFlareVariant::sprites)) v.field("occlusion_bias", sprites.occlusionBias, 0.0f, 1e4f);
+        if (v.when(variant == LensFlareVariant::screen)) dirt.visit(v);
     }
 };
 

@@ -2,8 +2,13 @@
 // bound; the two variants at matched settings give halos of matching width.
 #include "post/bloom.h"
 
-#include <cmath>
+#include <unistd.h>
 
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+
+#include "asset/image.h"
 #include "support/post_harness.h"
 
 using namespace afterglow;
@@ -112,4 +117,44 @@ TEST_F(Bloom, NothingBelowThresholdBlooms) {
     s.threshold = 0.7f;
     std::vector<float> in = spot(0.5f), out = bloom(s, in);
     EXPECT_NEAR(total(out), total(in), 1e-3);
+}
+
+TEST_F(Bloom, LensDirtScalesTheHaloByOnePlusIntensityTimesDirt) {
+    // Dirt: the left half white, the right half black. The gaussian composite adds the halo b·I,
+    // with dirt b·I·(1 + D·dirt): twice as much on the left for D = 1, the same on the right.
+    Image dirt;
+    dirt.width = int(W), dirt.height = int(H);  // texel for pixel: the edge is sharp
+    dirt.u8.assign(size_t(W) * H * 4, 255);
+    for (uint32_t y = 0; y < H; ++y)
+        for (uint32_t x = W / 2; x < W; ++x)
+            for (uint32_t c = 0; c < 3; ++c) dirt.u8[(y * W + x) * 4 + c] = 0;
+    std::filesystem::path file = std::filesystem::temp_directory_path() / ("afterglow-dirt-" + std::to_string(::getpid()) + ".png");
+    writePng(file, dirt);
+    post::BloomSettings s;
+    s.variant = post::BloomVariant::gaussian;
+    s.threshold = 0.5f;
+    std::vector<float> in = spot(50.0f), clean = bloom(s, in);
+    s.dirt.intensity = 1.0f;
+    s.dirt.texture.path = file.string();
+    std::vector<float> dirty = bloom(s, in);
+    // Two pixels left and right of the spot, off the dirt's middle edge (bilinear there).
+    const int y = H / 2;
+    for (int dx : {3, 5}) {
+        float left = at(clean, W / 2 - 1 - dx, y), right = at(clean, W / 2 + dx, y);
+        ASSERT_GT(left, 1e-3f) << "the halo reaches " << dx << " px";
+        EXPECT_NEAR(at(dirty, W / 2 - 1 - dx, y) / left, 2.0f, 0.02f) << dx;
+        EXPECT_NEAR(at(dirty, W / 2 + dx, y) / right, 1.0f, 0.02f) << dx;
+    }
+    s.dirt.intensity = 0.0f;
+    EXPECT_EQ(bloom(s, in), clean) << "no intensity, no dirt";
+    std::filesystem::remove(file);
+}
+
+TEST_F(Bloom, ProceduralLensDirtIsTheSameEveryTimeAndNotFlat) {
+    std::vector<uint8_t> a = post::proceduralLensDirt(128, 72), b = post::proceduralLensDirt(128, 72);
+    EXPECT_EQ(a, b);
+    int lo = 255, hi = 0;
+    for (size_t i = 0; i < a.size(); i += 4) lo = std::min(lo, int(a[i])), hi = std::max(hi, int(a[i]));
+    EXPECT_LE(lo, 10) << "clean glass between the smudges";
+    EXPECT_GT(hi, 100) << "smudges stand out from the film";
 }
