@@ -7,9 +7,21 @@ exe=build/release/afterglow
 mkdir -p docs/img
 $exe render demo --width 1280 --height 720 -o docs/img/demo.png
 # TAA alone is one unaccumulated frame: no picture of it (the study's temporal part shows it).
-for fx in none $($exe effects --names | tr " " "\n" | grep -vx taa) all; do
+# The finishing effects are off in the demo and some are the identity at their defaults: their
+# strip below shows each with settings that make it visible, on top of the demo's own chain.
+finishing="fog|chromatic_aberration|grading|vignette|film_grain"
+for fx in none $($exe effects --names | tr " " "\n" | grep -vxE "taa|$finishing") all; do
   $exe render demo --width 320 --height 180 --effects "$fx" -o "docs/img/fx-$fx.png"
 done
+look() { $exe render demo --width 320 --height 180 "$@"; }
+look -o docs/img/finish-demo.png
+look --set post.fog.enabled=true --set post.fog.density=0.15 --set post.fog.color_mode=environment -o docs/img/finish-fog.png
+look --set post.chromatic_aberration.enabled=true --set post.chromatic_aberration.amount=8 -o docs/img/finish-chromatic_aberration.png
+grade=(--set post.grading.enabled=true --set post.grading.temperature=7500 --set post.grading.lut=scenes/looks/teal-orange.cube)
+look "${grade[@]}" -o docs/img/finish-grading.png
+look --set post.vignette.enabled=true --set post.vignette.intensity=0.7 -o docs/img/finish-vignette.png
+look --set post.film_grain.enabled=true --set post.film_grain.intensity=0.05 -o docs/img/finish-film_grain.png
+look --set post.bloom.dirt_intensity=40 -o docs/img/finish-lens_dirt.png
 ao=scenes/ao-corner.json
 $exe render $ao --width 480 --height 270 --set post.ao.enabled=false -o docs/img/ao-off.png
 $exe render $ao --width 480 --height 270 --set post.ao.variant=ssao -o docs/img/ao-ssao.png
