@@ -103,6 +103,9 @@ struct Samplers {
     Sampler linearWrapU;    // equirect maps: wrap horizontally, clamp vertically
 };
 
+// One global memory barrier (synchronization2): buffers and everything else the graph does not track.
+void memoryBarrier(VkCommandBuffer cmd, VkPipelineStageFlags2 srcStage, VkAccessFlags2 srcAccess, VkPipelineStageFlags2 dstStage,
+                   VkAccessFlags2 dstAccess);
 // One image barrier (synchronization2), on a raw handle (swapchain images) or an Image.
 void imageBarrier(VkCommandBuffer cmd, VkImage img, VkImageAspectFlags aspect, VkPipelineStageFlags2 srcStage, VkAccessFlags2 srcAccess,
                   VkPipelineStageFlags2 dstStage, VkAccessFlags2 dstAccess, VkImageLayout oldLayout, VkImageLayout newLayout,
