@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # On the NVIDIA machine (shared/GPU.md): the GPU test suite, then `afterglow bench` of the demo at
 # 1920×1080 for the anti-aliasing choices, ambient occlusion (GTAO full and half resolution,
-# SSAO) and the quality presets, all in one run (same card, same
+# SSAO), the finishing effects (fog, chromatic aberration, the fused grading+vignette+film_grain
+# pass, lens dirt) and the quality presets, all in one run (same card, same
 # clocks), then one before/after round of the default chain against an earlier build (the cost of
 # what changed in the scene passes). Carry `.gl`, `.gpu.tar.xz` (tools/gpu-bundle.sh) and
 # `.gpu-before.tar.xz` (see tools/gpu-before-after.sh). Reports land in $OUT.
@@ -20,13 +21,19 @@ bench() {  # name, then --set/--preset arguments
   local name=$1; shift
   $AG bench $ARGS "$@" -o "$OUT/bench_$name.json" > "$OUT/bench_$name.txt" 2>&1
   echo "$name: $(grep -E 'frame GPU' "$OUT/bench_$name.txt" | head -1)"
-  grep -E 'taa|smaa|fxaa|ao\.' "$OUT/bench_$name.txt" | head -12
+  grep -E 'taa|smaa|fxaa|ao\.|fog|chromatic|grading|vignette|film_grain|tonemap|bloom.composite' "$OUT/bench_$name.txt" | head -14
 }
 bench default
 bench ao_off --set render.aa=none --set post.ao.enabled=false
 bench ao_gtao --set render.aa=none --set post.ao.enabled=true
 bench ao_gtao_half --set render.aa=none --set post.ao.enabled=true --set post.ao.half_resolution=true
 bench ao_ssao --set render.aa=none --set post.ao.enabled=true --set post.ao.variant=ssao
+FINISH="--set post.fog.enabled=true --set post.chromatic_aberration.enabled=true --set post.grading.enabled=true
+  --set post.grading.lut=scenes/looks/teal-orange.cube --set post.vignette.enabled=true --set post.film_grain.enabled=true
+  --set post.bloom.dirt_intensity=10"
+bench finishing_off --set render.aa=none
+# shellcheck disable=SC2086
+bench finishing --set render.aa=none $FINISH
 bench ao_gtao_taa --set render.aa=none --set post.ao.enabled=true --set post.aa=taa
 bench taa --set post.aa=taa
 bench taa_msaa --set post.aa=taa --set render.aa=msaa
