@@ -39,7 +39,10 @@ struct InstanceData {
     float4x4 prevModelViewProjUnjittered;
 };
 
-static const uint MAT_BLINN_PHONG = 1, MAT_ALPHA_MASK = 2, MAT_DOUBLE_SIDED = 4;
+// MAT_NORMAL_MAP: the material has a normal map. Without one the interpolated normal is used as
+// it is: an 8-bit "flat" texel (128, 128, 255) decodes to a normal tilted by 0.32°, which moved
+// every mirror reflection by pixels.
+static const uint MAT_BLINN_PHONG = 1, MAT_ALPHA_MASK = 2, MAT_DOUBLE_SIDED = 4, MAT_NORMAL_MAP = 8;
 
 struct MaterialData {
     float4 baseColor;

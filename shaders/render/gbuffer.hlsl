@@ -81,8 +81,8 @@ PSOut psMain(VSOut i, bool front : SV_IsFrontFace) {
     float3 n = normalize(i.normal);
     float3 t = i.tangent.xyz - n * dot(n, i.tangent.xyz);
     float tl = length(t);
-    float3 ts = normalTex.Sample(normalSampler, i.uv).xyz * 2.0 - 1.0;  // flat map = (0,0,1)
-    if (tl > 1e-6) {
+    if (tl > 1e-6 && (flags & MAT_NORMAL_MAP) != 0) {
+        float3 ts = normalTex.Sample(normalSampler, i.uv).xyz * 2.0 - 1.0;
         t /= tl;
         float3 b = cross(n, t) * i.tangent.w;
         n = normalize(ts.x * t + ts.y * b + ts.z * n);

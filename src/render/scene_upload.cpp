@@ -96,7 +96,7 @@ void uploadMaterials(gpu::Context& ctx, const Scene& scene, SceneGpu& g) {
     std::vector<MaterialData> mats;
     for (const Material& m : scene.materials) {
         uint32_t flags = (m.model == ShadingModel::BlinnPhong ? shader::MAT_BLINN_PHONG : 0) | (m.alphaMask ? shader::MAT_ALPHA_MASK : 0) |
-                         (m.doubleSided ? shader::MAT_DOUBLE_SIDED : 0);
+                         (m.doubleSided ? shader::MAT_DOUBLE_SIDED : 0) | (m.normalTex >= 0 ? shader::MAT_NORMAL_MAP : 0);
         mats.push_back({m.baseColor,
                         glm::vec4(m.emissive, 0),
                         {m.roughness, m.metallic, m.specular, m.shininess},

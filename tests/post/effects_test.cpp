@@ -2,6 +2,7 @@
 // chain rendering cleanly.
 #include <random>
 
+#include "asset/image.h"
 #include "core/math.h"
 #include "support/gpu_fixture.h"
 
@@ -54,6 +55,46 @@ TEST_F(Effects, SsrPutsTheReflectionWhereGeometrySays) {
     Rendered off = renderWithPost(mirrorScene(only("none")), W, H);
     glm::vec3 mirrored = projectToPixel(off.proj * off.view, {0, -0.6f, 0}, W, H);
     EXPECT_LT(hdrAt(off.frame.hdr, int(mirrored.x), int(mirrored.y)).r, 0.05f) << "no reflection without SSR";
+}
+
+TEST_F(Effects, MirrorFloorReflectsTheSkyWithinHalfAPixelOfWhereGeometrySays) {
+    // A black sky with one bright spot, over a UV-mapped mirror plane with no normal map: the
+    // spot's reflection must be centred where the view ray mirrored in the floor points at it.
+    // With the 8-bit "flat" normal texel (128, 128, 255) decoded as a normal it sat 0.32° tilted
+    // and the reflection moved by pixels.
+    const int W = 320, H = 240, EW = 512, EH = 256;
+    Image sky;
+    sky.type = Image::Type::F32;
+    sky.width = EW, sky.height = EH;
+    sky.f32.assign(size_t(EW) * EH * 4, 0.0f);
+    const int su = int(0.98 * EW), sv = int(0.40 * EH);  // in front of the camera, 18° above the horizon
+    for (int y = sv - 1; y <= sv + 1; ++y)
+        for (int x = su - 1; x <= su + 1; ++x)
+            for (int c = 0; c < 4; ++c) sky.f32[(size_t(y) * EW + size_t(x)) * 4 + size_t(c)] = 50.0f;
+    test::TempDir dir;
+    writeExr(dir.path / "spot.exr", sky);
+    // The spot's direction, as common/frame.hlsli's equirectUV inverts: u = atan2(x, -z)/2π + 1/2, v = acos(y)/π.
+    float phi = (float(su) + 0.5f) / EW * 2.0f * float(M_PI) - float(M_PI), theta = (float(sv) + 0.5f) / EH * float(M_PI);
+    glm::vec3 d(std::sin(theta) * std::sin(phi), std::cos(theta), -std::sin(theta) * std::cos(phi));
+    Json scene = mirrorScene(only("none"));
+    scene["models"] = {{{"shape", "plane"},
+                        {"scale", 40.0},
+                        {"material", {{"base_color", {1, 1, 1}}, {"metallic", 1.0}, {"roughness", 0.0}, {"reflectivity", 0.0}}}}};
+    scene["environment"] = {{"path", (dir.path / "spot.exr").string()}, {"background", false}};
+    Rendered r = renderWithPost(scene, W, H);
+    glm::vec4 clip = r.proj * r.view * glm::vec4(d.x, -d.y, d.z, 0.0f);  // the mirrored direction, a point at infinity
+    glm::vec2 want = (glm::vec2(clip) / clip.w * 0.5f + 0.5f) * glm::vec2(W, H);
+    glm::dvec2 sum(0.0);
+    double weight = 0;
+    for (int y = 0; y < H; ++y)
+        for (int x = 0; x < W; ++x) {
+            double v = hdrAt(r.frame.hdr, x, y).r;
+            sum += v * glm::dvec2(x + 0.5, y + 0.5), weight += v;
+        }
+    ASSERT_GT(weight, 1.0) << "the spot is reflected somewhere";
+    glm::vec2 seen(sum / weight);
+    EXPECT_LT(glm::length(seen - want), 0.5f) << "reflection at " << seen.x << "," << seen.y << ", geometry says " << want.x << ","
+                                              << want.y;
 }
 
 namespace {
