@@ -60,6 +60,10 @@ float2 equirectUV(float3 d, float rotation) {
     return float2(u - floor(u), v);
 }
 
+// The mip of the environment's specular chain for `roughness`: mip m holds roughness m/(mips-1)
+// (render/specular_ibl.h; the box chain is read the same way).
+float specularLod(float roughness, float mips) { return roughness * (mips - 1.0); }
+
 // The environment's radiance toward world direction d at mip `lod`: the equirectangular map, or
 // the uniform sky colour when there is none. Lighting and SSR's miss both use it.
 float3 skyRadiance(Texture2D<float4> map, SamplerState s, bool hasMap, float3 dirWorld, float intensity, float rotation,

@@ -27,7 +27,8 @@ struct FrameConstants {
     float4 sh[9];              // irradiance as 9 spherical-harmonic coefficients (rgb)
 };
 
-static const uint ENV_BACKGROUND = 1, ENV_IBL = 2, ENV_HAS_MAP = 4;
+// ENV_DFG_LUT: the specular lookup reads the GGX-prefiltered map and the DFG table (render.ibl_specular = ggx).
+static const uint ENV_BACKGROUND = 1, ENV_IBL = 2, ENV_HAS_MAP = 4, ENV_DFG_LUT = 8;
 
 struct InstanceData {
     float4x4 modelView;

@@ -21,6 +21,8 @@ BIND(4) Texture2D<float4> envMap;
 BIND(5) SamplerState linearClamp;
 BIND(6) RWTexture2D<float4> output;
 BIND(7) SamplerState envSampler;
+BIND(8) Texture2D<float4> reflection;  // composite: the trace's output
+BIND(9) Texture2D<float4> specular;    // composite: lighting's outSpecular (rgb weight, a 1 where the environment was added)
 
 #include "post/ssr_push.hlsli"
 [[vk::push_constant]] ConstantBuffer<SsrPush> pc;
@@ -46,9 +48,10 @@ float sceneZAt(float2 uv) {
 
 float3 toWorld(float3 v) { return float3(dot(pc.invView0.xyz, v), dot(pc.invView1.xyz, v), dot(pc.invView2.xyz, v)); }
 
+// The environment's specular light toward dirView: the same lookup lighting makes (common/frame.hlsli).
 float3 environment(float3 dirView, float roughness) {
     return skyRadiance(envMap, envSampler, pc.env.w >= 0.5, normalize(toWorld(dirView)), pc.env.x, pc.env.y, pc.envColor.rgb,
-                       roughness * (pc.env.z - 1.0));
+                       specularLod(roughness, pc.env.z));
 }
 
 float hash(uint2 p) {
@@ -155,4 +158,21 @@ void main(uint3 id : SV_DispatchThreadID) {
     float3 hitColor = conf > 0.0 ? hdr.SampleLevel(linearClamp, hit.xy, 0).rgb : 0.0;
     float3 refl = hitColor * conf + environment(R, roughness) * (1.0 - conf);
     output[id.xy] = float4(refl, conf);
+}
+
+// composite = brdf (post/ssr.h): the environment's specular light that lighting added (weight ×
+// environment toward R) is replaced by the trace's reflection with the same weight. Where the
+// trace found nothing its output is that environment, and the pixel is left as it was.
+[numthreads(8, 8, 1)]
+void composite(uint3 id : SV_DispatchThreadID) {
+    if (any(id.xy >= pc.size)) return;
+    float3 c = hdr.Load(int3(id.xy, 0)).rgb;
+    float4 m = materialTex.Load(int3(id.xy, 0));
+    float d = depthTex.Load(int3(id.xy, 0));
+    if (m.b <= 0.0 || d <= 0.0) { output[id.xy] = float4(c, 1.0); return; }
+    float2 uv = (float2(id.xy) + 0.5) / float2(pc.size);
+    float3 R = normalize(reflect(normalize(viewPos(uv, d)), decodeNormal(normalTex.Load(int3(id.xy, 0)))));
+    float4 w = specular.Load(int3(id.xy, 0));
+    float3 r = reflection.Load(int3(id.xy, 0)).rgb;
+    output[id.xy] = float4(c + pc.envColor.w * w.rgb * (r - w.a * environment(R, m.r)), 1.0);
 }

@@ -47,6 +47,12 @@ BIND(15) Texture2D<float2> gVelocity;
 BIND(16) RWTexture2D<float4> outVelocity;
 BIND(17) Texture2D<float2> ambientVisibility;  // at the G-buffer's size, or 1×1 of 1 (no AO)
 BIND(18) SamplerState pointClamp;
+BIND(19) Texture2D<float2> dfgLut;  // (A, B) by (n·v, roughness), render/specular_ibl.h; 1×1 without ENV_DFG_LUT
+BIND(20) SamplerState linearClamp;
+// What screen-space reflections replace (post/ssr.h, composite = brdf): rgb, the weight the
+// environment's specular light got here (the split sum's f0·A + B with its occlusion); a, 1 where
+// that light was added (image-based light on a metallic-roughness surface), else 0.
+BIND(21) RWTexture2D<float4> outSpecular;
 
 struct Surface {
     float3 albedo;
@@ -97,7 +103,8 @@ float shadowFactor(float3 posView) {
     return sum / float((2 * r + 1) * (2 * r + 1));
 }
 
-float3 shade(Surface s, float2 uv) {
+float3 shade(Surface s, float2 uv, out float4 specularWeight) {
+    specularWeight = 0.0;
     if (s.depth <= 0.0) {  // reversed Z: nothing drawn here
         float3 d = worldDir(viewPosition(frame.invProj, uv, 1e-6));
         uint flags = uint(frame.envParams.w);
@@ -145,12 +152,24 @@ float3 shade(Surface s, float2 uv) {
         float NoV = max(dot(N, V), 1e-4);
         float3 f0 = lerp(0.04, s.albedo, second);
         float3 diffuse = shIrradiance(frame.sh, Nw) * frame.envParams.x * s.albedo * (1.0 - second) / PI;
-        float lod = roughness * (frame.envParams.z - 1.0);
-        float3 specular = sky(R, lod) * envBRDFApprox(f0, roughness, NoV);
+        float lod = specularLod(roughness, frame.envParams.z);
+        float3 dfg;
+        if ((flags & ENV_DFG_LUT) != 0) {
+            float2 ab = dfgLut.SampleLevel(linearClamp, float2(NoV, roughness), 0.0);
+            dfg = f0 * ab.x + ab.y;
+        } else {
+            dfg = envBRDFApprox(f0, roughness, NoV);
+        }
         float2 vis = ambientVisibility.SampleLevel(pointClamp, uv, 0.0);
-        color += (diffuse * vis.r + specular * specularOcclusion(NoV, vis.g, roughness * roughness)) * s.ao;
+        float3 weight = dfg * specularOcclusion(NoV, vis.g, roughness * roughness) * s.ao;
+        specularWeight = float4(weight, 1.0);
+        color += diffuse * vis.r * s.ao + sky(R, lod) * weight;
     } else {
         color += frame.ambient.rgb * s.albedo * s.ao * ambientVisibility.SampleLevel(pointClamp, uv, 0.0).r;  // the thesis's constant ambient
+        if (!phong) {  // no image-based light to replace: the weight a reflection gets
+            float NoV = max(dot(N, V), 1e-4);
+            specularWeight = float4(envBRDFApprox(lerp(0.04, s.albedo, second), roughness, NoV) * s.ao, 0.0);
+        }
     }
     return color + s.emissive.rgb;
 }
@@ -192,24 +211,32 @@ void main(uint3 id : SV_DispatchThreadID) {
         edge = abs(dk - s0.depth) > 0.02 * max(s0.depth, dk) || dot(nk, s0.n) < 0.99;
     }
     float3 c;
+    float4 spec;
     if (edge) {
         float3 sum = 0.0;
+        float4 specSum = 0.0;
         float wsum = 0.0;
         for (int k = 0; k < MSAA_SAMPLES; ++k) {
-            float3 ck = shade(k == 0 ? s0 : fetch(p, k), uv);
+            float4 sk;
+            float3 ck = shade(k == 0 ? s0 : fetch(p, k), uv, sk);
             float w = resolveWeight(ck);
             sum += ck * w;
+            specSum += sk * w;
             wsum += w;
         }
         c = sum / wsum;
+        spec = specSum / wsum;
     } else {
-        c = shade(s0, uv);
+        c = shade(s0, uv, spec);
     }
     outColor[id.xy] = float4(c, 1.0);
+    outSpecular[id.xy] = spec;
     outDepth[id.xy] = float4(s0.depth, 0, 0, 0);
     outNormal[id.xy] = float4(encodeNormal(s0.n), 0, 0);
     outMaterial[id.xy] = s0.material;
 #else
-    outColor[id.xy] = float4(shade(s0, uv), 1.0);
+    float4 spec;
+    outColor[id.xy] = float4(shade(s0, uv, spec), 1.0);
+    outSpecular[id.xy] = spec;
 #endif
 }

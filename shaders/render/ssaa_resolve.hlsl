@@ -14,6 +14,8 @@ BIND(6) RWTexture2D<float4> outNormal;
 BIND(7) RWTexture2D<float4> outMaterial;
 BIND(8) Texture2D<float2> hiVelocity;
 BIND(9) RWTexture2D<float4> outVelocity;
+BIND(10) Texture2D<float4> hiSpecular;  // as material, the centre sample
+BIND(11) RWTexture2D<float4> outSpecular;
 
 #include "render/ssaa_resolve_push.hlsli"
 [[vk::push_constant]] ConstantBuffer<SsaaResolvePush> pc;
@@ -38,4 +40,5 @@ void main(uint3 id : SV_DispatchThreadID) {
     outNormal[id.xy] = float4(hiNormal.Load(int3(centre, 0)), 0, 0);
     outMaterial[id.xy] = hiMaterial.Load(int3(centre, 0));
     outVelocity[id.xy] = float4(hiVelocity.Load(int3(centre, 0)), 0, 0);
+    outSpecular[id.xy] = hiSpecular.Load(int3(centre, 0));
 }

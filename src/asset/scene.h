@@ -105,6 +105,11 @@ struct Camera {
 // Geometric anti-aliasing of the scene passes.
 enum class AntiAliasing { none, ssaa, msaa };
 AFTERGLOW_CHOICE(AntiAliasing, "none", "ssaa", "msaa")
+// The image-based specular light: `ggx`, the split sum (Karis 2013: the map prefiltered with GGX
+// per roughness, and a DFG table made by render/specular_ibl.cpp); `box`, the earlier box-filtered mip
+// chain read by roughness with Karis 2014's analytic fit of the DFG term.
+enum class IblSpecular { ggx, box };
+AFTERGLOW_CHOICE(IblSpecular, "ggx", "box")
 
 // Settings of the scene passes (G-buffer, lighting, geometry anti-aliasing).
 struct RenderSettings {
@@ -120,6 +125,8 @@ struct RenderSettings {
     // The scene and the HDR effects before TAA run at this fraction of the output size; TAA
     // (post.taa) reconstructs the output size from the jittered frames.
     float resolutionScale = 1.0f;
+    IblSpecular iblSpecular = IblSpecular::ggx;
+    int iblSamples = 64;  // ggx: GGX samples per texel of each prefiltered mip
 
     bool msaa() const { return aa == AntiAliasing::msaa && msaaSamples > 1; }
     bool ssaa() const { return aa == AntiAliasing::ssaa && ssaaFactor > 1; }
@@ -135,6 +142,8 @@ struct RenderSettings {
         v.field("shadow_pcf", shadowPcf, 0, 4);
         v.field("anisotropy", anisotropy, 0, 16);
         v.field("resolution_scale", resolutionScale, 0.5f, 1.0f);
+        v.choice("ibl_specular", iblSpecular);
+        if (v.when(iblSpecular == IblSpecular::ggx)) v.field("ibl_samples", iblSamples, 1, 4096);
     }
 };
 

@@ -5,6 +5,62 @@
 
 namespace afterglow::post {
 
+namespace {
+
+// The thesis's composite: lerp toward the reflection by reflectivity × strength.
+graph::ResourceId addMirrorComposite(PostContext& pc, graph::ResourceId hdr, graph::ResourceId mask, const SsrSettings& s) {
+    using CompositePush = shader::SsrCompositePush;
+    const uint32_t w = pc.frame.width, h = pc.frame.height;
+    const SsrSettings* sp = &s;
+    const gpu::Pipeline& comp =
+        pc.pipelines.compute({"post/ssr_composite.hlsl", "main", VK_SHADER_STAGE_COMPUTE_BIT, {}}, sizeof(CompositePush));
+    return addFullscreenPass(pc, "ssr.composite", comp, {hdr, mask, pc.frame.material}, "ssr.hdr", w, h, VK_FORMAT_R16G16B16A16_SFLOAT,
+                             pushWhenRecorded([sp, w, h] {
+                                 return CompositePush{{w, h}, sp->strength};
+                             }));
+}
+
+// The reflection in place of the environment's specular light (ssr.hlsl's composite entry,
+// which shares the trace's bindings, push constants and environment lookup).
+graph::ResourceId addBrdfComposite(PostContext& pc, graph::ResourceId hdr, graph::ResourceId mask,
+                                   const std::function<shader::SsrPush()>& makePush) {
+    const FrameInputs& f = pc.frame;
+    const uint32_t w = f.width, h = f.height;
+    const gpu::Pipeline& comp =
+        pc.pipelines.compute({"post/ssr.hlsl", "composite", VK_SHADER_STAGE_COMPUTE_BIT, {}}, sizeof(shader::SsrPush));
+    gpu::Context* ctx = &pc.ctx;
+    VkSampler linear = pc.samplers.linearClamp.handle(), envSampler = pc.samplers.linearWrapU.handle();
+    VkImageView env = f.envMap;
+    graph::ResourceId depth = f.depth, normal = f.normal, material = f.material, specular = f.specular, out = -1;
+    pc.graph
+        .addPass("ssr.composite", graph::PassKind::Compute,
+                 [&](graph::PassBuilder& b) {
+                     for (graph::ResourceId r : {hdr, depth, normal, material, mask, specular}) b.read(r);
+                     out = b.create("ssr.hdr", w, h, VK_FORMAT_R16G16B16A16_SFLOAT, graph::Usage::StorageWrite);
+                 })
+        .execute([=, &comp](graph::PassContext& p) {
+            gpu::bindPipeline(p.cmd, comp);
+            gpu::Descriptors()
+                .sampled(0, p.image(hdr).view())
+                .sampled(1, p.image(depth).view())
+                .sampled(2, p.image(normal).view())
+                .sampled(3, p.image(material).view())
+                .sampled(4, env)
+                .sampler(5, linear)
+                .storage(6, p.image(out).view())
+                .sampler(7, envSampler)
+                .sampled(8, p.image(mask).view())
+                .sampled(9, p.image(specular).view())
+                .push(*ctx, p.cmd, comp);
+            shader::SsrPush push = makePush();
+            gpu::pushConstants(p.cmd, comp, &push, sizeof(push));
+            gpu::dispatch2D(p.cmd, w, h);
+        });
+    return out;
+}
+
+}  // namespace
+
 SsrOutputs addSsr(PostContext& pc, graph::ResourceId hdr, const SsrSettings& s) {
     const FrameInputs& f = pc.frame;
     const uint32_t w = f.width, h = f.height;
@@ -25,7 +81,7 @@ SsrOutputs addSsr(PostContext& pc, graph::ResourceId hdr, const SsrSettings& s) 
         push.invView1 = {r[0][1], r[1][1], r[2][1], 0};
         push.invView2 = {r[0][2], r[1][2], r[2][2], 0};
         push.env = {f.envIntensity, f.envRotation, f.envMips, f.envHasMap ? 1.0f : 0.0f};
-        push.envColor = glm::vec4(f.envColor, 0);
+        push.envColor = glm::vec4(f.envColor, s.strength);  // w: the brdf composite's strength
         push.size[0] = w;
         push.size[1] = h;
         push.maxSteps = uint32_t(s.maxSteps);
@@ -67,21 +123,17 @@ SsrOutputs addSsr(PostContext& pc, graph::ResourceId hdr, const SsrSettings& s) 
             gpu::dispatch2D(p.cmd, w, h);
         });
     out.mask = mask;
-    using CompositePush = shader::SsrCompositePush;
-    const gpu::Pipeline& comp =
-        pc.pipelines.compute({"post/ssr_composite.hlsl", "main", VK_SHADER_STAGE_COMPUTE_BIT, {}}, sizeof(CompositePush));
-    out.hdr = addFullscreenPass(pc, "ssr.composite", comp, {hdr, mask, material}, "ssr.hdr", w, h, VK_FORMAT_R16G16B16A16_SFLOAT,
-                                pushWhenRecorded([sp, w, h] {
-                                    return CompositePush{{w, h}, sp->strength};
-                                }));
+    out.hdr = f.specular >= 0 && s.composite == SsrComposite::brdf ? addBrdfComposite(pc, hdr, mask, makePush)
+                                                                   : addMirrorComposite(pc, hdr, mask, s);
     return out;
 }
 
 static graph::ResourceId addSsrImage(PostContext& pc, graph::ResourceId hdr, const SsrSettings& s) { return addSsr(pc, hdr, s).hdr; }
 
 Effect ssrEffect() {
-    return makeEffect<SsrSettings>("ssr", Stage::Hdr, "screen-space reflections, blended by the material's reflectivity", "variant",
-                                   addSsrImage);
+    return makeEffect<SsrSettings>("ssr", Stage::Hdr,
+                                   "screen-space reflections in place of the environment's specular light (or the thesis's mirror blend)",
+                                   "variant", addSsrImage);
 }
 
 }  // namespace afterglow::post

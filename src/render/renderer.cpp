@@ -16,6 +16,7 @@
 #include "render/ibl.h"
 #include "render/scene_gpu.h"
 #include "render/scene_passes.h"
+#include "render/specular_ibl.h"
 
 namespace afterglow::render {
 
@@ -52,6 +53,7 @@ Renderer::Renderer(gpu::Context& ctx, gpu::ShaderCompiler& sc, const Scene& scen
     post_ = post::readChainSettings(scene.post, scene.file.empty() ? "(built-in scene)" : scene.file.string());
     postState_ = std::make_unique<post::PostState>(ctx);
     uploadScene(ctx, scene, *gpu_);
+    prepareSpecularIbl(ctx, sc, scene, *gpu_);
 }
 
 Renderer::~Renderer() { vkDeviceWaitIdle(ctx_.device()); }
@@ -94,8 +96,8 @@ FrameConstants frameConstants(const SceneGpu& g, const Scene& scene, const Camer
     f.cameraPosWorld = glm::vec4(cam.position, 1);
     f.ambient = glm::vec4(glm::vec3(rs.ambient), 0.0f);
     const Environment& env = scene.environment;
-    uint32_t envFlags =
-        (env.background ? shader::ENV_BACKGROUND : 0) | (env.ibl ? shader::ENV_IBL : 0) | (!env.image.empty() ? shader::ENV_HAS_MAP : 0);
+    uint32_t envFlags = (env.background ? shader::ENV_BACKGROUND : 0) | (env.ibl ? shader::ENV_IBL : 0) |
+                        (!env.image.empty() ? shader::ENV_HAS_MAP : 0) | (g.dfg.desc().width > 1 ? shader::ENV_DFG_LUT : 0);
     f.envParams = {env.intensity, glm::radians(env.rotation), float(g.envMips), float(envFlags)};
     f.envColor = glm::vec4(env.color, 0);
     f.shadowParams = {rs.shadowBias, float(rs.shadowPcf), 1.0f / float(rs.shadowMapSize), g.hasShadow ? float(g.shadowLight) : -1.0f};
@@ -157,7 +159,7 @@ void updateFrameInputs(post::FrameInputs& fi, uint32_t& frameIndex, const SceneG
     fi.proj = f.proj;
     fi.invProj = f.invProj;
     fi.invView = f.invView;
-    fi.envMap = g.env.view();
+    fi.envMap = g.specularView();
     fi.envIntensity = env.intensity;
     fi.envRotation = glm::radians(env.rotation);
     fi.envMips = float(g.envMips);
@@ -266,6 +268,7 @@ void Renderer::buildGraph(const FrameRequest& req) {
     frameInputs_.normal = lit.normal;
     frameInputs_.material = lit.material;
     frameInputs_.velocity = lit.velocity;
+    frameInputs_.specular = lit.specular;
     frameInputsAtOutput_ = atOutputSize(frameInputs_, req);  // the ids just set, for the effects' building
     post::PostContext pc{ctx_, *postState_, pipelines_, samplers_, *graph_, frameInputs_, &frameInputsAtOutput_};
     post::ChainOutputs out = post::addPostChain(pc, post_);

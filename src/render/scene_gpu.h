@@ -31,8 +31,12 @@ struct SceneGpu {
     std::vector<std::pair<TextureSampler, gpu::Sampler>> samplerKinds;  // one per distinct sampler
     std::vector<VkSampler> textureSamplers;                             // per texture
     gpu::Image white, flatNormal, black, blackHdr;
-    gpu::Image env;
+    gpu::Image env;          // the map with its box-filtered mips
+    gpu::Image envSpecular;  // render.ibl_specular = ggx: the map prefiltered with GGX per mip (render/specular_ibl.h)
+    gpu::Image dfg;          // the DFG table (ggx), or a 1×1 stand-in (box)
     uint32_t envMips = 1;
+    // What the specular lookups read (lighting, SSR's misses, fog): the prefiltered map, or the box chain.
+    VkImageView specularView() const { return envSpecular.handle() ? envSpecular.view() : env.view(); }
     std::array<glm::vec3, 9> sh{};
     gpu::Image noShadow;  // 1×1 depth 0 (= far, reversed Z): everything lit
     gpu::Buffer frameUbo, instances, lights;

@@ -199,9 +199,9 @@ LitFrame addLightingPass(ScenePassContext& sp, const FrameShape& f, const GBuffe
     const bool msaa = f.msaa();
     const gpu::Pipeline& pipe = sp.pipelines.compute(
         {"render/lighting.hlsl", "main", VK_SHADER_STAGE_COMPUTE_BIT, {{"MSAA_SAMPLES", std::to_string(int(f.samples))}}});
-    LitFrame lit{-1, g.depth, g.normal, g.material, -1};
+    LitFrame lit{-1, g.depth, g.normal, g.material, -1, -1};
     VkSampler shadowSampler = sp.samplers.shadowCompare.handle(), envSampler = sp.samplers.linearWrapU.handle(),
-              pointSampler = sp.samplers.pointClamp.handle();
+              pointSampler = sp.samplers.pointClamp.handle(), linearSampler = sp.samplers.linearClamp.handle();
     gpu::Context* ctx = &sp.ctx;
     const SceneGpu* sg = &sp.gpu;
     const uint32_t w = f.width, h = f.height, rw = f.renderWidth, rh = f.renderHeight;
@@ -212,6 +212,8 @@ LitFrame addLightingPass(ScenePassContext& sp, const FrameShape& f, const GBuffe
                      lit.hdr = b.create(f.ssaa() ? "lighting.hdr_hires" : "lighting.hdr", rw, rh, kHdrFormat, Usage::StorageWrite);
                      lit.velocity = b.create("lighting.velocity", rw, rh, kVelocityFormat, Usage::StorageWrite);
                      b.viewAs(lit.velocity, graph::ViewAs::Velocity);
+                     lit.specular =
+                         b.create(f.ssaa() ? "lighting.specular_hires" : "lighting.specular", rw, rh, kHdrFormat, Usage::StorageWrite);
                      if (msaa) {
                          lit.depth = b.create("lighting.depth", w, h, VK_FORMAT_R32_SFLOAT, Usage::StorageWrite);
                          lit.normal = b.create("lighting.normal", w, h, kNormalFormat, Usage::StorageWrite);
@@ -230,13 +232,16 @@ LitFrame addLightingPass(ScenePassContext& sp, const FrameShape& f, const GBuffe
                 .sampled(6, p.image(g.depth).view())
                 .sampled(7, p.image(shadow).view())
                 .sampler(8, shadowSampler)
-                .sampled(9, sg->env.view())
+                .sampled(9, sg->specularView())
                 .sampler(10, envSampler)
                 .storage(11, p.image(lit.hdr).view())
                 .sampled(15, p.image(g.velocity).view())
                 .storage(16, p.image(lit.velocity).view())
                 .sampled(17, p.image(ambient).view())
-                .sampler(18, pointSampler);
+                .sampler(18, pointSampler)
+                .sampled(19, sg->dfg.view())
+                .sampler(20, linearSampler)
+                .storage(21, p.image(lit.specular).view());
             if (msaa)
                 d.storage(12, p.image(lit.depth).view()).storage(13, p.image(lit.normal).view()).storage(14, p.image(lit.material).view());
             d.push(*ctx, p.cmd, pipe);
@@ -251,17 +256,19 @@ LitFrame addSsaaResolvePass(ScenePassContext& sp, const FrameShape& f, const GBu
     LitFrame out;
     gpu::Context* ctx = &sp.ctx;
     const uint32_t w = f.width, h = f.height, k = f.k;
-    const ResourceId hiColor = hires.hdr, depth = g.depth, normal = g.normal, material = g.material, velocity = hires.velocity;
+    const ResourceId hiColor = hires.hdr, depth = g.depth, normal = g.normal, material = g.material, velocity = hires.velocity,
+                     specular = hires.specular;
     sp.graph
         .addPass("ssaa.resolve", PassKind::Compute,
                  [&](graph::PassBuilder& b) {
-                     for (ResourceId r : {hiColor, depth, normal, material, velocity}) b.read(r);
+                     for (ResourceId r : {hiColor, depth, normal, material, velocity, specular}) b.read(r);
                      out.hdr = b.create("ssaa.hdr", w, h, kHdrFormat, Usage::StorageWrite);
                      out.depth = b.create("ssaa.depth", w, h, VK_FORMAT_R32_SFLOAT, Usage::StorageWrite);
                      out.normal = b.create("ssaa.normal", w, h, kNormalFormat, Usage::StorageWrite);
                      out.material = b.create("ssaa.material", w, h, kMaterialFormat, Usage::StorageWrite);
                      out.velocity = b.create("ssaa.velocity", w, h, kVelocityFormat, Usage::StorageWrite);
                      b.viewAs(out.velocity, graph::ViewAs::Velocity);
+                     out.specular = b.create("ssaa.specular", w, h, kHdrFormat, Usage::StorageWrite);
                  })
         .execute([=, &pipe](graph::PassContext& p) {
             gpu::bindPipeline(p.cmd, pipe);
@@ -276,6 +283,8 @@ LitFrame addSsaaResolvePass(ScenePassContext& sp, const FrameShape& f, const GBu
                 .storage(7, p.image(out.material).view())
                 .sampled(8, p.image(velocity).view())
                 .storage(9, p.image(out.velocity).view())
+                .sampled(10, p.image(specular).view())
+                .storage(11, p.image(out.specular).view())
                 .push(*ctx, p.cmd, pipe);
             gpu::pushConstants(p.cmd, pipe, Push{{w, h}, k});
             gpu::dispatch2D(p.cmd, w, h);

@@ -43,6 +43,7 @@ struct GBuffer {
 // the post chain reads. Its velocity is complete (the sky's motion included).
 struct LitFrame {
     graph::ResourceId hdr = -1, depth = -1, normal = -1, material = -1, velocity = -1;
+    graph::ResourceId specular = -1;  // the environment specular's weight (lighting.hlsl's outSpecular)
 };
 
 // The shadow-casting light's depth map, or the 1×1 "everything lit" stand-in without one.

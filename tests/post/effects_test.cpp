@@ -4,6 +4,7 @@
 
 #include "asset/image.h"
 #include "core/math.h"
+#include "render/specular_ibl.h"
 #include "support/gpu_fixture.h"
 
 using namespace afterglow;
@@ -23,7 +24,8 @@ Json mirrorScene(const Json& post) {
     return {{"models",
              {{{"shape", "plane"},
                {"scale", 20.0},
-               {"material", {{"base_color", {0.02, 0.02, 0.02}}, {"roughness", 0.0}, {"reflectivity", 1.0}}}},
+               // A white metal: the split-sum weight of its reflection is about 1 at every angle.
+               {"material", {{"base_color", {1, 1, 1}}, {"metallic", 1.0}, {"roughness", 0.0}, {"reflectivity", 1.0}}}},
               {{"shape", "box"},
                {"position", {0, 0.6, 0}},
                {"scale", 0.5},
@@ -55,6 +57,56 @@ TEST_F(Effects, SsrPutsTheReflectionWhereGeometrySays) {
     Rendered off = renderWithPost(mirrorScene(only("none")), W, H);
     glm::vec3 mirrored = projectToPixel(off.proj * off.view, {0, -0.6f, 0}, W, H);
     EXPECT_LT(hdrAt(off.frame.hdr, int(mirrored.x), int(mirrored.y)).r, 0.05f) << "no reflection without SSR";
+}
+
+// A dielectric floor under a uniform sky: what the environment's specular light gives, per pixel.
+Json skyFloor(const Json& post, glm::vec3 sky) {
+    Json scene = mirrorScene(post);
+    scene["models"] = {{{"shape", "plane"},
+                        {"scale", 40.0},
+                        {"material", {{"base_color", {0, 0, 0}}, {"metallic", 0.0}, {"roughness", 0.0}, {"reflectivity", 1.0}}}}};
+    scene["environment"] = {{"color", {sky.x, sky.y, sky.z}}, {"ibl", true}, {"background", true}};
+    return scene;
+}
+
+TEST_F(Effects, SsrWithNothingToHitLeavesTheImageAsItWas) {
+    // The environment's specular light is in the lit image already: SSR (composite brdf) replaces
+    // it only where its trace hits something, so a floor with nothing to reflect is unchanged.
+    const int W = 96, H = 64;
+    Rendered off = renderWithPost(skyFloor(only("none"), glm::vec3(0.6f, 0.7f, 0.9f)), W, H);
+    Rendered on = renderWithPost(skyFloor(only("ssr"), glm::vec3(0.6f, 0.7f, 0.9f)), W, H);
+    double worst = 0;
+    for (size_t i = 0; i < on.frame.hdr.f32.size(); ++i)
+        worst = std::max(worst, double(std::abs(on.frame.hdr.f32[i] - off.frame.hdr.f32[i])));
+    EXPECT_LT(worst, 2e-3) << "the environment was added twice";
+    Rendered mirror = renderWithPost(skyFloor(only("ssr", {{"composite", "mirror"}}), glm::vec3(0.6f, 0.7f, 0.9f)), W, H);
+    double moved = 0;
+    for (size_t i = 0; i < on.frame.hdr.f32.size(); ++i)
+        moved = std::max(moved, double(std::abs(mirror.frame.hdr.f32[i] - off.frame.hdr.f32[i])));
+    EXPECT_GT(moved, 0.1) << "the thesis's mirror blend replaces the lit floor by the sky: the test can tell";
+}
+
+TEST_F(Effects, AMirrorFloorReflectsTheSkyByFresnel) {
+    // A black dielectric mirror (f0 0.04) under a sky of radiance 1: each floor pixel shows the
+    // split sum's f0·A + B at its n·v, from F0 at normal incidence toward 1 at grazing.
+    const int W = 96, H = 96;
+    Json scene = skyFloor(only("none"), glm::vec3(1.0f));
+    scene["camera"] = {{"position", {0, 4, -3}}, {"target", {0, 0, 1}}, {"fov", 60.0}};
+    Rendered r = renderWithPost(scene, W, H);
+    glm::mat4 inv = glm::inverse(r.proj * r.view);
+    const glm::vec3 eye(0, 4, -3);
+    int checked = 0;
+    for (int y = H / 2; y < H; y += 8) {
+        glm::vec4 far = inv * glm::vec4(0.0f, (y + 0.5f) / H * 2.0f - 1.0f, 0.5f, 1.0f);
+        glm::vec3 dir = glm::normalize(glm::vec3(far) / far.w - eye);
+        if (dir.y >= -1e-3f) continue;
+        float NoV = -dir.y;  // the floor's normal is +y; v points back to the eye
+        glm::vec2 ab = render::dfgAt(NoV, 0.0f, 1024);
+        float want = 0.04f * ab.x + ab.y;
+        EXPECT_NEAR(hdrAt(r.frame.hdr, W / 2, y).g, want, 0.03f * want + 2e-3f) << "row " << y << ", n·v " << NoV;
+        ++checked;
+    }
+    EXPECT_GE(checked, 4);
 }
 
 TEST_F(Effects, MirrorFloorReflectsTheSkyWithinHalfAPixelOfWhereGeometrySays) {
