@@ -362,6 +362,36 @@ void forEachRowInParallel(int h, const Row& row) {
 
 }  // namespace
 
+// What the reflected light toward -d is at hit h: the radiance along reflected directions l,
+// averaged with weight n·l over l drawn from the GGX lobe of h's roughness about the mirror
+// direction (its normals h drawn from D(h)(n·h), l = reflect(d, h)): the split sum's first factor
+// (Karis 2013), the quantity SSR's reflection stands for, traced. Roughness under 0.02: the
+// mirror ray alone.
+static glm::vec3 glossyReflection(const Tracer& tracer, const Tracer::Hit& hit, glm::vec3 d, const std::vector<glm::vec2>& pts,
+                                  glm::vec2 shift) {
+    auto radiance = [&](glm::vec3 l) {
+        Tracer::Hit second = tracer.intersect(hit.p + hit.n * 1e-3f, l);
+        return second.hit ? tracer.shade(second, l) : tracer.sky(l);
+    };
+    if (hit.roughness < 0.02f) return radiance(glm::normalize(glm::reflect(d, hit.n)));
+    const float a = std::max(hit.roughness * hit.roughness, 2e-3f), a2 = a * a;
+    glm::vec3 sum(0.0f);
+    float weight = 0.0f;
+    for (glm::vec2 u : pts) {
+        u += shift;
+        u -= glm::vec2(glm::greaterThanEqual(u, glm::vec2(1.0f)));
+        float cosH = std::sqrt((1.0f - u.y) / (1.0f + (a2 - 1.0f) * u.y)), sinH = std::sqrt(1.0f - cosH * cosH);
+        float phi = glm::two_pi<float>() * u.x;
+        glm::vec3 h = toFrame(hit.n, {sinH * std::cos(phi), sinH * std::sin(phi), cosH});
+        glm::vec3 l = glm::reflect(d, h);
+        float NoL = glm::dot(hit.n, l);
+        if (NoL <= 0.0f) continue;
+        sum += radiance(glm::normalize(l)) * NoL;
+        weight += NoL;
+    }
+    return weight > 0.0f ? sum / weight : glm::vec3(0.0f);
+}
+
 ReflectionReference traceReflections(const Scene& scene, const Camera& cam, int w, int h) {
     Tracer tracer(scene);
     CameraRays rays(cam, w, h);
@@ -371,14 +401,15 @@ ReflectionReference traceReflections(const Scene& scene, const Camera& cam, int 
     out.reflection.type = Image::Type::F32;
     out.reflection.f32.assign(size_t(w) * h * 4, 0.0f);
     out.reflectivity.assign(size_t(w) * h, 0.0f);
-    for (int y = 0; y < h; ++y)
+    const std::vector<glm::vec2> pts = hammersley(kGlossySamples);
+    forEachRowInParallel(h, [&](int y) {
         for (int x = 0; x < w; ++x) {
             glm::vec3 d = rays.direction(x, y);
             Tracer::Hit hit = tracer.intersect(rays.origin(), d);
             if (!hit.hit || hit.m->reflectivity <= 0.0f) continue;
-            glm::vec3 r = glm::normalize(glm::reflect(d, hit.n));
-            Tracer::Hit second = tracer.intersect(hit.p + hit.n * 1e-3f, r);
-            glm::vec3 c = second.hit ? tracer.shade(second, r) : tracer.sky(r);
+            uint32_t seed = pcgHash(uint32_t(y * w + x));
+            glm::vec2 shift(float(seed & 0xffffu) / 65536.0f, float(seed >> 16) / 65536.0f);
+            glm::vec3 c = glossyReflection(tracer, hit, d, pts, shift);
             float* p = &out.reflection.f32[(size_t(y) * w + x) * 4];
             p[0] = c.r;
             p[1] = c.g;
@@ -386,6 +417,7 @@ ReflectionReference traceReflections(const Scene& scene, const Camera& cam, int 
             p[3] = 1.0f;
             out.reflectivity[size_t(y) * w + x] = hit.m->reflectivity;
         }
+    });
     return out;
 }
 

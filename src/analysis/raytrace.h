@@ -1,9 +1,11 @@
 #pragma once
 // The ground truth for screen-space reflections: the same scene, materials, lights and camera,
-// ray traced on the CPU with Embree 3. For each pixel whose surface is reflective, the mirror
-// reflection of the camera ray is traced and what it hits is shaded with the renderer's own
-// lighting model (emissive + every light with ray-traced shadows + ambient / image-based light),
-// or the environment on a miss; so what SSR cannot see (off screen, hidden) is there too.
+// ray traced on the CPU with Embree 3. For each pixel whose surface is reflective, reflected rays
+// are traced about the camera ray's mirror direction with the surface's GGX lobe (kGlossySamples
+// importance-sampled normals; a mirror below roughness 0.02), and what each hits is shaded with
+// the renderer's own lighting model (emissive + every light with ray-traced shadows + ambient /
+// image-based light), or the environment on a miss; so what SSR cannot see (off screen, hidden)
+// is there too, and rough surfaces reflect as blurred as their BRDF says.
 // The same tracer gives the ambient-occlusion ground truth. Both trace pixel (x, y) through the
 // centre of the GPU rasterizer's pixel (x, y), top row first.
 #include <vector>
@@ -11,6 +13,8 @@
 #include "asset/scene.h"
 
 namespace afterglow::analysis {
+
+constexpr int kGlossySamples = 64;  // reflected rays per rough reflective pixel
 
 struct ReflectionReference {
     Image reflection;                 // RGBA32F: reflected radiance, alpha 1 on reflective pixels

@@ -241,8 +241,9 @@ struct StudyRun {
         truth.group = "ssr_reference";
         truth.image = analysis::displayEncode(rt.reflection);
         truth.settings = {{"method",
-                           "Embree 3 ray tracing on the CPU: mirror reflection of each reflective pixel's camera ray, shaded with the "
-                           "renderer's lighting model and ray-traced shadows"},
+                           "Embree 3 ray tracing on the CPU: 64 reflected rays per reflective pixel drawn from its GGX lobe (the mirror "
+                           "ray below roughness 0.02), averaged with weight n·l and shaded with the renderer's lighting model and "
+                           "ray-traced shadows"},
                           {"cpu_ms", rtMs}};
         report.entries.push_back(truth);
         ++done;
