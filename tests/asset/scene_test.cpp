@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <fstream>
 
 #include "core/error.h"
@@ -23,6 +24,18 @@ std::string errorOf(const Json& doc) {
 }
 
 }  // namespace
+
+TEST(SceneFile, EveryShippedSceneLoadsWithItsAssets) {
+    // scenes/*.json name installed Debian assets: each must load whole (models, sky, LUTs' paths).
+    int scenes = 0;
+    for (const auto& e : std::filesystem::directory_iterator(std::filesystem::path(AFTERGLOW_SOURCE_DIR) / "scenes")) {
+        if (e.path().extension() != ".json") continue;
+        Scene s = loadScene(e.path().string());
+        EXPECT_FALSE(s.instances.empty()) << e.path();
+        ++scenes;
+    }
+    EXPECT_GE(scenes, 2);
+}
 
 TEST(SceneFile, ValidDocumentParses) {
     Json doc = {
