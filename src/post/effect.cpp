@@ -46,15 +46,14 @@ History& PostState::history(const std::string& name, uint32_t w, uint32_t h, VkF
     return *hist;
 }
 
-bool PostState::hasImage(const std::string& name) const {
+gpu::Image* PostState::findImage(const std::string& name) {
     for (auto& [n, img] : images_)
-        if (n == name) return true;
-    return false;
+        if (n == name) return img.get();
+    return nullptr;
 }
 
 gpu::Image& PostState::image(const std::string& name, const gpu::ImageDesc& d, std::span<const uint8_t> pixels) {
-    for (auto& [n, img] : images_)
-        if (n == name) return *img;
+    if (gpu::Image* img = findImage(name)) return *img;
     gpu::ImageDesc desc = d;
     desc.usage |= VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT;
     auto img = std::make_unique<gpu::Image>(ctx_, desc);

@@ -74,7 +74,7 @@ public:
     // first call with `name`, then returned as it is. It rests in READ_ONLY_OPTIMAL: import it
     // into a frame's graph with that layout and only read it.
     gpu::Image& image(const std::string& name, const gpu::ImageDesc& d, std::span<const uint8_t> pixels);
-    bool hasImage(const std::string& name) const;  // made by image() already
+    gpu::Image* findImage(const std::string& name);  // nullptr if image() has not made it
 
 private:
     gpu::Context& ctx_;

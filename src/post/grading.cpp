@@ -79,8 +79,8 @@ std::vector<graph::ResourceId> gradingImages(PostContext& pc, const GradingSetti
     std::error_code ec;
     auto stamp = std::filesystem::last_write_time(s.lut.path, ec).time_since_epoch().count();
     std::string key = fmt::format("grading.lut:{}:{}", s.lut.path, stamp);  // an edited file is read again
-    gpu::Image* img = nullptr;
-    if (!pc.state.hasImage(key)) {
+    gpu::Image* img = pc.state.findImage(key);
+    if (!img) {
         CubeLut lut = loadCubeLut(s.lut.path);
         if (lut.size > kLargestLut)
             throw Error(s.lut.path, fmt::format("LUT_3D_SIZE {} is larger than the {} afterglow applies", lut.size, kLargestLut));
@@ -88,8 +88,6 @@ std::vector<graph::ResourceId> gradingImages(PostContext& pc, const GradingSetti
         d.width = lut.size;
         d.height = lut.size * lut.size + 1;
         img = &pc.state.image(key, d, {reinterpret_cast<const uint8_t*>(texels.data()), texels.size() * sizeof(float)});
-    } else {
-        img = &pc.state.image(key, d, {});
     }
     return {pc.graph.import("grading.lut", *img, VK_IMAGE_LAYOUT_READ_ONLY_OPTIMAL)};
 }

@@ -52,7 +52,8 @@ std::vector<uint8_t> proceduralLensDirt(uint32_t w, uint32_t h) {
 graph::ResourceId importLensDirt(PostContext& pc, const LensDirt& dirt, const std::string& name) {
     gpu::ImageDesc d{VK_FORMAT_R8G8B8A8_UNORM};
     std::string key = "lens_dirt:" + dirt.texture.path;
-    if (!pc.state.hasImage(key)) {
+    gpu::Image* made = pc.state.findImage(key);
+    if (!made) {
         std::vector<uint8_t> px;
         if (dirt.texture.empty()) {
             d.width = 512, d.height = 288;
@@ -65,9 +66,9 @@ graph::ResourceId importLensDirt(PostContext& pc, const LensDirt& dirt, const st
                 std::transform(img.f32.begin(), img.f32.end(), std::back_inserter(px),
                                [](float f) { return uint8_t(std::lround(std::clamp(f, 0.0f, 1.0f) * 255.0f)); });
         }
-        pc.state.image(key, d, px);
+        made = &pc.state.image(key, d, px);
     }
-    return pc.graph.import(name, pc.state.image(key, d, {}), VK_IMAGE_LAYOUT_READ_ONLY_OPTIMAL);
+    return pc.graph.import(name, *made, VK_IMAGE_LAYOUT_READ_ONLY_OPTIMAL);
 }
 
 }  // namespace afterglow::post

@@ -3,8 +3,6 @@
 // itself, so a frame still being rendered keeps its own values.
 #include <fmt/format.h>
 
-#include <cctype>
-
 #include "post/pointwise_push.hlsli"
 #include "post/registry.h"
 
