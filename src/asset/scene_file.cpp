@@ -45,14 +45,6 @@ namespace {
 
 const std::vector<std::string> kTopLevel = {"name", "models", "lights", "environment", "camera", "render", "post"};
 
-fs::path resolvePath(const fs::path& base, const std::string& p) {
-    std::string s = p;
-    for (char& c : s)
-        if (c == '\\') c = '/';
-    fs::path path(s);
-    return path.is_absolute() || base.empty() ? path : base / path;
-}
-
 struct Parser {
     Scene& scene;
     fs::path file;

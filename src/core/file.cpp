@@ -149,4 +149,12 @@ uint64_t hash64(std::string_view data, uint64_t h) {
     return h;
 }
 
+std::filesystem::path resolvePath(const std::filesystem::path& base, const std::string& written) {
+    std::string s = written;
+    for (char& c : s)
+        if (c == '\\') c = '/';
+    std::filesystem::path path(s);
+    return path.is_absolute() || base.empty() ? path : base / path;
+}
+
 }  // namespace afterglow

@@ -15,6 +15,10 @@ std::ifstream openForRead(const std::filesystem::path& path);
 std::string readTextFile(const std::filesystem::path& path);
 std::vector<uint8_t> readBinaryFile(const std::filesystem::path& path);
 
+// A path as a scene file writes it: backslashes (Windows exporters) read as '/', a relative one
+// taken relative to `base` (a folder; empty: as written).
+std::filesystem::path resolvePath(const std::filesystem::path& base, const std::string& written);
+
 // The file an output named `path` is written to, after the rules every output follows
 // (docs/robustness.md, "Writing outputs"): a symlink is followed and its target written (the link
 // stays); an existing target that is not a regular file (a device, folder, pipe) is refused, and

@@ -9,6 +9,8 @@
 #include <limits>
 #include <optional>
 
+#include "core/file.h"
+
 namespace afterglow {
 
 JsonObject::JsonObject(const Json& j, std::string path, std::string file) : j_(j), path_(std::move(path)), file_(std::move(file)) {
@@ -75,10 +77,8 @@ bool JsonObject::read(const std::string& key, std::string& out) {
 }
 
 std::string resolveAgainst(const std::string& file, const std::string& written) {
-    std::string s = written;
-    std::replace(s.begin(), s.end(), '\\', '/');
-    std::filesystem::path p(s);
-    if (s.empty() || p.is_absolute() || file.empty()) return s;
+    std::filesystem::path p = resolvePath({}, written);  // backslashes read as '/'
+    if (written.empty() || p.is_absolute() || file.empty()) return p.string();
     return (std::filesystem::path(file).parent_path() / p).lexically_normal().string();
 }
 
