@@ -20,40 +20,41 @@ graph::ResourceId addMirrorComposite(PostContext& pc, graph::ResourceId hdr, gra
                              }));
 }
 
-// The reflection in place of the environment's specular light (ssr.hlsl's composite entry,
-// which shares the trace's bindings, push constants and environment lookup).
-graph::ResourceId addBrdfComposite(PostContext& pc, graph::ResourceId hdr, graph::ResourceId mask,
-                                   const std::function<shader::SsrPush()>& makePush) {
+// A pass of ssr.hlsl (`pipe`: its trace or its composite entry). Both read the image, depth,
+// normal, material and environment at bindings 0-5 and 7 and write one image at 6; `extra`
+// images follow from binding 8.
+graph::ResourceId addSsrPass(PostContext& pc, const std::string& name, const gpu::Pipeline& pipe, graph::ResourceId hdr,
+                             const std::vector<graph::ResourceId>& extra, const std::string& output, graph::ViewAs viewAs,
+                             const std::function<shader::SsrPush()>& makePush) {
     const FrameInputs& f = pc.frame;
     const uint32_t w = f.width, h = f.height;
-    const gpu::Pipeline& comp =
-        pc.pipelines.compute({"post/ssr.hlsl", "composite", VK_SHADER_STAGE_COMPUTE_BIT, {}}, sizeof(shader::SsrPush));
     gpu::Context* ctx = &pc.ctx;
     VkSampler linear = pc.samplers.linearClamp.handle(), envSampler = pc.samplers.linearWrapU.handle();
     VkImageView env = f.envMap;
-    graph::ResourceId depth = f.depth, normal = f.normal, material = f.material, specular = f.specular, out = -1;
+    graph::ResourceId depth = f.depth, normal = f.normal, material = f.material, out = -1;
     pc.graph
-        .addPass("ssr.composite", graph::PassKind::Compute,
+        .addPass(name, graph::PassKind::Compute,
                  [&](graph::PassBuilder& b) {
-                     for (graph::ResourceId r : {hdr, depth, normal, material, mask, specular}) b.read(r);
-                     out = b.create("ssr.hdr", w, h, VK_FORMAT_R16G16B16A16_SFLOAT, graph::Usage::StorageWrite);
+                     for (graph::ResourceId r : {hdr, depth, normal, material}) b.read(r);
+                     for (graph::ResourceId r : extra) b.read(r);
+                     out = b.create(output, w, h, VK_FORMAT_R16G16B16A16_SFLOAT, graph::Usage::StorageWrite);
+                     b.viewAs(out, viewAs);
                  })
-        .execute([=, &comp](graph::PassContext& p) {
-            gpu::bindPipeline(p.cmd, comp);
-            gpu::Descriptors()
-                .sampled(0, p.image(hdr).view())
+        .execute([=, &pipe](graph::PassContext& p) {
+            gpu::bindPipeline(p.cmd, pipe);
+            gpu::Descriptors d;
+            d.sampled(0, p.image(hdr).view())
                 .sampled(1, p.image(depth).view())
                 .sampled(2, p.image(normal).view())
                 .sampled(3, p.image(material).view())
                 .sampled(4, env)
                 .sampler(5, linear)
                 .storage(6, p.image(out).view())
-                .sampler(7, envSampler)
-                .sampled(8, p.image(mask).view())
-                .sampled(9, p.image(specular).view())
-                .push(*ctx, p.cmd, comp);
+                .sampler(7, envSampler);
+            for (size_t i = 0; i < extra.size(); ++i) d.sampled(uint32_t(8 + i), p.image(extra[i]).view());
+            d.push(*ctx, p.cmd, pipe);
             shader::SsrPush push = makePush();
-            gpu::pushConstants(p.cmd, comp, &push, sizeof(push));
+            gpu::pushConstants(p.cmd, pipe, &push, sizeof(push));
             gpu::dispatch2D(p.cmd, w, h);
         });
     return out;
@@ -94,37 +95,16 @@ SsrOutputs addSsr(PostContext& pc, graph::ResourceId hdr, const SsrSettings& s) 
     };
 
     SsrOutputs out;
-    gpu::Context* ctx = &pc.ctx;
-    VkSampler linear = pc.samplers.linearClamp.handle(), envSampler = pc.samplers.linearWrapU.handle();
-    VkImageView env = f.envMap;
-    graph::ResourceId depth = f.depth, normal = f.normal, material = f.material;
-    graph::ResourceId mask = -1;
-    pc.graph
-        .addPass("ssr.trace", graph::PassKind::Compute,
-                 [&](graph::PassBuilder& b) {
-                     for (graph::ResourceId r : {hdr, depth, normal, material}) b.read(r);
-                     mask = b.create("ssr.reflection", w, h, VK_FORMAT_R16G16B16A16_SFLOAT, graph::Usage::StorageWrite);
-                     b.viewAs(mask, graph::ViewAs::Alpha);  // the debug view shows where the trace hit
-                 })
-        .execute([=, &trace](graph::PassContext& p) {
-            gpu::bindPipeline(p.cmd, trace);
-            gpu::Descriptors()
-                .sampled(0, p.image(hdr).view())
-                .sampled(1, p.image(depth).view())
-                .sampled(2, p.image(normal).view())
-                .sampled(3, p.image(material).view())
-                .sampled(4, env)
-                .sampler(5, linear)
-                .storage(6, p.image(mask).view())
-                .sampler(7, envSampler)
-                .push(*ctx, p.cmd, trace);
-            Push push = makePush();
-            gpu::pushConstants(p.cmd, trace, &push, sizeof(push));
-            gpu::dispatch2D(p.cmd, w, h);
-        });
+    // The debug view of the reflection shows where the trace hit (its alpha).
+    graph::ResourceId mask = addSsrPass(pc, "ssr.trace", trace, hdr, {}, "ssr.reflection", graph::ViewAs::Alpha, makePush);
     out.mask = mask;
-    out.hdr = f.specular >= 0 && s.composite == SsrComposite::brdf ? addBrdfComposite(pc, hdr, mask, makePush)
-                                                                   : addMirrorComposite(pc, hdr, mask, s);
+    if (f.specular >= 0 && s.composite == SsrComposite::brdf) {
+        // The reflection in place of the environment's specular light (ssr.hlsl's composite entry).
+        const gpu::Pipeline& comp = pc.pipelines.compute({"post/ssr.hlsl", "composite", VK_SHADER_STAGE_COMPUTE_BIT, {}}, sizeof(Push));
+        out.hdr = addSsrPass(pc, "ssr.composite", comp, hdr, {mask, f.specular}, "ssr.hdr", graph::ViewAs::Auto, makePush);
+    } else {
+        out.hdr = addMirrorComposite(pc, hdr, mask, s);
+    }
     return out;
 }
 
