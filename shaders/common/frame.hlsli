@@ -52,6 +52,13 @@ float3 srgbEncode(float3 c) {
     return float3(c.r <= 0.0031308 ? lo.r : hi.r, c.g <= 0.0031308 ? lo.g : hi.g, c.b <= 0.0031308 ? lo.b : hi.b);
 }
 
+// Its inverse: linear values of display-encoded ones in [0, 1].
+float3 srgbDecode(float3 e) {
+    e = saturate(e);
+    float3 lo = e / 12.92, hi = pow((e + 0.055) / 1.055, 2.4);
+    return float3(e.r <= 0.04045 ? lo.r : hi.r, e.g <= 0.04045 ? lo.g : hi.g, e.b <= 0.04045 ? lo.b : hi.b);
+}
+
 // Equirectangular lookup: +Y up; u grows with the angle from -Z toward +X.
 float2 equirectUV(float3 d, float rotation) {
     float phi = atan2(d.x, -d.z) + rotation;

@@ -33,7 +33,7 @@ float3 filmGrain(float3 c, Pixel p, uint at) {
     float4 g = params[at];
     float4 h = params[at + 1];
     uint layer = (h.x > 0.5 ? p.frame : 0u) * 3u + uint(h.y) * 0x9E3779B9u;
-    float luma = dot(saturate(c), float3(0.2126, 0.7152, 0.0722));
+    float luma = luminance(saturate(c));
     float amount = g.x * lerp(1.0, 4.0 * luma * (1.0 - luma), g.z);
     float2 xy = float2(p.xy);  // size 1: one value per pixel
     float3 n = grainNoise(xy, g.y, layer).xxx;

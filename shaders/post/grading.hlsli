@@ -4,9 +4,6 @@
 // texel (r, g + N·b) is entry (r, g, b), the last row the domain's minimum and maximum; 1×1: none.
 BIND(GRADING_LUT_BINDING) Texture2D<float4> gradingLut;
 
-float3 gradingSrgbDecode(float3 e) { return e <= 0.04045 ? e / 12.92 : pow((e + 0.055) / 1.055, 2.4); }
-float3 gradingSrgbEncode(float3 c) { return c <= 0.0031308 ? c * 12.92 : 1.055 * pow(c, 1.0 / 2.4) - 0.055; }
-
 float3 gradingLutAt(int3 i, int n) { return gradingLut.Load(int3(i.x, i.y + n * i.z, 0)).rgb; }
 
 // Trilinear, or tetrahedral: the lattice cell split along its black-white diagonal into six
@@ -42,15 +39,15 @@ float3 grade(float3 encoded, Pixel p, uint at) {
     float4 r0 = params[at], r1 = params[at + 1], r2 = params[at + 2], v = params[at + 3];
     // Linear display light: exposure, white balance and the mixer (one matrix), contrast around
     // mid grey in log2, saturation and vibrance around the luminance.
-    float3 c = gradingSrgbDecode(saturate(encoded)) * r0.w;
+    float3 c = srgbDecode(encoded) * r0.w;
     c = max(float3(dot(r0.xyz, c), dot(r1.xyz, c), dot(r2.xyz, c)), 0.0);
     c = 0.18 * pow(max(c, 1e-10) / 0.18, r1.w);
-    float y = dot(c, float3(0.2126, 0.7152, 0.0722));
+    float y = luminance(c);
     float hi = max(c.r, max(c.g, c.b)), lo = min(c.r, min(c.g, c.b));
     float chroma = hi > 0.0 ? (hi - lo) / hi : 0.0;
     c = max(y + (c - y) * r2.w * (1.0 + v.x * (1.0 - chroma)), 0.0);
     // Encoded values: lift raises the blacks, gain scales the whites, gamma bends the middle.
-    float3 e = gradingSrgbEncode(saturate(c));
+    float3 e = srgbEncode(c);
     float3 lift = params[at + 4].rgb, invGamma = params[at + 5].rgb, gain = params[at + 6].rgb;
     e = pow(saturate(gain * (e + lift * (1.0 - e))), invGamma);
     uint w, h;
