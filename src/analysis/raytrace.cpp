@@ -10,6 +10,7 @@
 #include <thread>
 
 #include "core/error.h"
+#include "core/ggx.h"
 #include "core/math.h"
 #include "render/ibl.h"
 
@@ -215,12 +216,10 @@ public:
             if (phong) {
                 c += (h.albedo * NoL + h.specular * std::pow(std::max(glm::dot(N, H), 0.0f), h.m->shininess)) * radiance;
             } else {
-                float a = std::max(h.roughness * h.roughness, 2e-3f), a2 = a * a;
+                float a = std::max(h.roughness * h.roughness, 2e-3f);
                 float NoV = std::max(glm::dot(N, V), 1e-4f), NoH = std::clamp(glm::dot(N, H), 0.0f, 1.0f),
                       VoH = std::clamp(glm::dot(V, H), 0.0f, 1.0f);
-                float dd = NoH * NoH * (a2 - 1) + 1, D = a2 / (glm::pi<float>() * dd * dd);
-                float gv = NoL * std::sqrt(NoV * NoV * (1 - a2) + a2), gl = NoV * std::sqrt(NoL * NoL * (1 - a2) + a2);
-                float Vis = 0.5f / std::max(gv + gl, 1e-7f);
+                float D = ggxD(NoH, a), Vis = smithVisibility(NoV, NoL, a);
                 glm::vec3 f0 = glm::mix(glm::vec3(0.04f), h.albedo, h.metallic);
                 glm::vec3 F = f0 + (1.0f - f0) * std::pow(1.0f - VoH, 5.0f);
                 c += ((1.0f - F) * (1.0f - h.metallic) * h.albedo / glm::pi<float>() + D * Vis * F) * radiance * NoL;
@@ -282,21 +281,6 @@ uint32_t pcgHash(uint32_t v) {
     uint32_t state = v * 747796405u + 2891336453u;
     uint32_t word = ((state >> ((state >> 28u) + 4u)) ^ state) * 277803737u;
     return (word >> 22u) ^ word;
-}
-
-// The Hammersley set of n points in [0,1)^2: (i + 1/2) / n beside the base-2 radical inverse of i.
-std::vector<glm::vec2> hammersley(int n) {
-    std::vector<glm::vec2> pts(static_cast<size_t>(n));
-    for (uint32_t i = 0; i < uint32_t(n); ++i) {
-        uint32_t b = i;
-        b = (b << 16u) | (b >> 16u);
-        b = ((b & 0x55555555u) << 1u) | ((b & 0xAAAAAAAAu) >> 1u);
-        b = ((b & 0x33333333u) << 2u) | ((b & 0xCCCCCCCCu) >> 2u);
-        b = ((b & 0x0F0F0F0Fu) << 4u) | ((b & 0xF0F0F0F0u) >> 4u);
-        b = ((b & 0x00FF00FFu) << 8u) | ((b & 0xFF00FF00u) >> 8u);
-        pts[i] = {(float(i) + 0.5f) / float(n), float(b >> 8u) * 0x1p-24f};
-    }
-    return pts;
 }
 
 // A cosine-weighted direction about +Z (Malley): the point of the unit disk that Shirley and
@@ -374,15 +358,13 @@ static glm::vec3 glossyReflection(const Tracer& tracer, const Tracer::Hit& hit, 
         return second.hit ? tracer.shade(second, l) : tracer.sky(l);
     };
     if (hit.roughness < 0.02f) return radiance(glm::normalize(glm::reflect(d, hit.n)));
-    const float a = std::max(hit.roughness * hit.roughness, 2e-3f), a2 = a * a;
+    const float a = std::max(hit.roughness * hit.roughness, 2e-3f);
     glm::vec3 sum(0.0f);
     float weight = 0.0f;
     for (glm::vec2 u : pts) {
         u += shift;
         u -= glm::vec2(glm::greaterThanEqual(u, glm::vec2(1.0f)));
-        float cosH = std::sqrt((1.0f - u.y) / (1.0f + (a2 - 1.0f) * u.y)), sinH = std::sqrt(1.0f - cosH * cosH);
-        float phi = glm::two_pi<float>() * u.x;
-        glm::vec3 h = toFrame(hit.n, {sinH * std::cos(phi), sinH * std::sin(phi), cosH});
+        glm::vec3 h = toFrame(hit.n, ggxHalfVector(u, a));
         glm::vec3 l = glm::reflect(d, h);
         float NoL = glm::dot(hit.n, l);
         if (NoL <= 0.0f) continue;

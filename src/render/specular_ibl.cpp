@@ -8,48 +8,27 @@
 #include <glm/gtc/packing.hpp>
 
 #include "core/file.h"
+#include "core/ggx.h"
 #include "core/log.h"
 #include "gpu/pipeline.h"
 #include "render/ibl_push.hlsli"
 
 namespace afterglow::render {
 
-namespace {
-
 constexpr double kPi = 3.14159265358979323846;
-
-double radicalInverse(uint32_t i) {
-    i = (i << 16u) | (i >> 16u);
-    i = ((i & 0x55555555u) << 1u) | ((i & 0xAAAAAAAAu) >> 1u);
-    i = ((i & 0x33333333u) << 2u) | ((i & 0xCCCCCCCCu) >> 2u);
-    i = ((i & 0x0F0F0F0Fu) << 4u) | ((i & 0xF0F0F0F0u) >> 4u);
-    i = ((i & 0x00FF00FFu) << 8u) | ((i & 0xFF00FF00u) >> 8u);
-    return double(i) * 2.3283064365386963e-10;
-}
-
-// Heitz 2014's height-correlated Smith visibility, as common/brdf.hlsli's V_SmithGGXCorrelated.
-double smithVisibility(double NoV, double NoL, double a) {
-    double a2 = a * a;
-    double gv = NoL * std::sqrt(NoV * NoV * (1.0 - a2) + a2), gl = NoV * std::sqrt(NoL * NoL * (1.0 - a2) + a2);
-    return 0.5 / std::max(gv + gl, 1e-12);
-}
-
-}  // namespace
 
 glm::vec2 dfgAt(float NoVf, float roughness, uint32_t samples) {
     // In the frame n = +z, v in the xz plane. With h drawn from D(h)(n·h), the estimator of
     // ∫ f·(n·l) dl is V·F·(n·l)·4(v·h)/(n·h); F = f0 + (1 - f0)·Fc splits it into f0·A + B.
-    const double NoV = std::max(double(NoVf), 1e-4), a = std::max(double(roughness) * roughness, 2e-3), a2 = a * a;
+    const double NoV = std::max(double(NoVf), 1e-4), a = std::max(double(roughness) * roughness, 2e-3);
     const glm::dvec3 v(std::sqrt(1.0 - NoV * NoV), 0.0, NoV);
     double A = 0, B = 0;
-    for (uint32_t i = 0; i < samples; ++i) {
-        double u = (i + 0.5) / samples, w = radicalInverse(i);
-        double cosH = std::sqrt((1.0 - w) / (1.0 + (a2 - 1.0) * w)), sinH = std::sqrt(1.0 - cosH * cosH), phi = 2.0 * kPi * u;
-        glm::dvec3 h(sinH * std::cos(phi), sinH * std::sin(phi), cosH);
+    for (glm::vec2 u : hammersley(int(samples))) {
+        glm::dvec3 h = ggxHalfVector(glm::dvec2(u), a);
         double VoH = glm::dot(v, h);
         glm::dvec3 l = 2.0 * VoH * h - v;
         if (l.z <= 0.0 || VoH <= 0.0) continue;
-        double g = smithVisibility(NoV, l.z, a) * l.z * 4.0 * VoH / cosH;
+        double g = smithVisibility(NoV, l.z, a) * l.z * 4.0 * VoH / h.z;
         double fc = std::pow(1.0 - VoH, 5.0);
         A += (1.0 - fc) * g;
         B += fc * g;
