@@ -55,7 +55,10 @@ static int renderSequence(const RenderOptions& o, Scene& scene, render::Renderer
     req.height = uint32_t(o.height);
     req.frameTime = 1.0f / fps;
     for (int i = 0; i < frames; ++i) {
-        if (path) req.camera = path->at(float(i) / fps);
+        if (path) {
+            req.camera = path->at(float(i) / fps);
+            req.camera->lens = scene.camera.lens;  // a path moves the pose; the lens is the scene's
+        }
         animateScene(scene, o.time + float(i) / fps);
         render::FrameResult f = renderer.render(req);
         writePng(fs::path(o.framesDir) / fmt::format("frame_{:05d}.png", i), f.ldr);

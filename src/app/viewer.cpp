@@ -81,6 +81,7 @@ struct Loop {
         if (st.playing) {
             st.playTime += float(dt);
             req.camera = st.recorder.path.at(st.playTime);
+            req.camera->lens = st.camera.camera().lens;  // a path moves the pose; the lens is the scene's
             if (st.playTime >= st.recorder.path.duration()) st.playing = false;
         }
         if (!st.scene.animations.empty()) animateScene(st.scene, st.animating ? st.sceneTime += float(dt) : st.sceneTime);

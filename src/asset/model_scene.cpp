@@ -48,6 +48,7 @@ void frameModel(Scene& s) {
     glm::vec3 dir = glm::normalize(glm::vec3(0.0f, 0.35f, -1.0f));
     s.camera.target = centre;
     s.camera.position = centre + dir * distance;
+    s.camera.lens.focusDistance = distance;  // the model's centre is in focus
     s.camera.zNear = std::max(distance - 2.0f * radius, distance * 1e-3f) * 0.5f;
     s.camera.zFar = (distance + radius) * 4.0f;
 }

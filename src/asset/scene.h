@@ -95,12 +95,33 @@ struct Environment {
     Image image;             // loaded map
 };
 
+// A physical camera's lens and shutter: what depth of field, motion blur and the camera exposure
+// read. The pose (position, target, FOV) moves along camera paths; the lens stays the scene's.
+struct Lens {
+    float sensorHeight = 24.0f;     // mm (24: full frame); with the FOV, gives the focal length
+    float focalLength = 0.0f;       // mm; set from the FOV and the sensor when the scene file has none
+    float aperture = 2.8f;          // f-number N: the aperture's diameter is focal length / N
+    float focusDistance = 0.0f;     // metres along the view axis; 0 in a scene file: the distance to the target
+    float shutter = 1.0f / 120.0f;  // seconds the shutter is open (half a frame at 60 fps)
+    float iso = 100.0f;             // sensitivity, for the camera exposure (EV100)
+    // The aperture's diameter in metres.
+    float apertureDiameter() const { return focalLength * 1e-3f / aperture; }
+    // EV100 of this aperture, shutter and ISO (Lagarde & de Rousiers 2014, "Moving Frostbite to
+    // PBR", eq. 20): log2(N² / t · 100 / S).
+    float ev100() const;
+};
+
 struct Camera {
     glm::vec3 position{0.0f, 0.0f, -10.0f};  // the thesis's camera
     glm::vec3 target{0.0f};
     float fov = 45.0f;  // vertical, degrees
     float zNear = 0.1f, zFar = 1000.0f;
+    Lens lens;
 };
+
+// The FOV (vertical, degrees) of a focal length on a sensor of this height (both mm), and back.
+float fovOfFocalLength(float focalLengthMm, float sensorHeightMm);
+float focalLengthOfFov(float fovDegrees, float sensorHeightMm);
 
 // Geometric anti-aliasing of the scene passes.
 enum class AntiAliasing { none, ssaa, msaa };

@@ -27,6 +27,14 @@ int Scene::addTexture(Texture t) {
     return int(textures.size() - 1);
 }
 
+float fovOfFocalLength(float focalLengthMm, float sensorHeightMm) {
+    return glm::degrees(2.0f * std::atan(0.5f * sensorHeightMm / focalLengthMm));
+}
+
+float focalLengthOfFov(float fovDegrees, float sensorHeightMm) { return 0.5f * sensorHeightMm / std::tan(0.5f * glm::radians(fovDegrees)); }
+
+float Lens::ev100() const { return std::log2(aperture * aperture / std::max(shutter, 1e-6f) * 100.0f / iso); }
+
 glm::vec3 Scene::boundsMin() const {
     glm::vec3 lo(1e30f);
     for (const Instance& inst : instances)
@@ -348,12 +356,39 @@ struct Parser {
         bool hasPitch = o.read("pitch", pitch, -89.0f, 89.0f);
         if (hasTarget && (hasYaw || hasPitch)) o.fail("target", "give either target or yaw/pitch, not both");
         if (hasYaw || hasPitch) c.target = c.position + directionFromYawPitch(yaw, pitch);
-        o.read("fov", c.fov, 1.0f, 179.0f);
+        bool hasFov = o.read("fov", c.fov, 1.0f, 179.0f);
         o.read("near", c.zNear, 1e-5f, 1e6f);
         o.read("far", c.zFar, 1e-4f, 1e9f);
         if (c.zFar <= c.zNear) o.fail("far", "must be greater than near");
         if (glm::length(c.target - c.position) < 1e-6f) o.fail("target", "must differ from position");
+        // A target is what the camera looks at: focus there; yaw and pitch name no distance.
+        readLens(o, c, hasFov, hasYaw || hasPitch ? 10.0f : glm::length(c.target - c.position));
         o.finish();
+    }
+
+    // The physical fields: a focal length (with the sensor) in place of the FOV, the aperture,
+    // focus, shutter and ISO. Each must be positive (the shutter may be 0: no motion blur).
+    static void readLens(JsonObject& o, Camera& c, bool hasFov, float defaultFocus) {
+        Lens& l = c.lens;
+        auto positive = [&](const char* key, float& v, float hi, const char* what) {
+            if (o.read(key, v, -1e30f, 1e30f) && !(v > 0.0f)) o.fail(key, fmt::format("{} must be > 0", what));
+            if (v > hi) o.fail(key, fmt::format("{} is out of range (at most {})", what, hi));
+        };
+        positive("sensor", l.sensorHeight, 1000.0f, "the sensor's height (mm)");
+        bool hasFocal = o.find("focal_length") != nullptr;
+        positive("focal_length", l.focalLength, 1e5f, "the focal length (mm)");
+        if (hasFocal && hasFov) o.fail("focal_length", "give either fov or focal_length, not both");
+        if (hasFocal) c.fov = fovOfFocalLength(l.focalLength, l.sensorHeight);
+        if (hasFocal && (c.fov < 1.0f || c.fov > 179.0f))
+            o.fail("focal_length",
+                   fmt::format("{} mm on a {} mm sensor is a FOV of {:.3g}° (1..179)", l.focalLength, l.sensorHeight, c.fov));
+        if (!hasFocal) l.focalLength = focalLengthOfFov(c.fov, l.sensorHeight);
+        positive("aperture", l.aperture, 1e4f, "the f-number");
+        l.focusDistance = defaultFocus;
+        positive("focus_distance", l.focusDistance, 1e9f, "the focus distance (m)");
+        if (o.read("shutter", l.shutter, -1e30f, 1e30f) && !(l.shutter >= 0.0f)) o.fail("shutter", "the shutter time (s) must be >= 0");
+        if (l.shutter > 60.0f) o.fail("shutter", "the shutter time is out of range (at most 60 s)");
+        positive("iso", l.iso, 1e7f, "the ISO sensitivity");
     }
 
     void parse(const Json& doc) {

@@ -26,6 +26,16 @@ struct FrameParams {
     bool hasPrevious = false;            // false on the first frame and when the output size changed
 };
 
+// The camera's lens and shutter in SI units (the scene's Lens, asset/scene.h): depth of field's
+// circle of confusion, motion blur's exposure time and the camera exposure read it.
+struct CameraLens {
+    float apertureDiameter = 0.0f;  // metres (focal length / f-number)
+    float focusDistance = 10.0f;    // metres along the view axis
+    float focalLength = 0.029f;     // metres
+    float shutter = 1.0f / 120.0f;  // seconds open
+    float ev100 = 0.0f;             // the exposure value of aperture, shutter and ISO
+};
+
 struct FrameInputs {
     graph::ResourceId hdr = -1;                          // linear HDR colour (RGBA16F)
     graph::ResourceId depth = -1;                        // reversed-Z depth (R of a depth or R32F image)
@@ -50,6 +60,7 @@ struct FrameInputs {
     float lightDepth = 0.0f;
     bool lightInFront = false;
     glm::vec3 lightColor{0.0f};
+    CameraLens lens;
     FrameParams params;
 };
 

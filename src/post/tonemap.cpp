@@ -28,6 +28,10 @@ void computeBarrier(VkCommandBuffer cmd, VkPipelineStageFlags2 src, VkAccessFlag
 
 }  // namespace
 
+// Lagarde & de Rousiers 2014, eq. 19: the luminance that saturates the sensor is
+// L_max = 78 / (q·S) · N²/t, with lens attenuation q = 0.65; at S = 100 that is 1.2 · 2^EV100.
+float cameraExposureScale(float ev100) { return 1.0f / (1.2f * std::exp2(ev100)); }
+
 graph::ResourceId addTonemap(PostContext& pc, graph::ResourceId hdr, const TonemapSettings& s) {
     // Off, the tone mapper is the baseline: a plain clamp, no exposure, the display encoding.
     TonemapOperator op = s.enabled ? s.op : TonemapOperator::clamp;
@@ -87,13 +91,9 @@ graph::ResourceId addTonemap(PostContext& pc, graph::ResourceId hdr, const Tonem
                  })
         .execute([=, &pipe](graph::PassContext& p) {
             const TonemapSettings& t = *sp;
-            Push push{{w, h},
-                      t.enabled ? std::exp2(t.exposure) : 1.0f,
-                      t.k,
-                      t.white,
-                      t.gamma,
-                      t.encoding == DisplayEncoding::srgb ? 1u : 0u,
-                      autoExposure ? 1u : 0u};
+            float scale = !t.enabled ? 1.0f : std::exp2(t.exposure);
+            if (t.enabled && t.exposureMode == ExposureMode::camera) scale *= cameraExposureScale(fp->lens.ev100);
+            Push push{{w, h}, scale, t.k, t.white, t.gamma, t.encoding == DisplayEncoding::srgb ? 1u : 0u, autoExposure ? 1u : 0u};
             gpu::bindPipeline(p.cmd, pipe);
             gpu::Descriptors().sampled(0, p.image(hdr).view()).storage(1, p.image(out).view()).buffer(2, stateBuf).push(*ctx, p.cmd, pipe);
             gpu::pushConstants(p.cmd, pipe, &push, sizeof(push));

@@ -11,8 +11,11 @@ namespace afterglow::post {
 // The operators, numbered as shaders/post/tonemap_push.hlsli's OPERATOR_* (tonemap.cpp checks).
 enum class TonemapOperator { clamp, exponential, reinhard, reinhard_extended, aces_fitted, hable, agx, pbr_neutral };
 AFTERGLOW_CHOICE(TonemapOperator, "clamp", "exponential", "reinhard", "reinhard_extended", "aces_fitted", "hable", "agx", "pbr_neutral")
-enum class ExposureMode { manual, automatic };
-AFTERGLOW_CHOICE(ExposureMode, "manual", "auto")
+// camera: from the camera's aperture, shutter and ISO (camera.aperture, .shutter, .iso), as a
+// physical camera exposes a scene lit in physical units: 1 / (1.2 · 2^EV100) (Lagarde & de
+// Rousiers 2014, eq. 19; Filament's physical camera).
+enum class ExposureMode { manual, automatic, camera };
+AFTERGLOW_CHOICE(ExposureMode, "manual", "auto", "camera")
 enum class DisplayEncoding { srgb, gamma };
 AFTERGLOW_CHOICE(DisplayEncoding, "srgb", "gamma")
 
@@ -20,7 +23,7 @@ struct TonemapSettings {
     bool enabled = true;  // off: a plain clamp + sRGB encode (the baseline)
     TonemapOperator op = TonemapOperator::aces_fitted;
     ExposureMode exposureMode = ExposureMode::manual;
-    float exposure = 0.0f;  // EV: the image is scaled by 2^exposure (on top of auto exposure)
+    float exposure = 0.0f;  // EV: the image is scaled by 2^exposure (on top of auto or camera exposure)
     struct Auto {
         float key = 0.18f;                             // the metered average maps to this (middle grey)
         float adaptationSpeed = 3.0f;                  // 1/s, exponential toward the target
@@ -52,6 +55,9 @@ struct TonemapSettings {
         if (v.when(encoding == DisplayEncoding::gamma)) v.field("gamma", gamma, 0.1f, 10.0f);
     }
 };
+
+// The scale exposure mode `camera` gives the image for a camera of this EV100.
+float cameraExposureScale(float ev100);
 
 // Reads `hdr`, returns an RGBA8 resource holding display-encoded values. With `s.enabled` false,
 // the baseline: a plain clamp and the display encoding, no exposure.

@@ -241,6 +241,8 @@ void Renderer::updateFrameData(const FrameRequest& req) {
     prevModels_.clear();
     for (const Instance& i : scene_.instances) prevModels_.push_back(i.transform);
     updateFrameInputs(frameInputs_, frameIndex_, g, scene_.environment, req, size, f, unjittered, hasPrevious);
+    frameInputs_.lens = {cam.lens.apertureDiameter(), cam.lens.focusDistance, cam.lens.focalLength * 1e-3f, cam.lens.shutter,
+                         cam.lens.ev100()};
     placeFlare(frameInputs_, scene_, f, cam);
 }
 
