@@ -233,6 +233,26 @@ std::string aoSection(const StudyReport& r) {
     return h;
 }
 
+// Depth of field and motion blur against their accumulation references (app/lens_study.h).
+std::string lensSection(const StudyReport& r) {
+    std::string rows;
+    for (const StudyEntry& e : r.entries) {
+        if (e.group != "dof_vs_accumulated" && e.group != "motion_blur_vs_accumulated") continue;
+        auto value = [&](const char* k) { return e.settings.contains(k) ? fmt::format("{:.4f}", setting(e, k)) : std::string("–"); };
+        rows += fmt::format("<tr><td>{}</td><td>{}</td><td>{}</td><td>{:.4f}</td><td>{}</td><td>{}</td><td>{}</td><td>{:.3f}</td></tr>",
+                            esc(e.name), esc(e.reference), dbText(e.psnr), e.flip, value("flip_in_focus"), value("flip_out_of_focus"),
+                            e.settings.contains("effect_ms") ? fmt::format("{:.3f}", setting(e, "effect_ms")) : "–", e.gpuMs);
+    }
+    if (rows.empty()) return "";
+    return "<h2>Depth of field and motion blur vs accumulation</h2><p>Each variant with only its effect on, against the mean "
+           "of many renders (depth of field: the camera over the aperture disk, each view sheared to keep the focus plane; motion "
+           "blur: times over the shutter interval, the camera orbiting), compared as display encodings of the HDR. <b>in focus</b>: "
+           "the pixels whose circle of confusion is under a pixel across; <b>effect ms</b>: the effect's passes.</p>"
+           "<table><tr><th>configuration</th><th>against</th><th>PSNR dB</th><th>FLIP</th><th>FLIP in focus</th><th>FLIP out of "
+           "focus</th><th>effect ms</th><th>frame ms</th></tr>" +
+           rows + "</table>";
+}
+
 }  // namespace
 
 std::string toHtml(const StudyReport& r) {
@@ -298,6 +318,7 @@ figure{margin:0}figcaption{font-size:12px;max-width:340px}img{image-rendering:pi
         h += "</div>";
     }
     h += aoSection(r);
+    h += lensSection(r);
     h += temporalSection(r);
     h += "<h2>Settings</h2><pre>" + esc(r.entries.empty() ? "" : r.entries.front().settings.dump(1)) + "</pre>";
     return h + "</body></html>\n";

@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <ctime>
 #include <functional>
+#include <glm/gtc/matrix_transform.hpp>
 #include <map>
 
 #include "app/gpu_session.h"
@@ -130,14 +131,29 @@ struct FrameSeries {
     }
 };
 
-FrameSeries measure(render::Renderer& r, uint32_t w, uint32_t h, int warmup, int frames, bool serial, gpu::Context& ctx) {
+// The scene's camera turned `degrees` about its target's vertical axis (bench --orbit: motion for
+// the effects that read it, motion blur and TAA).
+Camera orbited(const Camera& c, float degrees) {
+    Camera o = c;
+    glm::mat4 turn = glm::rotate(glm::mat4(1.0f), glm::radians(degrees), {0, 1, 0});
+    o.position = c.target + glm::vec3(turn * glm::vec4(c.position - c.target, 0.0f));
+    return o;
+}
+
+FrameSeries measure(render::Renderer& r, uint32_t w, uint32_t h, int warmup, int frames, bool serial, gpu::Context& ctx, float orbit) {
     render::FrameRequest req;
     req.serialTiming = serial;
     req.width = w;
     req.height = h;
     req.readLdr = true;  // the image must go somewhere, or the graph culls every pass (like a present)
+    int frameNo = 0;
+    auto next = [&]() -> render::FrameRequest& {
+        if (orbit != 0.0f) req.camera = orbited(r.scene().camera, orbit * float(frameNo));
+        ++frameNo;
+        return req;
+    };
     FrameSeries s;
-    for (int i = 0; i < warmup; ++i) s.last = r.render(req);
+    for (int i = 0; i < warmup; ++i) s.last = r.render(next());
     // Everything the loop stores is reserved first, so the heap samples see the renderer alone.
     s.wallMs.reserve(size_t(frames));
     s.gpuMs.reserve(size_t(frames));
@@ -154,8 +170,9 @@ FrameSeries measure(render::Renderer& r, uint32_t w, uint32_t h, int warmup, int
             s.rssHalf = currentRssBytes();
             s.heapHalf = heapInUseBytes();
         }
+        render::FrameRequest& thisFrame = next();
         auto t0 = Clock::now();
-        render::FrameResult f = r.render(req);
+        render::FrameResult f = r.render(thisFrame);
         s.wallMs.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
         s.gpuMs.push_back(f.gpuMs);
         if (s.passes.empty())
@@ -225,6 +242,7 @@ struct BenchRun {
         report["scene"] = o.scene;
         report["command"] = o.commandLine;
         report["frames"] = o.frames;
+        report["orbit_degrees_per_frame"] = o.orbit;
         report["warmup"] = o.warmup;
         report["overrides"] = o.overrides;
         report["effects"] = o.effects.empty() ? "scene" : o.effects;
@@ -235,7 +253,7 @@ struct BenchRun {
     // Every pass at one resolution, its floor, the post stack's sum and the soak's memory samples.
     Json resolution(render::Renderer& renderer, uint32_t w, uint32_t h) {
         auto [copyMs, bps] = measureBandwidth(ctx, benchPipes, w, h, o.frames, serial);
-        FrameSeries s = measure(renderer, w, h, o.warmup, o.frames, serial, ctx);
+        FrameSeries s = measure(renderer, w, h, o.warmup, o.frames, serial, ctx, o.orbit);
         std::vector<PassReport> passes = reportPasses(s.passes, bps);
         double postMs = 0, postFloor = 0;
         Json pj = Json::array();
@@ -307,7 +325,7 @@ struct BenchRun {
             render::Renderer r(ctx, compiler, sc);
             if (!o.effects.empty()) post::applyEffectList(r.postSettings(), o.effects);
             cfgs[i].second(r.postSettings());
-            FrameSeries s = measure(r, w, h, o.warmup, o.frames, serial, ctx);
+            FrameSeries s = measure(r, w, h, o.warmup, o.frames, serial, ctx, o.orbit);
             double ms = medianOf(s, prefix), frame = stats(s.gpuMs).median;
             if (i == 0) first = ms;
             results.push_back(
@@ -362,7 +380,7 @@ struct BenchRun {
             for (const Instance& in : s.instances) tris += s.meshes[size_t(in.mesh)].indices.size() / 3;
             render::Renderer r(ctx, compiler, s);
             if (!o.effects.empty()) post::applyEffectList(r.postSettings(), o.effects);
-            FrameSeries fs = measure(r, w, h, o.warmup, o.frames, serial, ctx);
+            FrameSeries fs = measure(r, w, h, o.warmup, o.frames, serial, ctx, o.orbit);
             double g = medianOf(fs, "gbuffer"), frame = stats(fs.gpuMs).median;
             sc.push_back({{"instances", n}, {"triangles", tris}, {"gbuffer_ms", g}, {"frame_ms", frame}});
             std::printf("  %3d teapots, %8zu triangles: gbuffer %8.3f ms, frame %8.3f ms\n", n, tris, g, frame);

@@ -44,6 +44,7 @@ struct Options {
     std::string output;
     std::string commandLine;      // recorded in the report
     std::string timing = "auto";  // auto (serial on CPU devices) | gpu | serial
+    float orbit = 0.0f;           // degrees a frame the camera turns about its target (motion)
     gpu::ContextOptions gpu;
 };
 

@@ -13,6 +13,7 @@ struct RenderOptions {
     std::string cameraPath, framesDir, video;  // render a camera path to frames (and an MP4)
     std::string debugView;                     // a graph resource to output instead of the image
     int aoRays = 0;                            // > 0: light the ambient with ray-traced AO of this many rays per pixel
+    int accumulate = 0;                        // > 0: the accumulation truth of dof or motion_blur, this many renders
     int width = 1280, height = 720;
     int frames = 1;
     float time = 0.0f;  // the scene's time (s) at the first frame; each further frame is 1/fps later

@@ -96,6 +96,11 @@ void addRender(CLI::App& app, Commands& c) {
                      "light the ambient with Embree ray-traced ambient occlusion of this many rays per pixel at post.ao's radius, "
                      "instead of the screen-space AO (its ground truth)")
         ->check(CLI::Range(1, 65536));
+    render
+        ->add_option("--accumulate", ro.accumulate,
+                     "write the ground truth of the camera effect that is on (dof or motion_blur): the mean in HDR of this many renders "
+                     "without it, over the aperture or over the shutter centred on the last frame")
+        ->check(CLI::Range(1, 65536));
     render->add_option("--graph", ro.graphDot, "write the render graph as Graphviz dot");
     render->add_option("--frames", ro.frames, "frames to render, 1/fps apart in the scene's time (the output and timings are the last's)")
         ->check(CLI::Range(1, 100000));
@@ -115,6 +120,8 @@ void addBench(CLI::App& app, Commands& c) {
     cmd->add_option("--effects", bo.effects, effectListHelp());
     cmd->add_flag("!--no-variants", bo.variants, "skip the variant comparisons");
     cmd->add_flag("!--no-scaling", bo.scaling, "skip the triangle-count scaling");
+    cmd->add_option("--orbit", bo.orbit, "turn the camera this many degrees a frame about its target (motion: motion blur, TAA)")
+        ->check(CLI::Range(-30.0f, 30.0f));
     cmd->add_option("-o,--output", bo.output, "JSON report");
     cmd->add_option("--timing", bo.timing, "gpu (timestamps), serial (each pass alone, host-timed), auto (serial on CPU devices)")
         ->check(CLI::IsMember({"auto", "gpu", "serial"}));
@@ -135,6 +142,9 @@ void addStudy(CLI::App& app, Commands& c) {
         ->check(CLI::Range(0, 240));
     cmd->add_option("--temporal-degrees", so.temporalDegreesPerFrame, "the temporal part's orbit speed, degrees a frame")
         ->check(CLI::Range(0.0f, 30.0f));
+    cmd->add_option("--lens-samples", so.lensSamples,
+                    "renders averaged for each reference of the camera part (depth of field, motion blur; 0 skips it)")
+        ->check(CLI::Range(0, 4096));
     cmd->add_option("--ppd", so.pixelsPerDegree, "FLIP viewing condition, pixels per degree")->check(CLI::Range(1.0, 1000.0));
 }
 

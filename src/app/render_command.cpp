@@ -6,15 +6,18 @@
 #include <cstdlib>
 #include <optional>
 
+#include "analysis/metrics.h"
 #include "app/ao_reference.h"
 #include "app/commands.h"
 #include "app/gpu_session.h"
+#include "app/lens_study.h"
 #include "asset/camera_path.h"
 #include "asset/scene.h"
 #include "core/error.h"
 #include "core/file.h"
 #include "core/log.h"
 #include "gpu/shader.h"
+#include "post/dof.h"
 #include "render/renderer.h"
 
 namespace afterglow {
@@ -156,6 +159,33 @@ StillRender renderFrames(const RenderOptions& o, Scene& scene, render::Renderer&
     return r;
 }
 
+// --accumulate: the last frame as the ground truth of the camera effect that is on, the mean in
+// HDR of N renders with it off (app/lens_study.h); the PNG is its display encoding
+// (analysis::displayEncode: what the tone mapper's aces_fitted at exposure 0 gives).
+void accumulateCameraEffect(const RenderOptions& o, Scene& scene, render::Renderer& r, StillRender& still) {
+    const post::ChainSettings& s = r.postSettings();
+    const bool dof = s.enabled("dof"), blur = post::findEffect("motion_blur") && s.enabled("motion_blur");
+    if (dof == blur)
+        throw Error("--accumulate",
+                    dof ? "one camera effect at a time: dof or motion_blur, not both"
+                        : "renders the truth of dof or motion_blur: turn one on (--effects dof, --set post.dof.enabled=true)");
+    if (dof && s.get<post::DofSettings>().autofocus)
+        throw Error("--accumulate", "the reference focuses at a distance: not with dof.autofocus (set dof.focus_distance)");
+    const uint32_t w = uint32_t(o.width), h = uint32_t(o.height);
+    const float last = o.time + float(o.frames - 1) / o.fps;
+    Image mean;
+    if (dof) {
+        study::Aperture a = study::dofAperture(scene, s);
+        mean = study::accumulateDepthOfField(r, scene.camera, a.diameter, a.focusDistance, w, h, o.accumulate);
+    } else {
+        const Camera camera = scene.camera;
+        mean = study::accumulateMotionBlur(
+            r, scene, [&](float) { return camera; }, last, study::motionBlurShutter(scene, s), w, h, o.accumulate);
+    }
+    still.result.ldr = analysis::displayEncode(mean);
+    still.result.hdr = std::move(mean);
+}
+
 }  // namespace
 
 int runRender(const RenderOptions& o) {
@@ -173,6 +203,7 @@ int runRender(const RenderOptions& o) {
     app::GpuSession gpu(contextOptions(o));
     std::unique_ptr<render::Renderer> renderer = gpu.renderer(scene, o.effects);
     StillRender r = renderFrames(o, scene, *renderer, gpu.ctx);
+    if (o.accumulate > 0) accumulateCameraEffect(o, scene, *renderer, r);
     r.sceneLoadMs = sceneLoadMs;
     gpu.checkValidation();
 

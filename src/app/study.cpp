@@ -15,6 +15,7 @@
 #include "analysis/report.h"
 #include "app/ao_reference.h"
 #include "app/gpu_session.h"
+#include "app/lens_study.h"
 #include "app/temporal_study.h"
 #include "asset/scene.h"
 #include "core/error.h"
@@ -456,6 +457,23 @@ struct StudyRun {
         });
     }
 
+    // Depth of field and motion blur against accumulation references (app/lens_study.h).
+    void lens() {
+        LensOptions l;
+        l.scene = o.scene;
+        l.overrides = o.overrides;
+        l.width = o.width;
+        l.height = o.height;
+        l.samples = o.lensSamples;
+        l.pixelsPerDegree = o.pixelsPerDegree;
+        l.serialTiming = serial;
+        for (analysis::StudyEntry& e : lensStudy(ctx, compiler, l, [&](const std::string& what) {
+                 progress(done, total, what);
+                 ++done;
+             }))
+            report.entries.push_back(std::move(e));
+    }
+
     void write() {
         progress(done, total, "writing report");
         if (ctx.validationEnabled() && ctx.validationMessages() > 0)
@@ -482,7 +500,7 @@ int run(const Options& o) {
     s.header();
     std::vector<Config> configs = configurations(gpu.ctx);
     size_t perCamera = configs.size() + StudyRun::reflectionSteps() + StudyRun::ambientOcclusionSteps();
-    s.total = perCamera * size_t(o.cameras) + (o.temporalFrames > 0 ? temporalSteps(gpu.ctx) : 0);
+    s.total = perCamera * size_t(o.cameras) + (o.temporalFrames > 0 ? temporalSteps(gpu.ctx) : 0) + (o.lensSamples > 0 ? lensSteps() : 0);
     for (int cam = 0; cam < o.cameras; ++cam) {
         std::string camName = fmt::format("cam{}", cam);
         Camera camera = orbit(base.camera, cam);
@@ -491,6 +509,7 @@ int run(const Options& o) {
         s.reflectionsFrom(camName, camera);
         s.ambientOcclusionFrom(camName, camera);
     }
+    if (o.lensSamples > 0) s.lens();
     if (o.temporalFrames > 0) s.temporal();
     gpu.checkValidation();
     s.write();

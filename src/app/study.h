@@ -15,6 +15,7 @@ struct Options {
     int cameras = 1;
     int temporalFrames = 16;  // the temporal part's path length (0: skip it)
     float temporalDegreesPerFrame = 1.0f;
+    int lensSamples = 128;  // renders per accumulation reference of the camera part (0: skip it)
     double pixelsPerDegree = 67.0;
     std::vector<std::string> overrides;
     std::string commandLine;

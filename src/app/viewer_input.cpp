@@ -86,6 +86,12 @@ bool handleSdlEvent(ViewerState& st, const SDL_Event& ev, CameraInput& in, const
                 st.looking = !st.looking;
                 SDL_SetRelativeMouseMode(st.looking ? SDL_TRUE : SDL_FALSE);
             }
+            // Click to focus: a left click in fly mode (the left drag orbits in orbit mode, where
+            // Ctrl+click focuses); while looking, at the centre of the view.
+            if (ev.button.button == SDL_BUTTON_LEFT && !uiWantsMouse && (!st.camera.orbit() || (SDL_GetModState() & KMOD_CTRL))) {
+                glm::vec2 size = glm::max(glm::vec2(window.size()), glm::vec2(1.0f));
+                st.focusAt(st.looking ? glm::vec2(0.5f) : glm::vec2(float(ev.button.x), float(ev.button.y)) / size);
+            }
             break;
         case SDL_MOUSEMOTION:
             if (st.looking || (st.camera.orbit() && (ev.motion.state & SDL_BUTTON_LMASK) && !uiWantsMouse))
@@ -141,6 +147,7 @@ void applyScriptEvent(ViewerState& st, const ScriptEvent& e, CameraInput& in, co
         {"save_path", [](ViewerState& st, const ScriptEvent& e, CameraInput&, SDL_Window*) { st.savePath(e.text); }},
         {"memory", [](ViewerState& st, const ScriptEvent& e, CameraInput&, SDL_Window*) { st.sampleMemory(e.text); }},
         {"frame_scene", [](ViewerState& st, const ScriptEvent&, CameraInput&, SDL_Window*) { frameScene(st); }},
+        {"focus", [](ViewerState& st, const ScriptEvent& e, CameraInput&, SDL_Window*) { st.focusAt(e.xy); }},
         {"quit", [](ViewerState& st, const ScriptEvent&, CameraInput&, SDL_Window*) { st.quit = true; }},
     };
     auto it = handlers.find(e.action);

@@ -19,27 +19,10 @@ std::vector<ScriptEvent> loadScript(const std::string& path) {
     root.finish();
     if (!events || !events->is_array()) root.fail("events", "expected an array of events");
     std::vector<ScriptEvent> out;
-    const std::vector<std::string> actions = {"key",
-                                              "mouse",
-                                              "screenshot",
-                                              "window_screenshot",
-                                              "toggle",
-                                              "set",
-                                              "resize",
-                                              "minimize",
-                                              "restore",
-                                              "split",
-                                              "print_camera",
-                                              "print_timings",
-                                              "reload_shaders",
-                                              "add_keyframe",
-                                              "play_path",
-                                              "save_path",
-                                              "debug_view",
-                                              "debug_exposure",
-                                              "memory",
-                                              "frame_scene",
-                                              "quit"};
+    const std::vector<std::string> actions = {
+        "key",        "mouse",          "screenshot",   "window_screenshot", "toggle",         "set",          "resize",    "minimize",
+        "restore",    "split",          "print_camera", "print_timings",     "reload_shaders", "add_keyframe", "play_path", "save_path",
+        "debug_view", "debug_exposure", "memory",       "frame_scene",       "focus",          "quit"};
     for (size_t i = 0; i < events->size(); ++i) {
         JsonObject o((*events)[i], fmt::format("events[{}]", i), path);
         ScriptEvent e;
@@ -53,9 +36,11 @@ std::vector<ScriptEvent> loadScript(const std::string& path) {
         if (found.empty()) o.fail("frame", "event without an action");
         e.action = found;
         const Json& v = (*events)[i][found];
-        if (found == "mouse" || found == "resize") {
+        if (found == "mouse" || found == "resize" || found == "focus") {
             if (!v.is_array() || v.size() != 2 || !v[0].is_number() || !v[1].is_number()) o.fail(found, "expected [x, y]");
             e.xy = {v[0].get<float>(), v[1].get<float>()};
+            if (found == "focus" && (!(e.xy.x >= 0 && e.xy.x <= 1) || !(e.xy.y >= 0 && e.xy.y <= 1)))
+                o.fail(found, "expected uv in [0, 1]");
             if (found == "resize" && (e.xy.x < 1 || e.xy.y < 1 || e.xy.x > 16384 || e.xy.y > 16384)) o.fail(found, "size out of range");
         } else if (found == "debug_exposure") {
             if (!v.is_number() || !std::isfinite(v.get<double>()) || std::abs(v.get<double>()) > 64)

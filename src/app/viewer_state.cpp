@@ -93,6 +93,13 @@ void ViewerState::applySettings(const std::vector<std::string>& assignments, con
     rebuildIfRenderChanged(before);
 }
 
+void ViewerState::focusAt(glm::vec2 uv) {
+    uv = glm::clamp(uv, 0.0f, 1.0f);
+    applySettings({"post.dof.autofocus=true", fmt::format("post.dof.focus_x={}", uv.x), fmt::format("post.dof.focus_y={}", uv.y)},
+                  "click to focus");
+    if (!renderer->postSettings().enabled("dof")) log::info("focus point set at ({:.3f}, {:.3f}); depth of field (dof) is off", uv.x, uv.y);
+}
+
 void ViewerState::reloadShaders() {
     try {
         renderer->pipelines().reloadAll();

@@ -76,6 +76,8 @@ struct ViewerState {
     // Rebuilds the renderers when the scene passes' settings differ from `before` (post settings kept).
     void rebuildIfRenderChanged(const Json& before);
     void applySetting(const std::string& assignment, const std::string& source);  // "path=value"
+    // Click to focus: depth of field's autofocus on the point at `uv` of the image (A's chain).
+    void focusAt(glm::vec2 uv);
     // Several at once, one renderer rebuild (a quality preset: app/quality_presets.h).
     void applySettings(const std::vector<std::string>& assignments, const std::string& source);
     void reloadShaders();

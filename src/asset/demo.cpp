@@ -70,7 +70,9 @@ Json demoSceneDocument() {
          {{{"type", "point"}, {"position", {1.5, 2.0, 0.0}}, {"color", {1.0, 0.9, 0.75}}, {"intensity", 12.0}},
           {{"type", "directional"}, {"direction", {-0.4, -1.0, 0.5}}, {"color", {1.0, 0.95, 0.9}}, {"intensity", 2.5}, {"shadow", true}}}},
         {"environment", {{"path", skies + "/sunset.exr"}, {"intensity", 0.6}}},
-        {"camera", {{"position", {0.0, 2.2, -10.0}}, {"target", {0.0, 0.6, 0.0}}, {"fov", 45.0}}},
+        // f/0.1 (a 0.29 m aperture at 29 mm): a miniature's depth of field, so that post.dof shows in
+        // a scene ten metres deep (at f/2.8 its circles of confusion are under a pixel).
+        {"camera", {{"position", {0.0, 2.2, -10.0}}, {"target", {0.0, 0.6, 0.0}}, {"fov", 45.0}, {"aperture", 0.1}}},
         {"render", {{"aa", "msaa"}, {"msaa_samples", 4}}},
         // Ambient occlusion, so that the objects sit on the floor (off by default elsewhere).
         {"post", {{"ao", {{"enabled", true}}}}},

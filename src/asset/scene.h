@@ -99,9 +99,9 @@ struct Environment {
 // read. The pose (position, target, FOV) moves along camera paths; the lens stays the scene's.
 struct Lens {
     float sensorHeight = 24.0f;     // mm (24: full frame); with the FOV, gives the focal length
-    float focalLength = 0.0f;       // mm; set from the FOV and the sensor when the scene file has none
+    float focalLength = 0.0f;       // mm; the FOV's on the sensor when the scene file gives none
     float aperture = 2.8f;          // f-number N: the aperture's diameter is focal length / N
-    float focusDistance = 0.0f;     // metres along the view axis; 0 in a scene file: the distance to the target
+    float focusDistance = 0.0f;     // metres along the view axis; by default the distance to the target
     float shutter = 1.0f / 120.0f;  // seconds the shutter is open (half a frame at 60 fps)
     float iso = 100.0f;             // sensitivity, for the camera exposure (EV100)
     // The aperture's diameter in metres.

@@ -361,14 +361,15 @@ struct Parser {
         o.read("far", c.zFar, 1e-4f, 1e9f);
         if (c.zFar <= c.zNear) o.fail("far", "must be greater than near");
         if (glm::length(c.target - c.position) < 1e-6f) o.fail("target", "must differ from position");
-        // A target is what the camera looks at: focus there; yaw and pitch name no distance.
-        readLens(o, c, hasFov, hasYaw || hasPitch ? 10.0f : glm::length(c.target - c.position));
+        readLens(o, c, hasFov);
+        // Yaw and pitch name no distance to focus at (with a target, completeLens focuses there).
+        if ((hasYaw || hasPitch) && !o.find("focus_distance")) c.lens.focusDistance = 10.0f;
         o.finish();
     }
 
     // The physical fields: a focal length (with the sensor) in place of the FOV, the aperture,
     // focus, shutter and ISO. Each must be positive (the shutter may be 0: no motion blur).
-    static void readLens(JsonObject& o, Camera& c, bool hasFov, float defaultFocus) {
+    static void readLens(JsonObject& o, Camera& c, bool hasFov) {
         Lens& l = c.lens;
         auto positive = [&](const char* key, float& v, float hi, const char* what) {
             if (o.read(key, v, -1e30f, 1e30f) && !(v > 0.0f)) o.fail(key, fmt::format("{} must be > 0", what));
@@ -382,13 +383,18 @@ struct Parser {
         if (hasFocal && (c.fov < 1.0f || c.fov > 179.0f))
             o.fail("focal_length",
                    fmt::format("{} mm on a {} mm sensor is a FOV of {:.3g}° (1..179)", l.focalLength, l.sensorHeight, c.fov));
-        if (!hasFocal) l.focalLength = focalLengthOfFov(c.fov, l.sensorHeight);
         positive("aperture", l.aperture, 1e4f, "the f-number");
-        l.focusDistance = defaultFocus;
         positive("focus_distance", l.focusDistance, 1e9f, "the focus distance (m)");
         if (o.read("shutter", l.shutter, -1e30f, 1e30f) && !(l.shutter >= 0.0f)) o.fail("shutter", "the shutter time (s) must be >= 0");
         if (l.shutter > 60.0f) o.fail("shutter", "the shutter time is out of range (at most 60 s)");
         positive("iso", l.iso, 1e7f, "the ISO sensitivity");
+    }
+
+    // What the scene file left to the FOV and the pose: the focal length, and the focus at the
+    // target (what the camera looks at).
+    static void completeLens(Camera& c) {
+        if (c.lens.focalLength <= 0.0f) c.lens.focalLength = focalLengthOfFov(c.fov, c.lens.sensorHeight);
+        if (c.lens.focusDistance <= 0.0f) c.lens.focusDistance = glm::length(c.target - c.position);
     }
 
     void parse(const Json& doc) {
@@ -408,6 +414,7 @@ struct Parser {
         }
         if (const Json* env = root.find("environment")) readEnvironment(*env);
         if (const Json* cam = root.find("camera")) readCamera(*cam);
+        completeLens(scene.camera);
         if (const Json* r = root.find("render")) readRender(*r);
         if (const Json* p = root.find("post")) {
             if (!p->is_object()) root.fail("post", "expected an object");

@@ -378,12 +378,15 @@ void Renderer::addReadback(const FrameRequest& req, const post::ChainOutputs& ou
         ResourceId id = gr.find(req.readResource);
         if (id < 0) throw Error("read resource", fmt::format("no resource named '{}' in this frame", req.readResource));
         const graph::ResourceDecl& d = gr.resource(id);
-        const bool rgba = d.format == VK_FORMAT_R16G16B16A16_SFLOAT, rg = d.format == VK_FORMAT_R16G16_SFLOAT;
-        if (!(rgba || rg) || d.width != w || d.height != h || d.samples != VK_SAMPLE_COUNT_1_BIT)
-            throw Error("read resource",
-                        fmt::format("'{}' is not a single-sample RGBA16F or RG16F image of the output size {}x{}", req.readResource, w, h));
+        const size_t channels = d.format == VK_FORMAT_R16G16B16A16_SFLOAT ? 4
+                                : d.format == VK_FORMAT_R16G16_SFLOAT     ? 2
+                                : d.format == VK_FORMAT_R16_SFLOAT        ? 1
+                                                                          : 0;
+        if (!channels || d.width != w || d.height != h || d.samples != VK_SAMPLE_COUNT_1_BIT)
+            throw Error("read resource", fmt::format("'{}' is not a single-sample RGBA16F, RG16F or R16F image of the output size {}x{}",
+                                                     req.readResource, w, h));
         resourceOut_ = id;
-        resourceChannels_ = rgba ? 4 : 2;
+        resourceChannels_ = channels;
         resourceReadback_ =
             std::make_unique<gpu::Buffer>(ctx_, size_t(w) * h * 2 * resourceChannels_, VK_BUFFER_USAGE_TRANSFER_DST_BIT, true);
     }

@@ -30,7 +30,7 @@ struct FrameRequest {
     // Per-pass timing: GPU timestamps, or (serial) each pass submitted alone and timed on the
     // host, for CPU devices whose timestamps don't bracket compute work.
     bool serialTiming = false;
-    // Also read back this graph resource (RGBA16F or RG16F, output size), e.g. "ssr.reflection"
+    // Also read back this graph resource (RGBA16F, RG16F or R16F, output size), e.g. "ssr.reflection"
     // or "lighting.velocity".
     std::string readResource;
     // Show this graph resource instead of the final image (mapped for display by its kind).
@@ -106,7 +106,7 @@ private:
     graph::ResourceId ldrOut_ = -1, hdrOut_ = -1;
     std::unique_ptr<gpu::Buffer> ldrReadback_, hdrReadback_, resourceReadback_;
     graph::ResourceId resourceOut_ = -1;
-    size_t resourceChannels_ = 4;  // RGBA16F or RG16F
+    size_t resourceChannels_ = 4;  // RGBA16F, RG16F or R16F
     post::FrameInputs frameInputs_;
     post::FrameInputs frameInputsAtOutput_;   // the same at the output size (after TAA upscales)
     post::FrameInputs frameInputsScene_;      // the same on the G-buffer, for the scene inputs (AO)

@@ -85,6 +85,30 @@ TEST(SceneFile, WrongTypesAndRangesAreErrors) {
     EXPECT_EQ(errorOf(Json::array()), "scene.json: (root): expected an object");
 }
 
+// The physical camera: a focal length gives the FOV on the sensor, the focus defaults to the
+// target's distance, EV100 follows Lagarde & de Rousiers; bad values are one-line errors naming
+// the field.
+TEST(SceneFile, CameraLensFieldsAndTheirErrors) {
+    Scene s =
+        parseScene({{"camera", {{"position", {0, 0, -8}}, {"focal_length", 50}, {"aperture", 16}, {"shutter", 0.008}}}}, "scene.json");
+    EXPECT_NEAR(s.camera.fov, 2.0 * std::atan(12.0 / 50.0) * 180.0 / M_PI, 1e-3);  // 26.99° on 24 mm
+    EXPECT_NEAR(s.camera.lens.focusDistance, 8.0f, 1e-5f);
+    EXPECT_NEAR(s.camera.lens.apertureDiameter(), 0.050f / 16.0f, 1e-7f);
+    EXPECT_NEAR(s.camera.lens.ev100(), std::log2(256.0 / 0.008), 1e-4);  // f/16, 1/125 s, ISO 100: "sunny 16", EV 15
+    Scene d = parseScene(Json::object(), "scene.json");
+    EXPECT_NEAR(d.camera.lens.focalLength, 12.0f / std::tan(22.5f * float(M_PI) / 180.0f), 1e-3f);  // 45° on 24 mm: 29 mm
+    EXPECT_EQ(errorOf({{"camera", {{"aperture", 0}}}}), "scene.json: camera.aperture: the f-number must be > 0");
+    EXPECT_EQ(errorOf({{"camera", {{"aperture", -2}}}}), "scene.json: camera.aperture: the f-number must be > 0");
+    EXPECT_EQ(errorOf({{"camera", {{"focus_distance", 0}}}}), "scene.json: camera.focus_distance: the focus distance (m) must be > 0");
+    EXPECT_EQ(errorOf({{"camera", {{"shutter", -0.01}}}}), "scene.json: camera.shutter: the shutter time (s) must be >= 0");
+    EXPECT_EQ(errorOf({{"camera", {{"sensor", 0}}}}), "scene.json: camera.sensor: the sensor's height (mm) must be > 0");
+    EXPECT_EQ(errorOf({{"camera", {{"iso", -100}}}}), "scene.json: camera.iso: the ISO sensitivity must be > 0");
+    EXPECT_EQ(errorOf({{"camera", {{"fov", 40}, {"focal_length", 35}}}}),
+              "scene.json: camera.focal_length: give either fov or focal_length, not both");
+    EXPECT_EQ(errorOf({{"camera", {{"focal_length", 0.01}}}}),
+              "scene.json: camera.focal_length: 0.01 mm on a 24 mm sensor is a FOV of 180° (1..179)");
+}
+
 TEST(SceneFile, MissingModelFileNamesTheFile) {
     EXPECT_EQ(errorOf({{"models", {{{"path", "/nonexistent/teapot.obj"}}}}}), "/nonexistent/teapot.obj: file not found");
 }

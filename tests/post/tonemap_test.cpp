@@ -123,6 +123,27 @@ TEST_F(Tonemap, ExposureScalesBeforeTheCurveAndGammaEncodingWorks) {
     EXPECT_NEAR(out[0], std::pow(0.4f, 1.0f / 1.8f), 1.0f / 255.0f);
 }
 
+// exposure_mode = camera: a sunlit surface of luminance 10000 seen at f/16, 1/125 s, ISO 100
+// (EV100 = log2(16² · 125) ≈ 15) is scaled by 1 / (1.2 · 2^EV100), Lagarde & de Rousiers 2014,
+// on top of the EV compensation.
+TEST_F(Tonemap, CameraExposureFollowsEv100) {
+    post::TonemapSettings s;
+    s.op = post::TonemapOperator::clamp;
+    s.exposureMode = post::ExposureMode::camera;
+    s.encoding = post::DisplayEncoding::gamma;
+    s.gamma = 1.0f;  // linear out
+    const float ev100 = std::log2(16.0f * 16.0f * 125.0f);
+    for (float ev : {0.0f, 1.0f}) {
+        s.exposure = ev;
+        std::vector<float> out = runEffect(
+            {10000.0f, 10000.0f, 10000.0f, 1.0f}, 1, 1,
+            [&](post::PostContext& pc, graph::ResourceId r) { return post::addTonemap(pc, r, s); }, 1, 0,
+            [&](graph::RenderGraph&, post::FrameInputs& f) { f.lens.ev100 = ev100; });
+        EXPECT_NEAR(out[0], 10000.0f * std::exp2(ev) / (1.2f * std::exp2(ev100)), 1.0f / 255.0f) << "EV " << ev;
+        EXPECT_NEAR(post::cameraExposureScale(ev100), 1.0f / (1.2f * 32000.0f), 1e-9f);
+    }
+}
+
 TEST_F(Tonemap, AutoExposureConvergesToTheKey) {
     // A uniform image of luminance 4: the target exposure maps it to the key 0.18.
     std::vector<glm::vec3> uniform(64, glm::vec3(4.0f));
