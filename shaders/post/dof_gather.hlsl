@@ -28,6 +28,11 @@ float aperture(float theta) {
     return cos(0.5 * sector) / cos(a);
 }
 
+// Whether a circle of radius r reaches a centre d away (half-resolution pixels), with an edge a
+// texel wide. (An edge of one full-resolution pixel measured worse: 13.2 px for a 12 px circle
+// in Dof.AnOutOfFocusPointSpreads…, where this gives 12.6, the taps being whole texels.)
+float reaches(float r, float d) { return saturate(r - d + 0.5); }
+
 struct Layers {
     float4 far, near;
 };
@@ -41,8 +46,8 @@ void addTap(inout Layers l, float2 centre, float2 o, float centreFar, float area
     float rs = max(0.5 * abs(s.a), 0.5);  // its circle, half-resolution pixels
     float d = length(o);
     float w = areaShare / (rs * rs);
-    l.far += farWeight(s.a) * saturate(min(rs, centreFar) - d + 0.5) * w * float4(s.rgb, 1.0);
-    l.near += nearWeight(s.a) * saturate(rs - d + 0.5) * w * float4(s.rgb, 1.0);
+    l.far += farWeight(s.a) * reaches(min(rs, centreFar), d) * w * float4(s.rgb, 1.0);
+    l.near += nearWeight(s.a) * reaches(rs, d) * w * float4(s.rgb, 1.0);
 }
 
 [numthreads(8, 8, 1)]
