@@ -80,6 +80,26 @@ std::vector<std::string> effectNames() {
     return names;
 }
 
+namespace {
+// Sets choice `key` to option `value` while the settings are visited. A typed choice reaches the
+// visitor as a temporary int that choiceByIndex writes back after the call, so a pointer to it
+// kept past the visit (ChoiceFinder::index) writes nothing.
+struct ChoiceSetter {
+    const char* key;
+    int value;
+    bool when(bool) { return true; }
+    template <class T, class... Rest>
+    void field(const char*, T&, Rest...) {}
+    void choice(const char* k, int& x, ChoiceNames) {
+        if (std::string(k) == key) x = value;
+    }
+    template <Choice E>
+    void choice(const char* k, E& x) {
+        choiceByIndex(*this, k, x);
+    }
+};
+}  // namespace
+
 void selectVariant(const Effect& e, EffectSettings& s, const std::string& v) {
     if (e.selectVariant) {
         e.selectVariant(s, v);
@@ -88,7 +108,8 @@ void selectVariant(const Effect& e, EffectSettings& s, const std::string& v) {
         s.visitWith(f);
         auto it = std::find(f.names.begin(), f.names.end(), v);
         if (!f.index || it == f.names.end()) throw Error(e.name, fmt::format("no variant '{}'", v));
-        *f.index = int(it - f.names.begin());
+        ChoiceSetter set{e.variantKey.c_str(), int(it - f.names.begin())};
+        s.visitWith(set);
     }
     s.setEnabled(true);
 }

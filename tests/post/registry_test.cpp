@@ -115,6 +115,20 @@ TEST(EffectRegistry, RefusesANameTwiceAndASecondToneMapper) {
     EXPECT_EQ(post::effects().size(), builtIn) << "nothing was added";
 }
 
+TEST(EffectRegistry, SelectVariantSetsEachVariantOfEveryEffect) {
+    // Until this test, a variant chosen through its choice's key (no selectVariant of its own) was
+    // written to a temporary of the visit and left the settings as they were.
+    for (const post::Effect& e : post::effects())
+        for (const std::string& v : e.variants()) {
+            post::ChainSettings s;
+            s.setEnabled(e.name, false);
+            post::selectVariant(e, s.at(e.name), v);
+            Json written = post::writeChainSettings(s)[e.name];
+            EXPECT_EQ(written[e.variantKey], v) << e.name;
+            EXPECT_EQ(written["enabled"], true) << e.name;
+        }
+}
+
 class EffectRegistryGpu : public GpuTest {};
 
 TEST_F(EffectRegistryGpu, TheChainRunsARegisteredEffectAndItsPixelsShowIt) {
