@@ -8,11 +8,13 @@ namespace afterglow::post {
 
 // The built-in effects, in their default order. Each unit exports its entry; adding an effect
 // adds its function to this list.
-Effect aoEffect(), fogEffect(), ssrEffect(), dofEffect(), taaEffect(), bloomEffect(), lensFlareEffect(), chromaticAberrationEffect(),
-    tonemapEffect(), fxaaEffect(), smaaEffect(), gradingEffect(), vignetteEffect(), filmGrainEffect();
-static const std::vector<Effect (*)()> kBuiltIn = {
-    aoEffect,      fogEffect,  ssrEffect,  dofEffect,     taaEffect,      bloomEffect,    lensFlareEffect, chromaticAberrationEffect,
-    tonemapEffect, fxaaEffect, smaaEffect, gradingEffect, vignetteEffect, filmGrainEffect};
+Effect aoEffect(), fogEffect(), ssrEffect(), dofEffect(), motionBlurEffect(), taaEffect(), bloomEffect(), lensFlareEffect(),
+    chromaticAberrationEffect(), tonemapEffect(), fxaaEffect(), smaaEffect(), gradingEffect(), vignetteEffect(), filmGrainEffect();
+static const std::vector<Effect (*)()> kBuiltIn = {aoEffect,      fogEffect,        ssrEffect,
+                                                   dofEffect,     motionBlurEffect, taaEffect,
+                                                   bloomEffect,   lensFlareEffect,  chromaticAberrationEffect,
+                                                   tonemapEffect, fxaaEffect,       smaaEffect,
+                                                   gradingEffect, vignetteEffect,   filmGrainEffect};
 
 const char* stageName(Stage s) {
     switch (s) {
