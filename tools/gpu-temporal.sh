@@ -2,7 +2,8 @@
 # On the NVIDIA machine (shared/GPU.md): the GPU test suite, then `afterglow bench` of the demo at
 # 1920×1080 for the anti-aliasing choices, ambient occlusion (GTAO full and half resolution,
 # SSAO), the finishing effects (fog, chromatic aberration, the fused grading+vignette+film_grain
-# pass, lens dirt) and the quality presets, all in one run (same card, same
+# pass, lens dirt), the quality presets, and depth of field and motion blur (scenes/camera-effects.json,
+# orbiting), all in one run (same card, same
 # clocks), then one before/after round of the default chain against an earlier build (the cost of
 # what changed in the scene passes). Carry `.gl`, `.gpu.tar.xz` (tools/gpu-bundle.sh) and
 # `.gpu-before.tar.xz` (see tools/gpu-before-after.sh). Reports land in $OUT.
@@ -41,6 +42,20 @@ bench taa_half --set post.aa=taa --set render.resolution_scale=0.5
 bench taa_3q --set post.aa=taa --set render.resolution_scale=0.75
 $AG effects --names | tr " " "\n" | grep -qx smaa && bench smaa --set post.aa=smaa
 for p in low medium high ultra; do bench "preset_$p" --preset "$p"; done
+# Depth of field and motion blur on their scene, the camera orbiting 1° a frame (motion to blur).
+CAM="scenes/camera-effects.json --resolutions ${RESOLUTION:-1920x1080} --frames ${FRAMES:-200} --warmup 20 --no-variants --no-scaling --orbit 1"
+camera_bench() {  # name, then --set arguments
+  local name=$1; shift
+  # shellcheck disable=SC2086
+  $AG bench $CAM "$@" -o "$OUT/bench_$name.json" > "$OUT/bench_$name.txt" 2>&1
+  echo "$name: $(grep -E 'frame GPU' "$OUT/bench_$name.txt" | head -1)"
+  grep -E 'dof|motion_blur|floor' "$OUT/bench_$name.txt" | head -14
+}
+camera_bench camera_off --set post.dof.enabled=false --set post.motion_blur.enabled=false
+camera_bench dof_gather --set post.motion_blur.enabled=false
+camera_bench dof_gaussian --set post.motion_blur.enabled=false --set post.dof.variant=gaussian
+camera_bench motion_blur_reconstruction --set post.dof.enabled=false
+camera_bench motion_blur_simple --set post.dof.enabled=false --set post.motion_blur.variant=simple
 if [ -d .gpu-before ]; then
   for i in 1 2; do
     AFTERGLOW_SHADERS=$PWD/.gpu-before/shaders .gpu-before/bin/afterglow bench $ARGS -o "$OUT/before_$i.json" | grep -E "frame GPU" | head -2

@@ -10,7 +10,8 @@ $exe render demo --width 1280 --height 720 -o docs/img/demo.png
 # The finishing effects are off in the demo and some are the identity at their defaults: their
 # strip below shows each with settings that make it visible, on top of the demo's own chain.
 finishing="fog|chromatic_aberration|grading|vignette|film_grain"
-for fx in none $($exe effects --names | tr " " "\n" | grep -vxE "taa|$finishing") all; do
+# Depth of field and motion blur have their own strip below (motion needs two frames).
+for fx in none $($exe effects --names | tr " " "\n" | grep -vxE "taa|dof|motion_blur|$finishing") all; do
   $exe render demo --width 320 --height 180 --effects "$fx" -o "docs/img/fx-$fx.png"
 done
 look() { $exe render demo --width 320 --height 180 "$@"; }
@@ -30,3 +31,17 @@ $exe render $ao --width 480 --height 270 --ao-rays 1024 -o docs/img/ao-ray-trace
 $exe render $ao --width 480 --height 270 --set post.ao.variant=ssao --debug-view ao.visibility -o docs/img/ao-ssao-map.png
 $exe render $ao --width 480 --height 270 --debug-view ao.visibility -o docs/img/ao-gtao-map.png
 $exe render $ao --width 480 --height 270 --ao-rays 1024 --debug-view ao.given -o docs/img/ao-ray-traced-map.png
+# The camera effects on scenes/camera-effects.json, each against its accumulation truth (256
+# renders; its PNG is the display encoding the study uses, ACES fitted at exposure 0, as the
+# tone mapper's default here). Motion: the second of two frames 1/60 s apart at 0.5 s.
+cam=scenes/camera-effects.json
+shot() { $exe render $cam --width 320 --height 180 "$@"; }
+shot --effects tonemap -o docs/img/dof-off.png
+shot --effects dof,tonemap --set post.dof.variant=gaussian -o docs/img/dof-gaussian.png
+shot --effects dof,tonemap --set post.dof.variant=gather -o docs/img/dof-gather.png
+shot --effects dof,tonemap --accumulate 256 -o docs/img/dof-accumulated.png
+motion=(--frames 2 --fps 60 --time 0.5)
+shot "${motion[@]}" --effects tonemap -o docs/img/motion-off.png
+shot "${motion[@]}" --effects motion_blur,tonemap --set post.motion_blur.variant=simple -o docs/img/motion-simple.png
+shot "${motion[@]}" --effects motion_blur,tonemap --set post.motion_blur.variant=reconstruction -o docs/img/motion-reconstruction.png
+shot "${motion[@]}" --effects motion_blur,tonemap --accumulate 256 -o docs/img/motion-accumulated.png

@@ -231,8 +231,10 @@ void LensRun::depthOfField() {
         entries.push_back(std::move(e));
     }
     progress("dof off vs accumulated");
-    StudyEntry off = entry("dof off (pinhole)", "dof_vs_accumulated", truth.name, renderAlone("dof", "", hdrRequest(w, h)).hdr);
+    render::FrameResult pinhole = renderAlone("dof", "", hdrRequest(w, h));
+    StudyEntry off = entry("dof off (pinhole)", "dof_vs_accumulated", truth.name, pinhole.hdr);
     compare(off, truth, &inFocus);
+    off.gpuMs = pinhole.gpuMs;
     entries.push_back(std::move(off));
 }
 
@@ -287,8 +289,10 @@ void LensRun::motionBlur() {
         entries.push_back(std::move(e));
     }
     progress("motion blur off vs accumulated");
-    StudyEntry off = entry("motion blur off", "motion_blur_vs_accumulated", truth.name, frameAtDt("").hdr);
+    render::FrameResult still = frameAtDt("");
+    StudyEntry off = entry("motion blur off", "motion_blur_vs_accumulated", truth.name, still.hdr);
     compare(off, truth);
+    off.gpuMs = still.gpuMs;
     entries.push_back(std::move(off));
 }
 

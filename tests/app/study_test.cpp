@@ -10,6 +10,7 @@
 #include "asset/scene.h"
 #include "core/settings.h"
 #include "post/chain.h"
+#include "post/registry.h"
 #include "support/gpu_fixture.h"
 
 using namespace afterglow;
@@ -24,20 +25,28 @@ TEST(Study, SmallStudyReportsEveryEffectAndVariant) {
       "lights": [{"type": "point", "position": [1, 1.5, 2], "intensity": 10},
                  {"type": "directional", "direction": [0.3, -1, 0.2], "intensity": 2, "shadow": true}],
       "environment": {"color": [0.2, 0.25, 0.3]},
-      "camera": {"position": [0, 2, -5], "target": [0, 0.5, 0]},
+      "camera": {"position": [0, 2, -5], "target": [0, 0.5, 0], "aperture": 0.05, "shutter": 0.0167},
       "render": {"shadow_map_size": 256}})";
     std::string out = (dir.path / "report").string();
     std::string cmd = std::string(AFTERGLOW_EXE) + " study " + (dir.path / "tiny.json").string() +
-                      " --width 48 --height 32 --cameras 2 --temporal-frames 6 --validate -o " + out + " >/dev/null 2>&1";
+                      " --width 48 --height 32 --cameras 2 --temporal-frames 6 --lens-samples 32 --validate -o " + out + " >/dev/null 2>&1";
     ASSERT_EQ(std::system(cmd.c_str()), 0);
     for (const char* f : {"index.html", "results.json", "results.csv"}) EXPECT_TRUE(std::filesystem::exists(dir.path / "report" / f)) << f;
     std::ifstream in(dir.path / "report/results.json");
     Json j = Json::parse(in);
     std::vector<std::string> names;
+    auto lensPart = [](const Json& e) {
+        const std::string g = e["group"];
+        return g == "dof_reference" || g == "dof_vs_accumulated" || g == "motion_blur_reference" || g == "motion_blur_vs_accumulated";
+    };
+    size_t lensEntries = 0;
     for (const Json& e : j["entries"]) {
         if (e["camera"] == "cam0") names.push_back(e["name"]);
+        lensEntries += lensPart(e);
         EXPECT_TRUE(e["gpu_ms"].is_number()) << e["name"];
-        if (e["group"] != "ssr_reference" && e["group"] != "ao_reference") {  // those are CPU ray tracing
+        // The references are CPU ray tracing or averages of many renders.
+        if (e["group"] != "ssr_reference" && e["group"] != "ao_reference" && e["group"] != "dof_reference" &&
+            e["group"] != "motion_blur_reference") {
             EXPECT_GT(e["gpu_ms"].get<double>(), 0.0) << e["name"];
         }
         if (e["reference"] != "") {
@@ -91,7 +100,7 @@ TEST(Study, SmallStudyReportsEveryEffectAndVariant) {
         EXPECT_NE(std::find(names.begin(), names.end(), want), names.end()) << want;
     size_t cam1 = 0;
     for (const Json& e : j["entries"]) cam1 += e["camera"] == "cam1";
-    EXPECT_EQ(cam1, names.size()) << "every configuration for every camera";
+    EXPECT_EQ(cam1 + lensEntries, names.size()) << "every configuration for every camera (the camera part: the first)";
 
     // Ambient occlusion against ray tracing: every variant's visibility is close to the truth on
     // average (the red box resting on the floor makes the creases), and lighting with AO brings
@@ -114,6 +123,24 @@ TEST(Study, SmallStudyReportsEveryEffectAndVariant) {
     EXPECT_LT(offPsnr, 60.0) << "the ray-traced AO changed the final image";
     for (const char* v : {"final, ao=ssao", "final, ao=gtao"})
         EXPECT_GT(ao[v]["psnr_db"].get<double>(), offPsnr) << v << " closer to the ray-traced-AO image than no AO";
+
+    // The camera part: each variant of depth of field, and motion blur's reconstruction, is
+    // closer to its accumulation reference than the frame without the effect (the tiny scene's
+    // lens is f/0.05, its shutter 1/60 s; the camera orbits 4° a frame). The simple motion blur
+    // is not, here (32.7 dB where no blur is 33.1 at 48×32): it only reports its numbers.
+    for (const char* fx : {"dof", "motion_blur"}) {
+        const std::string off = std::string(fx) == "dof" ? "dof off (pinhole)" : "motion blur off";
+        ASSERT_TRUE(ao.count(off)) << off;
+        const double offPsnrLens = ao[off]["psnr_db"].get<double>();
+        for (const std::string& v : post::findEffect(fx)->variants()) {
+            const Json& e = ao[std::string(fx) + "=" + v];
+            ASSERT_TRUE(e.is_object()) << fx << "=" << v;
+            if (v != "simple")
+                EXPECT_GT(e["psnr_db"].get<double>(), offPsnrLens) << fx << "=" << v << " closer to the accumulated truth than " << off;
+            EXPECT_GT(e["settings"]["effect_ms"].get<double>(), 0.0) << fx << "=" << v;
+            if (std::string(fx) == "dof") EXPECT_TRUE(e["settings"]["flip_out_of_focus"].is_number()) << v;
+        }
+    }
 
     // The temporal part: every anti-aliasing method along the orbit, measured over the frames
     // after the warm-up; supersampling is closer to the 4×4 reference than no anti-aliasing.
@@ -143,7 +170,7 @@ TEST(Study, SmallStudyReportsEveryEffectAndVariant) {
     // Reproducible: the same scene, settings and device give the same image metrics.
     std::string again = (dir.path / "again").string();
     std::string cmd2 = std::string(AFTERGLOW_EXE) + " study " + (dir.path / "tiny.json").string() +
-                       " --width 48 --height 32 --cameras 2 --temporal-frames 6 -o " + again + " >/dev/null 2>&1";
+                       " --width 48 --height 32 --cameras 2 --temporal-frames 6 --lens-samples 32 -o " + again + " >/dev/null 2>&1";
     ASSERT_EQ(std::system(cmd2.c_str()), 0);
     std::ifstream in2(dir.path / "again/results.json");
     Json k = Json::parse(in2);
