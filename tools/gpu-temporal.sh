@@ -15,7 +15,12 @@ tar -xJf .gpu.tar.xz && cp -r .gpu/assets/usr /
 mkdir -p /work build/release && ln -sfn "$PWD" /work/main && ln -sf ../../.gpu/bin/afterglow build/release/afterglow
 export VK_LAYER_PATH=$PWD/.gpu/layer LD_LIBRARY_PATH=$PWD/.gpu/lib
 AG=.gpu/bin/afterglow
-timeout 300 .gpu/bin/afterglow_tests --gtest_brief=1 > "$OUT/tests.txt" 2>&1
+# CAMERA_ONLY=1: the GPU tests of the camera effects and their benches alone (a short lease).
+if [ -n "${CAMERA_ONLY:-}" ]; then
+  timeout 200 .gpu/bin/afterglow_tests --gtest_brief=1 --gtest_filter='*Dof*:MotionBlur*:LensReference*' > "$OUT/tests.txt" 2>&1
+else
+  timeout 300 .gpu/bin/afterglow_tests --gtest_brief=1 > "$OUT/tests.txt" 2>&1
+fi
 echo "tests rc $?: $(tail -3 "$OUT/tests.txt" | tr '\n' ' ')"
 ARGS="demo --resolutions ${RESOLUTION:-1920x1080} --frames ${FRAMES:-200} --warmup 20 --no-variants --no-scaling"
 bench() {  # name, then --set/--preset arguments
@@ -24,6 +29,7 @@ bench() {  # name, then --set/--preset arguments
   echo "$name: $(grep -E 'frame GPU' "$OUT/bench_$name.txt" | head -1)"
   grep -E 'taa|smaa|fxaa|ao\.|fog|chromatic|grading|vignette|film_grain|tonemap|bloom.composite' "$OUT/bench_$name.txt" | head -14
 }
+[ -n "${CAMERA_ONLY:-}" ] || {
 bench default
 bench ao_off --set render.aa=none --set post.ao.enabled=false
 bench ao_gtao --set render.aa=none --set post.ao.enabled=true
@@ -42,6 +48,7 @@ bench taa_half --set post.aa=taa --set render.resolution_scale=0.5
 bench taa_3q --set post.aa=taa --set render.resolution_scale=0.75
 $AG effects --names | tr " " "\n" | grep -qx smaa && bench smaa --set post.aa=smaa
 for p in low medium high ultra; do bench "preset_$p" --preset "$p"; done
+}
 # Depth of field and motion blur on their scene, the camera orbiting 1° a frame (motion to blur).
 CAM="scenes/camera-effects.json --resolutions ${RESOLUTION:-1920x1080} --frames ${FRAMES:-200} --warmup 20 --no-variants --no-scaling --orbit 1"
 camera_bench() {  # name, then --set arguments
