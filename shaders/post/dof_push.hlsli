@@ -5,6 +5,7 @@
 #include "common/interop.hlsli"
 
 #define DOF_AUTOFOCUS 1u
+#define DOF_HALF_RESOLUTION 2u  // the layers are at half resolution (gather)
 
 SHADER_INTERFACE_BEGIN
 struct DofPush {

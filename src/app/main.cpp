@@ -142,6 +142,11 @@ void addStudy(CLI::App& app, Commands& c) {
         ->check(CLI::Range(0, 240));
     cmd->add_option("--temporal-degrees", so.temporalDegreesPerFrame, "the temporal part's orbit speed, degrees a frame")
         ->check(CLI::Range(0.0f, 30.0f));
+    cmd->add_option("--parts", so.parts,
+                    "only these parts: effects (each effect, variant and anti-aliasing), reflections, ao, lens (depth of field, "
+                    "motion blur), temporal; default all")
+        ->delimiter(',')
+        ->check(CLI::IsMember({"effects", "reflections", "ao", "lens", "temporal"}));
     cmd->add_option("--lens-samples", so.lensSamples,
                     "renders averaged for each reference of the camera part (depth of field, motion blur; 0 skips it)")
         ->check(CLI::Range(0, 4096));

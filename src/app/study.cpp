@@ -498,19 +498,22 @@ int run(const Options& o) {
     app::GpuSession gpu(o.gpu);
     StudyRun s{o, base, gpu.ctx, gpu.compiler, gpu.ctx.info().type == "cpu", post::readChainSettings(base.post, o.scene), {}};
     s.header();
-    std::vector<Config> configs = configurations(gpu.ctx);
-    size_t perCamera = configs.size() + StudyRun::reflectionSteps() + StudyRun::ambientOcclusionSteps();
-    s.total = perCamera * size_t(o.cameras) + (o.temporalFrames > 0 ? temporalSteps(gpu.ctx) : 0) + (o.lensSamples > 0 ? lensSteps() : 0);
+    auto part = [&](const char* p) { return o.parts.empty() || std::find(o.parts.begin(), o.parts.end(), p) != o.parts.end(); };
+    std::vector<Config> configs = part("effects") ? configurations(gpu.ctx) : std::vector<Config>{};
+    size_t perCamera =
+        configs.size() + (part("reflections") ? StudyRun::reflectionSteps() : 0) + (part("ao") ? StudyRun::ambientOcclusionSteps() : 0);
+    const bool lens = part("lens") && o.lensSamples > 0, temporal = part("temporal") && o.temporalFrames > 0;
+    s.total = perCamera * size_t(o.cameras) + (temporal ? temporalSteps(gpu.ctx) : 0) + (lens ? lensSteps() : 0);
     for (int cam = 0; cam < o.cameras; ++cam) {
         std::string camName = fmt::format("cam{}", cam);
         Camera camera = orbit(base.camera, cam);
         std::map<std::string, size_t> index;
         s.configurationsFrom(camName, camera, configs, index);
-        s.reflectionsFrom(camName, camera);
-        s.ambientOcclusionFrom(camName, camera);
+        if (part("reflections")) s.reflectionsFrom(camName, camera);
+        if (part("ao")) s.ambientOcclusionFrom(camName, camera);
     }
-    if (o.lensSamples > 0) s.lens();
-    if (o.temporalFrames > 0) s.temporal();
+    if (lens) s.lens();
+    if (temporal) s.temporal();
     gpu.checkValidation();
     s.write();
     return 0;

@@ -16,6 +16,8 @@ struct Options {
     int temporalFrames = 16;  // the temporal part's path length (0: skip it)
     float temporalDegreesPerFrame = 1.0f;
     int lensSamples = 128;  // renders per accumulation reference of the camera part (0: skip it)
+    // The parts to run (effects, reflections, ao, lens, temporal); empty: all of them.
+    std::vector<std::string> parts;
     double pixelsPerDegree = 67.0;
     std::vector<std::string> overrides;
     std::string commandLine;

@@ -37,7 +37,7 @@ Push dofPush(const FrameInputs& f, const DofSettings& s, glm::uvec2 outSize) {
     p.lens = {c.scale, c.focusDistance, c.maxRadius, s.blades >= 3 ? float(s.blades) : 0.0f};
     p.focusPoint = {s.focusX, s.focusY};
     p.bladeRotation = glm::radians(s.bladeRotation);
-    p.flags = s.autofocus ? DOF_AUTOFOCUS : 0u;
+    p.flags = (s.autofocus ? DOF_AUTOFOCUS : 0u) | (s.variant == DofVariant::gather ? DOF_HALF_RESOLUTION : 0u);
     p.size = {f.width, f.height};
     p.outSize = outSize;
     p.tiles = tileGrid(f);

@@ -186,6 +186,27 @@ TEST(Study, SmallStudyReportsEveryEffectAndVariant) {
 
 // The scene made for the AO study (creases and contact: a corner, a box against a wall, a sphere
 // and a teapot on the floor) loads, with AO on.
+// --parts runs only the parts named: here the camera part, whose every entry is depth of field
+// or motion blur against its accumulation reference.
+TEST(Study, PartsRunOnlyWhatTheyName) {
+    TempDir dir;
+    std::string out = (dir.path / "lens").string();
+    std::string cmd = std::string(AFTERGLOW_EXE) + " study " + std::string(AFTERGLOW_SOURCE_DIR) +
+                      "/scenes/camera-effects.json --width 48 --height 27 --parts lens --lens-samples 8 --validate -o " + out +
+                      " >/dev/null 2>&1";
+    ASSERT_EQ(std::system(cmd.c_str()), 0);
+    std::ifstream in(dir.path / "lens/results.json");
+    Json j = Json::parse(in);
+    ASSERT_EQ(j["entries"].size(), post::findEffect("dof")->variants().size() + post::findEffect("motion_blur")->variants().size() + 4);
+    for (const Json& e : j["entries"]) {
+        const std::string g = e["group"];
+        EXPECT_TRUE(g.rfind("dof_", 0) == 0 || g.rfind("motion_blur_", 0) == 0) << e["name"];
+    }
+    EXPECT_TRUE(j["temporal"]["methods"].empty()) << "the temporal part did not run";
+    std::string bad = std::string(AFTERGLOW_EXE) + " study demo --parts colours -o " + out + " >/dev/null 2>&1";
+    EXPECT_NE(std::system(bad.c_str()), 0);
+}
+
 TEST(Study, AoCornerSceneLoads) {
     Scene s = loadScene(std::string(AFTERGLOW_SOURCE_DIR) + "/scenes/ao-corner.json", {});
     EXPECT_GE(s.instances.size(), 6u);
