@@ -15,8 +15,8 @@ BIND(5) RWTexture2D<float4> outNear;
 [numthreads(8, 8, 1)]
 void main(uint3 id : SV_DispatchThreadID) {
     if (any(id.xy >= pc.outSize)) return;
-    uint2 tile = min(id.xy * 2u / DOF_TILE, pc.tiles - 1u);
-    float R = 0.5 * tileTex.Load(int3(tile, 0)).r;
+    uint2 tile = min(uint2(float2(id.xy) / pc.resolution) / DOF_TILE, pc.tiles - 1u);
+    float R = pc.resolution * tileTex.Load(int3(tile, 0)).r;
     float step = min(0.5 * R / (float(pc.rings) + 0.5), 1.0);
     if (R < 0.5 || step < 0.05) {
         outFar[id.xy] = farIn.Load(int3(id.xy, 0));

@@ -43,7 +43,7 @@ void addTap(inout Layers l, float2 centre, float2 o, float centreFar, float area
     // the in-focus colour with a far circle onto the background.
     int2 at = clamp(int2(floor(centre + o)), int2(0, 0), int2(pc.outSize) - 1);
     float4 s = prefiltered.Load(int3(at, 0));
-    float rs = max(0.5 * abs(s.a), 0.5);  // its circle, half-resolution pixels
+    float rs = max(pc.resolution * abs(s.a), 0.5);  // its circle, in the gather's pixels
     float d = length(o);
     float w = areaShare / (rs * rs);
     l.far += farWeight(s.a) * reaches(min(rs, centreFar), d) * w * float4(s.rgb, 1.0);
@@ -55,8 +55,8 @@ void main(uint3 id : SV_DispatchThreadID) {
     if (any(id.xy >= pc.outSize)) return;
     float2 centre = float2(id.xy) + 0.5;
     float4 c = prefiltered.Load(int3(id.xy, 0));
-    uint2 tile = min(id.xy * 2u / DOF_TILE, pc.tiles - 1u);
-    float R = 0.5 * tileTex.Load(int3(tile, 0)).r;  // half-resolution pixels
+    uint2 tile = min(uint2(float2(id.xy) / pc.resolution) / DOF_TILE, pc.tiles - 1u);
+    float R = pc.resolution * tileTex.Load(int3(tile, 0)).r;  // the gather's pixels
     if (R < 0.5) {  // nothing reaches here from beyond the texel
         outFar[id.xy] = farWeight(c.a) * float4(c.rgb, 1.0);
         outNear[id.xy] = nearWeight(c.a) * float4(c.rgb, 1.0);
@@ -65,7 +65,7 @@ void main(uint3 id : SV_DispatchThreadID) {
     const uint rings = pc.rings;
     const float taps = float(1u + 4u * rings * (rings + 1u));
     const float areaShare = R * R / taps;  // (πR²/taps) / π
-    const float centreFar = max(0.5 * c.a, 0.5);
+    const float centreFar = max(pc.resolution * c.a, 0.5);
     Layers l;
     l.far = 0.0;
     l.near = 0.0;

@@ -5,7 +5,7 @@
 #include "common/interop.hlsli"
 
 #define DOF_AUTOFOCUS 1u
-#define DOF_HALF_RESOLUTION 2u  // the layers are at half resolution (gather)
+#define DOF_HALF_RESOLUTION 2u  // the layers are at half resolution (gather, dof.half_resolution)
 
 SHADER_INTERFACE_BEGIN
 struct DofPush {
@@ -19,6 +19,8 @@ struct DofPush {
     uint2 tiles;        // the tile grid
     uint rings;         // gather: rings of taps
     int dilation;       // tiles a circle of confusion can reach beyond its own
+    float resolution;   // gather: its layers' pixels per full-resolution pixel (0.5 or 1)
+    float pad0, pad1, pad2;
 };
 SHADER_INTERFACE_END
 

@@ -8,10 +8,10 @@
 #include <cstdio>
 #include <ctime>
 #include <functional>
-#include <glm/gtc/matrix_transform.hpp>
 #include <map>
 
 #include "app/gpu_session.h"
+#include "asset/camera_orbit.h"
 #include "asset/scene.h"
 #include "bench/copy_push.hlsli"
 #include "core/error.h"
@@ -131,15 +131,6 @@ struct FrameSeries {
     }
 };
 
-// The scene's camera turned `degrees` about its target's vertical axis (bench --orbit: motion for
-// the effects that read it, motion blur and TAA).
-Camera orbited(const Camera& c, float degrees) {
-    Camera o = c;
-    glm::mat4 turn = glm::rotate(glm::mat4(1.0f), glm::radians(degrees), {0, 1, 0});
-    o.position = c.target + glm::vec3(turn * glm::vec4(c.position - c.target, 0.0f));
-    return o;
-}
-
 FrameSeries measure(render::Renderer& r, uint32_t w, uint32_t h, int warmup, int frames, bool serial, gpu::Context& ctx, float orbit) {
     render::FrameRequest req;
     req.serialTiming = serial;
@@ -148,7 +139,8 @@ FrameSeries measure(render::Renderer& r, uint32_t w, uint32_t h, int warmup, int
     req.readLdr = true;  // the image must go somewhere, or the graph culls every pass (like a present)
     int frameNo = 0;
     auto next = [&]() -> render::FrameRequest& {
-        if (orbit != 0.0f) req.camera = orbited(r.scene().camera, orbit * float(frameNo));
+        // --orbit: motion for the effects that read it (motion blur, TAA).
+        if (orbit != 0.0f) req.camera = orbitedCamera(r.scene().camera, orbit * float(frameNo));
         ++frameNo;
         return req;
     };

@@ -4,9 +4,9 @@
 
 #include <chrono>
 #include <cmath>
-#include <glm/gtc/matrix_transform.hpp>
 
 #include "analysis/metrics.h"
+#include "asset/camera_orbit.h"
 #include "core/math.h"
 #include "post/chain.h"
 #include "post/dof.h"
@@ -182,12 +182,28 @@ struct LensRun {
         e.settings["flip_out_of_focus"] = analysis::maskedMean(fl.map, outOfFocus);
     }
 
+    // Variant `v` of effect `fx` against the truth: its image, time and passes, the chain it ran.
+    StudyEntry variantEntry(const std::string& fx, const std::string& v, const StudyEntry& truth, const render::FrameResult& f,
+                            const std::vector<float>* inFocus = nullptr) const {
+        StudyEntry e = entry(fx + "=" + v, fx + "_vs_accumulated", truth.name, f.hdr);
+        compare(e, truth, inFocus);
+        e.gpuMs = f.gpuMs;
+        for (auto& t : f.timings) e.passes.push_back({t.name, t.ms});
+        e.settings["variant"] = v;
+        e.settings["effect_ms"] = effectMs(f, fx);
+        e.settings["post"] = post::writeChainSettings(renderer.postSettings());
+        return e;
+    }
+
     // Renders twice (pipelines, then the measured frame) with `fx` alone as variant `v` ("" for none).
-    render::FrameResult renderAlone(const std::string& fx, const std::string& v, render::FrameRequest req) {
+    // `tweak` adjusts the effect's settings after the variant is chosen.
+    render::FrameResult renderAlone(const std::string& fx, const std::string& v, render::FrameRequest req,
+                                    const std::function<void(post::ChainSettings&)>& tweak = {}) {
         post::ChainSettings s = chain;
         post::applyEffectList(s, v.empty() ? "none" : fx);
         if (!v.empty()) post::selectVariant(*post::findEffect(fx), s.at(fx), v);
         if (fx == "dof") s.get<post::DofSettings>().autofocus = false;  // the reference focuses at the distance
+        if (tweak) tweak(s);
         renderer.postSettings() = s;
         req.serialTiming = o.serialTiming;
         renderer.render(req);
@@ -221,15 +237,15 @@ void LensRun::depthOfField() {
         render::FrameResult f = renderAlone("dof", v, req);
         inFocus.assign(size_t(w) * h, 0.0f);
         for (size_t i = 0; i < inFocus.size(); ++i) inFocus[i] = std::abs(f.resource.f32[i * 4]) < 1.0f ? 1.0f : 0.0f;
-        StudyEntry e = entry("dof=" + v, "dof_vs_accumulated", truth.name, f.hdr);
-        compare(e, truth, &inFocus);
-        e.gpuMs = f.gpuMs;
-        for (auto& t : f.timings) e.passes.push_back({t.name, t.ms});
-        e.settings["variant"] = v;
-        e.settings["effect_ms"] = effectMs(f, "dof");
-        e.settings["post"] = post::writeChainSettings(renderer.postSettings());
-        entries.push_back(std::move(e));
+        entries.push_back(variantEntry("dof", v, truth, f, &inFocus));
     }
+    // The gather without its half-resolution shortcut.
+    progress("dof=gather at full resolution vs accumulated");
+    render::FrameResult full =
+        renderAlone("dof", "gather", req, [](post::ChainSettings& s) { s.get<post::DofSettings>().halfResolution = false; });
+    entries.push_back(variantEntry("dof", "gather", truth, full, &inFocus));
+    entries.back().name = "dof=gather, full resolution";
+    entries.back().settings["half_resolution"] = false;
     progress("dof off vs accumulated");
     render::FrameResult pinhole = renderAlone("dof", "", hdrRequest(w, h));
     StudyEntry off = entry("dof off (pinhole)", "dof_vs_accumulated", truth.name, pinhole.hdr);
@@ -243,12 +259,7 @@ void LensRun::motionBlur() {
     const float dt = 1.0f / o.fps;
     const float shutter = motionBlurShutter(scene, chain);
     const Camera start = scene.camera;
-    auto cameraAt = [&](float t) {
-        Camera c = start;
-        glm::mat4 turn = glm::rotate(glm::mat4(1.0f), glm::radians(o.degreesPerFrame * o.fps * t), {0, 1, 0});
-        c.position = start.target + glm::vec3(turn * glm::vec4(start.position - start.target, 0.0f));
-        return c;
-    };
+    auto cameraAt = [&](float t) { return orbitedCamera(start, o.degreesPerFrame * o.fps * t); };
     progress("motion blur, accumulated");
     auto t0 = Clock::now();
     Image truthHdr = accumulateMotionBlur(renderer, scene, cameraAt, dt, shutter, w, h, o.samples);
@@ -279,14 +290,7 @@ void LensRun::motionBlur() {
     for (const std::string& v : post::findEffect("motion_blur")->variants()) {
         progress("motion_blur=" + v + " vs accumulated");
         render::FrameResult f = frameAtDt(v);
-        StudyEntry e = entry("motion_blur=" + v, "motion_blur_vs_accumulated", truth.name, f.hdr);
-        compare(e, truth);
-        e.gpuMs = f.gpuMs;
-        for (auto& t : f.timings) e.passes.push_back({t.name, t.ms});
-        e.settings["variant"] = v;
-        e.settings["effect_ms"] = effectMs(f, "motion_blur");
-        e.settings["post"] = post::writeChainSettings(renderer.postSettings());
-        entries.push_back(std::move(e));
+        entries.push_back(variantEntry("motion_blur", v, truth, f));
     }
     progress("motion blur off vs accumulated");
     render::FrameResult still = frameAtDt("");
@@ -299,7 +303,7 @@ void LensRun::motionBlur() {
 }  // namespace
 
 size_t lensSteps() {
-    size_t n = 2 + post::findEffect("dof")->variants().size();
+    size_t n = 3 + post::findEffect("dof")->variants().size();
     if (const post::Effect* mb = post::findEffect("motion_blur")) n += 2 + mb->variants().size();
     return n;
 }

@@ -8,7 +8,6 @@
 #include <cstdio>
 #include <ctime>
 #include <functional>
-#include <glm/gtc/matrix_transform.hpp>
 
 #include "analysis/metrics.h"
 #include "analysis/raytrace.h"
@@ -17,6 +16,7 @@
 #include "app/gpu_session.h"
 #include "app/lens_study.h"
 #include "app/temporal_study.h"
+#include "asset/camera_orbit.h"
 #include "asset/scene.h"
 #include "core/error.h"
 #include "core/file.h"
@@ -91,11 +91,7 @@ std::vector<Config> configurations(const gpu::Context& ctx) {
 Camera orbit(const Camera& c, int index) {
     if (index == 0) return c;
     // Alternate sides, 20° apart, about the target's vertical axis.
-    float angle = glm::radians(20.0f * float((index + 1) / 2) * (index % 2 ? 1.0f : -1.0f));
-    glm::vec3 d = c.position - c.target;
-    Camera o = c;
-    o.position = c.target + glm::vec3(glm::rotate(glm::mat4(1.0f), angle, {0, 1, 0}) * glm::vec4(d, 0.0f));
-    return o;
+    return orbitedCamera(c, 20.0f * float((index + 1) / 2) * (index % 2 ? 1.0f : -1.0f));
 }
 
 void progress(size_t done, size_t total, const std::string& what) {

@@ -4,9 +4,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <glm/gtc/matrix_transform.hpp>
 
 #include "analysis/metrics.h"
+#include "asset/camera_orbit.h"
 #include "post/chain.h"
 #include "render/renderer.h"
 
@@ -40,12 +40,7 @@ std::vector<Method> methods(const gpu::Context& ctx) {
 }
 
 // The orbit's camera at `frame`: the scene's, turned about its target's vertical axis.
-Camera cameraAt(const Camera& c, int frame, float degreesPerFrame) {
-    Camera o = c;
-    glm::mat4 turn = glm::rotate(glm::mat4(1.0f), glm::radians(degreesPerFrame * float(frame)), {0, 1, 0});
-    o.position = c.target + glm::vec3(turn * glm::vec4(c.position - c.target, 0.0f));
-    return o;
-}
+Camera cameraAt(const Camera& c, int frame, float degreesPerFrame) { return orbitedCamera(c, degreesPerFrame * float(frame)); }
 
 // One scene and its renderer, stepped along the path frame by frame (history carried).
 struct Sequence {

@@ -37,7 +37,9 @@ Push dofPush(const FrameInputs& f, const DofSettings& s, glm::uvec2 outSize) {
     p.lens = {c.scale, c.focusDistance, c.maxRadius, s.blades >= 3 ? float(s.blades) : 0.0f};
     p.focusPoint = {s.focusX, s.focusY};
     p.bladeRotation = glm::radians(s.bladeRotation);
-    p.flags = (s.autofocus ? DOF_AUTOFOCUS : 0u) | (s.variant == DofVariant::gather ? DOF_HALF_RESOLUTION : 0u);
+    const bool half = s.variant == DofVariant::gather && s.halfResolution;
+    p.flags = (s.autofocus ? DOF_AUTOFOCUS : 0u) | (half ? DOF_HALF_RESOLUTION : 0u);
+    p.resolution = half ? 0.5f : 1.0f;
     p.size = {f.width, f.height};
     p.outSize = outSize;
     p.tiles = tileGrid(f);
@@ -100,15 +102,17 @@ LayerPair gaussianLayers(PostContext& pc, graph::ResourceId hdr, graph::Resource
 }
 
 LayerPair gatherLayers(PostContext& pc, graph::ResourceId hdr, graph::ResourceId coc, const DofSettings& s) {
-    const glm::uvec2 half{std::max(1u, (pc.frame.width + 1) / 2), std::max(1u, (pc.frame.height + 1) / 2)};
+    const glm::uvec2 layer = s.halfResolution ? glm::uvec2{std::max(1u, (pc.frame.width + 1) / 2), std::max(1u, (pc.frame.height + 1) / 2)}
+                                              : glm::uvec2{pc.frame.width, pc.frame.height};
     const glm::uvec2 tiles = tileGrid(pc.frame);
-    graph::ResourceId pre = addDofPass(pc, s, "dof.prefilter", "post/dof_prefilter.hlsl", "main", {}, {hdr, coc}, {{"dof.half", half}})[0];
+    graph::ResourceId pre =
+        addDofPass(pc, s, "dof.prefilter", "post/dof_prefilter.hlsl", "main", {}, {hdr, coc}, {{"dof.prefiltered", layer}})[0];
     graph::ResourceId t =
         addDofPass(pc, s, "dof.tiles", "post/dof_tiles.hlsl", "tiles", {}, {coc}, {{"dof.tiles", tiles, VK_FORMAT_R16G16_SFLOAT}})[0];
     t = addDofPass(pc, s, "dof.dilate", "post/dof_tiles.hlsl", "dilate", {}, {t}, {{"dof.reach", tiles, VK_FORMAT_R16G16_SFLOAT}})[0];
     auto g = addDofPass(pc, s, "dof.gather", "post/dof_gather.hlsl", "main", {}, {pre, t},
-                        {{"dof.far_gathered", half}, {"dof.near_gathered", half}});
-    auto f = addDofPass(pc, s, "dof.fill", "post/dof_fill.hlsl", "main", {}, {g[0], g[1], t}, {{"dof.far", half}, {"dof.near", half}});
+                        {{"dof.far_gathered", layer}, {"dof.near_gathered", layer}});
+    auto f = addDofPass(pc, s, "dof.fill", "post/dof_fill.hlsl", "main", {}, {g[0], g[1], t}, {{"dof.far", layer}, {"dof.near", layer}});
     return {f[0], f[1]};
 }
 

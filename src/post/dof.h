@@ -8,9 +8,9 @@
 //   gaussian  the baseline: the two layers, each a separable Gaussian whose width each pixel's
 //             own circle of confusion sets (scattered as a gather), at full resolution.
 //   gather    after Jimenez 2014 ("Next Generation Post Processing in Call of Duty: Advanced
-//             Warfare"): tiles of the largest circle of confusion (dilated), a half-resolution
-//             gather of rings of taps shaped by the aperture's blades, a fill pass that closes
-//             the gaps between taps, a full-resolution composite.
+//             Warfare"): tiles of the largest circle of confusion (dilated), a gather of rings of
+//             taps shaped by the aperture's blades at half (default) or full resolution, a fill
+//             pass that closes the gaps between taps, a full-resolution composite.
 //
 // Circle of confusion: a lens of aperture diameter A focused at distance S images a point at
 // view depth d as a disk of diameter c = A·v·|1/S − 1/d| on the image plane at distance v behind
@@ -41,6 +41,7 @@ struct DofSettings {
     // The largest blur radius, as a fraction of the image height (resolution-independent);
     // larger circles of confusion are clamped to it.
     float maxRadius = 0.025f;
+    bool halfResolution = true;  // gather: at half resolution (¼ of the taps; blurs small circles more)
     int rings = 4;               // gather: rings of taps, 1 + 4·rings·(rings + 1) taps (81 at 4)
     int blades = 0;              // gather: the aperture's blades (0: round, 3..12: a polygon)
     float bladeRotation = 0.0f;  // gather: degrees
@@ -58,6 +59,7 @@ struct DofSettings {
         }
         v.field("max_radius", maxRadius, 0.0f, 0.2f);
         if (v.when(variant == DofVariant::gather)) {
+            v.field("half_resolution", halfResolution);
             v.field("rings", rings, 1, 8);
             v.field("blades", blades, 0, 12);
             if (v.when(blades >= 3)) v.field("blade_rotation", bladeRotation, -360.0f, 360.0f);

@@ -197,7 +197,8 @@ TEST(Study, PartsRunOnlyWhatTheyName) {
     ASSERT_EQ(std::system(cmd.c_str()), 0);
     std::ifstream in(dir.path / "lens/results.json");
     Json j = Json::parse(in);
-    ASSERT_EQ(j["entries"].size(), post::findEffect("dof")->variants().size() + post::findEffect("motion_blur")->variants().size() + 4);
+    // Each variant, the gather at full resolution, each reference and each effect off.
+    ASSERT_EQ(j["entries"].size(), post::findEffect("dof")->variants().size() + post::findEffect("motion_blur")->variants().size() + 5);
     for (const Json& e : j["entries"]) {
         const std::string g = e["group"];
         EXPECT_TRUE(g.rfind("dof_", 0) == 0 || g.rfind("motion_blur_", 0) == 0) << e["name"];

@@ -15,7 +15,12 @@
 using namespace afterglow;
 using namespace afterglow::test;
 
-class Dof : public GpuTest, public ::testing::WithParamInterface<post::DofVariant> {};
+// Each variant, and the gather at full resolution.
+struct DofCase {
+    post::DofVariant variant;
+    bool halfResolution = true;
+};
+class Dof : public GpuTest, public ::testing::WithParamInterface<DofCase> {};
 
 namespace {
 
@@ -63,9 +68,10 @@ std::vector<float> defocus(const Frame& in, post::DofSettings s, float aperture)
         });
 }
 
-post::DofSettings settingsOf(post::DofVariant v) {
+post::DofSettings settingsOf(DofCase c) {
     post::DofSettings s;
-    s.variant = v;
+    s.variant = c.variant;
+    s.halfResolution = c.halfResolution;
     s.maxRadius = 0.3f;  // no clamp in these small images
     return s;
 }
@@ -224,5 +230,11 @@ TEST_P(Dof, AutofocusFocusesOnTheDepthUnderItsPoint) {
     EXPECT_LT(contrast(right, 10, 38), 0.5);
 }
 
-INSTANTIATE_TEST_SUITE_P(Variants, Dof, ::testing::Values(post::DofVariant::gaussian, post::DofVariant::gather),
-                         [](const auto& i) { return std::string(i.param == post::DofVariant::gaussian ? "gaussian" : "gather"); });
+INSTANTIATE_TEST_SUITE_P(Variants, Dof,
+                         ::testing::Values(DofCase{post::DofVariant::gaussian}, DofCase{post::DofVariant::gather},
+                                           DofCase{post::DofVariant::gather, false}),
+                         [](const auto& i) {
+                             return std::string(i.param.variant == post::DofVariant::gaussian ? "gaussian"
+                                                : i.param.halfResolution                      ? "gather"
+                                                                                              : "gather_full_resolution");
+                         });
