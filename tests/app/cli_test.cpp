@@ -79,6 +79,22 @@ TEST(Cli, BadInputsFailCleanly) {
     expectCleanFailure(run("render demo --set nonsense" + o), "--set: 'nonsense': expected path=value", out);
 }
 
+// --accumulate renders the truth of one camera effect: with neither, both, or autofocus it says
+// why, and a bad camera field in a scene names it.
+TEST(Cli, AccumulateAndCameraFieldsFailCleanly) {
+    afterglow::test::TempDir dir;
+    fs::path out = dir.path / "out.png";
+    std::string o = " --width 32 --height 18 --accumulate 2 -o " + out.string();
+    expectCleanFailure(run("render demo --effects tonemap" + o), "--accumulate: renders the truth of dof or motion_blur", out);
+    expectCleanFailure(run("render demo --effects dof,motion_blur" + o), "--accumulate: one camera effect at a time", out);
+    expectCleanFailure(run("render demo --effects dof --set post.dof.autofocus=true" + o), "--accumulate: the reference focuses", out);
+    expectCleanFailure(run("render demo --set camera.aperture=0 -o " + out.string()),
+                       "--set: 'camera.aperture=0': camera.aperture: the f-number must be > 0", out);
+    std::ofstream(dir.path / "lens.json") << R"({"camera": {"shutter": -1}})";
+    expectCleanFailure(run("render " + (dir.path / "lens.json").string() + " -o " + out.string()),
+                       (dir.path / "lens.json").string() + ": camera.shutter: the shutter time (s) must be >= 0", out);
+}
+
 TEST(Cli, MissingDeviceOrDriverIsOneClearMessage) {
     afterglow::test::TempDir dir;
     fs::path out = dir.path / "out.png";
