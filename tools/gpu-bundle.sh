@@ -2,7 +2,7 @@
 # Packs a Release build for the NVIDIA machine (shared/GPU.md): the executables, the shared
 # libraries they need that the machine lacks, the Khronos validation layer, and the Debian assets
 # the built-in demo and the GPU tests read. Output: .gpu/ (ignored by git), carried with `.gl`.
-# With --fuzz, also the fuzz targets (build/fuzz, unstripped for their reports) and their
+# With --bench-only, no test executable and no layer; with --fuzz, also the fuzz targets (build/fuzz, unstripped for their reports) and their
 # corpora, for long fuzzing runs on the machine's 16 cores.
 # There, after GPU.md's set-up: `tar -xJf .gpu.tar.xz && cp -r .gpu/assets/usr / &&
 # mkdir -p build/release && ln -sf ../../.gpu/bin/afterglow build/release/afterglow`, a link
@@ -31,6 +31,12 @@ for f in $m/Collada/teapot_instancenodes.DAE $m/Collada/duck.dae $m/Collada/duck
   mkdir -p ".gpu/assets$(dirname "$f")" && cp -r "$f" ".gpu/assets$(dirname "$f")/"
 done
 strip .gpu/bin/*
+# --bench-only: the executable alone, no tests and no validation layer (a smaller carry, for
+# benchmark runs when the tree itself is large).
+if [ "${1:-}" = "--bench-only" ]; then
+  rm -rf .gpu/layer .gpu/bin/afterglow_tests
+  mkdir -p .gpu/layer
+fi
 if [ "${1:-}" = "--fuzz" ]; then
   mkdir -p .gpu/fuzz
   cp build/fuzz/fuzz_model build/fuzz/fuzz_image .gpu/fuzz/

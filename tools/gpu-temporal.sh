@@ -16,7 +16,9 @@ mkdir -p /work build/release && ln -sfn "$PWD" /work/main && ln -sf ../../.gpu/b
 export VK_LAYER_PATH=$PWD/.gpu/layer LD_LIBRARY_PATH=$PWD/.gpu/lib
 AG=.gpu/bin/afterglow
 # CAMERA_ONLY=1: the GPU tests of the camera effects and their benches alone (a short lease).
-if [ -n "${CAMERA_ONLY:-}" ]; then
+if [ ! -x .gpu/bin/afterglow_tests ]; then
+  echo "no test executable in the bundle (tools/gpu-bundle.sh --bench-only)" > "$OUT/tests.txt"
+elif [ -n "${CAMERA_ONLY:-}" ]; then
   timeout 200 .gpu/bin/afterglow_tests --gtest_brief=1 --gtest_filter='*Dof*:MotionBlur*:LensReference*' > "$OUT/tests.txt" 2>&1
 else
   timeout 300 .gpu/bin/afterglow_tests --gtest_brief=1 > "$OUT/tests.txt" 2>&1
