@@ -132,20 +132,12 @@ static DeviceInfo describe(VkPhysicalDevice d) {
     return info;
 }
 
-std::vector<DeviceInfo> Context::listDevices() {
-    bool dbg;
-    VkInstance inst = createInstance(false, &dbg);
-    std::vector<DeviceInfo> out;
-    for (VkPhysicalDevice d : physicalDevices(inst)) out.push_back(describe(d));
-    vkDestroyInstance(inst, nullptr);
-    return out;
-}
-
 namespace {
 // LeakSanitizer reports leaks at exit, after the Vulkan loader has dlclose()d its drivers and
 // layers; their frames then read "<unknown module>" and tools/lsan.supp cannot match them. In
-// sanitizer builds every library loaded so far is pinned (RTLD_NODELETE) once the device exists,
-// so each leak is named by the library that made it.
+// sanitizer builds every library loaded so far is pinned (RTLD_NODELETE) once the drivers are
+// loaded (the device made, or no device matched, or the devices listed), so each leak is named by
+// the library that made it.
 void pinLoadedLibrariesForLeakReports() {
 #if AFTERGLOW_ASAN
     dl_iterate_phdr(
@@ -158,6 +150,16 @@ void pinLoadedLibrariesForLeakReports() {
 }
 }  // namespace
 
+std::vector<DeviceInfo> Context::listDevices() {
+    bool dbg;
+    VkInstance inst = createInstance(false, &dbg);
+    std::vector<DeviceInfo> out;
+    for (VkPhysicalDevice d : physicalDevices(inst)) out.push_back(describe(d));
+    pinLoadedLibrariesForLeakReports();
+    vkDestroyInstance(inst, nullptr);
+    return out;
+}
+
 Context::Context(const ContextOptions& options) : validate_(options.validate), budget_(options.maxDeviceMemory) {
     try {
         setUpInstance(options);
@@ -165,6 +167,9 @@ Context::Context(const ContextOptions& options) : validate_(options.validate), b
         pickQueueFamily();
         createDevice();
     } catch (...) {
+        // The error path too ("no device matches …"): the driver enumeration loaded leaks at exit
+        // as much as a device does, and once it was reported from <unknown module>.
+        pinLoadedLibrariesForLeakReports();
         release();  // no destructor runs for a constructor that throws: the instance would leak
         throw;
     }

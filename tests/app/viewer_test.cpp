@@ -63,6 +63,31 @@ TEST(Viewer, ScreenshotMatchesHeadlessRenderAndChangesWithEffectsAndCamera) {
     EXPECT_NE(log(dir.path).find("\"camera\""), std::string::npos) << "print_camera writes scene-file JSON";
 }
 
+// Click to focus (the script's "focus" event is the click): with depth of field on, focusing on
+// the near floor changes the image, and focusing back on the teapot (at the camera's focus
+// distance, its target's) gives the first image back.
+TEST(Viewer, ClickToFocusMovesTheFocus) {
+    test::TempDir dir;
+    std::string d = dir.path.string() + "/";
+    ASSERT_EQ(runViewer(dir.path, R"({"events": [
+        {"frame": 1, "set": "post.dof.enabled=true"},
+        {"frame": 3, "screenshot": ")" +
+                                      d + R"(teapot.png"},
+        {"frame": 4, "focus": [0.5, 0.97]},
+        {"frame": 6, "screenshot": ")" +
+                                      d + R"(floor.png"},
+        {"frame": 7, "focus": [0.5, 0.5]},
+        {"frame": 9, "screenshot": ")" +
+                                      d + R"(back.png"},
+        {"frame": 10, "quit": true}]})"),
+              0)
+        << log(dir.path);
+    Image teapot = loadImage(d + "teapot.png"), floor = loadImage(d + "floor.png"), back = loadImage(d + "back.png");
+    // Measured 26.2 dB (another focus) and 35.7 dB (the teapot's surface, against the target's distance).
+    EXPECT_LT(analysis::psnr(teapot, floor), 30.0) << "focused on the floor, the image changes";
+    EXPECT_GT(analysis::psnr(teapot, back), 32.0) << "focused back on the teapot, it is as before";
+}
+
 TEST(Viewer, SurvivesResizeAndMinimise) {
     test::TempDir dir;
     std::string d = dir.path.string() + "/";
