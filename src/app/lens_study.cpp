@@ -10,6 +10,7 @@
 #include "core/math.h"
 #include "post/chain.h"
 #include "post/dof.h"
+#include "post/motion_blur.h"
 #include "render/renderer.h"
 
 namespace afterglow::study {
@@ -43,8 +44,7 @@ Aperture dofAperture(const Scene& scene, const post::ChainSettings& chain) {
 }
 
 float motionBlurShutter(const Scene& scene, const post::ChainSettings& chain) {
-    Json mb = post::writeChainSettings(chain).value("motion_blur", Json::object());
-    return scene.camera.lens.shutter * mb.value("shutter_scale", 1.0f);
+    return scene.camera.lens.shutter * chain.get<post::MotionBlurSettings>().shutterScale;
 }
 
 namespace {
@@ -255,7 +255,6 @@ void LensRun::depthOfField() {
 }
 
 void LensRun::motionBlur() {
-    if (!post::findEffect("motion_blur")) return;
     const float dt = 1.0f / o.fps;
     const float shutter = motionBlurShutter(scene, chain);
     const Camera start = scene.camera;
@@ -304,7 +303,7 @@ void LensRun::motionBlur() {
 
 size_t lensSteps() {
     size_t n = 3 + post::findEffect("dof")->variants().size();
-    if (const post::Effect* mb = post::findEffect("motion_blur")) n += 2 + mb->variants().size();
+    n += 2 + post::findEffect("motion_blur")->variants().size();
     return n;
 }
 
