@@ -5,12 +5,28 @@
 //  VARIANT 1 `dda` (McGuire & Mara 2014, "Efficient GPU Screen-Space Ray Tracing"): step in
 //    pixels along the projected ray with perspective-correct depth, a stride, per-pixel jitter,
 //    a thickness test against the ray's depth span, then binary refinement.
-// Both fade at screen edges, toward the ray's end, for back-facing hits and with roughness; a miss
-// falls back to the environment map. Output: rgb = reflected radiance, a = confidence.
+//  VARIANT 2 `hiz` (Uludag 2014, "Hi-Z Screen-Space Cone-Traced Reflections", GPU Pro 5; the
+//    traversal of AMD's FidelityFX SSSR): in screen space (pixels, reversed-Z depth, in which the
+//    ray is a straight line), step from cell boundary to cell boundary of the closest-depth
+//    pyramid, a level up after each cell the ray crosses in front of everything, a level down
+//    where it reaches the cell's closest depth, a hit where that happens at level 0.
+// All fade at screen edges, toward the ray's end and for back-facing hits; a miss falls back to
+// the environment map. Output: rgb = reflected radiance, a = confidence. GLOSSY: the hit's colour
+// comes from the colour pyramid at the width of the GGX lobe's cone there (Uludag's cone trace)
+// and rough surfaces keep their confidence; without it the sharp hit fades with roughness.
 #include "common/frame.hlsli"
 
 #ifndef VARIANT
 #define VARIANT 1
+#endif
+#ifndef GLOSSY
+#define GLOSSY 0
+#endif
+#ifndef STATISTICS
+#define STATISTICS 0
+#endif
+#ifndef VIEW_CORRECTION
+#define VIEW_CORRECTION 0
 #endif
 
 BIND(0) Texture2D<float4> hdr;
@@ -23,11 +39,18 @@ BIND(6) RWTexture2D<float4> output;
 BIND(7) SamplerState envSampler;
 BIND(8) Texture2D<float4> reflection;  // composite: the trace's output
 BIND(9) Texture2D<float4> specular;    // composite: lighting's outSpecular (rgb weight, a 1 where the environment was added)
+BIND(11) Texture2D<float> depthPyramid;   // trace, hiz: the closest depth per cell, level 0 padded
+BIND(12) RWTexture2D<float4> hitsOut;     // trace, STATISTICS: hit pixel x, y, steps, confidence
+BIND(15) RWTexture2D<float4> pyramidDst;  // pyramid: the level written
+BIND(16) Texture2D<float4> pyramidSrc;    // pyramid: the level before (a one-mip view, general layout)
+BIND(17) Texture2D<float4> colorPyramid;  // trace, GLOSSY: the image's pyramid, every level
 
 #include "post/ssr_push.hlsli"
 [[vk::push_constant]] ConstantBuffer<SsrPush> pc;
 
 float viewZ(float d) { return -pc.proj.w / (d + pc.proj.z); }  // reversed-Z depth -> view z (< 0)
+
+float depthOfViewZ(float z) { return -pc.proj.w / z - pc.proj.z; }
 
 float3 viewPos(float2 uv, float d) {
     float2 ndc = uv * 2.0 - 1.0;
@@ -61,9 +84,10 @@ float hash(uint2 p) {
 }
 
 // Returns hit uv (xy), confidence in [0,1] (z), 0 on a miss.
-float3 traceLinear(float3 P, float3 R) {
+float3 traceLinear(float3 P, float3 R, inout uint steps) {
     float t = pc.stride;
     for (uint i = 0; i < pc.maxSteps; ++i, t += pc.stride) {
+        ++steps;
         if (t > pc.maxDistance) break;
         float3 Q = P + R * t;
         if (Q.z >= -1e-3) break;  // behind the camera
@@ -75,7 +99,7 @@ float3 traceLinear(float3 P, float3 R) {
     return 0.0;
 }
 
-float3 traceDDA(float3 P, float3 R, uint2 pixel) {
+float3 traceDDA(float3 P, float3 R, uint2 pixel, inout uint stepCount) {
     float nearZ = -pc.proj.w / (1.0 + pc.proj.z);  // view z of the near plane
     float len = (P.z + R.z * pc.maxDistance > nearZ) ? (nearZ - P.z) / R.z * 0.99 : pc.maxDistance;
     float3 E = P + R * len;
@@ -102,6 +126,7 @@ float3 traceDDA(float3 P, float3 R, uint2 pixel) {
     float steps = min(float(pc.maxSteps), abs(delta.x) / stride);
     float prevZ = P.z;
     for (float i = 0; i < steps; i += 1.0) {
+        ++stepCount;
         S += dS; Q += dQ; k += dk;
         float rayZ = Q.z / k;  // perspective-correct view z
         float zMin = min(prevZ, rayZ), zMax = max(prevZ, rayZ);
@@ -115,6 +140,7 @@ float3 traceDDA(float3 P, float3 R, uint2 pixel) {
             float2 sa = S - dS, sb = S;
             float3 qa = Q - dQ, qb = Q;
             float ka = k - dk, kb = k;
+            stepCount += pc.refine;
             for (uint r = 0; r < pc.refine; ++r) {
                 float2 sm = (sa + sb) * 0.5;
                 float3 qm = (qa + qb) * 0.5;
@@ -129,35 +155,146 @@ float3 traceDDA(float3 P, float3 R, uint2 pixel) {
     return 0.0;
 }
 
+#if VARIANT == 2
+// Pixel position and reversed-Z depth of view-space point p: the space the ray is straight in.
+float3 screenPoint(float3 p) { return float3(projectUV(p) * float2(pc.size), depthOfViewZ(p.z)); }
+
+float3 hizHit(float3 P, float3 pos) {
+    float2 uv = pos.xy / float2(pc.size);
+    return float3(uv, saturate(1.0 - length(viewPos(uv, pos.z) - P) / pc.maxDistance));
+}
+
+float3 traceHiZ(float3 P, float3 R, inout uint steps) {
+    float nearZ = -pc.proj.w / (1.0 + pc.proj.z);
+    float len = (P.z + R.z * pc.maxDistance > nearZ) ? (nearZ - P.z) / R.z * 0.99 : pc.maxDistance;
+    float3 o = screenPoint(P), dir = screenPoint(P + R * len) - o;  // the ray is o + t·dir, t in [0, 1]
+    if (dot(dir.xy, dir.xy) < 1e-6) return 0.0;
+    float3 inv = float3(dir.x != 0.0 ? 1.0 / dir.x : 1e30, dir.y != 0.0 ? 1.0 / dir.y : 1e30, dir.z != 0.0 ? 1.0 / dir.z : 1e30);
+    float2 exitSide = step(0.0, dir.xy);                       // the side of a cell the ray leaves through
+    float2 nudge = float2(dir.x >= 0.0 ? 1e-3 : -1e-3, dir.y >= 0.0 ? 1e-3 : -1e-3);  // just past it
+    int top = int(pc.invView2.w) - 1, mip = 0;
+    // Leave the starting pixel first: the surface the ray starts on is not what it hits.
+    float2 t0 = (floor(o.xy) + exitSide + nudge - o.xy) * inv.xy;
+    float t = min(t0.x, t0.y);
+    while (steps < pc.maxSteps) {
+        ++steps;
+        float3 pos = o + dir * t;
+        if (t > 1.0 || any(pos.xy < 0.0) || any(pos.xy >= float2(pc.size))) break;
+        float cell = exp2(float(mip));
+        float2 c = floor(pos.xy / cell);
+        float closest = depthPyramid.Load(int3(c, mip));
+        float2 tb2 = ((c + exitSide) * cell + nudge - o.xy) * inv.xy;
+        float tb = min(tb2.x, tb2.y);  // where the ray leaves the cell
+        if (pos.z > closest) {
+            // In front of everything in the cell: the ray either reaches the closest depth inside
+            // it (look closer; at level 0 that is the hit) or crosses it (take a bigger cell).
+            float tz = dir.z < 0.0 ? (closest - o.z) * inv.z : 1e30;
+            if (tz < tb) {
+                t = max(t, tz);
+                if (mip == 0) return hizHit(P, o + dir * t);
+                --mip;
+            } else {
+                t = tb;
+                mip = min(mip + 1, top);
+            }
+        } else if (mip > 0) {
+            --mip;  // something in the cell is in front of the ray: find out at the finer level
+        } else if (viewZ(closest) - viewZ(pos.z) < pc.thickness) {
+            return hizHit(P, pos);  // entered the pixel just behind its surface: it hides the ray
+        } else {
+            t = tb;  // far behind the pixel's surface: the ray passes behind it
+        }
+    }
+    return 0.0;
+}
+#endif
+
+// The radiance the hit reflects: the sharp hit, or (GLOSSY, Uludag's cone trace) the colour
+// pyramid averaged over the footprint the GGX lobe's cone (post/ssr.h kGlossyConeSlope) has at
+// the hit's distance. The image holds each surface's light toward the camera; VIEW_CORRECTION
+// re-aims the part of it that depends most on where it is seen from, the hit's own environment
+// reflection (lighting's specular weight says how much it added), at the ray's direction
+// instead of the camera's. The weight stays the camera's split-sum factor: its n·v is not
+// re-evaluated.
+float3 hitRadiance(float3 P, float3 R, float2 hitUV, float roughness, float3 Nh) {
+    int2 px = clamp(int2(hitUV * float2(pc.size)), int2(0, 0), int2(pc.size) - 1);
+    float3 Q = viewPos(hitUV, depthTex.Load(int3(px, 0)));
+#if GLOSSY
+    float footprint = 2.0 * pc.invView1.w * roughness * roughness * length(Q - P) * (0.5 * abs(pc.proj.y) * float(pc.size.y)) /
+                      max(-Q.z, 1e-4);
+    float lod = clamp(log2(max(footprint, 1.0)), 0.0, pc.invView0.w - 1.0);
+    float3 c = colorPyramid.SampleLevel(linearClamp, hitUV, lod).rgb;
+#else
+    float3 c = hdr.SampleLevel(linearClamp, hitUV, 0).rgb;
+#endif
+#if VIEW_CORRECTION
+    float4 w = specular.Load(int3(px, 0));
+    float4 mh = materialTex.Load(int3(px, 0));
+    if (w.a > 0.0) {
+        float3 seen = environment(reflect(normalize(Q), Nh), mh.r), toRay = environment(reflect(R, Nh), mh.r);
+        c = max(c + w.rgb * (toRay - seen), 0.0);
+    }
+#endif
+    return c;
+}
+
 [numthreads(8, 8, 1)]
 void main(uint3 id : SV_DispatchThreadID) {
     if (any(id.xy >= pc.size)) return;
     float2 uv = (float2(id.xy) + 0.5) / float2(pc.size);
     float4 m = materialTex.Load(int3(id.xy, 0));
     float d = depthTex.Load(int3(id.xy, 0));
+#if STATISTICS
+    hitsOut[id.xy] = float4(-1.0, -1.0, 0.0, 0.0);
+#endif
     if (m.b <= 0.0 || d <= 0.0) { output[id.xy] = 0.0; return; }
     float3 P = viewPos(uv, d);
     float3 N = decodeNormal(normalTex.Load(int3(id.xy, 0)));
     float3 V = normalize(P);
     float3 R = normalize(reflect(V, N));
     float roughness = m.r;
+    uint steps = 0;
 #if VARIANT == 0
-    float3 hit = traceLinear(P, R);
+    float3 hit = traceLinear(P, R, steps);
+#elif VARIANT == 1
+    float3 hit = traceDDA(P, R, id.xy, steps);
 #else
-    float3 hit = traceDDA(P, R, id.xy);
+    float3 hit = traceHiZ(P, R, steps);
 #endif
     float conf = hit.z;
+    float3 Nh = 0.0;
     if (conf > 0.0) {
         // Fade near the screen edges and for hits on surfaces facing away from the ray.
         float2 e = min(hit.xy, 1.0 - hit.xy);
         conf *= saturate(min(e.x, e.y) * 10.0);
-        float3 Nh = decodeNormal(normalTex.SampleLevel(linearClamp, hit.xy, 0));
+        Nh = decodeNormal(normalTex.SampleLevel(linearClamp, hit.xy, 0));
         conf *= saturate(-dot(Nh, R) * 4.0);
-        conf *= 1.0 - roughness;
+#if !GLOSSY
+        conf *= 1.0 - roughness;  // a sharp hit stands for less of a wider lobe
+#endif
     }
-    float3 hitColor = conf > 0.0 ? hdr.SampleLevel(linearClamp, hit.xy, 0).rgb : 0.0;
+#if STATISTICS
+    hitsOut[id.xy] = float4(conf > 0.0 ? hit.xy * float2(pc.size) : float2(-1.0, -1.0), float(steps), conf);
+#endif
+    float3 hitColor = conf > 0.0 ? hitRadiance(P, R, hit.xy, roughness, normalize(Nh)) : 0.0;
     float3 refl = hitColor * conf + environment(R, roughness) * (1.0 - conf);
     output[id.xy] = float4(refl, conf);
+}
+
+// GLOSSY, the colour pyramid the cone reads: level 0 the image, each level the mean of 2×2 of the
+// one before. Sizes halve with truncation, so 2x+1 stays inside; an odd edge drops its last texel.
+[numthreads(8, 8, 1)]
+void pyramidLevel0(uint3 id : SV_DispatchThreadID) {
+    if (any(id.xy >= pc.size)) return;
+    pyramidDst[id.xy] = hdr.Load(int3(id.xy, 0));
+}
+
+[numthreads(8, 8, 1)]
+void pyramidDown(uint3 id : SV_DispatchThreadID) {
+    if (any(id.xy >= pc.size)) return;  // pc.size: this level's
+    int2 s = int2(id.xy) * 2;
+    pyramidDst[id.xy] = 0.25 * (pyramidSrc.Load(int3(s, 0)) + pyramidSrc.Load(int3(s + int2(1, 0), 0)) +
+                                pyramidSrc.Load(int3(s + int2(0, 1), 0)) + pyramidSrc.Load(int3(s + int2(1, 1), 0)));
 }
 
 // composite = brdf (post/ssr.h): the environment's specular light that lighting added (weight ×

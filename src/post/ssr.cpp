@@ -1,5 +1,6 @@
 #include "post/ssr.h"
 
+#include "post/depth_pyramid.h"
 #include "post/ssr_composite_push.hlsli"
 #include "post/ssr_push.hlsli"
 
@@ -20,27 +21,40 @@ graph::ResourceId addMirrorComposite(PostContext& pc, graph::ResourceId hdr, gra
                              }));
 }
 
-// A pass of ssr.hlsl (`pipe`: its trace or its composite entry). Both read the image, depth,
-// normal, material and environment at bindings 0-5 and 7 and write one image at 6; `extra`
-// images follow from binding 8.
-graph::ResourceId addSsrPass(PostContext& pc, const std::string& name, const gpu::Pipeline& pipe, graph::ResourceId hdr,
-                             const std::vector<graph::ResourceId>& extra, const std::string& output, graph::ViewAs viewAs,
-                             const std::function<shader::SsrPush()>& makePush) {
+// A pass of ssr.hlsl (`pipe`: its trace, resolve or composite entry). Each reads the image,
+// depth, normal, material and environment at bindings 0-5 and 7 and writes its first output at
+// 6; `extra` images sit at their bindings, and further outputs at theirs.
+struct SsrOutput {
+    uint32_t binding;
+    std::string name;
+    VkFormat format = VK_FORMAT_R16G16B16A16_SFLOAT;
+    graph::ViewAs viewAs = graph::ViewAs::Auto;
+};
+struct SsrPassIo {
+    std::vector<std::pair<uint32_t, graph::ResourceId>> extra;
+    std::vector<SsrOutput> outputs;
+};
+
+std::vector<graph::ResourceId> addSsrPass(PostContext& pc, const std::string& name, const gpu::Pipeline& pipe, graph::ResourceId hdr,
+                                          const SsrPassIo& io, const std::function<shader::SsrPush()>& makePush) {
     const FrameInputs& f = pc.frame;
     const uint32_t w = f.width, h = f.height;
     gpu::Context* ctx = &pc.ctx;
     VkSampler linear = pc.samplers.linearClamp.handle(), envSampler = pc.samplers.linearWrapU.handle();
     VkImageView env = f.envMap;
-    graph::ResourceId depth = f.depth, normal = f.normal, material = f.material, out = -1;
+    graph::ResourceId depth = f.depth, normal = f.normal, material = f.material;
+    std::vector<graph::ResourceId> outs;
     pc.graph
         .addPass(name, graph::PassKind::Compute,
                  [&](graph::PassBuilder& b) {
                      for (graph::ResourceId r : {hdr, depth, normal, material}) b.read(r);
-                     for (graph::ResourceId r : extra) b.read(r);
-                     out = b.create(output, w, h, VK_FORMAT_R16G16B16A16_SFLOAT, graph::Usage::StorageWrite);
-                     b.viewAs(out, viewAs);
+                     for (auto& [binding, r] : io.extra) b.read(r);
+                     for (const SsrOutput& o : io.outputs) {
+                         outs.push_back(b.create(o.name, w, h, o.format, graph::Usage::StorageWrite));
+                         b.viewAs(outs.back(), o.viewAs);
+                     }
                  })
-        .execute([=, &pipe](graph::PassContext& p) {
+        .execute([=, &pipe, extra = io.extra, outputs = io.outputs](graph::PassContext& p) {
             gpu::bindPipeline(p.cmd, pipe);
             gpu::Descriptors d;
             d.sampled(0, p.image(hdr).view())
@@ -49,16 +63,65 @@ graph::ResourceId addSsrPass(PostContext& pc, const std::string& name, const gpu
                 .sampled(3, p.image(material).view())
                 .sampled(4, env)
                 .sampler(5, linear)
-                .storage(6, p.image(out).view())
                 .sampler(7, envSampler);
-            for (size_t i = 0; i < extra.size(); ++i) d.sampled(uint32_t(8 + i), p.image(extra[i]).view());
+            for (auto& [binding, r] : extra) d.sampled(binding, p.image(r).view());
+            for (size_t i = 0; i < outputs.size(); ++i) d.storage(outputs[i].binding, p.image(outs[i]).view());
             d.push(*ctx, p.cmd, pipe);
             shader::SsrPush push = makePush();
             gpu::pushConstants(p.cmd, pipe, &push, sizeof(push));
             gpu::dispatch2D(p.cmd, w, h);
         });
-    return out;
+    return outs;
 }
+
+uint32_t colorPyramidLevels(uint32_t w, uint32_t h) {
+    uint32_t levels = 1;
+    while (levels < kColorPyramidLevels && std::max(w, h) >> levels > 0) ++levels;
+    return levels;
+}
+
+// GLOSSY: the image's mean pyramid (ssr.hlsl's pyramid entries), one pass, a dispatch per
+// level, for the trace's cone to read at its footprint's width.
+graph::ResourceId addColorPyramid(PostContext& pc, graph::ResourceId hdr, const std::function<shader::SsrPush()>& makePush) {
+    const FrameInputs& f = pc.frame;
+    const uint32_t w = f.width, h = f.height;
+    const uint32_t levels = colorPyramidLevels(w, h);
+    auto pipe = [&](const char* entry) -> const gpu::Pipeline& {
+        return pc.pipelines.compute({"post/ssr.hlsl", entry, VK_SHADER_STAGE_COMPUTE_BIT, {}}, sizeof(shader::SsrPush));
+    };
+    const gpu::Pipeline &first = pipe("pyramidLevel0"), &down = pipe("pyramidDown");
+    gpu::Context* ctx = &pc.ctx;
+    graph::ResourceId image = -1;
+    pc.graph
+        .addPass("ssr.color_pyramid", graph::PassKind::Compute,
+                 [&](graph::PassBuilder& b) {
+                     b.read(hdr);
+                     image = b.create("ssr.color_pyramid", w, h, VK_FORMAT_R16G16B16A16_SFLOAT, graph::Usage::StorageWrite, levels);
+                 })
+        .execute([=, &first, &down](graph::PassContext& p) {
+            const gpu::Image& pyr = p.image(image);
+            shader::SsrPush push = makePush();
+            for (uint32_t m = 0; m < levels; ++m) {
+                const gpu::Pipeline& pl = m == 0 ? first : down;
+                gpu::Descriptors d;
+                if (m == 0) d.sampled(0, p.image(hdr).view());
+                else d.sampled(16, pyr.mipView(m - 1), VK_IMAGE_LAYOUT_GENERAL);
+                d.storage(15, pyr.mipView(m));
+                if (m > 0)
+                    gpu::memoryBarrier(p.cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
+                                       VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_SAMPLED_READ_BIT);
+                gpu::bindPipeline(p.cmd, pl);
+                d.push(*ctx, p.cmd, pl);
+                push.size[0] = std::max(1u, w >> m);
+                push.size[1] = std::max(1u, h >> m);
+                gpu::pushConstants(p.cmd, pl, &push, sizeof(push));
+                gpu::dispatch2D(p.cmd, push.size[0], push.size[1]);
+            }
+        });
+    return image;
+}
+
+const char* variantDefine(SsrVariant v) { return v == SsrVariant::linear ? "0" : v == SsrVariant::dda ? "1" : "2"; }
 
 }  // namespace
 
@@ -66,21 +129,40 @@ SsrOutputs addSsr(PostContext& pc, graph::ResourceId hdr, const SsrSettings& s) 
     const FrameInputs& f = pc.frame;
     const uint32_t w = f.width, h = f.height;
     using Push = shader::SsrPush;
-    const gpu::Pipeline& trace = pc.pipelines.compute(
-        {"post/ssr.hlsl", "main", VK_SHADER_STAGE_COMPUTE_BIT, {{"VARIANT", s.variant == SsrVariant::linear ? "0" : "1"}}}, sizeof(Push));
-    // Matrices change every frame and numeric settings whenever they are moved: the push
-    // constants are built when the pass is recorded, from the frame's values and the live settings.
+    // The variant, glossy, statistics and the pyramid's levels shape the graph; the numbers are
+    // read from the live settings when the pass is recorded.
+    SsrPassIo trace;
+    trace.outputs.push_back({6, "ssr.reflection", VK_FORMAT_R16G16B16A16_SFLOAT, graph::ViewAs::Alpha});  // debug view: where it hit
+    if (s.statistics) trace.outputs.push_back({12, "ssr.hits"});
+    DepthPyramid depthPyramid;
+    if (s.variant == SsrVariant::hiz) {
+        depthPyramid = addDepthPyramid(pc, uint32_t(s.hiz.levels), "ssr.depth_pyramid");
+        trace.extra.push_back({11, depthPyramid.image});
+    }
+    const float colorLevels = s.glossy ? float(colorPyramidLevels(w, h)) : 0.0f;
+    // The hit's environment reflection re-aimed at the ray needs lighting's specular weight.
+    const bool viewCorrection = f.specular >= 0;
+    if (viewCorrection) trace.extra.push_back({9, f.specular});
+    const gpu::Pipeline& tracePipe = pc.pipelines.compute({"post/ssr.hlsl",
+                                                           "main",
+                                                           VK_SHADER_STAGE_COMPUTE_BIT,
+                                                           {{"VARIANT", variantDefine(s.variant)},
+                                                            {"GLOSSY", s.glossy ? "1" : "0"},
+                                                            {"STATISTICS", s.statistics ? "1" : "0"},
+                                                            {"VIEW_CORRECTION", viewCorrection ? "1" : "0"}}},
+                                                          sizeof(Push));
     const FrameInputs* fp = &pc.frame;
     const SsrSettings* sp = &s;
-    auto makePush = [fp, sp, w, h]() {
+    const float depthLevels = float(depthPyramid.levels);
+    auto makePush = [fp, sp, w, h, depthLevels, colorLevels]() {
         const FrameInputs& f = *fp;
         const SsrSettings& s = *sp;
         Push push{};
         push.proj = {f.proj[0][0], f.proj[1][1], f.proj[2][2], f.proj[3][2]};
         glm::mat3 r(f.invView);  // columns; the shader wants rows
-        push.invView0 = {r[0][0], r[1][0], r[2][0], 0};
-        push.invView1 = {r[0][1], r[1][1], r[2][1], 0};
-        push.invView2 = {r[0][2], r[1][2], r[2][2], 0};
+        push.invView0 = {r[0][0], r[1][0], r[2][0], colorLevels};
+        push.invView1 = {r[0][1], r[1][1], r[2][1], kGlossyConeSlope};
+        push.invView2 = {r[0][2], r[1][2], r[2][2], depthLevels};
         push.env = {f.envIntensity, f.envRotation, f.envMips, f.envHasMap ? 1.0f : 0.0f};
         push.envColor = glm::vec4(f.envColor, s.strength);  // w: the brdf composite's strength
         push.size[0] = w;
@@ -94,16 +176,17 @@ SsrOutputs addSsr(PostContext& pc, graph::ResourceId hdr, const SsrSettings& s) 
         return push;
     };
 
+    if (s.glossy) trace.extra.push_back({17, addColorPyramid(pc, hdr, makePush)});
     SsrOutputs out;
-    // The debug view of the reflection shows where the trace hit (its alpha).
-    graph::ResourceId mask = addSsrPass(pc, "ssr.trace", trace, hdr, {}, "ssr.reflection", graph::ViewAs::Alpha, makePush);
-    out.mask = mask;
+    std::vector<graph::ResourceId> traced = addSsrPass(pc, "ssr.trace", tracePipe, hdr, trace, makePush);
+    out.mask = traced[0];
+    if (s.statistics) out.hits = traced.back();
     if (f.specular >= 0 && s.composite == SsrComposite::brdf) {
         // The reflection in place of the environment's specular light (ssr.hlsl's composite entry).
         const gpu::Pipeline& comp = pc.pipelines.compute({"post/ssr.hlsl", "composite", VK_SHADER_STAGE_COMPUTE_BIT, {}}, sizeof(Push));
-        out.hdr = addSsrPass(pc, "ssr.composite", comp, hdr, {mask, f.specular}, "ssr.hdr", graph::ViewAs::Auto, makePush);
+        out.hdr = addSsrPass(pc, "ssr.composite", comp, hdr, {{{8, out.mask}, {9, f.specular}}, {{6, "ssr.hdr"}}}, makePush)[0];
     } else {
-        out.hdr = addMirrorComposite(pc, hdr, mask, s);
+        out.hdr = addMirrorComposite(pc, hdr, out.mask, s);
     }
     return out;
 }

@@ -1,6 +1,8 @@
 #pragma once
-// Screen-space reflections: `linear` (the thesis's fixed-step view-space march) or `dda`
-// (McGuire & Mara 2014 screen-space DDA), composited into HDR by the material's reflectivity.
+// Screen-space reflections: `linear` (the thesis's fixed-step view-space march), `dda` (McGuire &
+// Mara 2014 screen-space DDA) or `hiz` (a hierarchical march over the closest-depth pyramid,
+// Uludag 2014), glossy by a cone into the colour pyramid, composited by the BRDF or the thesis's
+// mirror blend.
 #include <string>
 
 #include "post/effect.h"
@@ -8,8 +10,8 @@
 
 namespace afterglow::post {
 
-enum class SsrVariant { linear, dda };
-AFTERGLOW_CHOICE(SsrVariant, "linear", "dda")
+enum class SsrVariant { linear, dda, hiz };
+AFTERGLOW_CHOICE(SsrVariant, "linear", "dda", "hiz")
 // How the reflection enters the image. `brdf`: it replaces the environment's specular light that
 // lighting added, with the same split-sum weight (lighting's outSpecular), blended with the
 // environment by the trace's confidence: nothing hit, nothing changes. `mirror` (the thesis's):
@@ -21,19 +23,38 @@ AFTERGLOW_CHOICE(SsrComposite, "brdf", "mirror")
 // `stride` counts in it so that the two variants' default of 1 means "the method's own unit".
 inline constexpr float kLinearStrideUnit = 0.05f;
 
+// Glossy reflections read the colour pyramid over a cone about the mirror ray whose half-angle
+// has tangent kGlossyConeSlope·α (α = roughness²): half of GGX's half vectors lie within
+// tan θh = α of the normal (the CDF tan²θh = α²ξ/(1−ξ) at ξ = ½), and the reflected direction
+// turns twice as far.
+inline constexpr float kGlossyConeSlope = 2.0f;
+// Levels of the colour pyramid: a footprint of 2^7 = 128 pixels is as blurred as a screen-space
+// hit is worth; wider lobes are the environment's.
+inline constexpr uint32_t kColorPyramidLevels = 8;
+
 struct SsrSettings {
     bool enabled = true;
-    SsrVariant variant = SsrVariant::dda;
+    SsrVariant variant = SsrVariant::hiz;
     SsrComposite composite = SsrComposite::brdf;
     int maxSteps = 64;
     float stride = 1.0f;        // linear: view-space step in units of kLinearStrideUnit; dda: pixels per step
     float thickness = 0.3f;     // how far behind the depth buffer a hit may lie (view units)
     float maxDistance = 30.0f;  // ray length (view units)
     float strength = 1.0f;      // brdf: multiplies the reflection's weight; mirror: the material's reflectivity
+    // Rough surfaces reflect the colour pyramid at the width of their GGX lobe's cone where the
+    // ray hit (Uludag 2014's cone trace) instead of the sharp hit, and keep their confidence
+    // (the sharp hit fades with roughness): blurred as the BRDF says, one ray per pixel, no noise.
+    bool glossy = true;
+    // Also write ssr.hits (RGBA16F): per pixel the hit's pixel position (x, y; -1 on a miss), the
+    // trace's steps (depth fetches) and its confidence, for the debug view, the study and tests.
+    bool statistics = false;
     struct Dda {
         float jitter = 1.0f;  // per-pixel start offset (0..1 of a step)
         int refine = 4;       // binary refinement steps
     } dda;
+    struct Hiz {
+        int levels = 8;  // depth pyramid levels: the largest empty cell skipped in one step is 2^(levels-1) pixels
+    } hiz;
 
     template <class V>
     void visit(V& v) {
@@ -41,18 +62,22 @@ struct SsrSettings {
         v.choice("variant", variant);
         v.choice("composite", composite);
         v.field("max_steps", maxSteps, 1, 4096);
-        v.field("stride", stride, 0.01f, 64.0f);
+        if (v.when(variant != SsrVariant::hiz)) v.field("stride", stride, 0.01f, 64.0f);
         v.field("thickness", thickness, 0.0f, 100.0f);
         v.field("max_distance", maxDistance, 0.01f, 1e5f);
         if (v.when(variant == SsrVariant::dda)) v.field("jitter", dda.jitter, 0.0f, 1.0f);
         if (v.when(variant == SsrVariant::dda)) v.field("refine", dda.refine, 0, 16);
+        if (v.when(variant == SsrVariant::hiz)) v.field("levels", hiz.levels, 1, 12);
+        v.field("glossy", glossy);
+        v.field("statistics", statistics);
         v.field("strength", strength, 0.0f, 1.0f);
     }
 };
 
 struct SsrOutputs {
     graph::ResourceId hdr = -1;   // composited image
-    graph::ResourceId mask = -1;  // rgb reflection, a confidence
+    graph::ResourceId mask = -1;  // ssr.reflection: rgb reflection, a confidence
+    graph::ResourceId hits = -1;  // with statistics: hit pixel x, y, steps, confidence
 };
 
 SsrOutputs addSsr(PostContext& pc, graph::ResourceId hdr, const SsrSettings& s);

@@ -42,7 +42,7 @@ class Effects : public GpuTest {};
 
 TEST_F(Effects, SsrPutsTheReflectionWhereGeometrySays) {
     const int W = 128, H = 96;
-    for (const char* variant : {"linear", "dda"}) {
+    for (const char* variant : {"linear", "dda", "hiz"}) {
         Rendered on = renderWithPost(mirrorScene(only("ssr", {{"variant", variant}})), W, H);
         glm::mat4 vp = on.proj * on.view;
         // The cube's centre mirrored in the floor (y = 0) is where its reflection must appear.

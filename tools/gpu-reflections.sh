@@ -1,0 +1,33 @@
+#!/usr/bin/env bash
+# On the NVIDIA machine (shared/GPU.md): the reflection tracer's variants in one run (same card,
+# same clocks): `afterglow bench` of the demo at 1920×1080 with SSR alone after the scene passes,
+# each variant at the same maximum distance (30 view units; the linear march's 0.05-unit steps
+# need 600 of them to reach it), glossy on and off, and the whole frame with hiz as the default.
+# Carry `.gl` and `.gpu.tar.xz` (tools/gpu-bundle.sh --bench-only). Reports land in $OUT.
+set -uo pipefail
+for f in .gl/*.deb; do dpkg -x "$f" /; done; ldconfig
+export VK_DRIVER_FILES=/usr/local/nvidia/share/vulkan/icd.d/nvidia_icd.json
+tar -xJf .gpu.tar.xz && cp -r .gpu/assets/usr /
+export LD_LIBRARY_PATH=$PWD/.gpu/lib
+AG=.gpu/bin/afterglow
+ARGS="demo --resolutions ${RESOLUTION:-1920x1080} --frames ${FRAMES:-200} --warmup 20 --no-variants --no-scaling"
+bench() {  # name, then --set arguments
+  local name=$1; shift
+  # shellcheck disable=SC2086
+  $AG bench $ARGS "$@" -o "$OUT/bench_$name.json" > "$OUT/bench_$name.txt" 2>&1
+  echo "$name: $(grep -E 'frame GPU' "$OUT/bench_$name.txt" | head -1)"
+  grep -E 'ssr' "$OUT/bench_$name.txt" | head -8
+}
+SSR="--effects ssr --set post.ssr.max_distance=30"
+# shellcheck disable=SC2086
+{
+bench ssr_linear $SSR --set post.ssr.variant=linear --set post.ssr.max_steps=600
+bench ssr_dda $SSR --set post.ssr.variant=dda
+bench ssr_hiz $SSR --set post.ssr.variant=hiz
+bench ssr_hiz_128 $SSR --set post.ssr.variant=hiz --set post.ssr.max_steps=128
+bench ssr_linear_sharp $SSR --set post.ssr.variant=linear --set post.ssr.max_steps=600 --set post.ssr.glossy=false
+bench ssr_hiz_sharp $SSR --set post.ssr.variant=hiz --set post.ssr.glossy=false
+bench ssr_linear_64 $SSR --set post.ssr.variant=linear
+bench default
+bench default_dda --set post.ssr.variant=dda
+}
