@@ -14,7 +14,7 @@
 
 namespace afterglow::analysis {
 
-constexpr int kGlossySamples = 64;  // reflected rays per rough reflective pixel
+constexpr int kGlossySamples = 256;  // reflected rays per rough reflective pixel (64 left fireflies of the emissive panels)
 
 struct ReflectionReference {
     Image reflection;                 // RGBA32F: reflected radiance, alpha 1 on reflective pixels

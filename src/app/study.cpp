@@ -177,7 +177,7 @@ struct StudyRun {
 
     // The second of two frames: the first builds pipelines and settles auto exposure one step.
     render::FrameResult renderTwice(render::Renderer& r, const Camera& camera, const std::string& readResource = "",
-                                    const Image* ambientOcclusion = nullptr) {
+                                    const Image* ambientOcclusion = nullptr, const Image* reflection = nullptr) {
         render::FrameRequest req;
         req.width = uint32_t(o.width);
         req.height = uint32_t(o.height);
@@ -185,6 +185,7 @@ struct StudyRun {
         req.serialTiming = serial;
         req.readResource = readResource;
         req.ambientOcclusion = ambientOcclusion;
+        req.reflection = reflection;
         r.render(req);
         return r.render(req);
     }
@@ -226,7 +227,7 @@ struct StudyRun {
 
     // Reflections: each SSR variant's reflection against the ray-traced one (Embree), on the
     // reflective pixels only.
-    static size_t reflectionSteps() { return 1 + post::findEffect("ssr")->variants().size(); }
+    static size_t reflectionSteps() { return 3 + 2 * post::findEffect("ssr")->variants().size(); }
     void reflectionsFrom(const std::string& camName, const Camera& camera) {
         progress(done, total, camName + " ray-traced reflections");
         auto rtStart = std::chrono::steady_clock::now();
@@ -237,51 +238,113 @@ struct StudyRun {
         truth.name = "reflections, ray traced";
         truth.group = "ssr_reference";
         truth.image = analysis::displayEncode(rt.reflection);
-        truth.settings = {{"method",
-                           "Embree 3 ray tracing on the CPU: 64 reflected rays per reflective pixel drawn from its GGX lobe (the mirror "
+        truth.settings = {
+            {"method", "Embree 3 ray tracing on the CPU: " + std::to_string(analysis::kGlossySamples) +
+                           " reflected rays per reflective pixel drawn from its GGX lobe (the mirror "
                            "ray below roughness 0.02), averaged with weight n·l and shaded with the renderer's lighting model and "
                            "ray-traced shadows"},
-                          {"cpu_ms", rtMs}};
+            {"cpu_ms", rtMs}};
         report.entries.push_back(truth);
         ++done;
-        for (const std::string& variant : post::findEffect("ssr")->variants()) {
-            progress(done, total, camName + " ssr " + variant + " vs ray traced");
+        for (const std::string& variant : post::findEffect("ssr")->variants()) reflectionVariant(camName, camera, rt, truth, variant);
+        finalFramesWithReflections(camName, camera, rt);
+    }
+
+    // One SSR variant's reflection against the ray-traced one, on the reflective pixels, with
+    // its fall-back fraction and (from ssr.statistics) its steps per ray.
+    void reflectionVariant(const std::string& camName, const Camera& camera, const analysis::ReflectionReference& rt,
+                           const analysis::StudyEntry& truth, const std::string& variant) {
+        progress(done, total, camName + " ssr " + variant + " vs ray traced");
+        render::Renderer& r = *rendererFor({}).second;
+        r.postSettings() = baseChain;
+        post::applyEffectList(r.postSettings(), "ssr");
+        parseChoice(variant, r.postSettings().get<post::SsrSettings>().variant);
+        render::FrameResult f = renderTwice(r, camera, "ssr.reflection");
+        Image refl = f.resource;
+        size_t missed = 0, reflective = 0;
+        for (size_t i = 0; i < rt.reflectivity.size(); ++i) {
+            if (rt.reflectivity[i] <= 0) {
+                for (int k = 0; k < 4; ++k) refl.f32[i * 4 + size_t(k)] = 0;
+                continue;
+            }
+            ++reflective;
+            if (refl.f32[i * 4 + 3] < 0.5f) ++missed;  // SSR fell back to the environment here
+        }
+        analysis::StudyEntry e;
+        e.camera = camName;
+        e.name = fmt::format("ssr={} reflections", variant);
+        e.group = "ssr_vs_ray_traced";
+        e.reference = truth.name;
+        e.image = analysis::displayEncode(refl);
+        // PSNR and FLIP over the reflective pixels only.
+        e.psnr = analysis::psnrMasked(e.image, truth.image, rt.reflectivity);
+        e.ssim = analysis::ssim(e.image, truth.image);
+        analysis::FlipResult fl = analysis::flip(truth.image, e.image, o.pixelsPerDegree);
+        e.flip = analysis::maskedMean(fl.map, rt.reflectivity);
+        e.flipMap = analysis::colourMap(fl.map, o.width, o.height);
+        e.diffMap = analysis::differenceHeatmap(e.image, truth.image);
+        e.gpuMs = f.gpuMs;
+        for (auto& t : f.timings) e.passes.push_back({t.name, t.ms});
+        e.settings = {{"post", post::writeChainSettings(r.postSettings())},
+                      {"reflective_pixels", reflective},
+                      {"ssr_fallback_fraction", reflective ? double(missed) / double(reflective) : 0.0},
+                      {"steps_per_ray", stepsPerRay(r, camera)}};
+        report.entries.push_back(std::move(e));
+        ++done;
+    }
+
+    // The mean depth fetches per traced ray (ssr.hits), the settings left as they were.
+    double stepsPerRay(render::Renderer& r, const Camera& camera) {
+        post::SsrSettings& ssr = r.postSettings().get<post::SsrSettings>();
+        ssr.statistics = true;
+        Image hits = renderTwice(r, camera, "ssr.hits").resource;
+        ssr.statistics = false;
+        double steps = 0;
+        size_t rays = 0;
+        for (size_t i = 0; i < hits.f32.size(); i += 4)
+            if (hits.f32[i + 2] > 0.0f) steps += hits.f32[i + 2], ++rays;
+        return rays ? steps / double(rays) : 0.0;
+    }
+
+    // The whole frame (SSR and the tone mapper) with the ray-traced reflection composited in
+    // place of the trace, SSR's ground truth frame; each variant's frame and the frame without
+    // SSR against it.
+    void finalFramesWithReflections(const std::string& camName, const Camera& camera, const analysis::ReflectionReference& rt) {
+        static constexpr const char* kTruth = "final, ray-traced reflections";
+        const size_t truthIndex = report.entries.size();
+        auto frame = [&](const std::string& name, const std::string& variant, const Image* given) {
             render::Renderer& r = *rendererFor({}).second;
             r.postSettings() = baseChain;
-            post::applyEffectList(r.postSettings(), "ssr");
-            parseChoice(variant, r.postSettings().get<post::SsrSettings>().variant);
-            render::FrameResult f = renderTwice(r, camera, "ssr.reflection");
-            Image refl = f.resource;
-            size_t missed = 0, reflective = 0;
-            for (size_t i = 0; i < rt.reflectivity.size(); ++i) {
-                if (rt.reflectivity[i] <= 0) {
-                    for (int k = 0; k < 4; ++k) refl.f32[i * 4 + size_t(k)] = 0;
-                    continue;
-                }
-                ++reflective;
-                if (refl.f32[i * 4 + 3] < 0.5f) ++missed;  // SSR fell back to the environment here
-            }
+            post::applyEffectList(r.postSettings(), variant.empty() ? "tonemap" : "ssr,tonemap");
+            if (!variant.empty()) parseChoice(variant, r.postSettings().get<post::SsrSettings>().variant);
+            render::FrameResult f = renderTwice(r, camera, "", nullptr, given);
             analysis::StudyEntry e;
             e.camera = camName;
-            e.name = fmt::format("ssr={} reflections", variant);
-            e.group = "ssr_vs_ray_traced";
-            e.reference = truth.name;
-            e.image = analysis::displayEncode(refl);
-            // PSNR and FLIP over the reflective pixels only.
-            e.psnr = analysis::psnrMasked(e.image, truth.image, rt.reflectivity);
-            e.ssim = analysis::ssim(e.image, truth.image);
-            analysis::FlipResult fl = analysis::flip(truth.image, e.image, o.pixelsPerDegree);
-            e.flip = analysis::maskedMean(fl.map, rt.reflectivity);
-            e.flipMap = analysis::colourMap(fl.map, o.width, o.height);
-            e.diffMap = analysis::differenceHeatmap(e.image, truth.image);
+            e.name = name;
+            e.group = given ? "ssr_final_reference" : "ssr_final_vs_ray_traced";
+            e.image = f.ldr;
             e.gpuMs = f.gpuMs;
             for (auto& t : f.timings) e.passes.push_back({t.name, t.ms});
-            e.settings = {{"post", post::writeChainSettings(r.postSettings())},
-                          {"reflective_pixels", reflective},
-                          {"ssr_fallback_fraction", reflective ? double(missed) / double(reflective) : 0.0}};
+            if (!given) {
+                e.reference = kTruth;
+                compare(e, report.entries.at(truthIndex), o.pixelsPerDegree, o.width, o.height);
+            }
+            e.settings = {{"post", post::writeChainSettings(r.postSettings())}};
+            if (given)
+                e.settings["method"] =
+                    "the renderer's frame with the Embree reflection (above) composited by SSR's brdf composite in place "
+                    "of its trace";
             report.entries.push_back(std::move(e));
             ++done;
+        };
+        progress(done, total, camName + " frame with ray-traced reflections");
+        frame(kTruth, "dda", &rt.reflection);
+        for (const std::string& variant : post::findEffect("ssr")->variants()) {
+            progress(done, total, camName + " frame with ssr " + variant);
+            frame(fmt::format("final, ssr={}", variant), variant, nullptr);
         }
+        progress(done, total, camName + " frame without ssr");
+        frame("final, no ssr", "", nullptr);
     }
 
     // ---- Ambient occlusion: each AO variant's visibility against ray-traced AO (Embree, the

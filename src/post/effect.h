@@ -43,6 +43,7 @@ struct FrameInputs {
     graph::ResourceId material = -1;                     // roughness, metallic/Ks, reflectivity, model
     graph::ResourceId velocity = -1;                     // motion since the previous frame, UV units (RG), sky included
     graph::ResourceId specular = -1;                     // the environment specular's weight (rgb) and whether it was added (a)
+    graph::ResourceId reflection = -1;                   // render::FrameRequest::reflection: in place of SSR's trace
     uint32_t width = 0, height = 0;                      // what the effects work at: the render size, or
                                                          // the output size after an upscaling effect
     uint32_t outputWidth = 0, outputHeight = 0;          // the final image's size (render.resolution_scale)

@@ -176,11 +176,15 @@ SsrOutputs addSsr(PostContext& pc, graph::ResourceId hdr, const SsrSettings& s) 
         return push;
     };
 
-    if (s.glossy) trace.extra.push_back({17, addColorPyramid(pc, hdr, makePush)});
     SsrOutputs out;
-    std::vector<graph::ResourceId> traced = addSsrPass(pc, "ssr.trace", tracePipe, hdr, trace, makePush);
-    out.mask = traced[0];
-    if (s.statistics) out.hits = traced.back();
+    if (f.reflection >= 0) {
+        out.mask = f.reflection;  // a given reflection (the study's ray-traced one) in place of the trace
+    } else {
+        if (s.glossy) trace.extra.push_back({17, addColorPyramid(pc, hdr, makePush)});
+        std::vector<graph::ResourceId> traced = addSsrPass(pc, "ssr.trace", tracePipe, hdr, trace, makePush);
+        out.mask = traced[0];
+        if (s.statistics) out.hits = traced.back();
+    }
     if (f.specular >= 0 && s.composite == SsrComposite::brdf) {
         // The reflection in place of the environment's specular light (ssr.hlsl's composite entry).
         const gpu::Pipeline& comp = pc.pipelines.compute({"post/ssr.hlsl", "composite", VK_SHADER_STAGE_COMPUTE_BIT, {}}, sizeof(Push));

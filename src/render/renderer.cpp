@@ -271,6 +271,7 @@ void Renderer::buildGraph(const FrameRequest& req) {
     frameInputs_.material = lit.material;
     frameInputs_.velocity = lit.velocity;
     frameInputs_.specular = lit.specular;
+    frameInputs_.reflection = req.reflection ? graph_->import("ssr.given", *reflectionOverride_, VK_IMAGE_LAYOUT_READ_ONLY_OPTIMAL) : -1;
     frameInputsAtOutput_ = atOutputSize(frameInputs_, req);  // the ids just set, for the effects' building
     post::PostContext pc{ctx_, *postState_, pipelines_, samplers_, *graph_, frameInputs_, &frameInputsAtOutput_};
     post::ChainOutputs out = post::addPostChain(pc, post_);
@@ -314,6 +315,25 @@ void Renderer::uploadAmbientOcclusion(const Image& v, glm::uvec2 size) {
         rg[i * 2 + 1] = glm::packHalf1x16(v.f32[i * 4 + 1]);
     }
     gpu::uploadImage(ctx_, *aoOverride_, std::span(reinterpret_cast<const uint8_t*>(rg.data()), rg.size() * 2));
+}
+
+// FrameRequest::reflection into reflectionOverride_ (RGBA16F; made again when its size changes).
+void Renderer::uploadReflection(const Image& v, glm::uvec2 size) {
+    if (v.type != Image::Type::F32 || v.f32.size() != size_t(v.width) * size_t(v.height) * 4 || uint32_t(v.width) != size.x ||
+        uint32_t(v.height) != size.y)
+        throw Error("reflection", fmt::format("the given reflection is not an RGBA float image of the scene size {}x{}", size.x, size.y));
+    if (!reflectionOverride_ || reflectionOverride_->desc().width != size.x || reflectionOverride_->desc().height != size.y) {
+        vkDeviceWaitIdle(ctx_.device());  // a frame in flight may still read the old one
+        gpu::ImageDesc d;
+        d.format = VK_FORMAT_R16G16B16A16_SFLOAT;
+        d.width = size.x;
+        d.height = size.y;
+        d.usage = VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT;
+        reflectionOverride_ = std::make_unique<gpu::Image>(ctx_, d);
+    }
+    std::vector<uint16_t> half(v.f32.size());
+    for (size_t i = 0; i < half.size(); ++i) half[i] = glm::packHalf1x16(v.f32[i]);
+    gpu::uploadImage(ctx_, *reflectionOverride_, std::span(reinterpret_cast<const uint8_t*>(half.data()), half.size() * 2));
 }
 
 // ---- debug view: any single-sample image, mapped for display, in place of the final image
@@ -453,7 +473,8 @@ FrameResult Renderer::render(const FrameRequest& req) {
     const glm::uvec2 size = sceneSize(req, rs);
     std::string key = fmt::format("{}x{}|{}x{}|{}|{}|{}|{}|{}|{}|{}|{}|{}|{}", req.width, req.height, size.x, size.y, nameOf(rs.aa),
                                   rs.msaaSamples, rs.ssaaFactor, rs.shadowMapSize, req.readLdr, req.readHdr, post::chainShapeKey(post_),
-                                  req.readResource, req.debugView, req.ambientOcclusion != nullptr);
+                                  req.readResource, req.debugView, req.ambientOcclusion != nullptr) +
+                      (req.reflection ? "|reflection" : "");
     // An effect that wants the projection jittered (TAA) adds its offset to the request's.
     FrameRequest jittered = req;
     jittered.jitter += post::chainJitter(post_, frameIndex_, rs.resolutionScale);
@@ -463,6 +484,7 @@ FrameResult Renderer::render(const FrameRequest& req) {
         const uint32_t k = rs.aa == AntiAliasing::ssaa ? uint32_t(rs.ssaaFactor) : 1u;
         uploadAmbientOcclusion(*req.ambientOcclusion, size * k);
     }
+    if (req.reflection) uploadReflection(*req.reflection, size);
     if (!graph_ || key != graphKey_) {
         graph_.reset();
         buildGraph(req);

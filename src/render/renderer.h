@@ -49,6 +49,10 @@ struct FrameRequest {
     // diffuse ambient and IBL, G for the IBL specular's occlusion. The study lights with the
     // ray-traced AO through it.
     const Image* ambientOcclusion = nullptr;
+    // In place of SSR's trace (ssr.reflection): an RGBA32F image at the scene size, the reflected
+    // radiance (rgb) and its confidence (a) per pixel, composited as the trace's would be. The
+    // study composites the ray-traced reflection through it: SSR's own ground truth frame.
+    const Image* reflection = nullptr;
 };
 
 struct FrameResult {
@@ -91,6 +95,7 @@ private:
     void buildGraph(const FrameRequest& req);
     graph::ResourceId addAmbientVisibility(const FrameRequest& req, const post::FrameInputs& surface);
     void uploadAmbientOcclusion(const Image& visibility, glm::uvec2 litSize);
+    void uploadReflection(const Image& reflection, glm::uvec2 size);
     graph::ResourceId addDebugView(const std::string& name, uint32_t width, uint32_t height);
     void addReadback(const FrameRequest& req, const post::ChainOutputs& out);
     void updateFrameData(const FrameRequest& req);
@@ -108,9 +113,10 @@ private:
     graph::ResourceId resourceOut_ = -1;
     size_t resourceChannels_ = 4;  // RGBA16F, RG16F or R16F
     post::FrameInputs frameInputs_;
-    post::FrameInputs frameInputsAtOutput_;   // the same at the output size (after TAA upscales)
-    post::FrameInputs frameInputsScene_;      // the same on the G-buffer, for the scene inputs (AO)
-    std::unique_ptr<gpu::Image> aoOverride_;  // FrameRequest::ambientOcclusion, uploaded
+    post::FrameInputs frameInputsAtOutput_;           // the same at the output size (after TAA upscales)
+    post::FrameInputs frameInputsScene_;              // the same on the G-buffer, for the scene inputs (AO)
+    std::unique_ptr<gpu::Image> aoOverride_;          // FrameRequest::ambientOcclusion, uploaded
+    std::unique_ptr<gpu::Image> reflectionOverride_;  // FrameRequest::reflection, uploaded
     std::unique_ptr<post::PostState> postState_;
     uint32_t frameIndex_ = 0;
     // The previous frame's world -> clip (unjittered) and instance transforms: motion vectors.

@@ -88,6 +88,10 @@ TEST(Study, SmallStudyReportsEveryEffectAndVariant) {
                              "reflections, ray traced",
                              "ssr=dda reflections",
                              "ssr=linear reflections",
+                             "ssr=hiz reflections",
+                             "final, ray-traced reflections",
+                             "final, ssr=hiz",
+                             "final, no ssr",
                              "ao, ray traced",
                              "ao=ssao visibility",
                              "ao=ssao, half resolution visibility",
@@ -108,6 +112,10 @@ TEST(Study, SmallStudyReportsEveryEffectAndVariant) {
     std::map<std::string, Json> ao;
     for (const Json& e : j["entries"])
         if (e["camera"] == "cam0") ao[e["name"]] = e;
+    // Reflections: the frame with SSR is closer to the frame with the ray-traced reflection than
+    // the frame without, and hiz counts its steps.
+    EXPECT_LT(double(ao["final, ssr=hiz"]["flip"]), double(ao["final, no ssr"]["flip"]));
+    EXPECT_GT(double(ao["ssr=hiz reflections"]["settings"]["steps_per_ray"]), 1.0);
     for (const char* v : {"ao=ssao", "ao=ssao, half resolution", "ao=gtao", "ao=gtao, half resolution"}) {
         const Json& s = ao[std::string(v) + " visibility"]["settings"];
         ASSERT_TRUE(s["bias"].is_number() && s["mae"].is_number()) << v;
