@@ -209,7 +209,7 @@ std::pair<uint32_t, uint32_t> parseResolution(const std::string& r) {
 Scene sceneWith(const Options& o, std::vector<std::string> extra) {
     std::vector<std::string> ov = o.overrides;
     ov.insert(ov.end(), extra.begin(), extra.end());
-    return loadScene(o.scene, ov);
+    return loadScene(o.scene, ov, o.camera);
 }
 
 // One bench run's machine, options and timing mode, and its steps.

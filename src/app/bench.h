@@ -36,6 +36,7 @@ Json toJson(const Stats& s);
 
 struct Options {
     std::string scene;
+    std::string camera;  // --camera: a name or index of the scene's cameras
     std::vector<std::string> resolutions = {"1280x720", "1920x1080"};
     int frames = 20, warmup = 3;
     std::string effects;

@@ -8,6 +8,7 @@ namespace afterglow {
 
 struct RenderOptions {
     std::string scene;
+    std::string camera;  // --camera: a name or index of the scene's cameras; empty = the first
     std::string png, exr, timings, graphDot;
     std::string effects;                       // empty = as the scene says
     std::string cameraPath, framesDir, video;  // render a camera path to frames (and an MP4)

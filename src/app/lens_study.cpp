@@ -150,7 +150,7 @@ struct LensRun {
     LensRun(gpu::Context& ctx, gpu::ShaderCompiler& sc, const LensOptions& opt, const std::vector<std::string>& overrides,
             const std::function<void(const std::string&)>& report)
         : o(opt),
-          scene(loadScene(opt.scene, overrides)),
+          scene(loadScene(opt.scene, overrides, opt.camera)),
           renderer(ctx, sc, scene),
           chain(post::readChainSettings(scene.post, opt.scene)),
           progress(report),

@@ -58,6 +58,7 @@ float motionBlurShutter(const Scene& scene, const post::ChainSettings& chain);
 
 struct LensOptions {
     std::string scene;
+    std::string camera;  // the scene's camera to start from (name or index)
     std::vector<std::string> overrides;
     int width = 320, height = 180;
     int samples = 128;             // renders per reference

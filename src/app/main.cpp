@@ -22,8 +22,10 @@ static bool strictInputs = false;
 static std::string qualityPreset;  // --preset: its overrides go before the command's --set
 
 // The options every scene-rendering subcommand shares.
-static void addSceneOptions(CLI::App* cmd, std::string& scene, std::vector<std::string>& overrides, afterglow::gpu::ContextOptions& gpu) {
+static void addSceneOptions(CLI::App* cmd, std::string& scene, std::string& camera, std::vector<std::string>& overrides,
+                            afterglow::gpu::ContextOptions& gpu) {
     cmd->add_option("scene", scene, "scene file (JSON) or built-in name (demo)")->required();
+    cmd->add_option("--camera", camera, "the scene's camera, by name or index (default: the first)");
     cmd->add_flag("--strict", strictInputs, "treat every warning about an input (a texture not found) as an error");
     cmd->add_option("--set", overrides, "override a setting: path=value (e.g. render.aa=msaa, bloom.variant=gaussian)");
     cmd->add_option("--preset", qualityPreset, "quality preset low|medium|high|ultra (docs/quality-presets.md); --set refines it");
@@ -73,7 +75,7 @@ std::string effectListHelp() { return fmt::format("post effects to run: all, non
 void addRender(CLI::App& app, Commands& c) {
     RenderOptions& ro = c.render;
     CLI::App* render = c.renderCmd = app.add_subcommand("render", "render a scene headless to PNG / EXR");
-    addSceneOptions(render, ro.scene, ro.overrides, ro.gpu);
+    addSceneOptions(render, ro.scene, ro.camera, ro.overrides, ro.gpu);
     render->add_option("-o,--output", ro.png, "image output, .png or .jpg (display-referred, tone mapped)");
     render->add_option("--exr", ro.exr, "EXR output (linear HDR)");
     CLI::Option* w =
@@ -113,7 +115,7 @@ void addRender(CLI::App& app, Commands& c) {
 void addBench(CLI::App& app, Commands& c) {
     bench::Options& bo = c.bench;
     CLI::App* cmd = c.benchCmd = app.add_subcommand("bench", "per-pass GPU time over resolutions, beside a measured bandwidth floor");
-    addSceneOptions(cmd, bo.scene, bo.overrides, bo.gpu);
+    addSceneOptions(cmd, bo.scene, bo.camera, bo.overrides, bo.gpu);
     cmd->add_option("--resolutions", c.resolutions, "comma-separated WIDTHxHEIGHT list");
     cmd->add_option("--frames", bo.frames, "measured frames per configuration")->check(CLI::Range(1, 100000));
     cmd->add_option("--warmup", bo.warmup, "discarded frames before measuring")->check(CLI::Range(0, 10000));
@@ -131,7 +133,7 @@ void addStudy(CLI::App& app, Commands& c) {
     study::Options& so = c.study;
     CLI::App* cmd = c.studyCmd =
         app.add_subcommand("study", "what each effect changes (PSNR/SSIM/FLIP vs references) and costs, as an HTML report");
-    addSceneOptions(cmd, so.scene, so.overrides, so.gpu);
+    addSceneOptions(cmd, so.scene, so.camera, so.overrides, so.gpu);
     cmd->add_option("-o,--output", so.output, "output folder (index.html, results.json, results.csv)");
     CLI::Option* w = cmd->add_option("--width", so.width, "image width")->check(CLI::Range(16, 8192));
     CLI::Option* h = cmd->add_option("--height", so.height, "image height")->check(CLI::Range(16, 8192));
@@ -156,7 +158,7 @@ void addStudy(CLI::App& app, Commands& c) {
 void addView(CLI::App& app, Commands& c) {
     view::Options& vo = c.view;
     CLI::App* cmd = c.viewCmd = app.add_subcommand("view", "interactive viewer: free camera, live effect panel, GPU timings, A/B split");
-    addSceneOptions(cmd, vo.scene, vo.overrides, vo.gpu);
+    addSceneOptions(cmd, vo.scene, vo.camera, vo.overrides, vo.gpu);
     CLI::Option* w = cmd->add_option("--width", vo.width, "window width")->check(CLI::Range(64, 16384));
     CLI::Option* h = cmd->add_option("--height", vo.height, "window height")->check(CLI::Range(64, 16384));
     c.sizes.push_back({w, h, &vo.width, &vo.height, view::Options{}.width, view::Options{}.height});

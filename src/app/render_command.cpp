@@ -192,13 +192,13 @@ int runRender(const RenderOptions& o) {
     if (!o.cameraPath.empty() || !o.framesDir.empty()) {
         if (o.framesDir.empty()) throw Error("--camera-path", "needs --frames-dir");
         if (!o.cameraPath.empty()) (void)loadCameraPath(o.cameraPath);  // validate before the GPU starts
-        Scene scene = loadScene(o.scene, o.overrides);
+        Scene scene = loadScene(o.scene, o.overrides, o.camera);
         app::GpuSession gpu(contextOptions(o));
         return renderSequence(o, scene, *gpu.renderer(scene, o.effects), gpu);
     }
     checkOutputs(o);
     auto t0 = std::chrono::steady_clock::now();
-    Scene scene = loadScene(o.scene, o.overrides);
+    Scene scene = loadScene(o.scene, o.overrides, o.camera);
     double sceneLoadMs = Ms(std::chrono::steady_clock::now() - t0).count();
     app::GpuSession gpu(contextOptions(o));
     std::unique_ptr<render::Renderer> renderer = gpu.renderer(scene, o.effects);

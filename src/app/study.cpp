@@ -169,7 +169,7 @@ struct StudyRun {
         if (!slot.second) {
             std::vector<std::string> ov = o.overrides;
             ov.insert(ov.end(), renderOverrides.begin(), renderOverrides.end());
-            slot.first = std::make_unique<Scene>(loadScene(o.scene, ov));
+            slot.first = std::make_unique<Scene>(loadScene(o.scene, ov, o.camera));
             slot.second = std::make_unique<render::Renderer>(ctx, compiler, *slot.first);
         }
         return slot;
@@ -436,6 +436,7 @@ struct StudyRun {
     void temporal() {
         TemporalOptions t;
         t.scene = o.scene;
+        t.camera = o.camera;
         t.overrides = o.overrides;
         t.width = o.width;
         t.height = o.height;
@@ -457,6 +458,7 @@ struct StudyRun {
     void lens() {
         LensOptions l;
         l.scene = o.scene;
+        l.camera = o.camera;
         l.overrides = o.overrides;
         l.width = o.width;
         l.height = o.height;
@@ -490,7 +492,7 @@ int run(const Options& o) {
     if (o.cameras < 1 || o.cameras > 16) throw Error("--cameras", "1..16");
     if (o.temporalFrames == 1)
         throw Error("--temporal-frames", "1: flicker compares a frame with the one before it (0 skips the part, else 2..240)");
-    Scene base = loadScene(o.scene, o.overrides);  // validates everything before the GPU starts
+    Scene base = loadScene(o.scene, o.overrides, o.camera);  // validates everything before the GPU starts
     app::GpuSession gpu(o.gpu);
     StudyRun s{o, base, gpu.ctx, gpu.compiler, gpu.ctx.info().type == "cpu", post::readChainSettings(base.post, o.scene), {}};
     s.header();

@@ -10,6 +10,7 @@ namespace afterglow::study {
 
 struct Options {
     std::string scene;
+    std::string camera;  // --camera: the scene's camera to study (name or index); empty = the first
     std::string output = "study";
     int width = 320, height = 180;
     int cameras = 1;

@@ -48,7 +48,7 @@ struct Sequence {
     render::Renderer renderer;
     Camera start;
     Sequence(gpu::Context& ctx, gpu::ShaderCompiler& sc, const TemporalOptions& o, std::vector<std::string> ov, const std::string& effects)
-        : scene(loadScene(o.scene, ov)), renderer(ctx, sc, scene), start(scene.camera) {
+        : scene(loadScene(o.scene, ov, o.camera)), renderer(ctx, sc, scene), start(scene.camera) {
         post::applyEffectList(renderer.postSettings(), effects);
     }
     render::FrameResult frame(const TemporalOptions& o, int t, const std::string& readResource = "") {

@@ -17,6 +17,7 @@ namespace afterglow::study {
 
 struct TemporalOptions {
     std::string scene;
+    std::string camera;  // the scene's camera to orbit (name or index)
     std::vector<std::string> overrides;
     int width = 320, height = 180;
     int frames = 16;                // rendered along the path

@@ -171,7 +171,7 @@ struct Loop {
 
 int run(const Options& o) {
     std::vector<ScriptEvent> script = o.script.empty() ? std::vector<ScriptEvent>{} : loadScript(o.script);
-    Scene scene = loadScene(o.scene, o.overrides);
+    Scene scene = loadScene(o.scene, o.overrides, o.camera);
     SdlScope sdl;
     Window window(fmt::format("afterglow — {}", scene.name), o.width, o.height);
     app::GpuSession gpu(window.vulkanOptions(o.gpu));

@@ -10,6 +10,7 @@ namespace afterglow::view {
 
 struct Options {
     std::string scene;
+    std::string camera;  // --camera: a name or index of the scene's cameras
     int width = 1280, height = 720;
     bool vsync = true;
     std::string script;  // JSON file of timed events (see docs/viewer.md)

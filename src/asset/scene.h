@@ -119,6 +119,12 @@ struct Camera {
     Lens lens;
 };
 
+// One of a scene file's cameras: "camera" and each entry of "cameras", by name.
+struct NamedCamera {
+    std::string name;
+    Camera camera;
+};
+
 // The FOV (vertical, degrees) of a focal length on a sensor of this height (both mm), and back.
 float fovOfFocalLength(float focalLengthMm, float sensorHeightMm);
 float focalLengthOfFov(float fovDegrees, float sensorHeightMm);
@@ -178,7 +184,8 @@ struct Scene {
     std::vector<Animation> animations;  // what moves instances over time (asset/animation.h)
     std::vector<Light> lights;
     Environment environment;
-    Camera camera;
+    Camera camera;                     // the camera rendered: the first of `cameras` unless one is picked
+    std::vector<NamedCamera> cameras;  // every camera of the file, in order (at least one)
     RenderSettings render;
     Json post = Json::object();  // the post chain's settings, read by post/
 
@@ -188,8 +195,12 @@ struct Scene {
     glm::vec3 boundsMin() const, boundsMax() const;
 };
 
-// Scene file (JSON) or built-in name. Overrides are "--set path=value" strings.
-Scene loadScene(const std::string& fileOrBuiltin, const std::vector<std::string>& overrides = {});
+// Scene file (JSON) or built-in name. Overrides are "--set path=value" strings. `camera`
+// (--camera): a camera's name or index in the file's list; empty = the first.
+Scene loadScene(const std::string& fileOrBuiltin, const std::vector<std::string>& overrides = {}, const std::string& camera = {});
+// Makes the camera of this name (or index: "0", "1" …) the scene's `camera`; an unknown one is an
+// error naming the file and listing the names.
+void selectCamera(Scene& s, const std::string& nameOrIndex);
 Scene parseScene(const Json& doc, const std::filesystem::path& file);
 // When `e` is about a value that a --set override wrote, throws it again as an error naming
 // --set and the assignment (not the scene file); returns otherwise.

@@ -51,7 +51,7 @@ glm::vec3 Scene::boundsMax() const {
 
 namespace {
 
-const std::vector<std::string> kTopLevel = {"name", "models", "lights", "environment", "camera", "render", "post"};
+const std::vector<std::string> kTopLevel = {"name", "models", "lights", "environment", "camera", "cameras", "render", "post"};
 
 struct Parser {
     Scene& scene;
@@ -346,9 +346,12 @@ struct Parser {
         }
     }
 
-    void readCamera(const Json& j) {
-        JsonObject o(j, "camera", fname());
-        Camera& c = scene.camera;
+    // A camera block at `path` ("camera", "cameras[1]"); `name` is its "name" field when given.
+    NamedCamera readCamera(const Json& j, const std::string& path, const std::string& defaultName) {
+        JsonObject o(j, path, fname());
+        NamedCamera named{defaultName, {}};
+        if (o.read("name", named.name) && named.name.empty()) o.fail("name", "must not be empty");
+        Camera& c = named.camera;
         o.read("position", c.position);
         bool hasTarget = o.read("target", c.target);
         float yaw = 0, pitch = 0;
@@ -365,6 +368,29 @@ struct Parser {
         // Yaw and pitch name no distance to focus at (with a target, completeLens focuses there).
         if ((hasYaw || hasPitch) && !o.find("focus_distance")) c.lens.focusDistance = 10.0f;
         o.finish();
+        completeLens(c);
+        return named;
+    }
+
+    // "camera" (first) and then each of "cameras"; names are unique, so --camera finds one.
+    void readCameras(JsonObject& root) {
+        std::vector<NamedCamera>& all = scene.cameras;
+        if (const Json* cam = root.find("camera")) all.push_back(readCamera(*cam, "camera", "cam0"));
+        if (const Json* list = root.find("cameras")) {
+            if (!list->is_array() || list->empty()) root.fail("cameras", "expected a non-empty array of cameras");
+            for (size_t i = 0; i < list->size(); ++i) {
+                std::string path = fmt::format("cameras[{}]", i);
+                NamedCamera c = readCamera((*list)[i], path, fmt::format("cam{}", all.size()));
+                for (const NamedCamera& earlier : all)
+                    if (earlier.name == c.name) throw JsonError(fname(), path + ".name", fmt::format("a second camera named '{}'", c.name));
+                all.push_back(std::move(c));
+            }
+        }
+        if (all.empty()) {
+            all.push_back({"cam0", {}});
+            completeLens(all.back().camera);
+        }
+        scene.camera = all.front().camera;
     }
 
     // The physical fields: a focal length (with the sensor) in place of the FOV, the aperture,
@@ -413,8 +439,7 @@ struct Parser {
             for (size_t i = 0; i < lights->size(); ++i) readLight((*lights)[i], fmt::format("lights[{}]", i));
         }
         if (const Json* env = root.find("environment")) readEnvironment(*env);
-        if (const Json* cam = root.find("camera")) readCamera(*cam);
-        completeLens(scene.camera);
+        readCameras(root);
         if (const Json* r = root.find("render")) readRender(*r);
         if (const Json* p = root.find("post")) {
             if (!p->is_object()) root.fail("post", "expected an object");
@@ -471,7 +496,28 @@ void rethrowAsOverride(const JsonError& e, const std::string& fileOrBuiltin, con
     if (!assignment.empty()) throw Error("--set", fmt::format("'{}': {}: {}", assignment, e.jsonPath(), e.reason()));
 }
 
-Scene loadScene(const std::string& fileOrBuiltin, const std::vector<std::string>& overrides) {
+void selectCamera(Scene& s, const std::string& nameOrIndex) {
+    if (nameOrIndex.empty()) return;
+    std::vector<std::string> names;
+    for (const NamedCamera& c : s.cameras) names.push_back(c.name);
+    for (const NamedCamera& c : s.cameras)
+        if (c.name == nameOrIndex) {
+            s.camera = c.camera;
+            return;
+        }
+    const std::string file = s.file.empty() ? s.name : s.file.string();
+    const bool digits = nameOrIndex.find_first_not_of("0123456789") == std::string::npos;
+    if (digits && nameOrIndex.size() < 9 && std::stoul(nameOrIndex) < s.cameras.size()) {
+        s.camera = s.cameras[std::stoul(nameOrIndex)].camera;
+        return;
+    }
+    if (digits)
+        throw Error(file, fmt::format("--camera {}: out of range, the scene has {} camera(s): 0..{} ({})", nameOrIndex, names.size(),
+                                      names.size() - 1, fmt::join(names, ", ")));
+    throw Error(file, fmt::format("--camera {}: no camera of that name (cameras: {})", nameOrIndex, fmt::join(names, ", ")));
+}
+
+Scene loadScene(const std::string& fileOrBuiltin, const std::vector<std::string>& overrides, const std::string& camera) {
     Json doc = sceneDocument(fileOrBuiltin);
     for (const std::string& o : overrides) applyOverride(doc, o, "post", kTopLevel);
     bool builtin = fileOrBuiltin == "demo";
@@ -484,7 +530,9 @@ Scene loadScene(const std::string& fileOrBuiltin, const std::vector<std::string>
     }
     if (builtin) s.name = fileOrBuiltin;
     bool cameraSet = std::any_of(overrides.begin(), overrides.end(), [](const std::string& o) { return o.rfind("camera.", 0) == 0; });
+    selectCamera(s, camera);
     if (isModelPath(fileOrBuiltin) && !cameraSet) frameModel(s);
+    if (s.cameras.size() == 1) s.cameras.front().camera = s.camera;  // a framed model's camera is its one camera
     warnIfUnlit(s, fileOrBuiltin);
     return s;
 }

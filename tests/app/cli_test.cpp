@@ -95,6 +95,35 @@ TEST(Cli, AccumulateAndCameraFieldsFailCleanly) {
                        (dir.path / "lens.json").string() + ": camera.shutter: the shutter time (s) must be >= 0", out);
 }
 
+// --camera picks one of a scene's cameras on every scene command: a wrong name or index is one
+// line naming the file and listing the cameras; the right one renders another image.
+TEST(Cli, CameraPicksOneOfTheScenesCameras) {
+    afterglow::test::TempDir dir;
+    fs::path out = dir.path / "out.png", scene = dir.path / "two.json";
+    std::ofstream(scene) << R"({"models": [{"shape": "box", "material": {"base_color": [0.9, 0.1, 0.1]}}],
+      "lights": [{"type": "directional", "direction": [0, -1, 0.5], "intensity": 3}], "environment": {"color": [0.1, 0.1, 0.1]},
+      "cameras": [{"name": "front", "position": [0, 0, -3]}, {"name": "away", "position": [0, 0, -3], "target": [0, 0, -6]}]})";
+    const std::string s = scene.string();
+    for (std::string cmd : {"render", "bench", "study", "view"}) {
+        const std::string o = cmd == "view" ? "" : " -o " + out.string();  // the viewer writes nothing
+        expectCleanFailure(run(cmd + " " + s + " --camera side" + o), s + ": --camera side: no camera of that name (cameras: front, away)",
+                           out);
+        expectCleanFailure(run(cmd + " " + s + " --camera 2" + o),
+                           s + ": --camera 2: out of range, the scene has 2 camera(s): 0..1 (front, away)", out);
+    }
+    auto redOf = [&](const std::string& camera) {
+        EXPECT_EQ(run("render " + s + " --width 32 --height 18 --effects tonemap --camera " + camera + " -o " + out.string()).code, 0);
+        afterglow::Image img = afterglow::loadImage(out);
+        double red = 0;
+        for (size_t i = 0; i < img.u8.size(); i += 4) red += img.u8[i] - img.u8[i + 1];
+        fs::remove(out);
+        return red / double(img.u8.size() / 4);
+    };
+    EXPECT_GT(redOf("front"), 8.0) << "the red box is in the front camera's view";
+    EXPECT_LT(redOf("1"), 2.0) << "the camera looking away sees no red";
+    EXPECT_GT(redOf("0"), 8.0);
+}
+
 TEST(Cli, MissingDeviceOrDriverIsOneClearMessage) {
     afterglow::test::TempDir dir;
     fs::path out = dir.path / "out.png";

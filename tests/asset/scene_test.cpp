@@ -221,3 +221,43 @@ TEST(SceneFile, RetiredRenderExposureLoadsWithAWarning) {
     EXPECT_EQ(err, file.string() +
                        ": render.exposure: no longer used (post.tonemap.exposure sets the exposure); ignored (an error with --strict)");
 }
+
+// A camera list: "camera" first, then "cameras" in order, by name; selectCamera picks by name or
+// index, and an unknown one names the file and lists the cameras.
+TEST(SceneFile, CameraListPicksByNameOrIndex) {
+    Json doc = {{"camera", {{"position", {0, 1, -5}}}},
+                {"cameras",
+                 {{{"name", "near"}, {"position", {0, 1, -2}}, {"fov", 30}},
+                  {{"name", "far"}, {"position", {0, 3, -20}}, {"target", {0, 0, 5}}, {"focal_length", 85}}}}};
+    Scene s = parseScene(doc, "scene.json");
+    ASSERT_EQ(s.cameras.size(), 3u);
+    EXPECT_EQ(s.cameras[0].name, "cam0");
+    EXPECT_EQ(s.cameras[1].name, "near");
+    EXPECT_EQ(s.camera.position, glm::vec3(0, 1, -5)) << "the first camera by default";
+    selectCamera(s, "far");
+    EXPECT_EQ(s.camera.position, glm::vec3(0, 3, -20));
+    EXPECT_NEAR(s.camera.lens.focusDistance, glm::length(glm::vec3(0, -3, 25)), 1e-4f) << "each camera's lens is completed";
+    EXPECT_NEAR(s.camera.fov, 2.0 * std::atan(12.0 / 85.0) * 180.0 / M_PI, 1e-3);
+    selectCamera(s, "1");
+    EXPECT_EQ(s.camera.fov, 30.0f);
+    auto selectError = [&](const std::string& which) {
+        try {
+            selectCamera(s, which);
+        } catch (const Error& e) { return std::string(e.what()); }
+        return std::string();
+    };
+    EXPECT_EQ(selectError("wide"), "scene.json: --camera wide: no camera of that name (cameras: cam0, near, far)");
+    EXPECT_EQ(selectError("3"), "scene.json: --camera 3: out of range, the scene has 3 camera(s): 0..2 (cam0, near, far)");
+    // Only a list: its first is the camera; no camera at all: the thesis's, one of it.
+    Scene only = parseScene({{"cameras", {{{"name", "a"}, {"position", {1, 2, 3}}}}}}, "scene.json");
+    EXPECT_EQ(only.camera.position, glm::vec3(1, 2, 3));
+    EXPECT_EQ(parseScene(Json::object(), "scene.json").cameras.size(), 1u);
+}
+
+TEST(SceneFile, CameraListErrorsNameTheirPath) {
+    EXPECT_EQ(errorOf({{"cameras", Json::array()}}), "scene.json: cameras: expected a non-empty array of cameras");
+    EXPECT_EQ(errorOf({{"cameras", {{{"name", "a"}}, {{"name", "a"}, {"fov", 20}}}}}),
+              "scene.json: cameras[1].name: a second camera named 'a'");
+    EXPECT_EQ(errorOf({{"cameras", {{{"name", "a"}, {"zoom", 2}}}}}), "scene.json: cameras[0].zoom: unknown field");
+    EXPECT_EQ(errorOf({{"cameras", {{{"name", "a"}, {"near", 5}, {"far", 1}}}}}), "scene.json: cameras[0].far: must be greater than near");
+}
