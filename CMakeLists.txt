@@ -76,6 +76,12 @@ list(FILTER LIB_SOURCES EXCLUDE REGEX "src/app/main.cpp$|src/third_party/")
 add_library(imgui_stb OBJECT src/third_party/imgui_stb.cpp)
 target_include_directories(imgui_stb SYSTEM PRIVATE /usr/include/stb)
 add_library(afterglow_lib STATIC ${LIB_SOURCES})
+# generated/afterglow_commit.h: the commit a study's shards record (tools/cmake/commit.cmake).
+add_custom_target(afterglow_commit COMMAND ${CMAKE_COMMAND} -DSRC=${CMAKE_SOURCE_DIR}
+  -DOUT=${CMAKE_BINARY_DIR}/generated/afterglow_commit.h -P ${CMAKE_SOURCE_DIR}/tools/cmake/commit.cmake
+  BYPRODUCTS ${CMAKE_BINARY_DIR}/generated/afterglow_commit.h)
+add_dependencies(afterglow_lib afterglow_commit)
+target_include_directories(afterglow_lib PRIVATE ${CMAKE_BINARY_DIR}/generated)
 # shaders/: C++ includes the structs it shares with the shaders from there (common/interop.hlsli).
 target_include_directories(afterglow_lib PUBLIC src shaders)
 target_include_directories(afterglow_lib SYSTEM PUBLIC /usr/include/stb)

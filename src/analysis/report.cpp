@@ -4,10 +4,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <map>
 #include <tuple>
 
 namespace afterglow::analysis {
+
+namespace fs = std::filesystem;
 
 // 20 lines of base64 are simpler than a dependency for it.
 std::string base64(const std::vector<uint8_t>& in) {
@@ -22,6 +25,14 @@ std::string base64(const std::vector<uint8_t>& in) {
         out += i + 2 < in.size() ? t[v & 63] : '=';
     }
     return out;
+}
+
+bool severalScenes(const StudyReport& r) {
+    return std::any_of(r.entries.begin(), r.entries.end(), [&](const StudyEntry& e) { return e.scene != r.entries.front().scene; });
+}
+
+std::string viewName(const StudyEntry& e, bool severalScenes) {
+    return severalScenes ? std::filesystem::path(e.scene).stem().string() + " · " + e.camera : e.camera;
 }
 
 static Json finite(double v) { return std::isfinite(v) ? Json(v) : Json("inf"); }
@@ -41,7 +52,8 @@ Json toJson(const StudyReport& r) {
     for (const StudyEntry& e : r.entries) {
         Json p = Json::array();
         for (const PassCost& c : e.passes) p.push_back({{"name", c.name}, {"ms", c.ms}});
-        entries.push_back({{"camera", e.camera},
+        entries.push_back({{"scene", e.scene},
+                           {"camera", e.camera},
                            {"name", e.name},
                            {"group", e.group},
                            {"reference", e.reference},
@@ -53,9 +65,14 @@ Json toJson(const StudyReport& r) {
                            {"settings", e.settings}});
     }
     j["entries"] = entries;
+    Json skipped = Json::array();
+    for (const auto& [file, error] : r.skipped) skipped.push_back({{"file", file}, {"error", error}});
+    j["skipped_scenes"] = skipped;
     Json temporal = Json::array();
     for (const TemporalRow& t : r.temporal)
-        temporal.push_back({{"method", t.method},
+        temporal.push_back({{"scene", t.scene},
+                            {"camera", t.camera},
+                            {"method", t.method},
                             {"error", t.error},
                             {"flip", t.flip},
                             {"flicker", t.flicker},
@@ -74,10 +91,10 @@ static double setting(const StudyEntry& e, const char* key) {
 
 std::string toCsv(const StudyReport& r) {
     // bias and mae: the AO visibility's against the ray-traced one (empty for other entries).
-    std::string s = "camera,name,group,reference,psnr_db,ssim,flip,gpu_ms,bias,mae\n";
+    std::string s = "scene,camera,name,group,reference,psnr_db,ssim,flip,gpu_ms,bias,mae\n";
     auto opt = [](double v) { return std::isfinite(v) ? fmt::format("{:.6f}", v) : ""; };
     for (const StudyEntry& e : r.entries)
-        s += fmt::format("{},\"{}\",{},\"{}\",{},{:.6f},{:.6f},{:.4f},{},{}\n", e.camera, e.name, e.group, e.reference,
+        s += fmt::format("\"{}\",{},\"{}\",{},\"{}\",{},{:.6f},{:.6f},{:.4f},{},{}\n", e.scene, e.camera, e.name, e.group, e.reference,
                          std::isfinite(e.psnr) ? fmt::format("{:.4f}", e.psnr) : "inf", e.ssim, e.flip, e.gpuMs, opt(setting(e, "bias")),
                          opt(setting(e, "mae")));
     return s;
@@ -158,11 +175,15 @@ std::string temporalSection(const StudyReport& r) {
         r.temporalFrames, esc(r.temporalPath), r.temporalMeasured);
     h += "<table><tr><th>method</th><th>error</th><th>FLIP</th><th>flicker</th><th>ghosting</th><th>GPU ms</th></tr>";
     std::vector<std::tuple<std::string, double, double>> err, flick;
+    const bool several = std::any_of(r.temporal.begin(), r.temporal.end(), [&](const TemporalRow& t) {
+        return t.scene != r.temporal.front().scene || t.camera != r.temporal.front().camera;
+    });
     for (const TemporalRow& t : r.temporal) {
-        h += fmt::format("<tr><td>{}</td><td>{:.3f}</td><td>{:.4f}</td><td>{:.3f}</td><td>{:.3f}</td><td>{:.3f}</td></tr>", esc(t.method),
+        const std::string method = several ? fmt::format("{} · {}: {}", fs::path(t.scene).stem().string(), t.camera, t.method) : t.method;
+        h += fmt::format("<tr><td>{}</td><td>{:.3f}</td><td>{:.4f}</td><td>{:.3f}</td><td>{:.3f}</td><td>{:.3f}</td></tr>", esc(method),
                          t.error, t.flip, t.flicker, t.ghosting, t.gpuMs);
-        err.emplace_back(t.method, t.gpuMs, t.error);
-        flick.emplace_back(t.method, t.gpuMs, t.flicker);
+        err.emplace_back(method, t.gpuMs, t.error);
+        flick.emplace_back(method, t.gpuMs, t.flicker);
     }
     return h + "</table><div class=\"grid\">" + scatterChart("error vs cost", err, "GPU ms", "error") +
            scatterChart("flicker vs cost", flick, "GPU ms", "flicker") + "</div>";
@@ -218,9 +239,10 @@ std::string aoFinalPart(const std::vector<const StudyEntry*>& cam) {
 }
 
 std::string aoSection(const StudyReport& r) {
+    const bool several = severalScenes(r);
     std::map<std::string, std::vector<const StudyEntry*>> byCamera;
     for (const StudyEntry& e : r.entries)
-        if (isAoGroup(e.group)) byCamera[e.camera].push_back(&e);
+        if (isAoGroup(e.group)) byCamera[viewName(e, several)].push_back(&e);
     if (byCamera.empty()) return "";
     std::string h =
         "<h2>Ambient occlusion vs ray tracing</h2><p>Each AO variant's visibility (<code>ao.visibility</code>, R; only AO on, "
@@ -235,12 +257,14 @@ std::string aoSection(const StudyReport& r) {
 
 // Depth of field and motion blur against their accumulation references (app/lens_study.h).
 std::string lensSection(const StudyReport& r) {
+    const bool several = severalScenes(r);
     std::string rows;
     for (const StudyEntry& e : r.entries) {
         if (e.group != "dof_vs_accumulated" && e.group != "motion_blur_vs_accumulated") continue;
         auto value = [&](const char* k) { return e.settings.contains(k) ? fmt::format("{:.4f}", setting(e, k)) : std::string("–"); };
         rows += fmt::format("<tr><td>{}</td><td>{}</td><td>{}</td><td>{:.4f}</td><td>{}</td><td>{}</td><td>{}</td><td>{:.3f}</td></tr>",
-                            esc(e.name), esc(e.reference), dbText(e.psnr), e.flip, value("flip_in_focus"), value("flip_out_of_focus"),
+                            esc(viewName(e, several) + ": " + e.name), esc(e.reference), dbText(e.psnr), e.flip, value("flip_in_focus"),
+                            value("flip_out_of_focus"),
                             e.settings.contains("effect_ms") ? fmt::format("{:.3f}", setting(e, "effect_ms")) : "–", e.gpuMs);
     }
     if (rows.empty()) return "";
@@ -256,6 +280,7 @@ std::string lensSection(const StudyReport& r) {
 }  // namespace
 
 std::string toHtml(const StudyReport& r) {
+    const bool several = severalScenes(r);
     std::string h = R"(<!doctype html><html><head><meta charset="utf-8"><title>afterglow study</title><style>
 body{font-family:system-ui,sans-serif;margin:24px;color:#222;max-width:1500px}
 table{border-collapse:collapse;margin:8px 0 20px}td,th{border:1px solid #ccc;padding:3px 8px;font-size:13px;text-align:right}
@@ -265,6 +290,8 @@ figure{margin:0}figcaption{font-size:12px;max-width:340px}img{image-rendering:pi
 .ab input{width:100%}.chart{margin:6px 16px 6px 0}code{background:#f3f3f3;padding:1px 4px}
 </style></head><body>)";
     h += "<h1>afterglow study: " + esc(r.scene) + "</h1>";
+    for (const auto& [file, error] : r.skipped)
+        h += "<p class=\"skipped\"><b>Skipped</b> (it failed to load; --keep-going): " + esc(error) + "</p>";
     h += fmt::format("<p>{}×{} on <b>{}</b> ({}), {}. FLIP at {:.0f} pixels per degree. Timing: {}.<br>Command: <code>{}</code></p>",
                      r.width, r.height, esc(r.device), esc(r.driver), esc(r.date), r.pixelsPerDegree, esc(r.timing), esc(r.commandLine));
     h += "<p>Every configuration is compared with its reference: effects with the baseline (no post-processing), "
@@ -272,18 +299,18 @@ figure{margin:0}figcaption{font-size:12px;max-width:340px}img{image-rendering:pi
          "Drag a slider to wipe between an image (left) and its reference (right).</p>";
     std::vector<std::string> cameras;
     for (const StudyEntry& e : r.entries)
-        if (std::find(cameras.begin(), cameras.end(), e.camera) == cameras.end()) cameras.push_back(e.camera);
+        if (std::find(cameras.begin(), cameras.end(), viewName(e, several)) == cameras.end()) cameras.push_back(viewName(e, several));
     int slider = 0;
     for (const std::string& cam : cameras) {
         h += "<h2>Camera " + esc(cam) + "</h2>";
         std::map<std::string, const StudyEntry*> byName;
         for (const StudyEntry& e : r.entries)
-            if (e.camera == cam) byName[e.name] = &e;
+            if (viewName(e, several) == cam) byName[e.name] = &e;
         h +=
             "<table><tr><th>configuration</th><th>group</th><th>against</th><th>PSNR dB</th><th>SSIM</th><th>FLIP</th><th>GPU ms</th></tr>";
         std::vector<std::pair<std::string, double>> cost, err;
         for (const StudyEntry& e : r.entries) {
-            if (e.camera != cam) continue;
+            if (viewName(e, several) != cam) continue;
             h += fmt::format("<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{:.4f}</td><td>{:.4f}</td><td>{:.3f}</td></tr>",
                              esc(e.name), e.group, esc(e.reference), std::isfinite(e.psnr) ? fmt::format("{:.2f}", e.psnr) : "∞", e.ssim,
                              e.flip, e.gpuMs);
@@ -294,7 +321,7 @@ figure{margin:0}figcaption{font-size:12px;max-width:340px}img{image-rendering:pi
              "</div>";
         h += "<div class=\"grid\">";
         for (const StudyEntry& e : r.entries) {
-            if (e.camera != cam || isAoGroup(e.group)) continue;  // the AO section shows those
+            if (viewName(e, several) != cam || isAoGroup(e.group)) continue;  // the AO section shows those
             const StudyEntry* ref = byName.count(e.reference) ? byName[e.reference] : nullptr;
             h += "<figure>";
             if (ref) {

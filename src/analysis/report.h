@@ -16,7 +16,8 @@ struct PassCost {
 };
 
 struct StudyEntry {
-    std::string camera;     // "cam0", ...
+    std::string scene;      // the scene file (a study may run several)
+    std::string camera;     // the scene camera's name ("cam0", …), "+k" for its k-th orbit
     std::string name;       // e.g. "bloom alone", "all but ssr", "tonemap=agx", "msaa4"
     std::string group;      // baseline | alone | all | all_but | variant | aa | reference | ssr_reference |
                             // ssr_vs_ray_traced | ao_reference | ao_vs_ray_traced | ao_final_reference | ao_final
@@ -30,12 +31,13 @@ struct StudyEntry {
 
 // One anti-aliasing method along the temporal study's camera path (app/temporal_study.h).
 struct TemporalRow {
-    std::string method;   // "none", "fxaa", "taa=variance_clip", "taa=variance_clip, scale 0.5", "msaa 4x" …
-    double error = 0;     // mean |difference| from the per-frame SSAA 4×4 reference (display values, of 255)
-    double flip = 0;      // mean FLIP against it
-    double flicker = 0;   // mean per-pixel luma change between frames beyond the reference's own (of 255)
-    double ghosting = 0;  // mean |difference| over the pixels the reference marks as disoccluded (of 255)
-    double gpuMs = 0;     // median per frame
+    std::string scene, camera;  // whose path: the scene file, its camera's name
+    std::string method;         // "none", "fxaa", "taa=variance_clip", "taa=variance_clip, scale 0.5", "msaa 4x" …
+    double error = 0;           // mean |difference| from the per-frame SSAA 4×4 reference (display values, of 255)
+    double flip = 0;            // mean FLIP against it
+    double flicker = 0;         // mean per-pixel luma change between frames beyond the reference's own (of 255)
+    double ghosting = 0;        // mean |difference| over the pixels the reference marks as disoccluded (of 255)
+    double gpuMs = 0;           // median per frame
     Json settings;
 };
 
@@ -47,7 +49,14 @@ struct StudyReport {
     std::vector<TemporalRow> temporal;             // empty without --temporal-frames
     int temporalFrames = 0, temporalMeasured = 0;  // frames rendered, frames measured (after warm-up)
     std::string temporalPath;                      // how the camera and the scene moved
+    // Scenes that failed to load and were skipped (--keep-going): the file and its error.
+    std::vector<std::pair<std::string, std::string>> skipped;
 };
+
+// Whether the report's entries come from more than one scene; the name of an entry's view in the
+// page: its camera, after its scene's file name when there are several.
+bool severalScenes(const StudyReport& r);
+std::string viewName(const StudyEntry& e, bool severalScenes);
 
 Json toJson(const StudyReport& r);
 std::string toCsv(const StudyReport& r);

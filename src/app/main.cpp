@@ -22,15 +22,19 @@ static bool strictInputs = false;
 static std::string qualityPreset;  // --preset: its overrides go before the command's --set
 
 // The options every scene-rendering subcommand shares.
-static void addSceneOptions(CLI::App* cmd, std::string& scene, std::string& camera, std::vector<std::string>& overrides,
-                            afterglow::gpu::ContextOptions& gpu) {
-    cmd->add_option("scene", scene, "scene file (JSON) or built-in name (demo)")->required();
+static void addSharedOptions(CLI::App* cmd, std::string& camera, std::vector<std::string>& overrides, afterglow::gpu::ContextOptions& gpu) {
     cmd->add_option("--camera", camera, "the scene's camera, by name or index (default: the first)");
     cmd->add_flag("--strict", strictInputs, "treat every warning about an input (a texture not found) as an error");
     cmd->add_option("--set", overrides, "override a setting: path=value (e.g. render.aa=msaa, bloom.variant=gaussian)");
     cmd->add_option("--preset", qualityPreset, "quality preset low|medium|high|ultra (docs/quality-presets.md); --set refines it");
     cmd->add_flag("--validate", gpu.validate, "enable the Khronos validation layer; any message fails the run");
     cmd->add_option("--device", gpu.device, "pick the GPU whose name contains this");
+}
+
+static void addSceneOptions(CLI::App* cmd, std::string& scene, std::string& camera, std::vector<std::string>& overrides,
+                            afterglow::gpu::ContextOptions& gpu) {
+    cmd->add_option("scene", scene, "scene file (JSON) or built-in name (demo)")->required();
+    addSharedOptions(cmd, camera, overrides, gpu);
 }
 
 // --width or --height alone keeps the default size's aspect (16:9 for 1280×720), rather than
@@ -61,7 +65,9 @@ struct Commands {
     view::Options view;
     bool effectNamesOnly = false;
     CLI::App *renderCmd = nullptr, *benchCmd = nullptr, *studyCmd = nullptr, *viewCmd = nullptr, *devicesCmd = nullptr,
-             *effectsCmd = nullptr;
+             *effectsCmd = nullptr, *mergeCmd = nullptr;
+    std::vector<std::string> mergeDirs;  // study merge
+    std::string mergeOutput;
     // --width / --height of render, study and view, for keepAspect.
     struct Size {
         CLI::Option *w, *h;
@@ -133,7 +139,14 @@ void addStudy(CLI::App& app, Commands& c) {
     study::Options& so = c.study;
     CLI::App* cmd = c.studyCmd =
         app.add_subcommand("study", "what each effect changes (PSNR/SSIM/FLIP vs references) and costs, as an HTML report");
-    addSceneOptions(cmd, so.scene, so.camera, so.overrides, so.gpu);
+    // Not required here: `study merge DIR…` takes none (run() says when neither is given).
+    cmd->add_option("scene", so.scenes, "scene files (JSON) or built-in names, studied in this order");
+    addSharedOptions(cmd, so.camera, so.overrides, so.gpu);
+    cmd->add_option("--shard", so.shard, "run only the i-th (0..N-1) of N slices of the work and write a partial result to -o: i/N");
+    cmd->add_flag("--keep-going", so.keepGoing, "skip a scene that fails to load (the report names it) instead of stopping");
+    c.mergeCmd = cmd->add_subcommand("merge", "assemble the report from the partial results of every --shard i/N");
+    c.mergeCmd->add_option("shards", c.mergeDirs, "the shards' output folders")->required();
+    c.mergeCmd->add_option("-o,--output", c.mergeOutput, "output folder (index.html, results.json, results.csv)")->required();
     cmd->add_option("-o,--output", so.output, "output folder (index.html, results.json, results.csv)");
     CLI::Option* w = cmd->add_option("--width", so.width, "image width")->check(CLI::Range(16, 8192));
     CLI::Option* h = cmd->add_option("--height", so.height, "image height")->check(CLI::Range(16, 8192));
@@ -191,6 +204,7 @@ int runCommand(Commands& c, int argc, char** argv) {
     if (*c.devicesCmd) return runDevices();
     if (*c.effectsCmd) return runEffects(c.effectNamesOnly);
     if (*c.viewCmd) return view::run(c.view);
+    if (*c.mergeCmd) return study::runMerge(c.mergeDirs, c.mergeOutput);
     if (*c.studyCmd) {
         c.study.commandLine = commandLine(argc, argv);
         return study::run(c.study);
@@ -230,7 +244,8 @@ int main(int argc, char** argv) {
     for (const Commands::Size& s : c.sizes) keepAspect(s.w, s.h, *s.width, *s.height, s.defaultW, s.defaultH);
     // The scene and --set of a scene-rendering subcommand, for naming a --set in an error.
     const bool sceneCommand = *c.renderCmd || *c.viewCmd || *c.studyCmd || *c.benchCmd;
-    const std::string& scene = *c.renderCmd ? c.render.scene : *c.viewCmd ? c.view.scene : *c.studyCmd ? c.study.scene : c.bench.scene;
+    const std::string studyScene = c.study.scenes.empty() ? "" : c.study.scenes.front();  // a --set error names the first
+    const std::string& scene = *c.renderCmd ? c.render.scene : *c.viewCmd ? c.view.scene : *c.studyCmd ? studyScene : c.bench.scene;
     std::vector<std::string>& overrides = *c.renderCmd  ? c.render.overrides
                                           : *c.viewCmd  ? c.view.overrides
                                           : *c.studyCmd ? c.study.overrides

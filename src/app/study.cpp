@@ -9,12 +9,14 @@
 #include <ctime>
 #include <functional>
 
+#include "afterglow_commit.h"
 #include "analysis/metrics.h"
 #include "analysis/raytrace.h"
 #include "analysis/report.h"
 #include "app/ao_reference.h"
 #include "app/gpu_session.h"
 #include "app/lens_study.h"
+#include "app/study_shard.h"
 #include "app/temporal_study.h"
 #include "asset/camera_orbit.h"
 #include "asset/scene.h"
@@ -139,6 +141,7 @@ size_t coveredPixels(const analysis::AmbientOcclusionReference& rt) {
 // One study run: its machine, the base scene and chain, the report it fills, and its steps.
 struct StudyRun {
     const Options& o;
+    const std::string& scenePath;  // the scene file this run studies
     const Scene& base;
     gpu::Context& ctx;
     gpu::ShaderCompiler& compiler;
@@ -149,27 +152,12 @@ struct StudyRun {
     // One renderer per distinct scene-level setting, reused across post configurations.
     std::map<std::string, std::pair<std::unique_ptr<Scene>, std::unique_ptr<render::Renderer>>> renderers;
 
-    void header() {
-        report.scene = o.scene;
-        report.device = ctx.info().name;
-        report.driver = ctx.info().driver;
-        report.commandLine = o.commandLine;
-        report.width = o.width;
-        report.height = o.height;
-        report.pixelsPerDegree = o.pixelsPerDegree;
-        report.timing = serial ? "serial wall time per pass (CPU device)" : "GPU timestamps";
-        std::time_t now = std::time(nullptr);
-        char date[32];
-        std::strftime(date, sizeof(date), "%Y-%m-%d %H:%M UTC", std::gmtime(&now));
-        report.date = date;
-    }
-
     std::pair<std::unique_ptr<Scene>, std::unique_ptr<render::Renderer>>& rendererFor(const std::vector<std::string>& renderOverrides) {
         auto& slot = renderers[fmt::format("{}", fmt::join(renderOverrides, " "))];
         if (!slot.second) {
             std::vector<std::string> ov = o.overrides;
             ov.insert(ov.end(), renderOverrides.begin(), renderOverrides.end());
-            slot.first = std::make_unique<Scene>(loadScene(o.scene, ov, o.camera));
+            slot.first = std::make_unique<Scene>(loadScene(scenePath, ov));
             slot.second = std::make_unique<render::Renderer>(ctx, compiler, *slot.first);
         }
         return slot;
@@ -433,10 +421,10 @@ struct StudyRun {
     }
 
     // Every anti-aliasing method along an orbit of the scene's camera (app/temporal_study.h).
-    void temporal() {
+    void temporal(const std::string& camera) {
         TemporalOptions t;
-        t.scene = o.scene;
-        t.camera = o.camera;
+        t.scene = scenePath;
+        t.camera = camera;
         t.overrides = o.overrides;
         t.width = o.width;
         t.height = o.height;
@@ -455,10 +443,10 @@ struct StudyRun {
     }
 
     // Depth of field and motion blur against accumulation references (app/lens_study.h).
-    void lens() {
+    void lens(const std::string& camera) {
         LensOptions l;
-        l.scene = o.scene;
-        l.camera = o.camera;
+        l.scene = scenePath;
+        l.camera = camera;
         l.overrides = o.overrides;
         l.width = o.width;
         l.height = o.height;
@@ -471,49 +459,223 @@ struct StudyRun {
              }))
             report.entries.push_back(std::move(e));
     }
-
-    void write() {
-        progress(done, total, "writing report");
-        if (ctx.validationEnabled() && ctx.validationMessages() > 0)
-            throw Error("validation", fmt::format("{} validation message(s); see the log above", ctx.validationMessages()));
-        std::filesystem::path dir(o.output);
-        writeFileAtomic(dir / "results.json", analysis::toJson(report).dump(2) + "\n");
-        writeFileAtomic(dir / "results.csv", analysis::toCsv(report));
-        writeFileAtomic(dir / "index.html", analysis::toHtml(report));
-        std::printf("wrote %s/index.html, results.json, results.csv (%zu configurations)\n", o.output.c_str(), report.entries.size());
-    }
 };
 
-}  // namespace
+// ---- the work list (app/study_shard.h): scenes × camera views × parts
 
-int run(const Options& o) {
+struct LoadedScene {
+    std::string file;
+    Scene scene;
+    post::ChainSettings chain;
+};
+
+// One view of a scene: one of its cameras, or the k-th orbit about that camera's target.
+struct View {
+    std::string name, sceneCamera;
+    Camera camera;
+};
+
+struct WorkItem {
+    size_t scene;      // in the loaded scenes
+    std::string part;  // effects, reflections, ao (each view); lens, temporal (each scene camera)
+    View view;
+    std::string id;
+};
+
+// The cameras the study runs: --camera's, or every camera of the scene.
+std::vector<NamedCamera> studiedCameras(const Scene& s, const std::string& which) {
+    if (which.empty()) return s.cameras;
+    for (const NamedCamera& c : s.cameras)
+        if (c.name == which) return {c};
+    for (size_t i = 0; i < s.cameras.size(); ++i)
+        if (std::to_string(i) == which) return {s.cameras[i]};
+    return {{which, s.camera}};  // loadScene has checked the name
+}
+
+std::vector<View> views(const Scene& s, const Options& o) {
+    std::vector<View> out;
+    const bool legacy = s.cameras.size() == 1 && s.cameras.front().name == "cam0";  // orbits named cam1, cam2 … as before
+    for (const NamedCamera& c : studiedCameras(s, o.camera))
+        for (int k = 0; k < o.cameras; ++k)
+            out.push_back({k == 0   ? c.name
+                           : legacy ? fmt::format("cam{}", k)
+                                    : fmt::format("{}+{}", c.name, k),
+                           c.name, orbit(c.camera, k)});
+    return out;
+}
+
+bool wants(const Options& o, const char* p) { return o.parts.empty() || std::find(o.parts.begin(), o.parts.end(), p) != o.parts.end(); }
+
+std::vector<WorkItem> workList(const std::vector<LoadedScene>& scenes, const Options& o) {
+    std::vector<WorkItem> items;
+    const bool lens = wants(o, "lens") && o.lensSamples > 0, temporal = wants(o, "temporal") && o.temporalFrames > 0;
+    for (size_t s = 0; s < scenes.size(); ++s) {
+        for (const View& v : views(scenes[s].scene, o))
+            for (const char* part : {"effects", "reflections", "ao"})
+                if (wants(o, part)) items.push_back({s, part, v, fmt::format("{}|{}|{}", scenes[s].file, v.name, part)});
+        for (const NamedCamera& c : studiedCameras(scenes[s].scene, o.camera))
+            for (const char* part : {"lens", "temporal"})
+                if (std::string(part) == "lens" ? lens : temporal)
+                    items.push_back({s, part, {c.name, c.name, c.camera}, fmt::format("{}|{}|{}", scenes[s].file, c.name, part)});
+    }
+    return items;
+}
+
+// Every scene loaded and its chain validated before the GPU starts; with --keep-going, one that
+// fails is skipped and named in the report.
+std::vector<LoadedScene> loadScenes(const Options& o, std::vector<std::pair<std::string, std::string>>& skipped) {
+    std::vector<LoadedScene> out;
+    for (const std::string& file : o.scenes) try {
+            Scene s = loadScene(file, o.overrides, o.camera);
+            post::ChainSettings chain = post::readChainSettings(s.post, file);
+            out.push_back({file, std::move(s), std::move(chain)});
+        } catch (const Error& e) {
+            if (!o.keepGoing) throw;
+            std::fprintf(stderr, "warning: skipping %s (--keep-going)\n", e.what());
+            skipped.push_back({file, e.what()});
+        }
+    return out;
+}
+
+// What makes two runs one study (app/study_shard.h): merge compares it between shards.
+Json studyHeader(const Options& o, const gpu::Context& ctx, bool serial, const std::vector<std::pair<std::string, std::string>>& skipped,
+                 const std::vector<WorkItem>& work) {
+    Json scenes = Json::array(), skippedJson = Json::array(), ids = Json::array();
+    for (const std::string& f : o.scenes) scenes.push_back({{"file", f}, {"hash", std::filesystem::exists(f) ? sceneHash(f) : "missing"}});
+    for (const auto& [file, error] : skipped) skippedJson.push_back({{"file", file}, {"error", error}});
+    for (const WorkItem& w : work) ids.push_back(w.id);
+    std::time_t now = std::time(nullptr);
+    char date[32];
+    std::strftime(date, sizeof(date), "%Y-%m-%d %H:%M UTC", std::gmtime(&now));
+    Json settings = {{"camera", o.camera},
+                     {"orbits", o.cameras},
+                     {"width", o.width},
+                     {"height", o.height},
+                     {"temporal_frames", o.temporalFrames},
+                     {"temporal_degrees", o.temporalDegreesPerFrame},
+                     {"lens_samples", o.lensSamples},
+                     {"parts", o.parts},
+                     {"ppd", o.pixelsPerDegree},
+                     {"overrides", o.overrides},
+                     {"keep_going", o.keepGoing}};
+    return {{"commit", AFTERGLOW_COMMIT},
+            {"settings", settings},
+            {"scenes", scenes},
+            {"scene_list", fmt::format("{}", fmt::join(o.scenes, ", "))},
+            {"skipped", skippedJson},
+            {"work", ids},
+            {"device", ctx.info().name},
+            {"driver", ctx.info().driver},
+            {"timing", serial ? "serial wall time per pass (CPU device)" : "GPU timestamps"},
+            {"command", o.commandLine},
+            {"date", date},
+            {"width", o.width},
+            {"height", o.height},
+            {"flip_pixels_per_degree", o.pixelsPerDegree}};
+}
+
+size_t steps(const WorkItem& w, size_t configs, const gpu::Context& ctx) {
+    if (w.part == "effects") return configs;
+    if (w.part == "reflections") return StudyRun::reflectionSteps();
+    if (w.part == "ao") return StudyRun::ambientOcclusionSteps();
+    return w.part == "lens" ? lensSteps() : temporalSteps(ctx);
+}
+
+// One item on `run`, from fresh renderers: what an item measures never depends on what ran
+// before it in the same process, so a shard's items equal the unsharded run's.
+ItemResult runItem(StudyRun& run, const WorkItem& w, const std::vector<Config>& configs) {
+    run.report = {};
+    run.renderers.clear();
+    if (w.part == "effects") {
+        std::map<std::string, size_t> index;
+        run.configurationsFrom(w.view.name, w.view.camera, configs, index);
+    } else if (w.part == "reflections") {
+        run.reflectionsFrom(w.view.name, w.view.camera);
+    } else if (w.part == "ao") {
+        run.ambientOcclusionFrom(w.view.name, w.view.camera);
+    } else if (w.part == "lens") {
+        run.lens(w.view.sceneCamera);
+    } else {
+        run.temporal(w.view.sceneCamera);
+    }
+    ItemResult r{w.id,
+                 std::move(run.report.entries),
+                 std::move(run.report.temporal),
+                 run.report.temporalFrames,
+                 run.report.temporalMeasured,
+                 run.report.temporalPath};
+    for (analysis::StudyEntry& e : r.entries) {
+        e.scene = run.scenePath;
+        if (w.part == "lens") e.camera = w.view.name;  // lensStudy names its one camera cam0
+    }
+    for (analysis::TemporalRow& t : r.temporal) {
+        t.scene = run.scenePath;
+        t.camera = w.view.name;
+    }
+    return r;
+}
+
+void writeReport(const analysis::StudyReport& report, const std::string& output) {
+    std::filesystem::path dir(output);
+    writeFileAtomic(dir / "results.json", analysis::toJson(report).dump(2) + "\n");
+    writeFileAtomic(dir / "results.csv", analysis::toCsv(report));
+    writeFileAtomic(dir / "index.html", analysis::toHtml(report));
+    std::printf("wrote %s/index.html, results.json, results.csv (%zu configurations)\n", output.c_str(), report.entries.size());
+}
+
+void checkOptions(const Options& o) {
+    if (o.scenes.empty()) throw Error("study", "no scene given (study SCENE… or study merge DIR… -o OUT)");
     if (o.width < 16 || o.height < 16 || o.width > 8192 || o.height > 8192)
         throw Error("study", fmt::format("size {}x{} out of range (16..8192)", o.width, o.height));
     if (o.cameras < 1 || o.cameras > 16) throw Error("--cameras", "1..16");
     if (o.temporalFrames == 1)
         throw Error("--temporal-frames", "1: flicker compares a frame with the one before it (0 skips the part, else 2..240)");
-    Scene base = loadScene(o.scene, o.overrides, o.camera);  // validates everything before the GPU starts
+}
+
+}  // namespace
+
+int run(const Options& o) {
+    checkOptions(o);
+    const Shard shard = o.shard.empty() ? Shard{} : parseShard(o.shard);
+    std::vector<std::pair<std::string, std::string>> skipped;
+    std::vector<LoadedScene> scenes = loadScenes(o, skipped);  // validates everything before the GPU starts
+    if (scenes.empty()) throw Error("study", "every scene failed to load");
+    const std::vector<WorkItem> work = workList(scenes, o);
     app::GpuSession gpu(o.gpu);
-    StudyRun s{o, base, gpu.ctx, gpu.compiler, gpu.ctx.info().type == "cpu", post::readChainSettings(base.post, o.scene), {}};
-    s.header();
-    auto part = [&](const char* p) { return o.parts.empty() || std::find(o.parts.begin(), o.parts.end(), p) != o.parts.end(); };
-    std::vector<Config> configs = part("effects") ? configurations(gpu.ctx) : std::vector<Config>{};
-    size_t perCamera =
-        configs.size() + (part("reflections") ? StudyRun::reflectionSteps() : 0) + (part("ao") ? StudyRun::ambientOcclusionSteps() : 0);
-    const bool lens = part("lens") && o.lensSamples > 0, temporal = part("temporal") && o.temporalFrames > 0;
-    s.total = perCamera * size_t(o.cameras) + (temporal ? temporalSteps(gpu.ctx) : 0) + (lens ? lensSteps() : 0);
-    for (int cam = 0; cam < o.cameras; ++cam) {
-        std::string camName = fmt::format("cam{}", cam);
-        Camera camera = orbit(base.camera, cam);
-        std::map<std::string, size_t> index;
-        s.configurationsFrom(camName, camera, configs, index);
-        if (part("reflections")) s.reflectionsFrom(camName, camera);
-        if (part("ao")) s.ambientOcclusionFrom(camName, camera);
+    const bool serial = gpu.ctx.info().type == "cpu";
+    const std::vector<Config> configs = wants(o, "effects") ? configurations(gpu.ctx) : std::vector<Config>{};
+    size_t total = 0;
+    for (size_t k = 0; k < work.size(); ++k)
+        if (shard.takes(k)) total += steps(work[k], configs.size(), gpu.ctx);
+    std::vector<ItemResult> results;
+    size_t done = 0;
+    for (size_t s = 0; s < scenes.size(); ++s) {
+        StudyRun run{o, scenes[s].file, scenes[s].scene, gpu.ctx, gpu.compiler, serial, scenes[s].chain, {}};
+        run.done = done;
+        run.total = total;
+        for (size_t k = 0; k < work.size(); ++k)
+            if (work[k].scene == s && shard.takes(k)) results.push_back(runItem(run, work[k], configs));
+        done = run.done;
     }
-    if (lens) s.lens();
-    if (temporal) s.temporal();
+    progress(total, total, "writing");
     gpu.checkValidation();
-    s.write();
+    const Json header = studyHeader(o, gpu.ctx, serial, skipped, work);
+    if (!o.shard.empty()) {
+        writePartial({o.output, header, shard, results});
+        std::printf("wrote shard %d/%d to %s (%zu of %zu work items)\n", shard.index, shard.count, o.output.c_str(), results.size(),
+                    work.size());
+        return 0;
+    }
+    std::vector<const ItemResult*> ordered;
+    for (const ItemResult& r : results) ordered.push_back(&r);
+    writeReport(assemble(header, ordered), o.output);
+    return 0;
+}
+
+int runMerge(const std::vector<std::string>& dirs, const std::string& output) {
+    std::vector<Partial> shards;
+    for (const std::string& d : dirs) shards.push_back(readPartial(d));
+    writeReport(merge(shards), output);
     return 0;
 }
 

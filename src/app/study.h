@@ -9,8 +9,8 @@
 namespace afterglow::study {
 
 struct Options {
-    std::string scene;
-    std::string camera;  // --camera: the scene's camera to study (name or index); empty = the first
+    std::vector<std::string> scenes;  // scene files (or built-in names), studied in this order
+    std::string camera;               // --camera: only this camera of each scene (name or index); empty = every camera
     std::string output = "study";
     int width = 320, height = 180;
     int cameras = 1;
@@ -23,8 +23,12 @@ struct Options {
     std::vector<std::string> overrides;
     std::string commandLine;
     gpu::ContextOptions gpu;
+    std::string shard;       // "i/N": run only the i-th of N slices of the work list, write a partial result (app/study_shard.h)
+    bool keepGoing = false;  // skip a scene that fails to load (the report names it) instead of stopping
 };
 
 int run(const Options& o);
+// `study merge`: the shards' partial results (folders written by --shard) into one report.
+int runMerge(const std::vector<std::string>& shardDirs, const std::string& output);
 
 }  // namespace afterglow::study

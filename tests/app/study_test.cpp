@@ -165,7 +165,7 @@ TEST(Study, SmallStudyReportsEveryEffectAndVariant) {
     std::ifstream csv(dir.path / "report/results.csv");
     std::string header;
     std::getline(csv, header);
-    EXPECT_EQ(header, "camera,name,group,reference,psnr_db,ssim,flip,gpu_ms,bias,mae");
+    EXPECT_EQ(header, "scene,camera,name,group,reference,psnr_db,ssim,flip,gpu_ms,bias,mae");
 
     // Reproducible: the same scene, settings and device give the same image metrics.
     std::string again = (dir.path / "again").string();
@@ -192,8 +192,8 @@ TEST(Study, PartsRunOnlyWhatTheyName) {
     TempDir dir;
     std::string out = (dir.path / "lens").string();
     std::string cmd = std::string(AFTERGLOW_EXE) + " study " + std::string(AFTERGLOW_SOURCE_DIR) +
-                      "/scenes/camera-effects.json --width 48 --height 27 --parts lens --lens-samples 8 --validate -o " + out +
-                      " >/dev/null 2>&1";
+                      "/scenes/camera-effects.json --camera teapot --width 48 --height 27 --parts lens --lens-samples 8 --validate -o " +
+                      out + " >/dev/null 2>&1";
     ASSERT_EQ(std::system(cmd.c_str()), 0);
     std::ifstream in(dir.path / "lens/results.json");
     Json j = Json::parse(in);
@@ -202,6 +202,7 @@ TEST(Study, PartsRunOnlyWhatTheyName) {
     for (const Json& e : j["entries"]) {
         const std::string g = e["group"];
         EXPECT_TRUE(g.rfind("dof_", 0) == 0 || g.rfind("motion_blur_", 0) == 0) << e["name"];
+        EXPECT_EQ(e["camera"], "teapot") << "--camera: only that one of the scene's three";
     }
     EXPECT_TRUE(j["temporal"]["methods"].empty()) << "the temporal part did not run";
     std::string bad = std::string(AFTERGLOW_EXE) + " study demo --parts colours -o " + out + " >/dev/null 2>&1";
