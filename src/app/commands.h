@@ -12,6 +12,7 @@ struct RenderOptions {
     std::string png, exr, timings, graphDot;
     std::string effects;                       // empty = as the scene says
     std::string cameraPath, framesDir, video;  // render a camera path to frames (and an MP4)
+    std::string shard;                         // "i/N": only the i-th of N ranges of the sequence's frames
     std::string debugView;                     // a graph resource to output instead of the image
     int aoRays = 0;                            // > 0: light the ambient with ray-traced AO of this many rays per pixel
     int accumulate = 0;                        // > 0: the accumulation truth of dof or motion_blur, this many renders

@@ -96,6 +96,7 @@ void addRender(CLI::App& app, Commands& c) {
     render->add_option("--frames-dir", ro.framesDir,
                        "write every frame here (frame_00000.png …): the camera path's, or --frames of the scene");
     render->add_option("--video", ro.video, "also encode the frames to this MP4 with ffmpeg");
+    render->add_option("--shard", ro.shard, "with --frames-dir: write only the i-th (0..N-1) of N ranges of the frames: i/N");
     render->add_option("--debug-view", ro.debugView,
                        "output this graph resource instead (e.g. lighting.depth, lighting.normal, ssr.reflection, bloom.down2; a wrong "
                        "name lists the frame's)");

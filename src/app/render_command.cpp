@@ -11,6 +11,7 @@
 #include "app/commands.h"
 #include "app/gpu_session.h"
 #include "app/lens_study.h"
+#include "app/study_shard.h"
 #include "asset/camera_path.h"
 #include "asset/scene.h"
 #include "core/error.h"
@@ -44,8 +45,14 @@ static void encodeVideo(const RenderOptions& o, float fps) {
     fs::rename(tmp, target);
 }
 
+// A shard of a sequence renders this many frames before its range without writing them, so that
+// what carries from frame to frame (TAA's history, motion blur's previous camera, auto exposure)
+// has settled as in an unsharded render; history older than that is not reproduced.
+constexpr int kShardWarmupFrames = 8;
+
 // The frames of a camera path (its times and rate) or of --frames at --fps, each at its scene
-// time, to --frames-dir and, with --video, to an MP4.
+// time, to --frames-dir and, with --video, to an MP4. With --shard i/N only the i-th of N
+// contiguous ranges of frames is written (each frame keeps its number in the whole sequence).
 static int renderSequence(const RenderOptions& o, Scene& scene, render::Renderer& renderer, const app::GpuSession& gpu) {
     std::optional<CameraPath> path;
     if (!o.cameraPath.empty()) path = loadCameraPath(o.cameraPath);
@@ -57,20 +64,27 @@ static int renderSequence(const RenderOptions& o, Scene& scene, render::Renderer
     req.width = uint32_t(o.width);
     req.height = uint32_t(o.height);
     req.frameTime = 1.0f / fps;
-    for (int i = 0; i < frames; ++i) {
+    const study::Shard shard = o.shard.empty() ? study::Shard{} : study::parseShard(o.shard);
+    const int begin = int(int64_t(frames) * shard.index / shard.count), end = int(int64_t(frames) * (shard.index + 1) / shard.count);
+    for (int i = std::max(0, begin - kShardWarmupFrames); i < end; ++i) {
         if (path) {
             req.camera = path->at(float(i) / fps);
             req.camera->lens = scene.camera.lens;  // a path moves the pose; the lens is the scene's
         }
         animateScene(scene, o.time + float(i) / fps);
         render::FrameResult f = renderer.render(req);
-        writePng(fs::path(o.framesDir) / fmt::format("frame_{:05d}.png", i), f.ldr);
+        if (i >= begin) writePng(fs::path(o.framesDir) / fmt::format("frame_{:05d}.png", i), f.ldr);
         std::fprintf(stderr, "\rframe %d/%d", i + 1, frames);
     }
     std::fprintf(stderr, "\n");
     gpu.checkValidation();
+    // Written last: a shard whose note is there has written all its frames (tools/slurm/path-merge.sbatch).
+    if (!o.shard.empty())
+        writeFileAtomic(fs::path(o.framesDir) / fmt::format("shard_{}_of_{}.json", shard.index, shard.count),
+                        Json{{"first", begin}, {"last", end - 1}, {"frames", frames}, {"fps", fps}}.dump() + "\n");
     if (!o.video.empty()) encodeVideo(o, fps);
-    std::printf("rendered %d frames to %s%s\n", frames, o.framesDir.c_str(), o.video.empty() ? "" : (" and " + o.video).c_str());
+    std::printf("rendered frames %d..%d of %d to %s%s\n", begin, end - 1, frames, o.framesDir.c_str(),
+                o.video.empty() ? "" : (" and " + o.video).c_str());
     return 0;
 }
 
@@ -189,6 +203,13 @@ void accumulateCameraEffect(const RenderOptions& o, Scene& scene, render::Render
 }  // namespace
 
 int runRender(const RenderOptions& o) {
+    if (!o.shard.empty()) {
+        (void)study::parseShard(o.shard);
+        if (o.framesDir.empty())
+            throw Error("--shard", "renders a range of a sequence's frames: needs --frames-dir (and --camera-path or --frames)");
+        if (!o.video.empty())
+            throw Error("--video", "a shard has only some of the frames: encode once every shard is done (tools/slurm/path-merge.sh)");
+    }
     if (!o.cameraPath.empty() || !o.framesDir.empty()) {
         if (o.framesDir.empty()) throw Error("--camera-path", "needs --frames-dir");
         if (!o.cameraPath.empty()) (void)loadCameraPath(o.cameraPath);  // validate before the GPU starts

@@ -1,5 +1,6 @@
 // Bad input at the command line: one-line error naming the file and the problem, non-zero exit,
 // no output file written.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
@@ -11,6 +12,7 @@
 #include <fstream>
 
 #include "asset/image.h"
+#include "core/settings.h"
 #include "support/gpu_fixture.h"  // TempDir
 
 namespace fs = std::filesystem;
@@ -323,4 +325,47 @@ TEST(Cli, TaaFramesConvergeAndEncodeToMp4) {
     std::string out(buf.data(), fread(buf.data(), 1, buf.size() - 1, p));
     pclose(p);
     EXPECT_EQ(out, "h264,64,36,16\n");
+}
+
+// render --shard i/N writes the i-th of N ranges of a path's frames, numbered as in the whole
+// path: with a warm-up before its range, even TAA's history matches the unsharded render
+// exactly (here the second half starts at frame 8, the warm-up's length). The Slurm merge script
+// encodes them once every shard's note is there, and names a missing shard otherwise.
+TEST(Cli, PathShardsRenderTheirFramesAndMergeIntoOneVideo) {
+    afterglow::test::TempDir dir;
+    std::ofstream(dir.path / "scene.json") << R"({
+      "models": [{"shape": "box", "rotation": [0, 30, 17], "material": {"base_color": [0.8, 0.3, 0.2]}}],
+      "lights": [{"type": "directional", "direction": [0.3, -1, 0.5], "intensity": 2}], "environment": {"color": [0.2, 0.2, 0.25]}})";
+    std::ofstream(dir.path / "pan.json") << R"({"fps": 8, "keyframes": [
+      {"time": 0, "position": [-1, 0.5, -3], "target": [0, 0, 0]}, {"time": 1.875, "position": [1, 0.8, -3], "target": [0, 0, 0]}]})";
+    const std::string d = dir.path.string() + "/",
+                      base = "render " + d + "scene.json --width 48 --height 27 --effects tonemap,taa --camera-path " + d + "pan.json";
+    ASSERT_EQ(run(base + " --frames-dir " + d + "whole").code, 0);
+    for (int i = 0; i < 2; ++i) ASSERT_EQ(run(base + " --frames-dir " + d + "parts --shard " + std::to_string(i) + "/2").code, 0) << i;
+    for (int f = 0; f < 16; ++f) {
+        const std::string name = fmt::format("frame_{:05d}.png", f);
+        EXPECT_EQ(afterglow::loadImage(dir.path / "whole" / name).u8, afterglow::loadImage(dir.path / "parts" / name).u8) << name;
+    }
+    EXPECT_FALSE(fs::exists(dir.path / "parts/frame_00016.png"));
+    std::ifstream note(dir.path / "parts/shard_1_of_2.json");
+    EXPECT_EQ(afterglow::Json::parse(note), (afterglow::Json{{"first", 8}, {"last", 15}, {"frames", 16}, {"fps", 8.0}}));
+    const std::string merge = std::string(AFTERGLOW_SOURCE_DIR) + "/tools/slurm/path-merge.sbatch " + d + "parts " + d + "v.mp4 2>&1";
+    ASSERT_EQ(std::system((merge + " >/dev/null").c_str()), 0);
+    FILE* p = popen(
+        ("ffprobe -v error -count_frames -select_streams v:0 -show_entries stream=nb_read_frames -of csv=p=0 " + d + "v.mp4").c_str(), "r");
+    std::array<char, 512> buf{};
+    std::string frames(buf.data(), fread(buf.data(), 1, buf.size() - 1, p));
+    pclose(p);
+    EXPECT_EQ(frames, "16\n");
+    fs::remove(dir.path / "parts/shard_0_of_2.json");  // as a task killed before it finished its range
+    FILE* m = popen(merge.c_str(), "r");
+    std::string err(buf.data(), fread(buf.data(), 1, buf.size() - 1, m));
+    EXPECT_NE(pclose(m), 0);
+    EXPECT_EQ(err.rfind("error: " + d + "parts: missing shard(s) 0 of 2", 0), 0u) << err;
+    fs::path out = dir.path / "x.png";
+    expectCleanFailure(run("render " + d + "scene.json --shard 0/2 -o " + out.string()), "--shard: renders a range of a sequence's frames",
+                       out);
+    expectCleanFailure(run(base + " --frames-dir " + d + "y --shard 2/2 -o " + out.string()), "--shard: '2/2': i must be 0..1", out);
+    expectCleanFailure(run(base + " --frames-dir " + d + "y --shard 0/2 --video " + d + "y.mp4"), "--video: a shard has only some",
+                       dir.path / "y.mp4");
 }
