@@ -68,6 +68,19 @@ Json toJson(const StudyReport& r) {
     Json skipped = Json::array();
     for (const auto& [file, error] : r.skipped) skipped.push_back({{"file", file}, {"error", error}});
     j["skipped_scenes"] = skipped;
+    Json summary = Json::array();
+    for (const FamilySummary& f : summarize(r)) {
+        Json methods = Json::array();
+        for (const MethodSummary& m : f.methods) {
+            Json byScene = Json::object();
+            for (const auto& [scene, err] : m.byScene) byScene[scene] = finite(err);
+            methods.push_back(
+                {{"name", m.name}, {"error", finite(m.error)}, {"cost_ms", finite(m.costMs)}, {"pareto", m.pareto}, {"by_scene", byScene}});
+        }
+        summary.push_back(
+            {{"family", f.family}, {"reference", f.reference}, {"error", f.errorName}, {"cost", f.costName}, {"methods", methods}});
+    }
+    j["summary"] = summary;
     Json temporal = Json::array();
     for (const TemporalRow& t : r.temporal)
         temporal.push_back({{"scene", t.scene},
@@ -87,6 +100,73 @@ Json toJson(const StudyReport& r) {
 // A number an entry's settings carry (the AO part's bias, MAE, AO ms), NaN when absent.
 static double setting(const StudyEntry& e, const char* key) {
     return e.settings.is_object() && e.settings.contains(key) && e.settings[key].is_number() ? e.settings[key].get<double>() : NAN;
+}
+
+namespace {
+
+// The families measured against a ground truth: the entries' group, and which of an entry's
+// numbers is the method's own cost (the whole frame's where the method is the frame).
+struct FamilySpec {
+    const char *family, *group, *reference, *costKey, *costName;
+};
+const FamilySpec kFamilies[] = {
+    {"anti-aliasing", "aa", "the frame supersampled 4×4", "", "frame ms"},
+    {"reflections", "ssr_vs_ray_traced", "Embree ray-traced reflections (reflective pixels)", "", "frame ms"},
+    {"ambient occlusion", "ao_vs_ray_traced", "Embree ray-traced AO (pixels with a surface)", "ao_ms", "AO ms"},
+    {"depth of field", "dof_vs_accumulated", "the mean of many pinhole renders over the aperture", "effect_ms", "effect ms"},
+    {"motion blur", "motion_blur_vs_accumulated", "the mean of many renders over the shutter", "effect_ms", "effect ms"},
+};
+
+struct Mean {
+    double sum = 0;
+    int n = 0;
+    void add(double v) { sum += v, ++n; }
+    double get() const { return n ? sum / n : NAN; }
+};
+
+// Each method's means over every view, and per scene, in the order the methods first appear.
+struct Accumulator {
+    std::vector<std::string> order;
+    std::map<std::string, Mean> error, cost;
+    std::map<std::string, std::map<std::string, Mean>> byScene;
+    void add(const std::string& method, const std::string& sceneFile, double err, double costMs) {
+        if (!error.count(method)) order.push_back(method);
+        error[method].add(err);
+        cost[method].add(costMs);
+        byScene[method][fs::path(sceneFile).stem().string()].add(err);
+    }
+    std::vector<MethodSummary> methods() const {
+        std::vector<MethodSummary> out;
+        for (const std::string& m : order) {
+            MethodSummary s{m, error.at(m).get(), cost.at(m).get(), {}, true};
+            for (const auto& [scene, mean] : byScene.at(m)) s.byScene[scene] = mean.get();
+            out.push_back(std::move(s));
+        }
+        // On the front: no other method is at least as cheap and as close, and better in one.
+        for (MethodSummary& a : out)
+            for (const MethodSummary& b : out)
+                if (&a != &b && b.costMs <= a.costMs && b.error <= a.error && (b.costMs < a.costMs || b.error < a.error)) a.pareto = false;
+        return out;
+    }
+};
+
+}  // namespace
+
+std::vector<FamilySummary> summarize(const StudyReport& r) {
+    std::vector<FamilySummary> out;
+    for (const FamilySpec& f : kFamilies) {
+        Accumulator a;
+        for (const StudyEntry& e : r.entries)
+            if (e.group == f.group)
+                a.add(e.name, e.scene, e.flip, *f.costKey ? (e.settings.contains(f.costKey) ? setting(e, f.costKey) : 0.0) : e.gpuMs);
+        if (!a.order.empty()) out.push_back({f.family, f.reference, "FLIP", f.costName, a.methods()});
+    }
+    Accumulator t;
+    for (const TemporalRow& row : r.temporal) t.add(row.method, row.scene, row.error, row.gpuMs);
+    if (!t.order.empty())
+        out.push_back(
+            {"anti-aliasing over time", "each frame supersampled 4×4", "mean |difference| of 255", "GPU ms per frame", t.methods()});
+    return out;
 }
 
 std::string toCsv(const StudyReport& r) {
@@ -138,9 +218,10 @@ std::string barChart(const std::string& title, const std::vector<std::pair<std::
     return s + "</svg>";
 }
 
-// Points (label, x, y) on linear axes from 0, as inline SVG: one method per point.
+// Points (label, x, y) on linear axes from 0, as inline SVG: one method per point. `front`: the
+// points on a Pareto front, drawn dark and joined by a line in order of x.
 std::string scatterChart(const std::string& title, const std::vector<std::tuple<std::string, double, double>>& points,
-                         const std::string& xLabel, const std::string& yLabel) {
+                         const std::string& xLabel, const std::string& yLabel, const std::vector<bool>& front = {}) {
     double maxX = 1e-9, maxY = 1e-9;
     for (auto& [label, x, y] : points) {
         maxX = std::max(maxX, x);
@@ -157,10 +238,21 @@ std::string scatterChart(const std::string& title, const std::vector<std::tuple<
         "<text x=\"{5}\" y=\"{7}\" font-size=\"11\" text-anchor=\"end\">{8} (0–{9:.3g})</text>"
         "<text x=\"4\" y=\"{6}\" font-size=\"11\">{10} (0–{11:.3g})</text>",
         w, h, esc(title), left, h - bottom, w - right, top, h - bottom + 16, esc(xLabel), maxX * 1.05, esc(yLabel), maxY * 1.1);
-    for (auto& [label, x, y] : points)
+    std::vector<std::pair<double, double>> line;
+    for (size_t i = 0; i < points.size(); ++i)
+        if (i < front.size() && front[i]) line.emplace_back(std::get<1>(points[i]), std::get<2>(points[i]));
+    std::sort(line.begin(), line.end());
+    if (line.size() > 1) {
+        s += "<polyline fill=\"none\" stroke=\"#2b6cb0\" stroke-width=\"1.5\" points=\"";
+        for (auto [x, y] : line) s += fmt::format("{:.1f},{:.1f} ", px(x), py(y));
+        s += "\"/>";
+    }
+    for (size_t i = 0; i < points.size(); ++i) {
+        auto& [label, x, y] = points[i];
         s += fmt::format(
-            "<circle cx=\"{:.1f}\" cy=\"{:.1f}\" r=\"4\" fill=\"#c2497a\"/><text x=\"{:.1f}\" y=\"{:.1f}\" font-size=\"11\">{}</text>",
-            px(x), py(y), px(x) + 6, py(y) + 4, esc(label));
+            "<circle cx=\"{:.1f}\" cy=\"{:.1f}\" r=\"4\" fill=\"{}\"/><text x=\"{:.1f}\" y=\"{:.1f}\" font-size=\"11\">{}</text>", px(x),
+            py(y), i < front.size() && front[i] ? "#2b6cb0" : "#c2497a", px(x) + 6, py(y) + 4, esc(label));
+    }
     return s + "</svg>";
 }
 
@@ -190,6 +282,60 @@ std::string temporalSection(const StudyReport& r) {
 }
 
 bool isAoGroup(const std::string& g) { return g.rfind("ao_", 0) == 0; }
+
+// A family's methods by scene: each method's mean error there, the lowest of each column bold.
+std::string familyTable(const FamilySummary& f) {
+    std::vector<std::string> scenes;
+    for (const MethodSummary& m : f.methods)
+        for (const auto& [scene, err] : m.byScene)
+            if (std::find(scenes.begin(), scenes.end(), scene) == scenes.end()) scenes.push_back(scene);
+    std::sort(scenes.begin(), scenes.end());
+    std::map<std::string, double> best;
+    for (const MethodSummary& m : f.methods)
+        for (const auto& [scene, err] : m.byScene)
+            if (!best.count(scene) || err < best[scene]) best[scene] = err;
+    std::string h =
+        fmt::format("<table><tr><th>method</th><th>{} (mean)</th><th>{}</th><th>Pareto</th>", esc(f.errorName), esc(f.costName));
+    for (const std::string& s : scenes) h += "<th>" + esc(s) + "</th>";
+    h += "</tr>";
+    for (const MethodSummary& m : f.methods) {
+        h += fmt::format("<tr><td>{}</td><td>{:.4f}</td><td>{:.3f}</td><td>{}</td>", esc(m.name), m.error, m.costMs, m.pareto ? "●" : "");
+        for (const std::string& s : scenes) {
+            auto it = m.byScene.find(s);
+            if (it == m.byScene.end()) h += "<td>–</td>";
+            else {
+                const bool lowest = it->second == best[s];
+                h += fmt::format("<td>{}{:.4f}{}</td>", lowest ? "<b>" : "", it->second, lowest ? "</b>" : "");
+            }
+        }
+        h += "</tr>";
+    }
+    return h + "</table>";
+}
+
+// Every family of methods with a ground truth, over every scene and camera of the study.
+std::string summarySection(const StudyReport& r) {
+    std::vector<FamilySummary> families = summarize(r);
+    if (families.empty()) return "";
+    std::string h = fmt::format(
+        "<h2 id=\"summary\">Across scenes: quality against cost</h2><p>Each method measured against its ground truth, "
+        "averaged over every scene and camera that ran it; the costs are from <b>{}</b> ({}) at {}×{}. A blue point is on the "
+        "family's <b>Pareto front</b>: no other method is as cheap and as close. The table breaks the error down by scene "
+        "(the lowest of each scene in bold): where a method wins and where it fails.</p>",
+        esc(r.device), esc(r.timing), r.width, r.height);
+    for (const FamilySummary& f : families) {
+        std::vector<std::tuple<std::string, double, double>> points;
+        std::vector<bool> front;
+        for (const MethodSummary& m : f.methods) {
+            points.emplace_back(m.name, m.costMs, m.error);
+            front.push_back(m.pareto);
+        }
+        h += "<h3>" + esc(f.family) + "</h3><p>against " + esc(f.reference) + "</p><div class=\"grid\">" +
+             scatterChart(f.family + ": " + f.errorName + " vs " + f.costName, points, f.costName, f.errorName, front) + "</div>" +
+             familyTable(f);
+    }
+    return h;
+}
 
 std::string dbText(double psnr) { return std::isfinite(psnr) ? fmt::format("{:.2f}", psnr) : "∞"; }
 
@@ -300,6 +446,7 @@ figure{margin:0}figcaption{font-size:12px;max-width:340px}img{image-rendering:pi
     std::vector<std::string> cameras;
     for (const StudyEntry& e : r.entries)
         if (std::find(cameras.begin(), cameras.end(), viewName(e, several)) == cameras.end()) cameras.push_back(viewName(e, several));
+    h += summarySection(r);
     int slider = 0;
     for (const std::string& cam : cameras) {
         h += "<h2>Camera " + esc(cam) + "</h2>";

@@ -2,6 +2,7 @@
 // The study's report: every number in JSON and CSV, and a self-contained HTML page (images
 // inline, A/B sliders, metric tables, cost and error bar charts as inline SVG, the AO variants
 // beside ray-traced AO) that opens offline.
+#include <map>
 #include <string>
 #include <vector>
 
@@ -57,6 +58,21 @@ struct StudyReport {
 // page: its camera, after its scene's file name when there are several.
 bool severalScenes(const StudyReport& r);
 std::string viewName(const StudyEntry& e, bool severalScenes);
+
+// The cross-scene summary: per family of methods measured against a ground truth, each method's
+// mean error and cost over every view, its error per scene, and whether it is on the family's
+// Pareto front (no other method is both cheaper and closer).
+struct MethodSummary {
+    std::string name;
+    double error = 0, costMs = 0;           // means over the views that ran it
+    std::map<std::string, double> byScene;  // scene (file stem) -> mean error there
+    bool pareto = false;
+};
+struct FamilySummary {
+    std::string family, reference, errorName, costName;
+    std::vector<MethodSummary> methods;  // in the order they first appear
+};
+std::vector<FamilySummary> summarize(const StudyReport& r);
 
 Json toJson(const StudyReport& r);
 std::string toCsv(const StudyReport& r);
