@@ -154,12 +154,12 @@ struct StudyRun {
 
     std::pair<std::unique_ptr<Scene>, std::unique_ptr<render::Renderer>>& rendererFor(const std::vector<std::string>& renderOverrides) {
         auto& slot = renderers[fmt::format("{}", fmt::join(renderOverrides, " "))];
-        if (!slot.second) {
+        if (!slot.first) {
             std::vector<std::string> ov = o.overrides;
             ov.insert(ov.end(), renderOverrides.begin(), renderOverrides.end());
             slot.first = std::make_unique<Scene>(loadScene(scenePath, ov));
-            slot.second = std::make_unique<render::Renderer>(ctx, compiler, *slot.first);
         }
+        if (!slot.second) slot.second = std::make_unique<render::Renderer>(ctx, compiler, *slot.first);
         return slot;
     }
 
@@ -582,10 +582,11 @@ size_t steps(const WorkItem& w, size_t configs, const gpu::Context& ctx) {
 }
 
 // One item on `run`, from fresh renderers: what an item measures never depends on what ran
-// before it in the same process, so a shard's items equal the unsharded run's.
+// before it in the same process (TAA's history, auto exposure's state), so a shard's items equal
+// the unsharded run's. The loaded scenes are kept: rendering does not change them.
 ItemResult runItem(StudyRun& run, const WorkItem& w, const std::vector<Config>& configs) {
     run.report = {};
-    run.renderers.clear();
+    for (auto& [key, slot] : run.renderers) slot.second.reset();
     if (w.part == "effects") {
         std::map<std::string, size_t> index;
         run.configurationsFrom(w.view.name, w.view.camera, configs, index);
