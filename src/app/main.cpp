@@ -68,6 +68,7 @@ struct Commands {
              *effectsCmd = nullptr, *mergeCmd = nullptr;
     std::vector<std::string> mergeDirs;  // study merge
     std::string mergeOutput;
+    bool mergeHtml = true;
     // --width / --height of render, study and view, for keepAspect.
     struct Size {
         CLI::Option *w, *h;
@@ -145,9 +146,11 @@ void addStudy(CLI::App& app, Commands& c) {
     addSharedOptions(cmd, so.camera, so.overrides, so.gpu);
     cmd->add_option("--shard", so.shard, "run only the i-th (0..N-1) of N slices of the work and write a partial result to -o: i/N");
     cmd->add_flag("--keep-going", so.keepGoing, "skip a scene that fails to load (the report names it) instead of stopping");
+    cmd->add_flag("!--no-html", so.html, "write results.json and results.csv only (the page inlines every image: too big at 1080p)");
     c.mergeCmd = cmd->add_subcommand("merge", "assemble the report from the partial results of every --shard i/N");
     c.mergeCmd->add_option("shards", c.mergeDirs, "the shards' output folders")->required();
     c.mergeCmd->add_option("-o,--output", c.mergeOutput, "output folder (index.html, results.json, results.csv)")->required();
+    c.mergeCmd->add_flag("!--no-html", c.mergeHtml, "write results.json and results.csv only, without reading the shards' images");
     cmd->add_option("-o,--output", so.output, "output folder (index.html, results.json, results.csv)");
     CLI::Option* w = cmd->add_option("--width", so.width, "image width")->check(CLI::Range(16, 8192));
     CLI::Option* h = cmd->add_option("--height", so.height, "image height")->check(CLI::Range(16, 8192));
@@ -205,7 +208,7 @@ int runCommand(Commands& c, int argc, char** argv) {
     if (*c.devicesCmd) return runDevices();
     if (*c.effectsCmd) return runEffects(c.effectNamesOnly);
     if (*c.viewCmd) return view::run(c.view);
-    if (*c.mergeCmd) return study::runMerge(c.mergeDirs, c.mergeOutput);
+    if (*c.mergeCmd) return study::runMerge(c.mergeDirs, c.mergeOutput, c.mergeHtml);
     if (*c.studyCmd) {
         c.study.commandLine = commandLine(argc, argv);
         return study::run(c.study);

@@ -616,12 +616,13 @@ ItemResult runItem(StudyRun& run, const WorkItem& w, const std::vector<Config>& 
     return r;
 }
 
-void writeReport(const analysis::StudyReport& report, const std::string& output) {
+void writeReport(const analysis::StudyReport& report, const std::string& output, bool html) {
     std::filesystem::path dir(output);
     writeFileAtomic(dir / "results.json", analysis::toJson(report).dump(2) + "\n");
     writeFileAtomic(dir / "results.csv", analysis::toCsv(report));
-    writeFileAtomic(dir / "index.html", analysis::toHtml(report));
-    std::printf("wrote %s/index.html, results.json, results.csv (%zu configurations)\n", output.c_str(), report.entries.size());
+    if (html) writeFileAtomic(dir / "index.html", analysis::toHtml(report));
+    std::printf("wrote %s/%sresults.json, results.csv (%zu configurations)\n", output.c_str(), html ? "index.html, " : "",
+                report.entries.size());
 }
 
 void checkOptions(const Options& o) {
@@ -669,14 +670,14 @@ int run(const Options& o) {
     }
     std::vector<const ItemResult*> ordered;
     for (const ItemResult& r : results) ordered.push_back(&r);
-    writeReport(assemble(header, ordered), o.output);
+    writeReport(assemble(header, ordered), o.output, o.html);
     return 0;
 }
 
-int runMerge(const std::vector<std::string>& dirs, const std::string& output) {
+int runMerge(const std::vector<std::string>& dirs, const std::string& output, bool html) {
     std::vector<Partial> shards;
-    for (const std::string& d : dirs) shards.push_back(readPartial(d));
-    writeReport(merge(shards), output);
+    for (const std::string& d : dirs) shards.push_back(readPartial(d, html));
+    writeReport(merge(shards), output, html);
     return 0;
 }
 

@@ -25,10 +25,12 @@ struct Options {
     gpu::ContextOptions gpu;
     std::string shard;       // "i/N": run only the i-th of N slices of the work list, write a partial result (app/study_shard.h)
     bool keepGoing = false;  // skip a scene that fails to load (the report names it) instead of stopping
+    bool html = true;        // false: results.json and results.csv only (a page of every image is too big at 1080p)
 };
 
 int run(const Options& o);
 // `study merge`: the shards' partial results (folders written by --shard) into one report.
-int runMerge(const std::vector<std::string>& shardDirs, const std::string& output);
+// `html` false: results.json and results.csv only, without reading the shards' images.
+int runMerge(const std::vector<std::string>& shardDirs, const std::string& output, bool html = true);
 
 }  // namespace afterglow::study

@@ -61,6 +61,7 @@ Json entryJson(const analysis::StudyEntry& e, const fs::path& dir, const std::st
             {"gpu_ms", number(e.gpuMs)}, {"passes", passes},       {"settings", e.settings}, {"images", images}};
 }
 
+// `dir` empty: without the images.
 analysis::StudyEntry entryOf(const Json& j, const fs::path& dir) {
     analysis::StudyEntry e;
     e.scene = j.at("scene");
@@ -76,7 +77,7 @@ analysis::StudyEntry entryOf(const Json& j, const fs::path& dir) {
     e.settings = j.at("settings");
     const Json& images = j.at("images");
     for (auto [key, img] : {std::pair{"image", &e.image}, {"flip_map", &e.flipMap}, {"diff_map", &e.diffMap}})
-        if (images.contains(key)) *img = loadImage(dir / images[key].get<std::string>());
+        if (images.contains(key) && !dir.empty()) *img = loadImage(dir / images[key].get<std::string>());
     return e;
 }
 
@@ -149,7 +150,7 @@ void writePartial(const Partial& p) {
     fs::rename(tmp, dir);
 }
 
-Partial readPartial(const fs::path& dir) {
+Partial readPartial(const fs::path& dir, bool images) {
     const fs::path file = dir / "shard.json";
     if (!fs::is_directory(dir)) throw Error(dir.string(), "no such shard folder");
     if (!fs::exists(file)) throw Error(dir.string(), "not a study shard (no shard.json)");
@@ -159,7 +160,7 @@ Partial readPartial(const fs::path& dir) {
         p.header = Json::parse(readTextFile(file));
         if (p.header.value("format", "") != kFormat) throw Error(file.string(), fmt::format("not a {} file", kFormat));
         p.shard = {p.header.at("shard").at("index"), p.header.at("shard").at("count")};
-        for (const Json& item : p.header.at("items")) p.items.push_back(itemOf(item, dir));
+        for (const Json& item : p.header.at("items")) p.items.push_back(itemOf(item, images ? dir : fs::path()));
     } catch (const Json::exception& e) { throw Error(file.string(), fmt::format("malformed shard: {}", e.what())); }
     p.header.erase("items");
     p.header.erase("shard");

@@ -47,7 +47,8 @@ struct Partial {
 // Writes `p` into p.dir atomically: everything goes into a temporary folder beside it, renamed
 // into place last, so a killed task leaves no shard (only a temporary that merge ignores).
 void writePartial(const Partial& p);
-Partial readPartial(const std::filesystem::path& dir);
+// `images` false: the entries without their images (for a report without its page).
+Partial readPartial(const std::filesystem::path& dir, bool images = true);
 
 // The report of an unsharded run: the header's fields, then the items in the order of its work
 // list. Used by the unsharded run and by merge alike, so both write the same report.

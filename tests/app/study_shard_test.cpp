@@ -75,6 +75,11 @@ TEST(StudyShard, ThreeShardsMergedEqualTheUnshardedRun) {
     EXPECT_GT(a.size(), 100u);
     ASSERT_EQ(a.size(), b.size());
     for (size_t i = 0; i < a.size(); ++i) EXPECT_TRUE(a[i] == b[i]) << "image " << i << " differs";
+    // --no-html: the same numbers, no page (and no image read).
+    const std::string dirs = s.shardDir(0, 3) + " " + s.shardDir(1, 3) + " " + s.shardDir(2, 3);
+    ASSERT_EQ(study("merge --no-html " + dirs + " -o " + (s.dir.path / "numbers").string()).code, 0);
+    EXPECT_EQ(afterglow::test::measuredEntries(s.dir.path / "numbers/results.json"), merged);
+    EXPECT_FALSE(fs::exists(s.dir.path / "numbers/index.html"));
 }
 
 TEST(StudyShard, BadShardsAreOneLineErrorsNamingThem) {
