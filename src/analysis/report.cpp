@@ -157,7 +157,9 @@ std::vector<FamilySummary> summarize(const StudyReport& r) {
     for (const FamilySpec& f : kFamilies) {
         Accumulator a;
         for (const StudyEntry& e : r.entries)
-            if (e.group == f.group)
+            // A view without one reflective pixel has no reflection to get wrong: its FLIP (a mean
+            // over none) says nothing.
+            if (e.group == f.group && setting(e, "reflective_pixels") != 0.0)
                 a.add(e.name, e.scene, e.flip, *f.costKey ? (e.settings.contains(f.costKey) ? setting(e, f.costKey) : 0.0) : e.gpuMs);
         if (!a.order.empty()) out.push_back({f.family, f.reference, "FLIP", f.costName, a.methods()});
     }

@@ -32,11 +32,22 @@ TEST(ReportSummary, MeansPerMethodAndSceneAndTheParetoFront) {
         r.entries.push_back(aa(scene, "msaa 4x", 0.05 * k, 2.0));
         r.entries.push_back(aa(scene, "ssaa 2x2", 0.05 * k, 4.0));
     }
+    // SSR on a view without reflective pixels: no error to average (only the other view counts).
+    for (auto [scene, pixels] : {std::pair{"scenes/thin.json", 0}, {"scenes/contact.json", 500}}) {
+        StudyEntry e = aa(scene, "ssr=dda reflections", pixels ? 0.3 : 0.0, 1.5);
+        e.group = "ssr_vs_ray_traced";
+        e.settings = {{"reflective_pixels", pixels}};
+        r.entries.push_back(e);
+    }
     StudyEntry v = aa("scenes/thin.json", "bloom=pyramid", 0.3, 1.0);
     v.group = "variant";
     r.entries.push_back(v);
     std::vector<FamilySummary> s = summarize(r);
-    ASSERT_EQ(s.size(), 1u);
+    ASSERT_EQ(s.size(), 2u);
+    EXPECT_EQ(s[1].family, "reflections");
+    ASSERT_EQ(s[1].methods.size(), 1u);
+    EXPECT_NEAR(s[1].methods[0].error, 0.3, 1e-12);
+    EXPECT_EQ(s[1].methods[0].byScene.count("thin"), 0u) << "no reflective pixel there";
     EXPECT_EQ(s[0].family, "anti-aliasing");
     ASSERT_EQ(s[0].methods.size(), 4u);
     const MethodSummary &none = s[0].methods[0], &fxaa = s[0].methods[1], &msaa = s[0].methods[2], &ssaa = s[0].methods[3];
