@@ -22,13 +22,19 @@ static bool strictInputs = false;
 static std::string qualityPreset;  // --preset: its overrides go before the command's --set
 
 // The options every scene-rendering subcommand shares.
-static void addSceneOptions(CLI::App* cmd, std::string& scene, std::vector<std::string>& overrides, afterglow::gpu::ContextOptions& gpu) {
-    cmd->add_option("scene", scene, "scene file (JSON) or built-in name (demo)")->required();
+static void addSharedOptions(CLI::App* cmd, std::string& camera, std::vector<std::string>& overrides, afterglow::gpu::ContextOptions& gpu) {
+    cmd->add_option("--camera", camera, "the scene's camera, by name or index (default: the first)");
     cmd->add_flag("--strict", strictInputs, "treat every warning about an input (a texture not found) as an error");
     cmd->add_option("--set", overrides, "override a setting: path=value (e.g. render.aa=msaa, bloom.variant=gaussian)");
     cmd->add_option("--preset", qualityPreset, "quality preset low|medium|high|ultra (docs/quality-presets.md); --set refines it");
     cmd->add_flag("--validate", gpu.validate, "enable the Khronos validation layer; any message fails the run");
     cmd->add_option("--device", gpu.device, "pick the GPU whose name contains this");
+}
+
+static void addSceneOptions(CLI::App* cmd, std::string& scene, std::string& camera, std::vector<std::string>& overrides,
+                            afterglow::gpu::ContextOptions& gpu) {
+    cmd->add_option("scene", scene, "scene file (JSON) or built-in name (demo)")->required();
+    addSharedOptions(cmd, camera, overrides, gpu);
 }
 
 // --width or --height alone keeps the default size's aspect (16:9 for 1280×720), rather than
@@ -59,7 +65,10 @@ struct Commands {
     view::Options view;
     bool effectNamesOnly = false;
     CLI::App *renderCmd = nullptr, *benchCmd = nullptr, *studyCmd = nullptr, *viewCmd = nullptr, *devicesCmd = nullptr,
-             *effectsCmd = nullptr;
+             *effectsCmd = nullptr, *mergeCmd = nullptr;
+    std::vector<std::string> mergeDirs;  // study merge
+    std::string mergeOutput;
+    bool mergeHtml = true;
     // --width / --height of render, study and view, for keepAspect.
     struct Size {
         CLI::Option *w, *h;
@@ -73,7 +82,7 @@ std::string effectListHelp() { return fmt::format("post effects to run: all, non
 void addRender(CLI::App& app, Commands& c) {
     RenderOptions& ro = c.render;
     CLI::App* render = c.renderCmd = app.add_subcommand("render", "render a scene headless to PNG / EXR");
-    addSceneOptions(render, ro.scene, ro.overrides, ro.gpu);
+    addSceneOptions(render, ro.scene, ro.camera, ro.overrides, ro.gpu);
     render->add_option("-o,--output", ro.png, "image output, .png or .jpg (display-referred, tone mapped)");
     render->add_option("--exr", ro.exr, "EXR output (linear HDR)");
     CLI::Option* w =
@@ -88,6 +97,7 @@ void addRender(CLI::App& app, Commands& c) {
     render->add_option("--frames-dir", ro.framesDir,
                        "write every frame here (frame_00000.png …): the camera path's, or --frames of the scene");
     render->add_option("--video", ro.video, "also encode the frames to this MP4 with ffmpeg");
+    render->add_option("--shard", ro.shard, "with --frames-dir: write only the i-th (0..N-1) of N ranges of the frames: i/N");
     render->add_option("--debug-view", ro.debugView,
                        "output this graph resource instead (e.g. lighting.depth, lighting.normal, ssr.reflection, bloom.down2; a wrong "
                        "name lists the frame's)");
@@ -113,7 +123,7 @@ void addRender(CLI::App& app, Commands& c) {
 void addBench(CLI::App& app, Commands& c) {
     bench::Options& bo = c.bench;
     CLI::App* cmd = c.benchCmd = app.add_subcommand("bench", "per-pass GPU time over resolutions, beside a measured bandwidth floor");
-    addSceneOptions(cmd, bo.scene, bo.overrides, bo.gpu);
+    addSceneOptions(cmd, bo.scene, bo.camera, bo.overrides, bo.gpu);
     cmd->add_option("--resolutions", c.resolutions, "comma-separated WIDTHxHEIGHT list");
     cmd->add_option("--frames", bo.frames, "measured frames per configuration")->check(CLI::Range(1, 100000));
     cmd->add_option("--warmup", bo.warmup, "discarded frames before measuring")->check(CLI::Range(0, 10000));
@@ -131,7 +141,16 @@ void addStudy(CLI::App& app, Commands& c) {
     study::Options& so = c.study;
     CLI::App* cmd = c.studyCmd =
         app.add_subcommand("study", "what each effect changes (PSNR/SSIM/FLIP vs references) and costs, as an HTML report");
-    addSceneOptions(cmd, so.scene, so.overrides, so.gpu);
+    // Not required here: `study merge DIR…` takes none (run() says when neither is given).
+    cmd->add_option("scene", so.scenes, "scene files (JSON) or built-in names, studied in this order");
+    addSharedOptions(cmd, so.camera, so.overrides, so.gpu);
+    cmd->add_option("--shard", so.shard, "run only the i-th (0..N-1) of N slices of the work and write a partial result to -o: i/N");
+    cmd->add_flag("--keep-going", so.keepGoing, "skip a scene that fails to load (the report names it) instead of stopping");
+    cmd->add_flag("!--no-html", so.html, "write results.json and results.csv only (the page inlines every image: too big at 1080p)");
+    c.mergeCmd = cmd->add_subcommand("merge", "assemble the report from the partial results of every --shard i/N");
+    c.mergeCmd->add_option("shards", c.mergeDirs, "the shards' output folders")->required();
+    c.mergeCmd->add_option("-o,--output", c.mergeOutput, "output folder (index.html, results.json, results.csv)")->required();
+    c.mergeCmd->add_flag("!--no-html", c.mergeHtml, "write results.json and results.csv only, without reading the shards' images");
     cmd->add_option("-o,--output", so.output, "output folder (index.html, results.json, results.csv)");
     CLI::Option* w = cmd->add_option("--width", so.width, "image width")->check(CLI::Range(16, 8192));
     CLI::Option* h = cmd->add_option("--height", so.height, "image height")->check(CLI::Range(16, 8192));
@@ -156,7 +175,7 @@ void addStudy(CLI::App& app, Commands& c) {
 void addView(CLI::App& app, Commands& c) {
     view::Options& vo = c.view;
     CLI::App* cmd = c.viewCmd = app.add_subcommand("view", "interactive viewer: free camera, live effect panel, GPU timings, A/B split");
-    addSceneOptions(cmd, vo.scene, vo.overrides, vo.gpu);
+    addSceneOptions(cmd, vo.scene, vo.camera, vo.overrides, vo.gpu);
     CLI::Option* w = cmd->add_option("--width", vo.width, "window width")->check(CLI::Range(64, 16384));
     CLI::Option* h = cmd->add_option("--height", vo.height, "window height")->check(CLI::Range(64, 16384));
     c.sizes.push_back({w, h, &vo.width, &vo.height, view::Options{}.width, view::Options{}.height});
@@ -189,6 +208,7 @@ int runCommand(Commands& c, int argc, char** argv) {
     if (*c.devicesCmd) return runDevices();
     if (*c.effectsCmd) return runEffects(c.effectNamesOnly);
     if (*c.viewCmd) return view::run(c.view);
+    if (*c.mergeCmd) return study::runMerge(c.mergeDirs, c.mergeOutput, c.mergeHtml);
     if (*c.studyCmd) {
         c.study.commandLine = commandLine(argc, argv);
         return study::run(c.study);
@@ -228,7 +248,8 @@ int main(int argc, char** argv) {
     for (const Commands::Size& s : c.sizes) keepAspect(s.w, s.h, *s.width, *s.height, s.defaultW, s.defaultH);
     // The scene and --set of a scene-rendering subcommand, for naming a --set in an error.
     const bool sceneCommand = *c.renderCmd || *c.viewCmd || *c.studyCmd || *c.benchCmd;
-    const std::string& scene = *c.renderCmd ? c.render.scene : *c.viewCmd ? c.view.scene : *c.studyCmd ? c.study.scene : c.bench.scene;
+    const std::string studyScene = c.study.scenes.empty() ? "" : c.study.scenes.front();  // a --set error names the first
+    const std::string& scene = *c.renderCmd ? c.render.scene : *c.viewCmd ? c.view.scene : *c.studyCmd ? studyScene : c.bench.scene;
     std::vector<std::string>& overrides = *c.renderCmd  ? c.render.overrides
                                           : *c.viewCmd  ? c.view.overrides
                                           : *c.studyCmd ? c.study.overrides
