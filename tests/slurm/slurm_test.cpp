@@ -52,6 +52,10 @@ protected:
     static inline double wholeSeconds = 0, arraySeconds = 0;
 
     static void SetUpTestSuite() {
+        if (geteuid() != 0) {
+            skip = "needs root: slurmd starts each job as its user, and the test cluster's slurm.conf runs it as root";
+            return;
+        }
         for (const char* tool : {"munged", "slurmctld", "slurmd", "sbatch", "squeue"})
             if (sh(fmt::format("command -v {}", tool)).code != 0) {
                 skip = fmt::format("{} not installed (Debian: slurm-wlm or slurmctld slurmd slurm-client, munge)", tool);
