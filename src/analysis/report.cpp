@@ -40,6 +40,7 @@ static Json finite(double v) { return std::isfinite(v) ? Json(v) : Json("inf"); 
 Json toJson(const StudyReport& r) {
     Json j;
     j["scene"] = r.scene;
+    j["commit"] = r.commit;
     j["device"] = r.device;
     j["driver"] = r.driver;
     j["command"] = r.commandLine;
@@ -440,8 +441,10 @@ figure{margin:0}figcaption{font-size:12px;max-width:340px}img{image-rendering:pi
     h += "<h1>afterglow study: " + esc(r.scene) + "</h1>";
     for (const auto& [file, error] : r.skipped)
         h += "<p class=\"skipped\"><b>Skipped</b> (it failed to load; --keep-going): " + esc(error) + "</p>";
-    h += fmt::format("<p>{}×{} on <b>{}</b> ({}), {}. FLIP at {:.0f} pixels per degree. Timing: {}.<br>Command: <code>{}</code></p>",
-                     r.width, r.height, esc(r.device), esc(r.driver), esc(r.date), r.pixelsPerDegree, esc(r.timing), esc(r.commandLine));
+    h += fmt::format(
+        "<p>{}×{} on <b>{}</b> ({}), {}. FLIP at {:.0f} pixels per degree. Timing: {}.<br>Command: <code>{}</code>, built from "
+        "<code>{}</code></p>",
+        r.width, r.height, esc(r.device), esc(r.driver), esc(r.date), r.pixelsPerDegree, esc(r.timing), esc(r.commandLine), esc(r.commit));
     h += "<p>Every configuration is compared with its reference: effects with the baseline (no post-processing), "
          "anti-aliasing with the same frame supersampled 16× (SSAA 4×4). Higher PSNR and SSIM, lower FLIP mean closer. "
          "Drag a slider to wipe between an image (left) and its reference (right).</p>";

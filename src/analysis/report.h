@@ -44,6 +44,7 @@ struct TemporalRow {
 
 struct StudyReport {
     std::string scene, device, driver, commandLine, date, timing;
+    std::string commit;  // the source the executable was built from (a "+dirty" one had changes)
     int width = 0, height = 0;
     double pixelsPerDegree = 67.0;
     std::vector<StudyEntry> entries;

@@ -170,6 +170,7 @@ Partial readPartial(const fs::path& dir, bool images) {
 analysis::StudyReport assemble(const Json& header, const std::vector<const ItemResult*>& itemsInOrder) {
     analysis::StudyReport r;
     r.scene = header.at("scene_list");
+    r.commit = header.at("commit");
     r.device = header.at("device");
     r.driver = header.at("driver");
     r.commandLine = header.at("command");

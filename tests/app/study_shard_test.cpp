@@ -8,6 +8,7 @@
 #include <array>
 #include <cstdio>
 #include <fstream>
+#include <regex>
 #include <set>
 
 #include "core/settings.h"
@@ -75,6 +76,13 @@ TEST(StudyShard, ThreeShardsMergedEqualTheUnshardedRun) {
     EXPECT_GT(a.size(), 100u);
     ASSERT_EQ(a.size(), b.size());
     for (size_t i = 0; i < a.size(); ++i) EXPECT_TRUE(a[i] == b[i]) << "image " << i << " differs";
+    // Both say which source they were built from: a git commit (+dirty with local changes).
+    auto commitOf = [&](const char* dir) {
+        std::ifstream in(s.dir.path / dir / "results.json");
+        return Json::parse(in)["commit"].get<std::string>();
+    };
+    EXPECT_TRUE(std::regex_match(commitOf("whole"), std::regex("[0-9a-f]{40}(\\+dirty)?|unknown"))) << commitOf("whole");
+    EXPECT_EQ(commitOf("whole"), commitOf("merged"));
     // --no-html: the same numbers, no page (and no image read).
     const std::string dirs = s.shardDir(0, 3) + " " + s.shardDir(1, 3) + " " + s.shardDir(2, 3);
     ASSERT_EQ(study("merge --no-html " + dirs + " -o " + (s.dir.path / "numbers").string()).code, 0);
