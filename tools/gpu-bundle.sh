@@ -45,5 +45,5 @@ if [ "${1:-}" = "--fuzz" ]; then
   [ -d build/fuzz/corpus ] && cp -r build/fuzz/corpus .gpu/fuzz/grown
 fi
 # The machine takes 64 MiB per call: carry the bundle compressed.
-tar -cJf .gpu.tar.xz .gpu
+tar -cf - .gpu | xz -9e -T2 > .gpu.tar.xz  # -9e: the carry is capped at 64 MiB with the tree
 ls -la .gpu.tar.xz
