@@ -21,7 +21,7 @@ graph::ResourceId addMirrorComposite(PostContext& pc, graph::ResourceId hdr, gra
                              }));
 }
 
-// A pass of ssr.hlsl (`pipe`: its trace, resolve or composite entry). Each reads the image,
+// A pass of ssr.hlsl (`pipe`: its trace or its composite entry). Each reads the image,
 // depth, normal, material and environment at bindings 0-5 and 7 and writes its first output at
 // 6; `extra` images sit at their bindings, and further outputs at theirs.
 struct SsrOutput {
