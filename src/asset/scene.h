@@ -137,6 +137,12 @@ AFTERGLOW_CHOICE(AntiAliasing, "none", "ssaa", "msaa")
 // chain read by roughness with Karis 2014's analytic fit of the DFG term.
 enum class IblSpecular { ggx, box };
 AFTERGLOW_CHOICE(IblSpecular, "ggx", "box")
+// How the scene's surfaces reach the G-buffer (render/geometry_path.h): `gbuffer`, hardware
+// raster writing every target (the reference); `visibility`, hardware raster of depth and a
+// triangle id, then a compute pass that rebuilds the surface from the triangle; `compute`, the
+// same id and depth from a rasterizer in compute shaders. `auto` picks per device.
+enum class Geometry { automatic, gbuffer, visibility, compute };
+AFTERGLOW_CHOICE(Geometry, "auto", "gbuffer", "visibility", "compute")
 
 // Settings of the scene passes (G-buffer, lighting, geometry anti-aliasing).
 struct RenderSettings {
@@ -154,6 +160,7 @@ struct RenderSettings {
     float resolutionScale = 1.0f;
     IblSpecular iblSpecular = IblSpecular::ggx;
     int iblSamples = 64;  // ggx: GGX samples per texel of each prefiltered mip
+    Geometry geometry = Geometry::automatic;
 
     bool msaa() const { return aa == AntiAliasing::msaa && msaaSamples > 1; }
     bool ssaa() const { return aa == AntiAliasing::ssaa && ssaaFactor > 1; }
@@ -171,6 +178,7 @@ struct RenderSettings {
         v.field("resolution_scale", resolutionScale, 0.5f, 1.0f);
         v.choice("ibl_specular", iblSpecular);
         if (v.when(iblSpecular == IblSpecular::ggx)) v.field("ibl_samples", iblSamples, 1, 4096);
+        v.choice("geometry", geometry);
     }
 };
 

@@ -93,7 +93,10 @@ std::vector<uint32_t> ShaderCompiler::compile(const ShaderSource& src) {
     if (!src.prelude.empty()) text = src.prelude + "\n#line 1\n" + text;
     shaderc::Compiler compiler;
     shaderc::CompileOptions opts;
-    opts.SetSourceLanguage(shaderc_source_language_hlsl);
+    // GLSL (.glsl) where glslang's HLSL lacks what a shader needs: 64-bit buffer atomics (the
+    // compute rasterizer). Everything else is HLSL.
+    const bool glsl = file.extension() == ".glsl";
+    opts.SetSourceLanguage(glsl ? shaderc_source_language_glsl : shaderc_source_language_hlsl);
     // SPIR-V 1.3: glslang 12 still emits BufferBlock for HLSL StructuredBuffers, which 1.4+ forbid.
     opts.SetTargetEnvironment(shaderc_target_env_vulkan, shaderc_env_version_vulkan_1_1);
     opts.SetTargetSpirv(shaderc_spirv_version_1_3);
@@ -108,7 +111,7 @@ std::vector<uint32_t> ShaderCompiler::compile(const ShaderSource& src) {
     std::string preText(pre.cbegin(), pre.cend());
     uint64_t key = hash64(preText);
     key = hash64(src.entry, key);
-    key = hash64(fmt::format("{}|{}", int(src.stage), kCacheVersion), key);
+    key = hash64(fmt::format("{}|{}|{}", int(src.stage), kCacheVersion, glsl ? "glsl" : "hlsl"), key);
     for (auto& [k, v] : src.defines) key = hash64(k + "=" + v + ";", key);
     fs::path cached = cacheDir_.empty() ? fs::path() : cacheDir_ / fmt::format("{:016x}.spv", key);
     std::error_code ec;

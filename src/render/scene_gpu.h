@@ -40,6 +40,10 @@ struct SceneGpu {
     std::array<glm::vec3, 9> sh{};
     gpu::Image noShadow;  // 1×1 depth 0 (= far, reversed Z): everything lit
     gpu::Buffer frameUbo, instances, lights;
+    // Per instance, where its triangles lie among all drawn ones and in the geometry buffers
+    // (render/visibility_data.hlsli's DrawRecord): the visibility and compute geometry paths.
+    gpu::Buffer draws;
+    uint64_t drawnTriangles = 0;  // over all instances
     bool hasShadow = false;
     int shadowLight = -1;
     glm::vec3 boundsMin{0}, boundsMax{0};

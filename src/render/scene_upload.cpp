@@ -4,6 +4,7 @@
 #include <glm/gtc/packing.hpp>
 
 #include "common/scene_data.hlsli"
+#include "render/visibility_data.hlsli"
 #include "render/ibl.h"
 #include "render/scene_gpu.h"
 
@@ -69,9 +70,29 @@ void uploadGeometry(gpu::Context& ctx, const Scene& scene, SceneGpu& g) {
     if (vertices.empty()) vertices.push_back({});
     if (indices.empty()) indices.push_back(0);
     g.vertices = gpu::uploadBuffer(ctx, {reinterpret_cast<const uint8_t*>(vertices.data()), vertices.size() * sizeof(Vertex)},
-                                   VK_BUFFER_USAGE_VERTEX_BUFFER_BIT);
-    g.indices =
-        gpu::uploadBuffer(ctx, {reinterpret_cast<const uint8_t*>(indices.data()), indices.size() * 4}, VK_BUFFER_USAGE_INDEX_BUFFER_BIT);
+                                   VK_BUFFER_USAGE_VERTEX_BUFFER_BIT | VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
+    // Storage too: the visibility resolve and the compute rasterizer fetch triangles themselves.
+    g.indices = gpu::uploadBuffer(ctx, {reinterpret_cast<const uint8_t*>(indices.data()), indices.size() * 4},
+                                  VK_BUFFER_USAGE_INDEX_BUFFER_BIT | VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
+}
+
+// Per instance, its first triangle among all drawn ones, its mesh's ranges, material and winding.
+void uploadDrawRecords(gpu::Context& ctx, const Scene& scene, SceneGpu& g) {
+    std::vector<shader::DrawRecord> draws;
+    uint64_t first = 0;
+    for (const Instance& in : scene.instances) {
+        const SceneGpu::MeshRange& r = g.meshes[size_t(in.mesh)];
+        const Material& m = scene.materials[size_t(scene.meshes[size_t(in.mesh)].material)];
+        uint32_t flags = (m.doubleSided ? shader::DRAW_TWO_SIDED : 0) |
+                         (glm::determinant(glm::mat3(in.transform)) < 0.0f ? shader::DRAW_MIRRORED : 0);
+        draws.push_back({uint32_t(first), r.indexCount / 3, r.firstIndex, uint32_t(r.vertexOffset),
+                         uint32_t(scene.meshes[size_t(in.mesh)].material), flags, 0, 0});
+        first += r.indexCount / 3;
+    }
+    g.drawnTriangles = first;
+    if (draws.empty()) draws.push_back({});
+    g.draws = gpu::uploadBuffer(ctx, {reinterpret_cast<const uint8_t*>(draws.data()), draws.size() * sizeof(shader::DrawRecord)},
+                                VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
 }
 
 // Textures with full mip chains, colour space per role, and the 1×1 stand-ins for missing maps.
@@ -179,6 +200,7 @@ float materialAnisotropy(gpu::Context& ctx, const Scene& scene) {
 
 void uploadScene(gpu::Context& ctx, const Scene& scene, SceneGpu& g) {
     uploadGeometry(ctx, scene, g);
+    uploadDrawRecords(ctx, scene, g);
     uploadTextures(ctx, scene, materialAnisotropy(ctx, scene), g);
     uploadMaterials(ctx, scene, g);
     uploadEnvironment(ctx, scene, g);

@@ -1,0 +1,24 @@
+#pragma once
+// The visibility-buffer geometry paths (Burns & Hunt 2013, "The Visibility Buffer: A Cache-Friendly
+// Approach to Deferred Shading"): geometry writes only depth and a triangle id per pixel
+// (shaders/render/visibility_data.hlsli says how the id is made); a compute pass per material
+// then rebuilds each pixel's surface from its triangle (barycentrics and their screen derivatives
+// analytically, so texture mips stay right) and writes the G-buffer lighting reads. The id and
+// depth come from the hardware rasterizer (render.geometry = visibility, this file) or from the
+// compute rasterizer (compute, render/compute_raster.h).
+#include "render/scene_passes.h"
+
+namespace afterglow::render {
+
+struct VisibilityImages {
+    graph::ResourceId id = -1;     // R32_UINT, kVisibilityIdFormat
+    graph::ResourceId depth = -1;  // reversed Z: D32 (raster) or R32F (compute)
+};
+inline constexpr VkFormat kVisibilityIdFormat = VK_FORMAT_R32_UINT;
+
+// The hardware raster of depth and ids at the render size.
+VisibilityImages addVisibilityPass(ScenePassContext& sp, const FrameShape& f);
+// The G-buffer from the ids: one dispatch per material the scene uses. Its depth is vis.depth.
+GBuffer addVisibilityResolvePass(ScenePassContext& sp, const FrameShape& f, const VisibilityImages& vis);
+
+}  // namespace afterglow::render
