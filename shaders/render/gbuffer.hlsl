@@ -11,24 +11,7 @@
 //                                    removed; × the image size gives pixels); 0 where nothing
 //                                    was drawn (lighting fills the sky's)
 //   depth     D32F, reversed Z
-#include "common/frame.hlsli"
-
-BIND(0) ConstantBuffer<FrameConstants> frame;
-BIND(1) StructuredBuffer<InstanceData> instances;
-BIND(2) StructuredBuffer<MaterialData> materials;
-BIND(3) Texture2D<float4> baseColorTex;
-BIND(4) Texture2D<float4> normalTex;
-BIND(5) Texture2D<float4> metalRoughTex;   // glTF: g roughness, b metallic
-BIND(6) Texture2D<float4> occlusionTex;    // r
-BIND(7) Texture2D<float4> emissiveTex;
-BIND(8) Texture2D<float4> specularTex;     // Blinn-Phong specular map (r)
-// Each texture's own sampler: glTF gives every texture its wrap and filter modes.
-BIND(9) SamplerState baseColorSampler;
-BIND(10) SamplerState normalSampler;
-BIND(11) SamplerState metalRoughSampler;
-BIND(12) SamplerState occlusionSampler;
-BIND(13) SamplerState emissiveSampler;
-BIND(14) SamplerState specularSampler;
+#include "render/surface.hlsli"
 
 #include "render/gbuffer_push.hlsli"
 [[vk::push_constant]] ConstantBuffer<GBufferPush> pc;
@@ -74,32 +57,22 @@ struct PSOut {
 
 PSOut psMain(VSOut i, bool front : SV_IsFrontFace) {
     MaterialData m = materials[pc.material];
-    uint flags = uint(m.params2.z);
-    float4 base = m.baseColor * baseColorTex.Sample(baseColorSampler, i.uv);
-    if ((flags & MAT_ALPHA_MASK) != 0 && base.a < m.params2.y) discard;
-
-    float3 n = normalize(i.normal);
-    float3 t = i.tangent.xyz - n * dot(n, i.tangent.xyz);
-    float tl = length(t);
-    if (tl > 1e-6 && (flags & MAT_NORMAL_MAP) != 0) {
-        float3 ts = normalTex.Sample(normalSampler, i.uv).xyz * 2.0 - 1.0;
-        t /= tl;
-        float3 b = cross(n, t) * i.tangent.w;
-        n = normalize(ts.x * t + ts.y * b + ts.z * n);
-    }
-    if (!front) n = -n;  // double-sided: the back face's normal faces the viewer
-
-    float4 mr = metalRoughTex.Sample(metalRoughSampler, i.uv);
-    float ao = occlusionTex.Sample(occlusionSampler, i.uv).r;
-    bool phong = (flags & MAT_BLINN_PHONG) != 0;
-    float roughness = phong ? sqrt(2.0 / (m.params.w + 2.0)) : m.params.x * mr.g;
-    float second = phong ? m.params.z * specularTex.Sample(specularSampler, i.uv).r / 4.0 : m.params.y * mr.b;
-
+    if ((uint(m.params2.z) & MAT_ALPHA_MASK) != 0 && m.baseColor.a * baseColorTex.Sample(baseColorSampler, i.uv).a < m.params2.y) discard;
+    SurfaceInput si;
+    si.normal = i.normal;
+    si.tangent = i.tangent;
+    si.uv = i.uv;
+    si.uvDx = ddx(i.uv);
+    si.uvDy = ddy(i.uv);
+    si.clipNow = i.clipNow;
+    si.clipPrev = i.clipPrev;
+    si.front = front;
+    GBufferTexel t = evaluateSurface(m, si);
     PSOut o;
-    o.albedo = float4(base.rgb, ao);
-    o.normal = encodeNormal(n);
-    o.material = float4(saturate(roughness), saturate(second), m.params2.x, phong ? 1.0 : 0.0);
-    o.emissive = float4(m.emissive.rgb * emissiveTex.Sample(emissiveSampler, i.uv).rgb, 1.0);
-    o.velocity = clipToUv(i.clipNow) - clipToUv(i.clipPrev);
+    o.albedo = t.albedo;
+    o.normal = t.normal;
+    o.material = t.material;
+    o.emissive = t.emissive;
+    o.velocity = t.velocity;
     return o;
 }

@@ -15,6 +15,10 @@
 #ifndef MSAA_SAMPLES
 #define MSAA_SAMPLES 1
 #endif
+// ALBEDO_ENCODED: the albedo image holds display-encoded values in UNORM (the visibility resolve's).
+#ifndef ALBEDO_ENCODED
+#define ALBEDO_ENCODED 0
+#endif
 
 BIND(0) ConstantBuffer<FrameConstants> frame;
 BIND(1) StructuredBuffer<LightData> lights;
@@ -78,7 +82,7 @@ Surface fetch(int2 p, int s) {
     o.emissive = gEmissive.Load(int3(p, 0));
     o.depth = gDepth.Load(int3(p, 0));
 #endif
-    o.albedo = a.rgb;
+    o.albedo = ALBEDO_ENCODED ? srgbDecode(a.rgb) : a.rgb;
     o.ao = a.a;
     return o;
 }

@@ -38,7 +38,8 @@ struct VisibilityPush {
 struct VisibilityResolvePush {
     uint material;
     uint instanceCount;
-    uint2 size;
+    uint writeEmpty;  // this dispatch also clears the pixels nothing covers
+    uint pad;
 };
 SHADER_INTERFACE_END
 

@@ -21,6 +21,7 @@
 #include "gpu/shader.h"
 #include "graph/graph.h"
 #include "render/renderer.h"
+#include "render/visibility.h"
 
 namespace afterglow::bench {
 
@@ -60,6 +61,17 @@ Json toJson(const PassReport& r) {
 }
 
 namespace {
+
+// The passes that make the G-buffer on each geometry path (render/visibility.h), the shadow map apart.
+constexpr const char* kGeometryPasses = "gbuffer|visibility|compute_raster";
+
+// The message of the Error `f` throws, "" when none.
+std::string errorMessage(const std::function<void()>& f) {
+    try {
+        f();
+    } catch (const Error& e) { return e.what(); }
+    return "";
+}
 
 using Clock = std::chrono::steady_clock;
 
@@ -349,36 +361,78 @@ struct BenchRun {
                 aaOv.push_back(fmt::format("render.aa=msaa render.msaa_samples={}", n));
             }
         out.push_back(compare("geometry (gbuffer+lighting)", "gbuffer|lighting", aa, aaOv, w, h));
+        out.push_back(geometryComparison(w, h));
         return out;
     }
 
-    // The G-buffer's time as the triangle count grows: 1, 8 and 64 teapots over the scene.
+    // The scene with `n` copies of one model spread over the floor: `model` a scene-file model
+    // entry (path and node), its footprint scaled to fit a side of the grid.
+    Scene gridScene(const Json& model, int n, const std::string& geometry) {
+        Json doc = sceneDocument(o.scene);
+        Json models = Json::array();
+        int side = int(std::ceil(std::sqrt(double(n))));
+        for (int i = 0; i < n; ++i) {
+            Json m = model;
+            m["origin"] = "bottom_center";
+            m["scale"] = m.value("scale", 1.0) * 2.5 / side;
+            m["position"] = {(i % side - (side - 1) / 2.0) * 8.0 / side, 0.0, (i / side) * 8.0 / side - 2.0};
+            models.push_back(m);
+        }
+        doc["models"] = models;
+        doc["render"]["geometry"] = geometry;
+        return parseScene(doc, "");
+    }
+
+    // One row of the scaling table: the geometry passes' time (the path's raster and resolve, the
+    // shadow map apart) and the frame's, and the triangles drawn per second of the geometry passes.
+    Json scalingRow(const std::string& path, const std::string& name, const Json& model, int n) {
+        Scene s = gridScene(model, n, path);
+        size_t tris = 0;
+        for (const Instance& in : s.instances) tris += s.meshes[size_t(in.mesh)].indices.size() / 3;
+        render::Renderer r(ctx, compiler, s);
+        if (!o.effects.empty()) post::applyEffectList(r.postSettings(), o.effects);
+        FrameSeries fs = measure(r, scalingWidth, scalingHeight, o.warmup, o.frames, serial, ctx, o.orbit);
+        double g = medianOf(fs, kGeometryPasses), frame = stats(fs.gpuMs).median;
+        std::printf("  %-10s %3d %-7s %9zu triangles: geometry %8.3f ms (%7.1f Mtri/s), frame %8.3f ms\n", path.c_str(), n, name.c_str(),
+                    tris, g, g > 0 ? double(tris) / g / 1e3 : 0.0, frame);
+        return {{"geometry", path}, {"model", name}, {"instances", n}, {"triangles", tris}, {"geometry_ms", g}, {"frame_ms", frame},
+                {"triangles_per_second", g > 0 ? double(tris) / (g * 1e-3) : 0.0}};
+    }
+
+    // Frame and geometry time as the triangle count grows, per geometry path: 1, 8 and 64 teapots
+    // over the scene, then (with --dragon) 1, 4 and 12 Stanford dragons (871k triangles each, to
+    // 10.5M).
     Json scaling(uint32_t w, uint32_t h) {
+        scalingWidth = w, scalingHeight = h;
         std::printf("\nscaling with triangles at %ux%u\n", w, h);
         Json sc = Json::array();
-        for (int n : {1, 8, 64}) {
-            Json doc = sceneDocument(o.scene);
-            Json models = Json::array();
-            int side = int(std::ceil(std::sqrt(double(n))));
-            for (int i = 0; i < n; ++i)
-                models.push_back({{"path", "/usr/share/assimp/models/Collada/teapot_instancenodes.DAE"},
-                                  {"node", "Teapot01-node"},
-                                  {"origin", "bottom_center"},
-                                  {"scale", 2.5 / side},
-                                  {"position", {(i % side - (side - 1) / 2.0) * 8.0 / side, 0.0, (i / side) * 8.0 / side - 2.0}}});
-            doc["models"] = models;
-            Scene s = parseScene(doc, "");
-            size_t tris = 0;
-            for (const Instance& in : s.instances) tris += s.meshes[size_t(in.mesh)].indices.size() / 3;
-            render::Renderer r(ctx, compiler, s);
-            if (!o.effects.empty()) post::applyEffectList(r.postSettings(), o.effects);
-            FrameSeries fs = measure(r, w, h, o.warmup, o.frames, serial, ctx, o.orbit);
-            double g = medianOf(fs, "gbuffer"), frame = stats(fs.gpuMs).median;
-            sc.push_back({{"instances", n}, {"triangles", tris}, {"gbuffer_ms", g}, {"frame_ms", frame}});
-            std::printf("  %3d teapots, %8zu triangles: gbuffer %8.3f ms, frame %8.3f ms\n", n, tris, g, frame);
+        const Json teapot = {{"path", "/usr/share/assimp/models/Collada/teapot_instancenodes.DAE"}, {"node", "Teapot01-node"}};
+        for (const std::string& path : geometryPaths()) {
+            for (int n : {1, 8, 64}) sc.push_back(scalingRow(path, "teapot", teapot, n));
+            if (!o.dragon.empty())
+                for (int n : {1, 4, 12}) sc.push_back(scalingRow(path, "dragon", {{"path", o.dragon}}, n));
         }
         return sc;
     }
+
+    // The geometry paths this device takes (compute needs 64-bit buffer atomics).
+    std::vector<std::string> geometryPaths() const {
+        std::vector<std::string> paths{"gbuffer", "visibility"};
+        RenderSettings rs;
+        rs.geometry = Geometry::compute;
+        if (errorMessage([&] { render::geometryPath(ctx, rs); }).empty()) paths.push_back("compute");
+        return paths;
+    }
+
+    // The geometry paths against each other on the bench's scene.
+    Json geometryComparison(uint32_t w, uint32_t h) {
+        std::vector<Config> cfgs;
+        std::vector<std::string> ov;
+        for (const std::string& p : geometryPaths()) cfgs.push_back({p, [](post::ChainSettings&) {}}), ov.push_back("render.geometry=" + p);
+        return compare("geometry path (render.geometry)", kGeometryPasses, cfgs, ov, w, h);
+    }
+
+    uint32_t scalingWidth = 0, scalingHeight = 0;
 };
 
 }  // namespace

@@ -130,6 +130,8 @@ void addBench(CLI::App& app, Commands& c) {
     cmd->add_option("--effects", bo.effects, effectListHelp());
     cmd->add_flag("!--no-variants", bo.variants, "skip the variant comparisons");
     cmd->add_flag("!--no-scaling", bo.scaling, "skip the triangle-count scaling");
+    cmd->add_option("--dragon", bo.dragon, "the Stanford dragon PLY (tools/fetch-dragon.sh): scaling goes on to 10.5M triangles")
+        ->check(CLI::ExistingFile);
     cmd->add_option("--orbit", bo.orbit, "turn the camera this many degrees a frame about its target (motion: motion blur, TAA)")
         ->check(CLI::Range(-30.0f, 30.0f));
     cmd->add_option("-o,--output", bo.output, "JSON report");

@@ -17,6 +17,7 @@
 #include "render/scene_gpu.h"
 #include "render/scene_passes.h"
 #include "render/specular_ibl.h"
+#include "render/visibility.h"
 
 namespace afterglow::render {
 
@@ -251,8 +252,9 @@ void Renderer::buildGraph(const FrameRequest& req) {
     FrameShape shape = frameShape(ctx_, scene_.render, size.x, size.y);
     graph_ = std::make_unique<graph::RenderGraph>(ctx_);
     ScenePassContext sp{ctx_, pipelines_, samplers_, *graph_, *gpu_, scene_};
-    ResourceId shadow = addShadowPass(sp, uint32_t(scene_.render.shadowMapSize));
-    GBuffer gbuffer = addGBufferPass(sp, shape);
+    const Geometry geometry = geometryPath(ctx_, scene_.render);
+    ResourceId shadow = addShadowPass(sp, uint32_t(scene_.render.shadowMapSize), geometry);
+    GBuffer gbuffer = addSurfacePasses(sp, shape, geometry);
     post::FrameInputs surface;
     surface.depth = gbuffer.depth;
     surface.normal = gbuffer.normal;
@@ -471,9 +473,10 @@ FrameResult Renderer::render(const FrameRequest& req) {
     // and their variants); per-frame data (camera, lights, the flare's light) and every numeric
     // setting are read when the passes are recorded, each frame, from the latest values.
     const glm::uvec2 size = sceneSize(req, rs);
-    std::string key = fmt::format("{}x{}|{}x{}|{}|{}|{}|{}|{}|{}|{}|{}|{}|{}|{}", req.width, req.height, size.x, size.y, nameOf(rs.aa),
+    std::string key = fmt::format("{}x{}|{}x{}|{}|{}|{}|{}|{}|{}|{}|{}|{}|{}|{}|{}", req.width, req.height, size.x, size.y, nameOf(rs.aa),
                                   rs.msaaSamples, rs.ssaaFactor, rs.shadowMapSize, req.readLdr, req.readHdr, post::chainShapeKey(post_),
-                                  req.readResource, req.debugView, req.ambientOcclusion != nullptr, req.reflection != nullptr);
+                                  req.readResource, req.debugView, req.ambientOcclusion != nullptr, req.reflection != nullptr,
+                                  nameOf(rs.geometry));
     // An effect that wants the projection jittered (TAA) adds its offset to the request's.
     FrameRequest jittered = req;
     jittered.jitter += post::chainJitter(post_, frameIndex_, rs.resolutionScale);

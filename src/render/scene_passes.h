@@ -37,6 +37,9 @@ FrameShape frameShape(const gpu::Context& ctx, const RenderSettings& rs, uint32_
 struct GBuffer {
     graph::ResourceId albedo = -1, normal = -1, material = -1, emissive = -1, depth = -1;
     graph::ResourceId velocity = -1;  // 0 where nothing was drawn
+    // albedo holds display-encoded (sRGB) values in a UNORM image that lighting decodes (the
+    // visibility resolve writes storage images, which sRGB formats cannot be).
+    bool albedoEncoded = false;
 };
 
 // The lit image and the surface it shows, single-sample at the output size once resolved: what

@@ -15,6 +15,19 @@ struct VisibilityImages {
     graph::ResourceId depth = -1;  // reversed Z: D32 (raster) or R32F (compute)
 };
 inline constexpr VkFormat kVisibilityIdFormat = VK_FORMAT_R32_UINT;
+// The resolve's albedo: display-encoded values in UNORM (sRGB formats cannot be storage images).
+inline constexpr VkFormat kAlbedoEncodedFormat = VK_FORMAT_R8G8B8A8_UNORM;
+
+// Throws when the scene's drawn triangles do not fit the 32-bit id.
+void checkIdBudget(const SceneGpu& g);
+
+// The path render.geometry names, `auto` chosen for this device; throws (one line naming the
+// setting and what is missing) when the device or the other settings cannot take it.
+Geometry geometryPath(const gpu::Context& ctx, const RenderSettings& rs);
+// The passes that make the G-buffer by that path.
+GBuffer addSurfacePasses(ScenePassContext& sp, const FrameShape& f, Geometry path);
+// The shadow map by that path (the compute path rasterizes it in compute too).
+graph::ResourceId addShadowPass(ScenePassContext& sp, uint32_t mapSize, Geometry path);
 
 // The hardware raster of depth and ids at the render size.
 VisibilityImages addVisibilityPass(ScenePassContext& sp, const FrameShape& f);

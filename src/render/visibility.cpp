@@ -1,0 +1,203 @@
+#include "render/visibility.h"
+
+#include <fmt/format.h>
+
+#include <set>
+
+#include "core/error.h"
+#include "render/visibility_data.hlsli"
+
+namespace afterglow::render {
+
+using graph::PassKind;
+using graph::ResourceId;
+using graph::Usage;
+
+Geometry geometryPath(const gpu::Context& ctx, const RenderSettings& rs) {
+    Geometry g = rs.geometry;
+    // auto: the G-buffer path until the visibility paths are measured faster on a device.
+    if (g == Geometry::automatic) g = Geometry::gbuffer;
+    if (g != Geometry::gbuffer && rs.msaa())
+        throw Error("render.geometry", fmt::format("{} does not take MSAA yet: use render.geometry=gbuffer with render.aa=msaa", nameOf(g)));
+    if (g == Geometry::compute) throw Error("render.geometry", "compute: not built yet");
+    (void)ctx;
+    return g;
+}
+
+GBuffer addSurfacePasses(ScenePassContext& sp, const FrameShape& f, Geometry path) {
+    if (path == Geometry::gbuffer) return addGBufferPass(sp, f);
+    return addVisibilityResolvePass(sp, f, addVisibilityPass(sp, f));
+}
+
+ResourceId addShadowPass(ScenePassContext& sp, uint32_t mapSize, Geometry path) {
+    (void)path;
+    return addShadowPass(sp, mapSize);
+}
+
+void checkIdBudget(const SceneGpu& g) {
+    if (g.drawnTriangles >= uint64_t(UINT32_MAX))
+        throw Error("render.geometry", fmt::format("the scene draws {} triangles, beyond the visibility buffer's 32-bit id (at most {})",
+                                                   g.drawnTriangles, UINT32_MAX - 1u));
+}
+
+// The raster pipelines: one-sided (back faces culled) or two-sided, opaque (position only) or
+// alpha-masked (the base colour's alpha decides).
+static const gpu::Pipeline& visibilityPipeline(gpu::PipelineCache& pipelines, VkSampleCountFlagBits samples, bool twoSided, bool masked) {
+    gpu::Pipeline::GraphicsDesc d;
+    d.vertex = {"render/visibility.hlsl", masked ? "vsMasked" : "vsMain", VK_SHADER_STAGE_VERTEX_BIT, {}};
+    d.fragment = {"render/visibility.hlsl", masked ? "psMasked" : "psMain", VK_SHADER_STAGE_FRAGMENT_BIT, {}};
+    d.colorFormats = {kVisibilityIdFormat};
+    d.depthFormat = kDepthFormat;
+    d.samples = samples;
+    d.cull = twoSided ? VK_CULL_MODE_NONE : VK_CULL_MODE_BACK_BIT;
+    d.positionOnly = true;
+    d.dynamicFrontFace = true;
+    d.pushBytes = sizeof(shader::VisibilityPush);
+    return pipelines.graphics(fmt::format("visibility:{}:{}:{}", int(samples), int(twoSided), int(masked)), d);
+}
+
+// One instance's draw: its pipeline, its base colour (masked materials), winding and first triangle.
+static void drawVisibility(VkCommandBuffer cmd, gpu::Context& ctx, gpu::PipelineCache& pipelines, const SceneGpu& sg, const Scene& scene,
+                           size_t i, VkSampleCountFlagBits samples, VkSampler fallbackSampler, uint32_t firstTriangle) {
+    const Instance& inst = scene.instances[i];
+    const Mesh& mesh = scene.meshes[size_t(inst.mesh)];
+    const Material& m = scene.materials[size_t(mesh.material)];
+    const gpu::Pipeline& pipe = visibilityPipeline(pipelines, samples, m.doubleSided, m.alphaMask);
+    gpu::bindPipeline(cmd, pipe);
+    int t = m.baseColorTex;
+    gpu::Descriptors()
+        .buffer(0, sg.instances.handle())
+        .buffer(1, sg.materials.handle())
+        .sampled(2, t >= 0 ? sg.textures[size_t(t)].view() : sg.white.view())
+        .sampler(3, t >= 0 ? sg.textureSamplers[size_t(t)] : fallbackSampler)
+        .buffer(4, sg.vertices.handle())
+        .push(ctx, cmd, pipe);
+    bool mirrored = glm::determinant(glm::mat3(inst.transform)) < 0.0f;
+    vkCmdSetFrontFace(cmd, mirrored ? VK_FRONT_FACE_CLOCKWISE : VK_FRONT_FACE_COUNTER_CLOCKWISE);
+    gpu::pushConstants(cmd, pipe, shader::VisibilityPush{uint32_t(i), uint32_t(mesh.material), firstTriangle, 0});
+    const auto& r = sg.meshes[size_t(inst.mesh)];
+    vkCmdDrawIndexed(cmd, r.indexCount, 1, r.firstIndex, r.vertexOffset, 0);
+}
+
+VisibilityImages addVisibilityPass(ScenePassContext& sp, const FrameShape& f) {
+    checkIdBudget(sp.gpu);
+    // Built here, not while recording: the cache may compile.
+    for (int twoSided = 0; twoSided < 2; ++twoSided)
+        for (int masked = 0; masked < 2; ++masked) visibilityPipeline(sp.pipelines, f.samples, twoSided, masked);
+    VkSampler matSampler = sp.samplers.linearRepeat.handle();
+    gpu::Context* ctx = &sp.ctx;
+    gpu::PipelineCache* pipelines = &sp.pipelines;
+    const SceneGpu* sg = &sp.gpu;
+    const Scene* scene = &sp.scene;
+    const uint32_t rw = f.renderWidth, rh = f.renderHeight;
+    const VkSampleCountFlagBits samples = f.samples;
+    VisibilityImages v;
+    sp.graph
+        .addPass("visibility", PassKind::Graphics,
+                 [&](graph::PassBuilder& b) {
+                     v.id = b.create("visibility.id", rw, rh, kVisibilityIdFormat, Usage::ColorAttachment, 1, samples);
+                     v.depth = b.create("gbuffer.depth", rw, rh, kDepthFormat, Usage::DepthAttachment, 1, samples);
+                 })
+        .execute([=](graph::PassContext& p) {
+            beginRendering(p.cmd, {p.image(v.id).view()}, p.image(v.depth).view(), rw, rh);
+            VkDeviceSize off = 0;
+            VkBuffer vb = sg->vertices.handle();
+            vkCmdBindVertexBuffers(p.cmd, 0, 1, &vb, &off);
+            vkCmdBindIndexBuffer(p.cmd, sg->indices.handle(), 0, VK_INDEX_TYPE_UINT32);
+            uint32_t first = 0;
+            for (size_t i = 0; i < scene->instances.size(); ++i) {
+                drawVisibility(p.cmd, *ctx, *pipelines, *sg, *scene, i, samples, matSampler, first);
+                first += sg->meshes[size_t(scene->instances[i].mesh)].indexCount / 3;
+            }
+            vkCmdEndRendering(p.cmd);
+        });
+    return v;
+}
+
+// The materials the instances use, each once, in order.
+static std::vector<uint32_t> usedMaterials(const Scene& scene) {
+    std::set<uint32_t> seen;
+    std::vector<uint32_t> out;
+    for (const Instance& in : scene.instances) {
+        uint32_t m = uint32_t(scene.meshes[size_t(in.mesh)].material);
+        if (seen.insert(m).second) out.push_back(m);
+    }
+    return out;
+}
+
+// One material's dispatch over the image: its textures bound, pixels of others skipped.
+static void resolveMaterial(VkCommandBuffer cmd, gpu::Context& ctx, const gpu::Pipeline& pipe, const SceneGpu& sg, const Scene& scene,
+                            const std::array<VkImageView, 6>& images, uint32_t material, bool writeEmpty, VkSampler fallbackSampler,
+                            uint32_t w, uint32_t h) {
+    static const Material none{};  // a scene without materials draws nothing; its dispatch clears
+    const Material& m = material < scene.materials.size() ? scene.materials[material] : none;
+    auto tex = [&](int t, const gpu::Image& fallback) { return t >= 0 ? sg.textures[size_t(t)].view() : fallback.view(); };
+    auto smp = [&](int t) { return t >= 0 ? sg.textureSamplers[size_t(t)] : fallbackSampler; };
+    gpu::Descriptors()
+        .uniform(0, sg.frameUbo.handle())
+        .buffer(1, sg.instances.handle())
+        .buffer(2, sg.materials.handle())
+        .sampled(3, tex(m.baseColorTex, sg.white))
+        .sampled(4, tex(m.normalTex, sg.flatNormal))
+        .sampled(5, tex(m.metalRoughTex, sg.white))
+        .sampled(6, tex(m.occlusionTex, sg.white))
+        .sampled(7, tex(m.emissiveTex, sg.white))
+        .sampled(8, tex(m.specularTex, sg.white))
+        .sampler(9, smp(m.baseColorTex))
+        .sampler(10, smp(m.normalTex))
+        .sampler(11, smp(m.metalRoughTex))
+        .sampler(12, smp(m.occlusionTex))
+        .sampler(13, smp(m.emissiveTex))
+        .sampler(14, smp(m.specularTex))
+        .buffer(15, sg.draws.handle())
+        .buffer(16, sg.vertices.handle())
+        .buffer(17, sg.indices.handle())
+        .sampled(18, images[0])
+        .storage(19, images[1])
+        .storage(20, images[2])
+        .storage(21, images[3])
+        .storage(22, images[4])
+        .storage(23, images[5])
+        .push(ctx, cmd, pipe);
+    gpu::pushConstants(cmd, pipe, shader::VisibilityResolvePush{material, uint32_t(scene.instances.size()), writeEmpty ? 1u : 0u, 0});
+    gpu::dispatch2D(cmd, w, h);
+}
+
+GBuffer addVisibilityResolvePass(ScenePassContext& sp, const FrameShape& f, const VisibilityImages& vis) {
+    const gpu::Pipeline& pipe = sp.pipelines.compute({"render/visibility_resolve.hlsl", "main", VK_SHADER_STAGE_COMPUTE_BIT, {}},
+                                                     sizeof(shader::VisibilityResolvePush));
+    VkSampler matSampler = sp.samplers.linearRepeat.handle();
+    gpu::Context* ctx = &sp.ctx;
+    const SceneGpu* sg = &sp.gpu;
+    const Scene* scene = &sp.scene;
+    const std::vector<uint32_t> materials = usedMaterials(sp.scene);
+    const uint32_t rw = f.renderWidth, rh = f.renderHeight;
+    GBuffer g;
+    g.depth = vis.depth;
+    g.albedoEncoded = true;
+    const ResourceId id = vis.id;
+    sp.graph
+        .addPass("visibility.resolve", PassKind::Compute,
+                 [&](graph::PassBuilder& b) {
+                     b.read(id);
+                     g.albedo = b.create("gbuffer.albedo", rw, rh, kAlbedoEncodedFormat, Usage::StorageWrite);
+                     g.normal = b.create("gbuffer.normal", rw, rh, kNormalFormat, Usage::StorageWrite);
+                     g.material = b.create("gbuffer.material", rw, rh, kMaterialFormat, Usage::StorageWrite);
+                     g.emissive = b.create("gbuffer.emissive", rw, rh, kEmissiveFormat, Usage::StorageWrite);
+                     g.velocity = b.create("gbuffer.velocity", rw, rh, kVelocityFormat, Usage::StorageWrite);
+                     b.viewAs(g.velocity, graph::ViewAs::Velocity);
+                 })
+        .execute([=, &pipe](graph::PassContext& p) {
+            gpu::bindPipeline(p.cmd, pipe);
+            std::array<VkImageView, 6> images{p.image(id).view(),       p.image(g.albedo).view(),   p.image(g.normal).view(),
+                                              p.image(g.material).view(), p.image(g.emissive).view(), p.image(g.velocity).view()};
+            // Each pixel is written by one dispatch only (its material's, or the first for empty
+            // pixels): no barrier between them.
+            for (size_t k = 0; k < materials.size(); ++k)
+                resolveMaterial(p.cmd, *ctx, pipe, *sg, *scene, images, materials[k], k == 0, matSampler, rw, rh);
+            if (materials.empty()) resolveMaterial(p.cmd, *ctx, pipe, *sg, *scene, images, 0, true, matSampler, rw, rh);
+        });
+    return g;
+}
+
+}  // namespace afterglow::render
