@@ -250,6 +250,12 @@ void Context::createDevice() {
     if (!supported.shaderStorageImageWriteWithoutFormat)
         throw Error("vulkan", fmt::format("{}: lacks shaderStorageImageWriteWithoutFormat", info_.name));
     anisotropy_ = supported.samplerAnisotropy;
+    VkPhysicalDeviceVulkan12Features has12{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_2_FEATURES};
+    VkPhysicalDeviceFeatures2 has{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2};
+    has.pNext = &has12;
+    vkGetPhysicalDeviceFeatures2(phys_, &has);
+    int64_ = supported.shaderInt64;
+    int64Atomics_ = int64_ && has12.shaderBufferInt64Atomics;
 
     VkPhysicalDeviceVulkan13Features f13{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_3_FEATURES};
     f13.dynamicRendering = VK_TRUE;
@@ -257,6 +263,7 @@ void Context::createDevice() {
     VkPhysicalDeviceVulkan12Features f12{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_2_FEATURES};
     f12.timelineSemaphore = VK_TRUE;
     f12.hostQueryReset = VK_TRUE;
+    f12.shaderBufferInt64Atomics = int64Atomics_;
     f12.pNext = &f13;
     VkPhysicalDeviceFeatures2 f2{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2};
     f2.pNext = &f12;
@@ -264,6 +271,7 @@ void Context::createDevice() {
     f2.features.samplerAnisotropy = anisotropy_;
     f2.features.imageCubeArray = supported.imageCubeArray;
     f2.features.depthClamp = supported.depthClamp;
+    f2.features.shaderInt64 = int64_;
 
     float prio = 1.0f;
     VkDeviceQueueCreateInfo qci{VK_STRUCTURE_TYPE_DEVICE_QUEUE_CREATE_INFO};

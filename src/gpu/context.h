@@ -45,6 +45,10 @@ public:
     float timestampPeriodNs() const { return props_.limits.timestampPeriod; }
     bool timestampsSupported() const { return timestamps_; }
     float maxAnisotropy() const { return anisotropy_ ? props_.limits.maxSamplerAnisotropy : 1.0f; }
+    // 64-bit integers in shaders and 64-bit atomics on storage buffers (the compute rasterizer's
+    // depth+id atomicMax), enabled where the device has them.
+    bool shaderInt64() const { return int64_; }
+    bool bufferInt64Atomics() const { return int64Atomics_; }
 
     // Validation messages (warnings and errors) seen since start.
     uint32_t validationMessages() const { return validationMessages_.load(); }
@@ -90,7 +94,7 @@ private:
     VkCommandPool pool_ = VK_NULL_HANDLE;
     VkSemaphore timeline_ = VK_NULL_HANDLE;
     uint64_t timelineValue_ = 0;
-    bool validate_ = false, anisotropy_ = false, timestamps_ = false;
+    bool validate_ = false, anisotropy_ = false, timestamps_ = false, int64_ = false, int64Atomics_ = false;
     uint64_t budget_ = 0, allocated_ = 0, peak_ = 0;
     std::atomic<uint32_t> validationMessages_{0};
     std::atomic<int64_t> liveObjects_{0};

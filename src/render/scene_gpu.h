@@ -3,6 +3,7 @@
 // and the formats of the scene passes' images: what the renderer and its passes share.
 #include <array>
 #include <glm/glm.hpp>
+#include <memory>
 #include <utility>
 #include <vector>
 
@@ -19,6 +20,8 @@ inline constexpr VkFormat kEmissiveFormat = VK_FORMAT_B10G11R11_UFLOAT_PACK32;
 inline constexpr VkFormat kVelocityFormat = VK_FORMAT_R16G16_SFLOAT;
 inline constexpr VkFormat kDepthFormat = VK_FORMAT_D32_SFLOAT;
 inline constexpr VkFormat kHdrFormat = VK_FORMAT_R16G16B16A16_SFLOAT;
+
+struct ComputeRasterState;  // render/compute_raster.cpp
 
 struct SceneGpu {
     gpu::Buffer vertices, indices, materials;
@@ -44,6 +47,9 @@ struct SceneGpu {
     // (render/visibility_data.hlsli's DrawRecord): the visibility and compute geometry paths.
     gpu::Buffer draws;
     uint64_t drawnTriangles = 0;  // over all instances
+    // The compute rasterizer's clusters and persistent buffers, made on its first use
+    // (render/compute_raster.h).
+    std::shared_ptr<ComputeRasterState> computeRaster;
     bool hasShadow = false;
     int shadowLight = -1;
     glm::vec3 boundsMin{0}, boundsMax{0};
