@@ -1,0 +1,395 @@
+#version 460
+// The compute rasterizer (render.geometry = compute, render/compute_raster.h): the visibility
+// buffer's depth and triangle ids, or a depth-only shadow map, without the fixed-function
+// rasterizer. After Nanite's software rasterizer (Karis et al., "Nanite: A Deep Dive",
+// SIGGRAPH 2021) and Schütz, Kerbl & Wimmer 2021, "Rendering Point Clouds with Compute
+// Shaders and Vertex Order Optimization": every pixel is one 64-bit word, depth in the high
+// half and the id in the low half, written with atomicMax, so the nearest triangle wins
+// without any ordering between threads.
+//
+// GLSL, not HLSL: glslang's HLSL front end has no 64-bit atomics. One file, four stages
+// chosen by STAGE (one pipeline each), run in this order by one graph pass:
+//   0 setup   one workgroup per cluster (128 triangles of one instance): instance and cluster
+//             bounds against the frustum, then one thread per triangle: fetch, transform,
+//             clip, cull; small triangles rasterized here, large ones queued
+//   1 bin     each queued triangle's 16×16 tiles that its edges may touch become (tile,
+//             triangle) pairs
+//   2 tile    one workgroup of 16×16 threads per pair, a pixel each: a screen-filling floor
+//             spreads over many workgroups instead of serialising on one thread
+//   3 unpack  the 64-bit words to the id (R32_UINT) and depth (R32F) images
+// DEPTH_ONLY (the shadow map): 32-bit words of depth bits only (positive floats order as
+// unsigned integers), the light's matrix, no face culling, no unpack (C++ copies the words
+// into a D32 image).
+//
+// Rasterization follows Vulkan's rules so the result matches the hardware pass pixel for pixel
+// (Vulkan 1.3 spec, "Rasterization" > "Polygons"): vertices snapped to 8 sub-pixel bits, pixel
+// centres at +0.5, the top-left rule, integer edge functions (Pineda 1988; Giesen, "Triangle
+// rasterization in practice", 2013), so an edge shared by two triangles gives each pixel to
+// exactly one of them. Depth is z/w interpolated linearly in screen space, as the hardware does.
+#extension GL_EXT_shader_explicit_arithmetic_types_int64 : require
+#if !DEPTH_ONLY
+#extension GL_EXT_shader_atomic_int64 : require
+#endif
+
+#ifndef STAGE
+#define STAGE 0
+#endif
+#ifndef DEPTH_ONLY
+#define DEPTH_ONLY 0
+#endif
+
+// The frame's uniform block (common/scene_data.hlsli's FrameConstants), as far as it is read here.
+layout(set = 0, binding = 0, std140) uniform Frame {
+    mat4 view, proj, viewProj, invView, invProj, shadowFromView;
+} frame;
+// InstanceData (common/scene_data.hlsli) is five matrices: modelView, normalView, modelViewProj, …
+layout(set = 0, binding = 1, std430) readonly buffer Instances { mat4 instanceMatrices[]; };
+// DrawRecord (render/visibility_data.hlsli): (firstTriangle, triangleCount, firstIndex,
+// vertexOffset), (material, flags, pad, pad).
+layout(set = 0, binding = 2, std430) readonly buffer Draws { uvec4 draws[]; };
+layout(set = 0, binding = 3, std430) readonly buffer Indices { uint indices[]; };
+// The scene's Vertex (asset/scene.h): 12 floats, the position first.
+layout(set = 0, binding = 4, std430) readonly buffer Vertices { float vertices[]; };
+// Per cluster (render/compute_raster.cpp): (instance, first triangle in its mesh, count, 0),
+// the object-space box's min and max (xyz as float bits).
+layout(set = 0, binding = 5, std430) readonly buffer Clusters { uvec4 clusters[]; };
+// Per instance, its mesh's object-space box: min, max.
+layout(set = 0, binding = 6, std430) readonly buffer InstanceBounds { vec4 instanceBounds[]; };
+#if DEPTH_ONLY
+layout(set = 0, binding = 7, std430) buffer Raster { uint raster[]; };
+#else
+layout(set = 0, binding = 7, std430) buffer Raster { uint64_t raster[]; };
+#endif
+// Large triangles, 4 words each (storeTri), and the (tile, triangle) pairs.
+layout(set = 0, binding = 8, std430) buffer Large { uvec4 large[]; };
+layout(set = 0, binding = 9, std430) buffer Pairs { uvec2 pairs[]; };
+// Overflows: triangles that found the queue or the pair list full and were rasterized by their
+// own thread instead (slower, never lost).
+layout(set = 0, binding = 10, std430) buffer Counters { uint largeCount, pairCount, largeOverflow, pairOverflow; };
+#if !DEPTH_ONLY && STAGE == 3
+layout(set = 0, binding = 11, r32ui) uniform writeonly uimage2D outId;
+layout(set = 0, binding = 12, r32f) uniform writeonly image2D outDepth;
+#endif
+
+// render/compute_raster.cpp's ComputeRasterPush.
+layout(push_constant) uniform Push {
+    uint width, height;
+    uint clusterCount;
+    uint largeCapacity, pairCapacity;
+    float guard;  // the guard band: clip x and y to ±guard·w, so fixed-point coordinates stay within ±2^29
+    uint pad0, pad1;
+} pc;
+
+const uint DRAW_TWO_SIDED = 1u, DRAW_MIRRORED = 2u;  // render/visibility_data.hlsli
+const int ONE = 256, HALF = 128;                     // 8 sub-pixel bits
+const int TILE = 16;                                 // the bin stage's tiles, one workgroup's pixels
+const int SMALL = 16;                                // bounding boxes up to SMALL² pixels stay on their thread
+const uint NO_PAIR = 0xffffffffu;
+
+// A triangle ready to rasterize: fixed-point vertices ordered so that its doubled area is
+// positive (every edge function is then positive inside), the pixels its box may cover, its
+// depth plane (z at p0 and its screen derivatives) and its id.
+struct Tri {
+    ivec2 v0, v1, v2;
+    ivec4 box;  // inclusive pixel range: min xy, max xy
+    vec2 p0;
+    float z0, dzdx, dzdy;
+    uint id;
+};
+
+mat4 clipFromObject(uint instance) {
+#if DEPTH_ONLY
+    return frame.shadowFromView * instanceMatrices[instance * 5u];
+#else
+    return instanceMatrices[instance * 5u + 2u];
+#endif
+}
+
+// ---- rasterization -------------------------------------------------------------------------
+
+// The edge function of a→b at p (twice the signed area of a, b, p): positive on the inside.
+int64_t edgeAt(ivec2 a, ivec2 b, ivec2 p) {
+    return int64_t(b.x - a.x) * int64_t(p.y - a.y) - int64_t(b.y - a.y) * int64_t(p.x - a.x);
+}
+// The top-left rule (y down, interior on the positive side): a top edge is horizontal going
+// +x, a left edge goes up. Pixels exactly on other edges belong to the neighbour: bias -1.
+int64_t edgeBias(ivec2 a, ivec2 b) {
+    int dx = b.x - a.x, dy = b.y - a.y;
+    return (dy < 0 || (dy == 0 && dx > 0)) ? int64_t(0) : int64_t(-1);
+}
+
+void writePixel(Tri t, int x, int y) {
+    float z = t.z0 + t.dzdx * (float(x) + 0.5 - t.p0.x) + t.dzdy * (float(y) + 0.5 - t.p0.y);
+    // Beyond the far plane (the hardware clips there) or not nearer than the cleared 0 (the
+    // hardware's GREATER test fails): nothing. The near side is clipped geometrically.
+    if (!(z > 0.0)) return;
+    z = min(z, 1.0);
+    uint i = uint(y) * pc.width + uint(x);
+#if DEPTH_ONLY
+    atomicMax(raster[i], floatBitsToUint(z));
+#else
+    // The low half is ~id: at equal depth the smaller id wins, as the first-drawn triangle does
+    // under the hardware's GREATER test. ~id is never 0 (ids stay below 2^32 - 1), so a word is
+    // 0 only where nothing was drawn.
+    atomicMax(raster[i], (uint64_t(floatBitsToUint(z)) << 32) | uint64_t(~t.id));
+#endif
+}
+
+// Every pixel centre of lo..hi (inclusive) inside t, stepping the edge functions incrementally.
+void rasterRect(Tri t, ivec2 lo, ivec2 hi) {
+    ivec2 c = lo * ONE + HALF;
+    int64_t e0 = edgeAt(t.v1, t.v2, c) + edgeBias(t.v1, t.v2);
+    int64_t e1 = edgeAt(t.v2, t.v0, c) + edgeBias(t.v2, t.v0);
+    int64_t e2 = edgeAt(t.v0, t.v1, c) + edgeBias(t.v0, t.v1);
+    // One pixel right changes a→b's function by -(b.y - a.y)·ONE, one down by (b.x - a.x)·ONE.
+    int64_t x0 = -int64_t(t.v2.y - t.v1.y) * ONE, x1 = -int64_t(t.v0.y - t.v2.y) * ONE, x2 = -int64_t(t.v1.y - t.v0.y) * ONE;
+    int64_t y0 = int64_t(t.v2.x - t.v1.x) * ONE, y1 = int64_t(t.v0.x - t.v2.x) * ONE, y2 = int64_t(t.v1.x - t.v0.x) * ONE;
+    for (int y = lo.y; y <= hi.y; ++y) {
+        int64_t r0 = e0, r1 = e1, r2 = e2;
+        for (int x = lo.x; x <= hi.x; ++x) {
+            if ((r0 | r1 | r2) >= 0) writePixel(t, x, y);
+            r0 += x0, r1 += x1, r2 += x2;
+        }
+        e0 += y0, e1 += y1, e2 += y2;
+    }
+}
+
+// ---- the large-triangle queue --------------------------------------------------------------
+
+void storeTri(uint slot, Tri t) {
+    large[slot * 4u + 0u] = uvec4(ivec4(t.v0, t.v1));
+    large[slot * 4u + 1u] = uvec4(uvec2(t.v2), t.id, floatBitsToUint(t.dzdy));
+    large[slot * 4u + 2u] = uvec4(t.box);
+    large[slot * 4u + 3u] = floatBitsToUint(vec4(t.p0, t.z0, t.dzdx));
+}
+
+Tri loadTri(uint slot) {
+    uvec4 a = large[slot * 4u], b = large[slot * 4u + 1u], c = large[slot * 4u + 2u], d = large[slot * 4u + 3u];
+    Tri t;
+    t.v0 = ivec2(a.xy), t.v1 = ivec2(a.zw), t.v2 = ivec2(b.xy);
+    t.id = b.z, t.dzdy = uintBitsToFloat(b.w);
+    t.box = ivec4(c);
+    t.p0 = uintBitsToFloat(d.xy), t.z0 = uintBitsToFloat(d.z), t.dzdx = uintBitsToFloat(d.w);
+    return t;
+}
+
+#if STAGE == 0
+// ---- setup ---------------------------------------------------------------------------------
+
+// False when all eight corners of the box lie outside one frustum plane of clip space (-w ≤ x, y ≤ w,
+// 0 ≤ z ≤ w); those half-spaces are linear in clip space, so the test holds behind the eye too.
+bool boxVisible(mat4 m, vec3 lo, vec3 hi) {
+    uint shared_ = 63u;
+    for (int i = 0; i < 8; ++i) {
+        vec4 c = m * vec4(mix(lo, hi, vec3(i & 1, (i >> 1) & 1, (i >> 2) & 1)), 1.0);
+        uint out_ = (c.x < -c.w ? 1u : 0u) | (c.x > c.w ? 2u : 0u) | (c.y < -c.w ? 4u : 0u) | (c.y > c.w ? 8u : 0u) |
+                    (c.z < 0.0 ? 16u : 0u) | (c.z > c.w ? 32u : 0u);
+        shared_ &= out_;
+    }
+    return shared_ == 0u;
+}
+
+// Signed distance to the clip planes that keep the projection finite and the fixed-point
+// coordinates in range: the near plane (z ≤ w) and the guard band (|x|, |y| ≤ guard·w).
+float planeDistance(vec4 c, int plane) {
+    float g = pc.guard * c.w;
+    return plane == 0 ? c.w - c.z : plane == 1 ? g - c.x : plane == 2 ? g + c.x : plane == 3 ? g - c.y : g + c.y;
+}
+uint outcode(vec4 c) {
+    uint o = 0u;
+    for (int p = 0; p < 5; ++p) o |= planeDistance(c, p) < 0.0 ? 1u << p : 0u;
+    // The viewport's own planes and the far plane, for rejection only.
+    return o | (c.x < -c.w ? 32u : 0u) | (c.x > c.w ? 64u : 0u) | (c.y < -c.w ? 128u : 0u) | (c.y > c.w ? 256u : 0u) |
+           (c.z < 0.0 ? 512u : 0u);
+}
+
+// Snaps, culls back faces, orders the vertices and finds the box and depth plane; false when
+// the triangle covers no pixel centre (degenerate, back-facing, between pixel centres, off-screen).
+bool setupTri(vec4 c0, vec4 c1, vec4 c2, uint flags, uint id, out Tri t) {
+    vec2 size = vec2(pc.width, pc.height);
+    vec3 z = vec3(c0.z / c0.w, c1.z / c1.w, c2.z / c2.w);
+    ivec2 f0 = ivec2(roundEven((c0.xy / c0.w * 0.5 + 0.5) * size * ONE));
+    ivec2 f1 = ivec2(roundEven((c1.xy / c1.w * 0.5 + 0.5) * size * ONE));
+    ivec2 f2 = ivec2(roundEven((c2.xy / c2.w * 0.5 + 0.5) * size * ONE));
+    int64_t area = edgeAt(f0, f1, f2);
+    if (area == 0) return false;  // degenerate: the hardware draws nothing
+    // Vulkan's facing: a = -area/2 in framebuffer coordinates, counter-clockwise (a > 0) is front;
+    // a mirroring transform makes clockwise the front (VK_FRONT_FACE_CLOCKWISE in the raster path).
+    bool front = (area < 0) != ((flags & DRAW_MIRRORED) != 0u);
+    if (!front && (flags & DRAW_TWO_SIDED) == 0u) return false;
+    if (area < 0) {
+        ivec2 fs = f1; f1 = f2; f2 = fs;
+        z = z.xzy;
+    }
+    ivec2 lo = max((min(f0, min(f1, f2)) - HALF + ONE - 1) >> 8, ivec2(0));
+    ivec2 hi = min((max(f0, max(f1, f2)) - HALF) >> 8, ivec2(pc.width, pc.height) - 1);
+    if (any(greaterThan(lo, hi))) return false;
+    // The depth plane through the snapped vertices.
+    vec2 p0 = vec2(f0) / ONE, d1 = vec2(f1) / ONE - p0, d2 = vec2(f2) / ONE - p0;
+    float det = d1.x * d2.y - d1.y * d2.x;
+    float dz1 = z.y - z.x, dz2 = z.z - z.x;
+    t.v0 = f0, t.v1 = f1, t.v2 = f2;
+    t.box = ivec4(lo, hi);
+    t.p0 = p0, t.z0 = z.x;
+    t.dzdx = det != 0.0 ? (dz1 * d2.y - dz2 * d1.y) / det : 0.0;
+    t.dzdy = det != 0.0 ? (dz2 * d1.x - dz1 * d2.x) / det : 0.0;
+    t.id = id;
+    return true;
+}
+
+void emitTri(vec4 c0, vec4 c1, vec4 c2, uint flags, uint id) {
+    Tri t;
+    if (!setupTri(c0, c1, c2, flags, id, t)) return;
+    if (t.box.z - t.box.x < SMALL && t.box.w - t.box.y < SMALL) {
+        rasterRect(t, t.box.xy, t.box.zw);
+        return;
+    }
+    uint slot = atomicAdd(largeCount, 1u);
+    if (slot < pc.largeCapacity) {
+        storeTri(slot, t);
+    } else {
+        atomicAdd(largeOverflow, 1u);
+        rasterRect(t, t.box.xy, t.box.zw);
+    }
+}
+
+// Sutherland & Hodgman 1974, one plane. The crossing point is computed from the inside vertex
+// toward the outside one whichever way the edge is walked, so two triangles sharing an edge get
+// bit-identical new vertices and the shared edge stays watertight.
+const int MAXV = 9;
+int clipPolygon(inout vec4 poly[MAXV], int n, int plane) {
+    vec4 outp[MAXV];
+    int m = 0;
+    for (int i = 0; i < n; ++i) {
+        vec4 a = poly[i], b = poly[(i + 1) % n];
+        float da = planeDistance(a, plane), db = planeDistance(b, plane);
+        if (da >= 0.0) outp[m++] = a;
+        if ((da >= 0.0) != (db >= 0.0))
+            outp[m++] = da >= 0.0 ? mix(a, b, da / (da - db)) : mix(b, a, db / (db - da));
+    }
+    poly = outp;
+    return m;
+}
+
+// A triangle crossing the near plane or the guard band: clipped to a convex polygon, drawn as a fan.
+void emitClipped(vec4 c0, vec4 c1, vec4 c2, uint flags, uint id, uint planes) {
+    vec4 poly[MAXV];
+    poly[0] = c0, poly[1] = c1, poly[2] = c2;
+    int n = 3;
+    for (int p = 0; p < 5 && n >= 3; ++p)
+        if ((planes & (1u << p)) != 0u) n = clipPolygon(poly, n, p);
+    for (int i = 2; i < n; ++i) emitTri(poly[0], poly[i - 1], poly[i], flags, id);
+}
+
+vec4 fetchClip(mat4 m, uint index, uint vertexOffset) {
+    uint v = (index + vertexOffset) * 12u;
+    return m * vec4(vertices[v], vertices[v + 1u], vertices[v + 2u], 1.0);
+}
+
+shared bool clusterVisible;
+
+layout(local_size_x = 128) in;
+void main() {
+    uint cluster = gl_WorkGroupID.y * gl_NumWorkGroups.x + gl_WorkGroupID.x;
+    if (cluster >= pc.clusterCount) return;  // the same for the whole workgroup
+    uvec4 head = clusters[cluster * 3u];
+    uint instance = head.x;
+    mat4 m = clipFromObject(instance);
+    // Instance culling, then cluster culling, once per workgroup before any triangle work.
+    if (gl_LocalInvocationIndex == 0u)
+        clusterVisible = boxVisible(m, instanceBounds[instance * 2u].xyz, instanceBounds[instance * 2u + 1u].xyz) &&
+                         boxVisible(m, uintBitsToFloat(clusters[cluster * 3u + 1u].xyz), uintBitsToFloat(clusters[cluster * 3u + 2u].xyz));
+    barrier();
+    if (!clusterVisible || gl_LocalInvocationIndex >= head.z) return;
+    uint tri = head.y + gl_LocalInvocationIndex;
+    uvec4 draw = draws[instance * 2u];
+#if DEPTH_ONLY
+    uint flags = DRAW_TWO_SIDED;  // the shadow map culls no faces, as the raster shadow pass
+#else
+    uint flags = draws[instance * 2u + 1u].y;
+#endif
+    uint i = draw.z + tri * 3u;
+    vec4 c0 = fetchClip(m, indices[i], draw.w), c1 = fetchClip(m, indices[i + 1u], draw.w), c2 = fetchClip(m, indices[i + 2u], draw.w);
+    uint o0 = outcode(c0), o1 = outcode(c1), o2 = outcode(c2);
+    if ((o0 & o1 & o2) != 0u) return;  // all three outside one plane
+    uint id = 1u + draw.x + tri;
+    uint crossing = (o0 | o1 | o2) & 31u;
+    if (crossing != 0u)
+        emitClipped(c0, c1, c2, flags, id, crossing);
+    else
+        emitTri(c0, c1, c2, flags, id);
+}
+
+#elif STAGE == 1
+// ---- bin -----------------------------------------------------------------------------------
+
+// Whether any pixel centre of lo..hi may lie inside t: each edge function's largest value over
+// the rectangle (at the corner its gradient points to) must pass. Conservative, cheap.
+bool rectTouched(Tri t, ivec2 lo, ivec2 hi) {
+    ivec2 a[3] = ivec2[3](t.v1, t.v2, t.v0), b[3] = ivec2[3](t.v2, t.v0, t.v1);
+    for (int e = 0; e < 3; ++e) {
+        ivec2 d = b[e] - a[e];
+        ivec2 c = ivec2(d.y <= 0 ? hi.x : lo.x, d.x >= 0 ? hi.y : lo.y) * ONE + HALF;
+        if (edgeAt(a[e], b[e], c) + edgeBias(a[e], b[e]) < 0) return false;
+    }
+    return true;
+}
+
+bool tileTouched(Tri t, ivec2 tile) {
+    ivec2 lo = max(tile * TILE, t.box.xy), hi = min(tile * TILE + TILE - 1, t.box.zw);
+    return all(lessThanEqual(lo, hi)) && rectTouched(t, lo, hi);
+}
+
+void binTri(uint slot) {
+    Tri t = loadTri(slot);
+    ivec4 tiles = t.box / TILE;
+    uint count = 0u;
+    for (int y = tiles.y; y <= tiles.w; ++y)
+        for (int x = tiles.x; x <= tiles.z; ++x) count += tileTouched(t, ivec2(x, y)) ? 1u : 0u;
+    uint base = atomicAdd(pairCount, count);
+    if (base + count > pc.pairCapacity) {
+        // The list is full: mark what was reserved within it as empty and draw the triangle here.
+        for (uint k = base; k < min(base + count, pc.pairCapacity); ++k) pairs[k] = uvec2(NO_PAIR);
+        atomicAdd(pairOverflow, 1u);
+        rasterRect(t, t.box.xy, t.box.zw);
+        return;
+    }
+    for (int y = tiles.y; y <= tiles.w; ++y)
+        for (int x = tiles.x; x <= tiles.z; ++x)
+            if (tileTouched(t, ivec2(x, y))) pairs[base++] = uvec2(uint(x) | (uint(y) << 16), slot);
+}
+
+// A fixed grid of threads striding over the queue (see render/compute_raster.cpp for why).
+layout(local_size_x = 64) in;
+void main() {
+    uint n = min(largeCount, pc.largeCapacity);
+    for (uint i = gl_GlobalInvocationID.x; i < n; i += gl_NumWorkGroups.x * 64u) binTri(i);
+}
+
+#elif STAGE == 2
+// ---- tile ----------------------------------------------------------------------------------
+
+layout(local_size_x = 16, local_size_y = 16) in;
+void main() {
+    uint n = min(pairCount, pc.pairCapacity);
+    for (uint p = gl_WorkGroupID.x; p < n; p += gl_NumWorkGroups.x) {
+        uvec2 pair = pairs[p];
+        if (pair.x == NO_PAIR) continue;
+        Tri t = loadTri(pair.y);
+        ivec2 px = ivec2(pair.x & 0xffffu, pair.x >> 16) * TILE + ivec2(gl_LocalInvocationID.xy);
+        if (all(greaterThanEqual(px, t.box.xy)) && all(lessThanEqual(px, t.box.zw))) rasterRect(t, px, px);
+    }
+}
+
+#elif STAGE == 3 && !DEPTH_ONLY
+// ---- unpack --------------------------------------------------------------------------------
+
+layout(local_size_x = 8, local_size_y = 8) in;
+void main() {
+    uvec2 p = gl_GlobalInvocationID.xy;
+    if (p.x >= pc.width || p.y >= pc.height) return;
+    uint64_t v = raster[p.y * pc.width + p.x];
+    imageStore(outId, ivec2(p), uvec4(v == 0ul ? 0u : ~uint(v), 0u, 0u, 0u));
+    imageStore(outDepth, ivec2(p), vec4(uintBitsToFloat(uint(v >> 32)), 0.0, 0.0, 0.0));
+}
+#endif

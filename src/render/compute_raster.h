@@ -1,0 +1,39 @@
+#pragma once
+// The compute rasterizer (render.geometry = compute): the visibility buffer's depth and triangle
+// ids (render/visibility.h) made by compute shaders instead of the fixed-function rasterizer,
+// and the shadow map through the same kernels. shaders/render/compute_raster.glsl says how it
+// rasterizes; this file owns its buffers and records its dispatches as one graph pass each.
+#include <string>
+
+#include "render/visibility.h"
+
+namespace afterglow::render {
+
+// What a device with (or without) these features lacks for the compute rasterizer: "" when
+// nothing, else the Vulkan feature's name.
+std::string computeRasterMissing(bool shaderInt64, bool bufferInt64Atomics);
+// Whether `ctx` can run it; else `missing` (when given) names the feature it lacks.
+bool computeRasterSupported(const gpu::Context& ctx, std::string* missing);
+
+// The visibility buffer's ids are 32-bit (shaders/render/visibility_data.hlsli): throws a
+// one-line Error naming render.geometry when the scene draws 2^32 - 1 triangles or more. For
+// both the visibility and the compute paths.
+void checkTriangleIdBudget(uint64_t drawnTriangles);
+
+// Depth (R32F, reversed Z) and ids (R32_UINT) at the render size, as addVisibilityPass gives
+// them. Throws a one-line Error for render.aa = msaa (no multisampled compute raster), for a
+// device without 64-bit atomics and for a scene over the id budget. SSAA needs nothing special.
+VisibilityImages addComputeRasterPass(ScenePassContext& sp, const FrameShape& f);
+// The shadow map (D32, as addShadowPass's) through the same rasterizer; the 1×1 stand-in
+// without a shadow-casting light.
+graph::ResourceId addComputeShadowPass(ScenePassContext& sp, uint32_t mapSize);
+
+// What the last completed frame's pass queued (after a submit has finished): large triangles,
+// (tile, triangle) pairs, and those that found the queue or the list full and were rasterized
+// by one thread instead. For tests and benchmarks; waits for the device.
+struct ComputeRasterCounters {
+    uint32_t large = 0, pairs = 0, largeOverflow = 0, pairOverflow = 0;
+};
+ComputeRasterCounters readComputeRasterCounters(gpu::Context& ctx, const SceneGpu& g, bool shadow);
+
+}  // namespace afterglow::render
