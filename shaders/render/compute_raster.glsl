@@ -206,11 +206,10 @@ uint outcode(vec4 c) {
 // Snaps, culls back faces, orders the vertices and finds the box and depth plane; false when
 // the triangle covers no pixel centre (degenerate, back-facing, between pixel centres, off-screen).
 bool setupTri(vec4 c0, vec4 c1, vec4 c2, uint flags, uint id, out Tri t) {
-    vec2 size = vec2(pc.width, pc.height);
+    vec2 scale = vec2(pc.width, pc.height) * 0.5;
     vec3 z = vec3(c0.z / c0.w, c1.z / c1.w, c2.z / c2.w);
-    ivec2 f0 = ivec2(roundEven((c0.xy / c0.w * 0.5 + 0.5) * size * ONE));
-    ivec2 f1 = ivec2(roundEven((c1.xy / c1.w * 0.5 + 0.5) * size * ONE));
-    ivec2 f2 = ivec2(roundEven((c2.xy / c2.w * 0.5 + 0.5) * size * ONE));
+    vec2 s0 = (c0.xy / c0.w + 1.0) * scale, s1 = (c1.xy / c1.w + 1.0) * scale, s2 = (c2.xy / c2.w + 1.0) * scale;
+    ivec2 f0 = ivec2(roundEven(s0 * ONE)), f1 = ivec2(roundEven(s1 * ONE)), f2 = ivec2(roundEven(s2 * ONE));
     int64_t area = edgeAt(f0, f1, f2);
     if (area == 0) return false;  // degenerate: the hardware draws nothing
     // Vulkan's facing: a = -area/2 in framebuffer coordinates, counter-clockwise (a > 0) is front;
@@ -218,19 +217,21 @@ bool setupTri(vec4 c0, vec4 c1, vec4 c2, uint flags, uint id, out Tri t) {
     bool front = (area < 0) != ((flags & DRAW_MIRRORED) != 0u);
     if (!front && (flags & DRAW_TWO_SIDED) == 0u) return false;
     if (area < 0) {
-        ivec2 fs = f1; f1 = f2; f2 = fs;
+        ivec2 f = f1; f1 = f2; f2 = f;
+        vec2 s = s1; s1 = s2; s2 = s;
         z = z.xzy;
     }
     ivec2 lo = max((min(f0, min(f1, f2)) - HALF + ONE - 1) >> 8, ivec2(0));
     ivec2 hi = min((max(f0, max(f1, f2)) - HALF) >> 8, ivec2(pc.width, pc.height) - 1);
     if (any(greaterThan(lo, hi))) return false;
-    // The depth plane through the snapped vertices.
-    vec2 p0 = vec2(f0) / ONE, d1 = vec2(f1) / ONE - p0, d2 = vec2(f2) / ONE - p0;
+    // The depth plane through the unsnapped vertices, as the hardware sets up its interpolation
+    // (snapping moves a tiny triangle's vertices by a large part of its size).
+    vec2 d1 = s1 - s0, d2 = s2 - s0;
     float det = d1.x * d2.y - d1.y * d2.x;
     float dz1 = z.y - z.x, dz2 = z.z - z.x;
     t.v0 = f0, t.v1 = f1, t.v2 = f2;
     t.box = ivec4(lo, hi);
-    t.p0 = p0, t.z0 = z.x;
+    t.p0 = s0, t.z0 = z.x;
     t.dzdx = det != 0.0 ? (dz1 * d2.y - dz2 * d1.y) / det : 0.0;
     t.dzdy = det != 0.0 ? (dz2 * d1.x - dz1 * d2.x) / det : 0.0;
     t.id = id;

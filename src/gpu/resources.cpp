@@ -148,6 +148,11 @@ void Image::bindMemory(VkDeviceMemory mem, VkDeviceSize offset) {
 VkImageAspectFlags Image::aspect() const { return isDepthFormat(desc_.format) ? VK_IMAGE_ASPECT_DEPTH_BIT : VK_IMAGE_ASPECT_COLOR_BIT; }
 
 void Image::createViews() {
+    // An image only copied to and from (a shadow map filled by a copy and only read back) has no
+    // usage a view may have: it gets none.
+    const VkImageUsageFlags viewable = VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT |
+                                       VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT | VK_IMAGE_USAGE_INPUT_ATTACHMENT_BIT;
+    if (!(desc_.usage & viewable)) return;
     VkImageViewCreateInfo vi{VK_STRUCTURE_TYPE_IMAGE_VIEW_CREATE_INFO};
     vi.image = image_;
     vi.viewType = desc_.cube ? VK_IMAGE_VIEW_TYPE_CUBE : desc_.layers > 1 ? VK_IMAGE_VIEW_TYPE_2D_ARRAY : VK_IMAGE_VIEW_TYPE_2D;
