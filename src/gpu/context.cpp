@@ -272,6 +272,10 @@ void Context::createDevice() {
     f2.features.imageCubeArray = supported.imageCubeArray;
     f2.features.depthClamp = supported.depthClamp;
     f2.features.shaderInt64 = int64_;
+    geometryShader_ = supported.geometryShader;
+    f2.features.geometryShader = geometryShader_;
+    // The visibility resolve writes multisampled G-buffers (render/visibility.h).
+    f2.features.shaderStorageImageMultisample = supported.shaderStorageImageMultisample;
 
     float prio = 1.0f;
     VkDeviceQueueCreateInfo qci{VK_STRUCTURE_TYPE_DEVICE_QUEUE_CREATE_INFO};

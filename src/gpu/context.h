@@ -49,6 +49,9 @@ public:
     // depth+id atomicMax), enabled where the device has them.
     bool shaderInt64() const { return int64_; }
     bool bufferInt64Atomics() const { return int64Atomics_; }
+    // The geometryShader feature, enabled where present: a fragment shader reading its primitive's
+    // index (SV_PrimitiveID, the visibility pass's triangle id) declares the Geometry capability.
+    bool geometryShader() const { return geometryShader_; }
 
     // Validation messages (warnings and errors) seen since start.
     uint32_t validationMessages() const { return validationMessages_.load(); }
@@ -94,7 +97,7 @@ private:
     VkCommandPool pool_ = VK_NULL_HANDLE;
     VkSemaphore timeline_ = VK_NULL_HANDLE;
     uint64_t timelineValue_ = 0;
-    bool validate_ = false, anisotropy_ = false, timestamps_ = false, int64_ = false, int64Atomics_ = false;
+    bool validate_ = false, anisotropy_ = false, timestamps_ = false, int64_ = false, int64Atomics_ = false, geometryShader_ = false;
     uint64_t budget_ = 0, allocated_ = 0, peak_ = 0;
     std::atomic<uint32_t> validationMessages_{0};
     std::atomic<int64_t> liveObjects_{0};

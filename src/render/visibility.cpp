@@ -5,6 +5,7 @@
 #include <set>
 
 #include "core/error.h"
+#include "render/compute_raster.h"
 #include "render/visibility_data.hlsli"
 
 namespace afterglow::render {
@@ -17,27 +18,29 @@ Geometry geometryPath(const gpu::Context& ctx, const RenderSettings& rs) {
     Geometry g = rs.geometry;
     // auto: the G-buffer path until the visibility paths are measured faster on a device.
     if (g == Geometry::automatic) g = Geometry::gbuffer;
-    if (g != Geometry::gbuffer && rs.msaa())
-        throw Error("render.geometry", fmt::format("{} does not take MSAA yet: use render.geometry=gbuffer with render.aa=msaa", nameOf(g)));
-    if (g == Geometry::compute) throw Error("render.geometry", "compute: not built yet");
-    (void)ctx;
+    if (g == Geometry::compute && rs.msaa())
+        throw Error("render.geometry", "compute does not take MSAA (its rasterizer is single-sample): use gbuffer or visibility with render.aa=msaa");
+    std::string missing;
+    if (g == Geometry::compute && !computeRasterSupported(ctx, &missing))
+        throw Error("render.geometry", fmt::format("compute needs {}, which {} lacks", missing, ctx.info().name));
+    VkPhysicalDeviceFeatures has{};
+    vkGetPhysicalDeviceFeatures(ctx.physicalDevice(), &has);
+    if (g == Geometry::visibility && rs.msaa() && !has.shaderStorageImageMultisample)
+        throw Error("render.geometry", fmt::format("visibility with MSAA needs shaderStorageImageMultisample, which {} lacks", ctx.info().name));
+    if (g == Geometry::visibility && !ctx.geometryShader())
+        throw Error("render.geometry", fmt::format("visibility needs geometryShader (a fragment shader's primitive id), which {} lacks",
+                                                   ctx.info().name));
     return g;
 }
 
 GBuffer addSurfacePasses(ScenePassContext& sp, const FrameShape& f, Geometry path) {
     if (path == Geometry::gbuffer) return addGBufferPass(sp, f);
-    return addVisibilityResolvePass(sp, f, addVisibilityPass(sp, f));
+    VisibilityImages vis = path == Geometry::compute ? addComputeRasterPass(sp, f) : addVisibilityPass(sp, f);
+    return addVisibilityResolvePass(sp, f, vis);
 }
 
 ResourceId addShadowPass(ScenePassContext& sp, uint32_t mapSize, Geometry path) {
-    (void)path;
-    return addShadowPass(sp, mapSize);
-}
-
-void checkIdBudget(const SceneGpu& g) {
-    if (g.drawnTriangles >= uint64_t(UINT32_MAX))
-        throw Error("render.geometry", fmt::format("the scene draws {} triangles, beyond the visibility buffer's 32-bit id (at most {})",
-                                                   g.drawnTriangles, UINT32_MAX - 1u));
+    return path == Geometry::compute ? addComputeShadowPass(sp, mapSize) : addShadowPass(sp, mapSize);
 }
 
 // The raster pipelines: one-sided (back faces culled) or two-sided, opaque (position only) or
@@ -80,7 +83,7 @@ static void drawVisibility(VkCommandBuffer cmd, gpu::Context& ctx, gpu::Pipeline
 }
 
 VisibilityImages addVisibilityPass(ScenePassContext& sp, const FrameShape& f) {
-    checkIdBudget(sp.gpu);
+    checkTriangleIdBudget(sp.gpu.drawnTriangles);
     // Built here, not while recording: the cache may compile.
     for (int twoSided = 0; twoSided < 2; ++twoSided)
         for (int masked = 0; masked < 2; ++masked) visibilityPipeline(sp.pipelines, f.samples, twoSided, masked);
@@ -164,8 +167,9 @@ static void resolveMaterial(VkCommandBuffer cmd, gpu::Context& ctx, const gpu::P
 }
 
 GBuffer addVisibilityResolvePass(ScenePassContext& sp, const FrameShape& f, const VisibilityImages& vis) {
-    const gpu::Pipeline& pipe = sp.pipelines.compute({"render/visibility_resolve.hlsl", "main", VK_SHADER_STAGE_COMPUTE_BIT, {}},
-                                                     sizeof(shader::VisibilityResolvePush));
+    const gpu::Pipeline& pipe =
+        sp.pipelines.compute({"render/visibility_resolve.glsl", "main", VK_SHADER_STAGE_COMPUTE_BIT, {{"MSAA_SAMPLES", std::to_string(int(f.samples))}}},
+                             sizeof(shader::VisibilityResolvePush));
     VkSampler matSampler = sp.samplers.linearRepeat.handle();
     gpu::Context* ctx = &sp.ctx;
     const SceneGpu* sg = &sp.gpu;
@@ -180,11 +184,11 @@ GBuffer addVisibilityResolvePass(ScenePassContext& sp, const FrameShape& f, cons
         .addPass("visibility.resolve", PassKind::Compute,
                  [&](graph::PassBuilder& b) {
                      b.read(id);
-                     g.albedo = b.create("gbuffer.albedo", rw, rh, kAlbedoEncodedFormat, Usage::StorageWrite);
-                     g.normal = b.create("gbuffer.normal", rw, rh, kNormalFormat, Usage::StorageWrite);
-                     g.material = b.create("gbuffer.material", rw, rh, kMaterialFormat, Usage::StorageWrite);
-                     g.emissive = b.create("gbuffer.emissive", rw, rh, kEmissiveFormat, Usage::StorageWrite);
-                     g.velocity = b.create("gbuffer.velocity", rw, rh, kVelocityFormat, Usage::StorageWrite);
+                     g.albedo = b.create("gbuffer.albedo", rw, rh, kAlbedoEncodedFormat, Usage::StorageWrite, 1, f.samples);
+                     g.normal = b.create("gbuffer.normal", rw, rh, kNormalFormat, Usage::StorageWrite, 1, f.samples);
+                     g.material = b.create("gbuffer.material", rw, rh, kMaterialFormat, Usage::StorageWrite, 1, f.samples);
+                     g.emissive = b.create("gbuffer.emissive", rw, rh, kEmissiveFormat, Usage::StorageWrite, 1, f.samples);
+                     g.velocity = b.create("gbuffer.velocity", rw, rh, kVelocityFormat, Usage::StorageWrite, 1, f.samples);
                      b.viewAs(g.velocity, graph::ViewAs::Velocity);
                  })
         .execute([=, &pipe](graph::PassContext& p) {

@@ -18,9 +18,6 @@ inline constexpr VkFormat kVisibilityIdFormat = VK_FORMAT_R32_UINT;
 // The resolve's albedo: display-encoded values in UNORM (sRGB formats cannot be storage images).
 inline constexpr VkFormat kAlbedoEncodedFormat = VK_FORMAT_R8G8B8A8_UNORM;
 
-// Throws when the scene's drawn triangles do not fit the 32-bit id.
-void checkIdBudget(const SceneGpu& g);
-
 // The path render.geometry names, `auto` chosen for this device; throws (one line naming the
 // setting and what is missing) when the device or the other settings cannot take it.
 Geometry geometryPath(const gpu::Context& ctx, const RenderSettings& rs);

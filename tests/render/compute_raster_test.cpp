@@ -425,30 +425,3 @@ TEST_F(ComputeRaster, RefusesWhatItCannotDo) {
     e = errorOf([&] { render::addComputeRasterPass(sp, f); });
     EXPECT_NE(e.find("render.aa"), std::string::npos) << e;
 }
-
-TEST_F(ComputeRaster, DemoTiming) {
-    const uint32_t W = 640, H = 360;
-    Scene s = parseScene(demoSceneDocument(), {});
-    gpu::Context& ctx = context();
-    gpu::Samplers samplers(ctx);
-    SceneGpu g;
-    upload(s, cameraView(s.camera), cameraProj(s.camera, W, H), g);
-    graph::RenderGraph graph(ctx);
-    render::ScenePassContext sp{ctx, pipelineCache(), samplers, graph, g, s};
-    render::FrameShape f;
-    f.width = f.renderWidth = W;
-    f.height = f.renderHeight = H;
-    render::VisibilityImages vis = render::addComputeRasterPass(sp, f);
-    graph.addPass("keep", graph::PassKind::Compute, [&](graph::PassBuilder& b) {
-         b.read(vis.id), b.read(vis.depth), b.sideEffect();
-     }).execute([](graph::PassContext&) {});
-    graph.compile();
-    double best = 1e9;
-    for (int i = 0; i < 3; ++i)
-        for (const graph::PassTiming& t : graph.executeSerial())
-            if (t.name == "compute_raster") best = std::min(best, t.ms);
-    render::ComputeRasterCounters n = render::readComputeRasterCounters(ctx, g, false);
-    fmt::print("compute_raster {}x{} demo: {:.2f} ms (best of 3, host-timed); {} triangles, {} large, {} pairs\n", W, H, best,
-               g.drawnTriangles, n.large, n.pairs);
-    RecordProperty("ms", fmt::format("{:.2f}", best));
-}

@@ -16,14 +16,16 @@ namespace {
 
 class GeometryPaths : public GpuTest {};
 
-Json withGeometry(Json doc, const char* geometry) {
+// `doc` drawn by `geometry`, with `aa` (the demo's own is 4× MSAA).
+Json withGeometry(Json doc, const char* geometry, const char* aa = "none") {
     doc["render"]["geometry"] = geometry;
+    doc["render"]["aa"] = aa;
     return doc;
 }
 
 // The scene passes' image (no post effects) by two paths, as PSNR of the 8-bit images.
-double psnrBetween(const Json& doc, const char* a, const char* b, uint32_t w, uint32_t h, const std::filesystem::path& dir = {}) {
-    Rendered ra = renderDoc(withGeometry(doc, a), w, h, dir), rb = renderDoc(withGeometry(doc, b), w, h, dir);
+double psnrBetween(const Json& doc, const char* a, const char* b, uint32_t w, uint32_t h, const char* aa = "none") {
+    Rendered ra = renderDoc(withGeometry(doc, a, aa), w, h), rb = renderDoc(withGeometry(doc, b, aa), w, h);
     return analysis::psnr(ra.frame.ldr, rb.frame.ldr);
 }
 
@@ -47,13 +49,27 @@ TEST_F(GeometryPaths, VisibilityGivesTheGBufferPathsImageOnATexturedNormalMapped
     EXPECT_GT(p, 45.0);
 }
 
-TEST_F(GeometryPaths, VisibilityWithSsaaGivesTheGBufferPathsImage) {
-    Json doc = demoSceneDocument();
-    doc["render"]["aa"] = "ssaa";
-    EXPECT_GT(psnrBetween(doc, "gbuffer", "visibility", 96, 54), 45.0);
+TEST_F(GeometryPaths, VisibilityWithMsaaGivesTheGBufferPathsImage) {
+    for (const char* doc : {"demo", "gltf"}) {
+        double p = psnrBetween(std::string(doc) == "demo" ? demoSceneDocument() : clearCoatScene(), "gbuffer", "visibility", 96, 54, "msaa");
+        RecordProperty(std::string("psnr_db_") + doc, std::to_string(p));
+        EXPECT_GT(p, 45.0) << doc;
+    }
 }
 
-// A plane tilted to grazing under a one-texel checkerboard: the far part reads coarse mips (grey),
+TEST_F(GeometryPaths, ComputeGivesTheGBufferPathsImage) {
+    for (const char* doc : {"demo", "gltf"}) {
+        double p = psnrBetween(std::string(doc) == "demo" ? demoSceneDocument() : clearCoatScene(), "gbuffer", "compute", 96, 54);
+        RecordProperty(std::string("psnr_db_") + doc, std::to_string(p));
+        EXPECT_GT(p, 45.0) << doc;
+    }
+}
+
+TEST_F(GeometryPaths, VisibilityWithSsaaGivesTheGBufferPathsImage) {
+    EXPECT_GT(psnrBetween(demoSceneDocument(), "gbuffer", "visibility", 96, 54, "ssaa"), 45.0);
+}
+
+// A plane seen at grazing angles under a checkerboard of 4-texel squares: the far part reads coarse mips (grey),
 // the near part fine ones. The resolve's derivatives must pick the mips the hardware picks: the
 // two images agree, and both are far from the mip-0 image (which stays black and white).
 TEST_F(GeometryPaths, TextureMipsFromAnalyticDerivativesMatchTheHardware) {
@@ -63,7 +79,7 @@ TEST_F(GeometryPaths, TextureMipsFromAnalyticDerivativesMatchTheHardware) {
     checker.u8.resize(256 * 256 * 4);
     for (int y = 0; y < 256; ++y)
         for (int x = 0; x < 256; ++x) {
-            uint8_t v = ((x + y) & 1) ? 255 : 0;
+            uint8_t v = ((x / 4 + y / 4) & 1) ? 255 : 0;
             uint8_t* p = &checker.u8[size_t(y * 256 + x) * 4];
             p[0] = p[1] = p[2] = v;
             p[3] = 255;
@@ -76,40 +92,29 @@ TEST_F(GeometryPaths, TextureMipsFromAnalyticDerivativesMatchTheHardware) {
                 {"environment", {{"color", {0, 0, 0}}, {"ibl", false}}},
                 {"render", {{"ambient", 1.0}}},
                 {"camera", {{"position", {0, 0.3, 6}}, {"target", {0, 0.3, -4}}, {"fov", 20.0}}}};
-    Rendered hw = renderDoc(withGeometry(doc, "gbuffer"), 128, 96, dir.path), vis = renderDoc(withGeometry(doc, "visibility"), 128, 96, dir.path);
-    double diff = meanRgbError(hw.frame.ldr, vis.frame.ldr);
-    // The far plane (rows 57-65: 5 to 10 units away at grazing angles) is an even grey in the
-    // hardware's image, its mips averaged; the near rows still show the checks.
-    auto spread = [&](const Image& img, int y0, int y1) {
+    Rendered hw = renderDoc(withGeometry(doc, "gbuffer"), 128, 96, dir.path);
+    Rendered vis = renderDoc(withGeometry(doc, "visibility"), 128, 96, dir.path);
+    // Per row, how much of the checks survive (the standard deviation of the row's values): a
+    // function of the mip the row reads, 0 once the mips have averaged them to grey. Rows 57-65
+    // lie 5 to 10 units away at grazing angles, rows 80-87 2 to 3 units.
+    auto spread = [&](const Image& img, int y) {
         double s = 0, s2 = 0;
-        int n = 0;
-        for (int y = y0; y < y1; ++y)
-            for (int x = 16; x < 112; ++x, ++n) {
-                double v = ldrAt(img, x, y).g;
-                s += v, s2 += v * v;
-            }
-        return std::sqrt(std::max(0.0, s2 / n - (s / n) * (s / n)));
+        for (int x = 16; x < 112; ++x) {
+            double v = ldrAt(img, x, y).g;
+            s += v, s2 += v * v;
+        }
+        return std::sqrt(std::max(0.0, s2 / 96 - (s / 96) * (s / 96)));
     };
-    RecordProperty("mean_rgb_difference", std::to_string(diff));
-    EXPECT_LT(spread(hw.frame.ldr, 57, 66), 0.08) << "the far plane must read averaged mips for this test to mean anything";
-    EXPECT_GT(spread(hw.frame.ldr, 84, 90), 0.2) << "the near plane must read fine mips";
-    EXPECT_LT(spread(vis.frame.ldr, 57, 66), 0.08) << "the resolve's far plane reads too fine a mip";
-    EXPECT_GT(spread(vis.frame.ldr, 84, 90), 0.2) << "the resolve's near plane reads too coarse a mip";
-    EXPECT_LT(diff, 0.02);
+    double worst = 0;
+    for (int y = 57; y < 88; ++y) worst = std::max(worst, std::abs(spread(hw.frame.ldr, y) - spread(vis.frame.ldr, y)));
+    RecordProperty("worst_row_spread_difference", std::to_string(worst));
+    EXPECT_LT(spread(hw.frame.ldr, 60), 0.08) << "the far plane must read averaged mips for this test to mean anything";
+    EXPECT_GT(spread(hw.frame.ldr, 85), 0.2) << "the near plane must read fine mips";
+    EXPECT_LT(worst, 0.05) << "the resolve reads other mips than the hardware on some row";
 }
 
-TEST_F(GeometryPaths, PathsThatCannotTakeMsaaAreRefusedNamingTheSetting) {
-    Json doc = withGeometry(demoSceneDocument(), "visibility");
-    doc["render"]["aa"] = "msaa";
-    std::string e = errorOf([&] { renderDoc(doc, 32, 18); });
+TEST_F(GeometryPaths, ComputeWithMsaaIsRefusedNamingTheSetting) {
+    std::string e = errorOf([&] { renderDoc(withGeometry(demoSceneDocument(), "compute", "msaa"), 32, 18); });
     EXPECT_NE(e.find("render.geometry"), std::string::npos) << e;
-}
-
-TEST_F(GeometryPaths, ASceneBeyondThe32BitIdIsRefused) {
-    render::SceneGpu g;
-    g.drawnTriangles = uint64_t(UINT32_MAX) - 1;
-    EXPECT_EQ(errorOf([&] { render::checkIdBudget(g); }), "");
-    g.drawnTriangles = uint64_t(UINT32_MAX);
-    std::string e = errorOf([&] { render::checkIdBudget(g); });
-    EXPECT_NE(e.find("32-bit id"), std::string::npos) << e;
+    EXPECT_NE(e.find("MSAA"), std::string::npos) << e;
 }
