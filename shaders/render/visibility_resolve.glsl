@@ -59,6 +59,14 @@ layout(set = 0, binding = 20) uniform writeonly OUT_IMAGE outNormal;
 layout(set = 0, binding = 21) uniform writeonly OUT_IMAGE outMaterial;
 layout(set = 0, binding = 22) uniform writeonly OUT_IMAGE outEmissive;
 layout(set = 0, binding = 23) uniform writeonly OUT_IMAGE outVelocity;
+// Per 8×8 tile (a workgroup's pixels), from the CLASSIFY dispatch that runs first: x, y the
+// bits (m mod 64) of the materials its samples show, z nonzero when a sample shows nothing. A
+// material's dispatch skips the tiles without its bit, so each costs what its pixels cost.
+#if CLASSIFY
+layout(set = 0, binding = 24, rgba32ui) uniform writeonly uimage2D tileClasses;
+#else
+layout(set = 0, binding = 24, rgba32ui) uniform readonly uimage2D tileClasses;
+#endif
 layout(push_constant) uniform PushBlock { VisibilityResolvePush pc; };
 layout(local_size_x = 8, local_size_y = 8) in;
 
@@ -202,7 +210,37 @@ void store(ivec2 p, int s, GBufferTexel o) {
     STORE(outVelocity, p, s, vec4(o.velocity, 0.0, 0.0));
 }
 
+#if CLASSIFY
+shared uint tileBits[3];
+
 void main() {
+    if (gl_LocalInvocationIndex == 0u) tileBits[0] = tileBits[1] = tileBits[2] = 0u;
+    barrier();
+    ivec2 p = ivec2(gl_GlobalInvocationID.xy);
+    if (all(lessThan(gl_GlobalInvocationID.xy, uvec2(frame.viewport.xy))))
+        for (int s = 0; s < MSAA_SAMPLES; ++s) {
+            uint id = LOAD_ID(p, s);
+            if (id == 0u) {
+                atomicOr(tileBits[2], 1u);
+                continue;
+            }
+            uint m = draws[findInstance(id - 1u)].material;
+            atomicOr(tileBits[(m >> 5) & 1u], 1u << (m & 31u));
+        }
+    barrier();
+    if (gl_LocalInvocationIndex == 0u) imageStore(tileClasses, ivec2(gl_WorkGroupID.xy), uvec4(tileBits[0], tileBits[1], tileBits[2], 0u));
+}
+#else
+// Whether this workgroup's tile holds a sample of this dispatch's material (or, for the dispatch
+// that clears, an empty one).
+bool tileNeeded() {
+    uvec4 c = imageLoad(tileClasses, ivec2(gl_WorkGroupID.xy));
+    uint m = pc.material, bits = ((m >> 5) & 1u) == 0u ? c.x : c.y;
+    return ((bits >> (m & 31u)) & 1u) != 0u || (pc.writeEmpty != 0u && c.z != 0u);
+}
+
+void main() {
+    if (!tileNeeded()) return;
     ivec2 p = ivec2(gl_GlobalInvocationID.xy);
     if (any(greaterThanEqual(gl_GlobalInvocationID.xy, uvec2(frame.viewport.xy)))) return;
     uint ids[MSAA_SAMPLES];
@@ -227,3 +265,4 @@ void main() {
             if ((covered & (1u << t)) != 0u) store(p, t, o);
     }
 }
+#endif

@@ -60,7 +60,7 @@ shaderc_shader_kind kindOf(VkShaderStageFlagBits s) {
 }
 
 // Bump when the compile options or the SPIR-V patch change, so stale cache entries are ignored.
-constexpr const char* kCacheVersion = "afterglow-shader-v1";
+constexpr const char* kCacheVersion = "afterglow-shader-v2";  // v2: GLSL modules are not format-patched
 
 }  // namespace
 
@@ -134,7 +134,7 @@ std::vector<uint32_t> ShaderCompiler::compile(const ShaderSource& src) {
         throw Error(src.file, fmt::format("shader compilation failed:\n{}", msg));
     }
     std::vector<uint32_t> words(res.cbegin(), res.cend());
-    patchStorageImageFormats(words);
+    if (!glsl) patchStorageImageFormats(words);  // GLSL declares its formats (or none, writeonly) itself
     if (!cached.empty()) {
         try {
             writeFileAtomic(cached, std::span(reinterpret_cast<const uint8_t*>(words.data()), words.size() * 4));

@@ -53,6 +53,8 @@ struct SceneGpu {
     bool hasShadow = false;
     int shadowLight = -1;
     glm::vec3 boundsMin{0}, boundsMax{0};
+    // Each mesh's object-space box (min, max): the raster passes skip instances outside the view.
+    std::vector<std::pair<glm::vec3, glm::vec3>> meshBounds;
 };
 
 // Uploads `scene` into `g`: geometry, textures, materials, environment, per-frame buffers
@@ -62,6 +64,13 @@ void uploadScene(gpu::Context& ctx, const Scene& scene, SceneGpu& g);
 // The material textures' anisotropy: the scene's, or 16× on GPUs and off on CPU devices (where
 // lavapipe's anisotropic sampling costs ~15×), capped by the device.
 float materialAnisotropy(gpu::Context& ctx, const Scene& scene);
+
+// Whether any of the object-space box [lo, hi] can be inside the clip volume of `clipFromObject`
+// (reversed Z: 0 ≤ z ≤ w): false when all eight corners lie beyond one of its planes. Boxes that
+// cross the camera plane are kept.
+bool boxInFrustum(const glm::mat4& clipFromObject, const glm::vec3& lo, const glm::vec3& hi);
+// Instance i's box against this frame's view (its modelViewProj as last uploaded).
+bool instanceInView(const SceneGpu& g, const Scene& scene, size_t i);
 
 // The shadow-casting light's view-projection: an orthographic box around the scene's bounds.
 glm::mat4 shadowViewProj(const SceneGpu& g, const Light& l);

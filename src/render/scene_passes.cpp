@@ -185,6 +185,7 @@ GBuffer addGBufferPass(ScenePassContext& sp, const FrameShape& f) {
             bindSceneGeometry(p.cmd, *sg);
             const gpu::Pipeline* bound = nullptr;
             for (size_t i = 0; i < scene->instances.size(); ++i) {
+                if (!instanceInView(*sg, *scene, i)) continue;
                 const Mesh& mesh = scene->meshes[size_t(scene->instances[i].mesh)];
                 const gpu::Pipeline* pipe = pipes[scene->materials[size_t(mesh.material)].doubleSided ? 1 : 0];
                 if (pipe != bound) gpu::bindPipeline(p.cmd, *pipe), bound = pipe;

@@ -64,6 +64,9 @@ void uploadGeometry(gpu::Context& ctx, const Scene& scene, SceneGpu& g) {
     std::vector<uint32_t> indices;
     for (const Mesh& m : scene.meshes) {
         g.meshes.push_back({uint32_t(indices.size()), uint32_t(m.indices.size()), int32_t(vertices.size())});
+        glm::vec3 lo(1e30f), hi(-1e30f);
+        for (const Vertex& v : m.vertices) lo = glm::min(lo, v.position), hi = glm::max(hi, v.position);
+        g.meshBounds.emplace_back(lo, hi);
         vertices.insert(vertices.end(), m.vertices.begin(), m.vertices.end());
         indices.insert(indices.end(), m.indices.begin(), m.indices.end());
     }
@@ -205,6 +208,25 @@ void uploadScene(gpu::Context& ctx, const Scene& scene, SceneGpu& g) {
     uploadMaterials(ctx, scene, g);
     uploadEnvironment(ctx, scene, g);
     createFrameBuffers(ctx, scene, g);
+}
+
+bool boxInFrustum(const glm::mat4& clipFromObject, const glm::vec3& lo, const glm::vec3& hi) {
+    // Per plane (-w ≤ x, x ≤ w, -w ≤ y, y ≤ w, 0 ≤ z, z ≤ w), whether every corner is outside it.
+    bool allOut[6] = {true, true, true, true, true, true};
+    for (int c = 0; c < 8; ++c) {
+        glm::vec4 p = clipFromObject * glm::vec4(c & 1 ? hi.x : lo.x, c & 2 ? hi.y : lo.y, c & 4 ? hi.z : lo.z, 1.0f);
+        const float d[6] = {p.x + p.w, p.w - p.x, p.y + p.w, p.w - p.y, p.z, p.w - p.z};
+        for (int k = 0; k < 6; ++k) allOut[k] = allOut[k] && d[k] < 0.0f;
+    }
+    for (bool out : allOut)
+        if (out) return false;
+    return true;
+}
+
+bool instanceInView(const SceneGpu& g, const Scene& scene, size_t i) {
+    const auto* data = static_cast<const shader::InstanceData*>(g.instances.mapped());
+    const auto& [lo, hi] = g.meshBounds[size_t(scene.instances[i].mesh)];
+    return !data || boxInFrustum(data[i].modelViewProj, lo, hi);
 }
 
 }  // namespace afterglow::render

@@ -109,7 +109,7 @@ VisibilityImages addVisibilityPass(ScenePassContext& sp, const FrameShape& f) {
             vkCmdBindIndexBuffer(p.cmd, sg->indices.handle(), 0, VK_INDEX_TYPE_UINT32);
             uint32_t first = 0;
             for (size_t i = 0; i < scene->instances.size(); ++i) {
-                drawVisibility(p.cmd, *ctx, *pipelines, *sg, *scene, i, samples, matSampler, first);
+                if (instanceInView(*sg, *scene, i)) drawVisibility(p.cmd, *ctx, *pipelines, *sg, *scene, i, samples, matSampler, first);
                 first += sg->meshes[size_t(scene->instances[i].mesh)].indexCount / 3;
             }
             vkCmdEndRendering(p.cmd);
@@ -128,14 +128,20 @@ static std::vector<uint32_t> usedMaterials(const Scene& scene) {
     return out;
 }
 
-// One material's dispatch over the image: its textures bound, pixels of others skipped.
-static void resolveMaterial(VkCommandBuffer cmd, gpu::Context& ctx, const gpu::Pipeline& pipe, const SceneGpu& sg, const Scene& scene,
-                            const std::array<VkImageView, 6>& images, uint32_t material, bool writeEmpty, VkSampler fallbackSampler,
-                            uint32_t w, uint32_t h) {
+// The resolve's images, in the order of its bindings 18..24: ids, the five G-buffer targets
+// and the tile classes.
+using ResolveImages = std::array<VkImageView, 7>;
+
+// One dispatch of `pipe` (the classification, or `material`'s resolve) over the image, with that
+// material's textures bound.
+static void dispatchResolve(VkCommandBuffer cmd, gpu::Context& ctx, const gpu::Pipeline& pipe, const SceneGpu& sg, const Scene& scene,
+                            const ResolveImages& images, uint32_t material, bool writeEmpty, VkSampler fallbackSampler, uint32_t w,
+                            uint32_t h) {
     static const Material none{};  // a scene without materials draws nothing; its dispatch clears
     const Material& m = material < scene.materials.size() ? scene.materials[material] : none;
     auto tex = [&](int t, const gpu::Image& fallback) { return t >= 0 ? sg.textures[size_t(t)].view() : fallback.view(); };
     auto smp = [&](int t) { return t >= 0 ? sg.textureSamplers[size_t(t)] : fallbackSampler; };
+    gpu::bindPipeline(cmd, pipe);
     gpu::Descriptors()
         .uniform(0, sg.frameUbo.handle())
         .buffer(1, sg.instances.handle())
@@ -161,45 +167,63 @@ static void resolveMaterial(VkCommandBuffer cmd, gpu::Context& ctx, const gpu::P
         .storage(21, images[3])
         .storage(22, images[4])
         .storage(23, images[5])
+        .storage(24, images[6])
         .push(ctx, cmd, pipe);
     gpu::pushConstants(cmd, pipe, shader::VisibilityResolvePush{material, uint32_t(scene.instances.size()), writeEmpty ? 1u : 0u, 0});
     gpu::dispatch2D(cmd, w, h);
 }
 
-GBuffer addVisibilityResolvePass(ScenePassContext& sp, const FrameShape& f, const VisibilityImages& vis) {
-    const gpu::Pipeline& pipe =
-        sp.pipelines.compute({"render/visibility_resolve.glsl", "main", VK_SHADER_STAGE_COMPUTE_BIT, {{"MSAA_SAMPLES", std::to_string(int(f.samples))}}},
+static const gpu::Pipeline& resolvePipeline(gpu::PipelineCache& pipelines, VkSampleCountFlagBits samples, bool classify) {
+    return pipelines.compute({"render/visibility_resolve.glsl",
+                              "main",
+                              VK_SHADER_STAGE_COMPUTE_BIT,
+                              {{"MSAA_SAMPLES", std::to_string(int(samples))}, {"CLASSIFY", classify ? "1" : "0"}}},
                              sizeof(shader::VisibilityResolvePush));
+}
+
+// The G-buffer targets at the render size (multisampled with MSAA) and the 8×8 tiles' classes.
+static ResourceId createResolveTargets(graph::PassBuilder& b, const FrameShape& f, GBuffer& g) {
+    const uint32_t rw = f.renderWidth, rh = f.renderHeight;
+    g.albedo = b.create("gbuffer.albedo", rw, rh, kAlbedoEncodedFormat, Usage::StorageWrite, 1, f.samples);
+    g.normal = b.create("gbuffer.normal", rw, rh, kNormalFormat, Usage::StorageWrite, 1, f.samples);
+    g.material = b.create("gbuffer.material", rw, rh, kMaterialFormat, Usage::StorageWrite, 1, f.samples);
+    g.emissive = b.create("gbuffer.emissive", rw, rh, kEmissiveFormat, Usage::StorageWrite, 1, f.samples);
+    g.velocity = b.create("gbuffer.velocity", rw, rh, kVelocityFormat, Usage::StorageWrite, 1, f.samples);
+    b.viewAs(g.velocity, graph::ViewAs::Velocity);
+    return b.create("visibility.tiles", (rw + 7) / 8, (rh + 7) / 8, VK_FORMAT_R32G32B32A32_UINT, Usage::StorageWrite);
+}
+
+GBuffer addVisibilityResolvePass(ScenePassContext& sp, const FrameShape& f, const VisibilityImages& vis) {
+    const gpu::Pipeline& classify = resolvePipeline(sp.pipelines, f.samples, true);
+    const gpu::Pipeline& resolve = resolvePipeline(sp.pipelines, f.samples, false);
     VkSampler matSampler = sp.samplers.linearRepeat.handle();
     gpu::Context* ctx = &sp.ctx;
     const SceneGpu* sg = &sp.gpu;
     const Scene* scene = &sp.scene;
-    const std::vector<uint32_t> materials = usedMaterials(sp.scene);
+    std::vector<uint32_t> materials = usedMaterials(sp.scene);
+    if (materials.empty()) materials.push_back(0);  // still one dispatch: it clears
     const uint32_t rw = f.renderWidth, rh = f.renderHeight;
     GBuffer g;
     g.depth = vis.depth;
     g.albedoEncoded = true;
     const ResourceId id = vis.id;
+    ResourceId tiles = -1;
     sp.graph
         .addPass("visibility.resolve", PassKind::Compute,
                  [&](graph::PassBuilder& b) {
                      b.read(id);
-                     g.albedo = b.create("gbuffer.albedo", rw, rh, kAlbedoEncodedFormat, Usage::StorageWrite, 1, f.samples);
-                     g.normal = b.create("gbuffer.normal", rw, rh, kNormalFormat, Usage::StorageWrite, 1, f.samples);
-                     g.material = b.create("gbuffer.material", rw, rh, kMaterialFormat, Usage::StorageWrite, 1, f.samples);
-                     g.emissive = b.create("gbuffer.emissive", rw, rh, kEmissiveFormat, Usage::StorageWrite, 1, f.samples);
-                     g.velocity = b.create("gbuffer.velocity", rw, rh, kVelocityFormat, Usage::StorageWrite, 1, f.samples);
-                     b.viewAs(g.velocity, graph::ViewAs::Velocity);
+                     tiles = createResolveTargets(b, f, g);
                  })
-        .execute([=, &pipe](graph::PassContext& p) {
-            gpu::bindPipeline(p.cmd, pipe);
-            std::array<VkImageView, 6> images{p.image(id).view(),       p.image(g.albedo).view(),   p.image(g.normal).view(),
-                                              p.image(g.material).view(), p.image(g.emissive).view(), p.image(g.velocity).view()};
-            // Each pixel is written by one dispatch only (its material's, or the first for empty
-            // pixels): no barrier between them.
+        .execute([=, &classify, &resolve](graph::PassContext& p) {
+            ResolveImages images{p.image(id).view(),       p.image(g.albedo).view(),   p.image(g.normal).view(), p.image(g.material).view(),
+                                 p.image(g.emissive).view(), p.image(g.velocity).view(), p.image(tiles).view()};
+            dispatchResolve(p.cmd, *ctx, classify, *sg, *scene, images, materials[0], false, matSampler, rw, rh);
+            gpu::memoryBarrier(p.cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
+                               VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_READ_BIT);
+            // Each sample is written by one dispatch only (its material's, or the first for empty
+            // ones): no barrier between them.
             for (size_t k = 0; k < materials.size(); ++k)
-                resolveMaterial(p.cmd, *ctx, pipe, *sg, *scene, images, materials[k], k == 0, matSampler, rw, rh);
-            if (materials.empty()) resolveMaterial(p.cmd, *ctx, pipe, *sg, *scene, images, 0, true, matSampler, rw, rh);
+                dispatchResolve(p.cmd, *ctx, resolve, *sg, *scene, images, materials[k], k == 0, matSampler, rw, rh);
         });
     return g;
 }

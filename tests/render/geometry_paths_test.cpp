@@ -2,9 +2,11 @@
 // give the G-buffer path's image; texture mips from the resolve's analytic derivatives match the
 // hardware's; what a path cannot take is refused with a line naming the setting.
 #include <cmath>
+#include <glm/gtc/matrix_transform.hpp>
 
 #include "analysis/metrics.h"
 #include "core/file.h"
+#include "core/math.h"
 #include "render/scene_gpu.h"
 #include "render/visibility.h"
 #include "support/gpu_fixture.h"
@@ -117,4 +119,21 @@ TEST_F(GeometryPaths, ComputeWithMsaaIsRefusedNamingTheSetting) {
     std::string e = errorOf([&] { renderDoc(withGeometry(demoSceneDocument(), "compute", "msaa"), 32, 18); });
     EXPECT_NE(e.find("render.geometry"), std::string::npos) << e;
     EXPECT_NE(e.find("MSAA"), std::string::npos) << e;
+}
+
+// The raster paths skip instances whose box lies outside the view (the compute path culls its
+// clusters on the GPU): a box ahead is kept, one behind the camera, beyond the sides or past the
+// far plane is not, and one the camera stands in is kept.
+TEST(GeometryCulling, BoxesOutsideTheViewAreSkipped) {
+    glm::mat4 proj = perspectiveReversedZ(glm::radians(60.0f), 16.0f / 9.0f, 0.1f, 100.0f);
+    glm::mat4 view = viewMatrix({0, 0, 0}, {0, 0, -1});
+    auto at = [&](glm::vec3 c) { return proj * view * glm::translate(glm::mat4(1.0f), c); };
+    const glm::vec3 lo(-0.5f), hi(0.5f);
+    EXPECT_TRUE(render::boxInFrustum(at({0, 0, -5}), lo, hi));
+    EXPECT_TRUE(render::boxInFrustum(at({0, 0, 0}), lo, hi));
+    EXPECT_TRUE(render::boxInFrustum(at({4.5f, 0, -5}), lo, hi)) << "partly inside the right edge";
+    EXPECT_FALSE(render::boxInFrustum(at({0, 0, 5}), lo, hi)) << "behind the camera";
+    EXPECT_FALSE(render::boxInFrustum(at({20, 0, -5}), lo, hi)) << "beyond the right edge";
+    EXPECT_FALSE(render::boxInFrustum(at({0, -20, -5}), lo, hi)) << "below";
+    EXPECT_FALSE(render::boxInFrustum(at({0, 0, -200}), lo, hi)) << "past the far plane";
 }
