@@ -367,7 +367,7 @@ struct BenchRun {
 
     // The scene with `n` copies of one model spread over the floor: `model` a scene-file model
     // entry (path and node), its footprint scaled to fit a side of the grid.
-    Scene gridScene(const Json& model, int n, const std::string& geometry) {
+    Scene gridScene(const Json& model, int n, const RenderSettings& render) {
         Json doc = sceneDocument(o.scene);
         Json models = Json::array();
         int side = int(std::ceil(std::sqrt(double(n))));
@@ -379,14 +379,16 @@ struct BenchRun {
             models.push_back(m);
         }
         doc["models"] = models;
-        doc["render"]["geometry"] = geometry;
-        return parseScene(doc, "");
+        Scene s = parseScene(doc, "");
+        s.render = render;
+        return s;
     }
 
     // One row of the scaling table: the geometry passes' time (the path's raster and resolve, the
     // shadow map apart) and the frame's, and the triangles drawn per second of the geometry passes.
-    Json scalingRow(const std::string& path, const std::string& name, const Json& model, int n) {
-        Scene s = gridScene(model, n, path);
+    Json scalingRow(const RenderSettings& render, const std::string& name, const Json& model, int n) {
+        Scene s = gridScene(model, n, render);
+        const std::string path = nameOf(render.geometry);
         size_t tris = 0;
         for (const Instance& in : s.instances) tris += s.meshes[size_t(in.mesh)].indices.size() / 3;
         render::Renderer r(ctx, compiler, s);
@@ -407,28 +409,34 @@ struct BenchRun {
         std::printf("\nscaling with triangles at %ux%u\n", w, h);
         Json sc = Json::array();
         const Json teapot = {{"path", "/usr/share/assimp/models/Collada/teapot_instancenodes.DAE"}, {"node", "Teapot01-node"}};
-        for (const std::string& path : geometryPaths()) {
-            for (int n : {1, 8, 64}) sc.push_back(scalingRow(path, "teapot", teapot, n));
+        for (const RenderSettings& render : geometryPaths()) {
+            for (int n : {1, 8, 64}) sc.push_back(scalingRow(render, "teapot", teapot, n));
             if (!o.dragon.empty())
-                for (int n : {1, 4, 12}) sc.push_back(scalingRow(path, "dragon", {{"path", o.dragon}}, n));
+                for (int n : {1, 4, 12}) sc.push_back(scalingRow(render, "dragon", {{"path", o.dragon}}, n));
         }
         return sc;
     }
 
-    // The geometry paths this device takes (compute needs 64-bit buffer atomics).
-    std::vector<std::string> geometryPaths() const {
-        std::vector<std::string> paths{"gbuffer", "visibility"};
-        RenderSettings rs;
-        rs.geometry = Geometry::compute;
-        if (errorMessage([&] { render::geometryPath(ctx, rs); }).empty()) paths.push_back("compute");
-        return paths;
+    // The bench scene's render settings (its --set overrides applied) once per geometry path that
+    // this device and those settings take (compute needs 64-bit buffer atomics and no MSAA).
+    std::vector<RenderSettings> geometryPaths() const {
+        std::vector<RenderSettings> out;
+        for (Geometry g : {Geometry::gbuffer, Geometry::visibility, Geometry::compute}) {
+            RenderSettings rs = sceneWith(o, {}).render;
+            rs.geometry = g;
+            if (errorMessage([&] { render::geometryPath(ctx, rs); }).empty()) out.push_back(rs);
+        }
+        return out;
     }
 
     // The geometry paths against each other on the bench's scene.
     Json geometryComparison(uint32_t w, uint32_t h) {
         std::vector<Config> cfgs;
         std::vector<std::string> ov;
-        for (const std::string& p : geometryPaths()) cfgs.push_back({p, [](post::ChainSettings&) {}}), ov.push_back("render.geometry=" + p);
+        for (const RenderSettings& rs : geometryPaths()) {
+            cfgs.push_back({nameOf(rs.geometry), [](post::ChainSettings&) {}});
+            ov.push_back(std::string("render.geometry=") + nameOf(rs.geometry));
+        }
         return compare("geometry path (render.geometry)", kGeometryPasses, cfgs, ov, w, h);
     }
 

@@ -124,16 +124,10 @@ static std::array<const gpu::Pipeline*, 2> gbufferPipelines(gpu::PipelineCache& 
     return pipes;
 }
 
-// One instance's material textures and samplers, its front face and its draw.
-static void drawInstance(VkCommandBuffer cmd, gpu::Context& ctx, const SceneGpu& sg, const Scene& scene, size_t i,
-                         const gpu::Pipeline& pipe, VkSampler fallbackSampler) {
-    const Instance& inst = scene.instances[i];
-    const Mesh& mesh = scene.meshes[size_t(inst.mesh)];
-    const Material& m = scene.materials[size_t(mesh.material)];
+gpu::Descriptors materialBindings(gpu::Descriptors d, const SceneGpu& sg, const Material& m, VkSampler fallbackSampler) {
     auto tex = [&](int t, const gpu::Image& fallback) { return t >= 0 ? sg.textures[size_t(t)].view() : fallback.view(); };
     auto smp = [&](int t) { return t >= 0 ? sg.textureSamplers[size_t(t)] : fallbackSampler; };
-    gpu::Descriptors()
-        .uniform(0, sg.frameUbo.handle())
+    d.uniform(0, sg.frameUbo.handle())
         .buffer(1, sg.instances.handle())
         .buffer(2, sg.materials.handle())
         .sampled(3, tex(m.baseColorTex, sg.white))
@@ -147,8 +141,17 @@ static void drawInstance(VkCommandBuffer cmd, gpu::Context& ctx, const SceneGpu&
         .sampler(11, smp(m.metalRoughTex))
         .sampler(12, smp(m.occlusionTex))
         .sampler(13, smp(m.emissiveTex))
-        .sampler(14, smp(m.specularTex))
-        .push(ctx, cmd, pipe);
+        .sampler(14, smp(m.specularTex));
+    return d;
+}
+
+// One instance's material textures and samplers, its front face and its draw.
+static void drawInstance(VkCommandBuffer cmd, gpu::Context& ctx, const SceneGpu& sg, const Scene& scene, size_t i,
+                         const gpu::Pipeline& pipe, VkSampler fallbackSampler) {
+    const Instance& inst = scene.instances[i];
+    const Mesh& mesh = scene.meshes[size_t(inst.mesh)];
+    const Material& m = scene.materials[size_t(mesh.material)];
+    materialBindings(gpu::Descriptors(), sg, m, fallbackSampler).push(ctx, cmd, pipe);
     // A mirroring transform (negative determinant) turns counter-clockwise triangles clockwise
     // on screen: flip the front face so culling keeps the outside.
     bool mirrored = glm::determinant(glm::mat3(inst.transform)) < 0.0f;

@@ -59,6 +59,11 @@ LitFrame addLightingPass(ScenePassContext& sp, const FrameShape& f, const GBuffe
 // Filters the k×-size lit image and surface down to the output size.
 LitFrame addSsaaResolvePass(ScenePassContext& sp, const FrameShape& f, const GBuffer& g, const LitFrame& hires);
 
+// The frame, instance and material buffers and material `m`'s six textures with their samplers
+// (1×1 stand-ins for those it lacks), at bindings 0..14 as render/surface.hlsli declares them:
+// the G-buffer pass's draws and the visibility resolve's dispatches.
+gpu::Descriptors materialBindings(gpu::Descriptors d, const SceneGpu& sg, const Material& m, VkSampler fallbackSampler);
+
 // Dynamic rendering into `colors` and `depth` (each cleared to 0; depth may be VK_NULL_HANDLE),
 // with the viewport and scissor over w×h. End with vkCmdEndRendering.
 void beginRendering(VkCommandBuffer cmd, const std::vector<VkImageView>& colors, VkImageView depth, uint32_t w, uint32_t h);

@@ -16,7 +16,9 @@ using graph::Usage;
 
 Geometry geometryPath(const gpu::Context& ctx, const RenderSettings& rs) {
     Geometry g = rs.geometry;
-    // auto: the G-buffer path until the visibility paths are measured faster on a device.
+    // auto: the path measured fastest on this kind of device (docs/geometry.md). On lavapipe the
+    // G-buffer raster wins by far (the resolve's per-pixel triangle fetch is what a CPU is slow
+    // at); no NVIDIA measurement has shown otherwise yet, so GPUs keep the reference too.
     if (g == Geometry::automatic) g = Geometry::gbuffer;
     if (g == Geometry::compute && rs.msaa())
         throw Error("render.geometry", "compute does not take MSAA (its rasterizer is single-sample): use gbuffer or visibility with render.aa=msaa");
@@ -139,25 +141,8 @@ static void dispatchResolve(VkCommandBuffer cmd, gpu::Context& ctx, const gpu::P
                             uint32_t h) {
     static const Material none{};  // a scene without materials draws nothing; its dispatch clears
     const Material& m = material < scene.materials.size() ? scene.materials[material] : none;
-    auto tex = [&](int t, const gpu::Image& fallback) { return t >= 0 ? sg.textures[size_t(t)].view() : fallback.view(); };
-    auto smp = [&](int t) { return t >= 0 ? sg.textureSamplers[size_t(t)] : fallbackSampler; };
     gpu::bindPipeline(cmd, pipe);
-    gpu::Descriptors()
-        .uniform(0, sg.frameUbo.handle())
-        .buffer(1, sg.instances.handle())
-        .buffer(2, sg.materials.handle())
-        .sampled(3, tex(m.baseColorTex, sg.white))
-        .sampled(4, tex(m.normalTex, sg.flatNormal))
-        .sampled(5, tex(m.metalRoughTex, sg.white))
-        .sampled(6, tex(m.occlusionTex, sg.white))
-        .sampled(7, tex(m.emissiveTex, sg.white))
-        .sampled(8, tex(m.specularTex, sg.white))
-        .sampler(9, smp(m.baseColorTex))
-        .sampler(10, smp(m.normalTex))
-        .sampler(11, smp(m.metalRoughTex))
-        .sampler(12, smp(m.occlusionTex))
-        .sampler(13, smp(m.emissiveTex))
-        .sampler(14, smp(m.specularTex))
+    materialBindings(gpu::Descriptors(), sg, m, fallbackSampler)
         .buffer(15, sg.draws.handle())
         .buffer(16, sg.vertices.handle())
         .buffer(17, sg.indices.handle())
