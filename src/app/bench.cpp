@@ -397,7 +397,12 @@ struct BenchRun {
         double g = medianOf(fs, kGeometryPasses), frame = stats(fs.gpuMs).median;
         std::printf("  %-10s %3d %-7s %9zu triangles: geometry %8.3f ms (%7.1f Mtri/s), frame %8.3f ms\n", path.c_str(), n, name.c_str(),
                     tris, g, g > 0 ? double(tris) / g / 1e3 : 0.0, frame);
-        return {{"geometry", path}, {"model", name}, {"instances", n}, {"triangles", tris}, {"geometry_ms", g}, {"frame_ms", frame},
+        return {{"geometry", path},
+                {"model", name},
+                {"instances", n},
+                {"triangles", tris},
+                {"geometry_ms", g},
+                {"frame_ms", frame},
                 {"triangles_per_second", g > 0 ? double(tris) / (g * 1e-3) : 0.0}};
     }
 

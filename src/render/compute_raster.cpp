@@ -109,7 +109,8 @@ ComputeRasterState& state(ScenePassContext& sp) {
 // usual overdraw; what does not fit is rasterized by its own thread (slower, never lost).
 void ensureTarget(gpu::Context& ctx, ComputeRasterTarget& t, uint32_t w, uint32_t h, uint32_t wordBytes) {
     if (t.width == w && t.height == h) return;
-    const VkBufferUsageFlags usage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT | VK_BUFFER_USAGE_TRANSFER_SRC_BIT;
+    const VkBufferUsageFlags usage =
+        VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT | VK_BUFFER_USAGE_TRANSFER_SRC_BIT;
     const uint64_t pixels = uint64_t(w) * h;
     t.largeCapacity = uint32_t(std::max<uint64_t>(4096, pixels / 32));
     t.pairCapacity = uint32_t(std::max<uint64_t>(16384, pixels / 4));

@@ -473,10 +473,10 @@ FrameResult Renderer::render(const FrameRequest& req) {
     // and their variants); per-frame data (camera, lights, the flare's light) and every numeric
     // setting are read when the passes are recorded, each frame, from the latest values.
     const glm::uvec2 size = sceneSize(req, rs);
-    std::string key = fmt::format("{}x{}|{}x{}|{}|{}|{}|{}|{}|{}|{}|{}|{}|{}|{}|{}", req.width, req.height, size.x, size.y, nameOf(rs.aa),
-                                  rs.msaaSamples, rs.ssaaFactor, rs.shadowMapSize, req.readLdr, req.readHdr, post::chainShapeKey(post_),
-                                  req.readResource, req.debugView, req.ambientOcclusion != nullptr, req.reflection != nullptr,
-                                  nameOf(rs.geometry));
+    std::string key =
+        fmt::format("{}x{}|{}x{}|{}|{}|{}|{}|{}|{}|{}|{}|{}|{}|{}|{}", req.width, req.height, size.x, size.y, nameOf(rs.aa), rs.msaaSamples,
+                    rs.ssaaFactor, rs.shadowMapSize, req.readLdr, req.readHdr, post::chainShapeKey(post_), req.readResource, req.debugView,
+                    req.ambientOcclusion != nullptr, req.reflection != nullptr, nameOf(rs.geometry));
     // An effect that wants the projection jittered (TAA) adds its offset to the request's.
     FrameRequest jittered = req;
     jittered.jitter += post::chainJitter(post_, frameIndex_, rs.resolutionScale);

@@ -201,11 +201,11 @@ GBuffer addGBufferPass(ScenePassContext& sp, const FrameShape& f) {
 
 LitFrame addLightingPass(ScenePassContext& sp, const FrameShape& f, const GBuffer& g, ResourceId shadow, ResourceId ambient) {
     const bool msaa = f.msaa();
-    const gpu::Pipeline& pipe = sp.pipelines.compute({"render/lighting.hlsl",
-                                                      "main",
-                                                      VK_SHADER_STAGE_COMPUTE_BIT,
-                                                      {{"MSAA_SAMPLES", std::to_string(int(f.samples))},
-                                                       {"ALBEDO_ENCODED", g.albedoEncoded ? "1" : "0"}}});
+    const gpu::Pipeline& pipe =
+        sp.pipelines.compute({"render/lighting.hlsl",
+                              "main",
+                              VK_SHADER_STAGE_COMPUTE_BIT,
+                              {{"MSAA_SAMPLES", std::to_string(int(f.samples))}, {"ALBEDO_ENCODED", g.albedoEncoded ? "1" : "0"}}});
     LitFrame lit{-1, g.depth, g.normal, g.material, -1, -1};
     VkSampler shadowSampler = sp.samplers.shadowCompare.handle(), envSampler = sp.samplers.linearWrapU.handle(),
               pointSampler = sp.samplers.pointClamp.handle(), linearSampler = sp.samplers.linearClamp.handle();

@@ -4,9 +4,9 @@
 #include <glm/gtc/packing.hpp>
 
 #include "common/scene_data.hlsli"
-#include "render/visibility_data.hlsli"
 #include "render/ibl.h"
 #include "render/scene_gpu.h"
+#include "render/visibility_data.hlsli"
 
 namespace afterglow::render {
 
@@ -86,8 +86,8 @@ void uploadDrawRecords(gpu::Context& ctx, const Scene& scene, SceneGpu& g) {
     for (const Instance& in : scene.instances) {
         const SceneGpu::MeshRange& r = g.meshes[size_t(in.mesh)];
         const Material& m = scene.materials[size_t(scene.meshes[size_t(in.mesh)].material)];
-        uint32_t flags = (m.doubleSided ? shader::DRAW_TWO_SIDED : 0) |
-                         (glm::determinant(glm::mat3(in.transform)) < 0.0f ? shader::DRAW_MIRRORED : 0);
+        uint32_t flags =
+            (m.doubleSided ? shader::DRAW_TWO_SIDED : 0) | (glm::determinant(glm::mat3(in.transform)) < 0.0f ? shader::DRAW_MIRRORED : 0);
         draws.push_back({uint32_t(first), r.indexCount / 3, r.firstIndex, uint32_t(r.vertexOffset),
                          uint32_t(scene.meshes[size_t(in.mesh)].material), flags, 0, 0});
         first += r.indexCount / 3;

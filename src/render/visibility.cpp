@@ -21,17 +21,19 @@ Geometry geometryPath(const gpu::Context& ctx, const RenderSettings& rs) {
     // at); no NVIDIA measurement has shown otherwise yet, so GPUs keep the reference too.
     if (g == Geometry::automatic) g = Geometry::gbuffer;
     if (g == Geometry::compute && rs.msaa())
-        throw Error("render.geometry", "compute does not take MSAA (its rasterizer is single-sample): use gbuffer or visibility with render.aa=msaa");
+        throw Error("render.geometry",
+                    "compute does not take MSAA (its rasterizer is single-sample): use gbuffer or visibility with render.aa=msaa");
     std::string missing;
     if (g == Geometry::compute && !computeRasterSupported(ctx, &missing))
         throw Error("render.geometry", fmt::format("compute needs {}, which {} lacks", missing, ctx.info().name));
     VkPhysicalDeviceFeatures has{};
     vkGetPhysicalDeviceFeatures(ctx.physicalDevice(), &has);
     if (g == Geometry::visibility && rs.msaa() && !has.shaderStorageImageMultisample)
-        throw Error("render.geometry", fmt::format("visibility with MSAA needs shaderStorageImageMultisample, which {} lacks", ctx.info().name));
+        throw Error("render.geometry",
+                    fmt::format("visibility with MSAA needs shaderStorageImageMultisample, which {} lacks", ctx.info().name));
     if (g == Geometry::visibility && !ctx.geometryShader())
-        throw Error("render.geometry", fmt::format("visibility needs geometryShader (a fragment shader's primitive id), which {} lacks",
-                                                   ctx.info().name));
+        throw Error("render.geometry",
+                    fmt::format("visibility needs geometryShader (a fragment shader's primitive id), which {} lacks", ctx.info().name));
     return g;
 }
 
@@ -200,8 +202,9 @@ GBuffer addVisibilityResolvePass(ScenePassContext& sp, const FrameShape& f, cons
                      tiles = createResolveTargets(b, f, g);
                  })
         .execute([=, &classify, &resolve](graph::PassContext& p) {
-            ResolveImages images{p.image(id).view(),       p.image(g.albedo).view(),   p.image(g.normal).view(), p.image(g.material).view(),
-                                 p.image(g.emissive).view(), p.image(g.velocity).view(), p.image(tiles).view()};
+            ResolveImages images{p.image(id).view(),         p.image(g.albedo).view(),   p.image(g.normal).view(),
+                                 p.image(g.material).view(), p.image(g.emissive).view(), p.image(g.velocity).view(),
+                                 p.image(tiles).view()};
             dispatchResolve(p.cmd, *ctx, classify, *sg, *scene, images, materials[0], false, matSampler, rw, rh);
             gpu::memoryBarrier(p.cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
                                VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_READ_BIT);

@@ -2,6 +2,8 @@
 // Vulkan's top-left rule predicts, shared edges covered once, agreement with the hardware
 // rasterizer (ids, depth, near-plane crossings, nearly coplanar surfaces), the binned path for
 // large triangles, and the shadow map.
+#include "render/compute_raster.h"
+
 #include <fmt/format.h>
 
 #include <cstring>
@@ -9,7 +11,6 @@
 #include "common/scene_data.hlsli"
 #include "core/math.h"
 #include "gpu/pipeline.h"
-#include "render/compute_raster.h"
 #include "support/gpu_fixture.h"
 
 using namespace afterglow;
@@ -76,15 +77,18 @@ void upload(const Scene& s, const glm::mat4& view, const glm::mat4& proj, SceneG
 
 void addReadback(graph::RenderGraph& graph, graph::ResourceId r, gpu::Buffer& buf, VkImageAspectFlags aspect) {
     uint32_t w = graph.resource(r).width, h = graph.resource(r).height;
-    graph.addPass("readback", graph::PassKind::Transfer, [&](graph::PassBuilder& b) {
-         b.read(r, graph::Usage::TransferSrc);
-         b.sideEffect();
-     }).execute([=, &buf](graph::PassContext& p) {
-        VkBufferImageCopy c{};
-        c.imageSubresource = {aspect, 0, 0, 1};
-        c.imageExtent = {w, h, 1};
-        vkCmdCopyImageToBuffer(p.cmd, p.image(r).handle(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, buf.handle(), 1, &c);
-    });
+    graph
+        .addPass("readback", graph::PassKind::Transfer,
+                 [&](graph::PassBuilder& b) {
+                     b.read(r, graph::Usage::TransferSrc);
+                     b.sideEffect();
+                 })
+        .execute([=, &buf](graph::PassContext& p) {
+            VkBufferImageCopy c{};
+            c.imageSubresource = {aspect, 0, 0, 1};
+            c.imageExtent = {w, h, 1};
+            vkCmdCopyImageToBuffer(p.cmd, p.image(r).handle(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, buf.handle(), 1, &c);
+        });
 }
 
 template <class T>
@@ -108,7 +112,8 @@ Raster run(const Scene& s, const glm::mat4& view, const glm::mat4& proj, uint32_
     gpu::Buffer ids(ctx, size_t(w) * h * 4, VK_BUFFER_USAGE_TRANSFER_DST_BIT, true);
     gpu::Buffer depth(ctx, size_t(w) * h * 4, VK_BUFFER_USAGE_TRANSFER_DST_BIT, true);
     if (vis.id != vis.depth) addReadback(graph, vis.id, ids, VK_IMAGE_ASPECT_COLOR_BIT);  // a shadow map is depth only
-    addReadback(graph, vis.depth, depth, gpu::isDepthFormat(graph.resource(vis.depth).format) ? VK_IMAGE_ASPECT_DEPTH_BIT : VK_IMAGE_ASPECT_COLOR_BIT);
+    addReadback(graph, vis.depth, depth,
+                gpu::isDepthFormat(graph.resource(vis.depth).format) ? VK_IMAGE_ASPECT_DEPTH_BIT : VK_IMAGE_ASPECT_COLOR_BIT);
     graph.compile();
     ctx.submitAndWait([&](VkCommandBuffer cmd) { graph.execute(cmd); });
     if (counters) *counters = render::readComputeRasterCounters(ctx, g, false);
@@ -272,9 +277,7 @@ TEST_F(ComputeRaster, TriangleCoversThePixelsTheTopLeftRulePredicts) {
                     }
                 EXPECT_GT(covered, 10u);
                 EXPECT_EQ(wrong, 0u) << "offset " << o << " winding " << winding << " vertex " << a.x << "," << a.y;
-                if (o == offsets[2] && winding == 0) {
-                    EXPECT_EQ(compare(r, hardwareRaster(s, kIdentity, kIdentity, W, H)).differing, 0u);
-                }
+                if (o == offsets[2] && winding == 0) { EXPECT_EQ(compare(r, hardwareRaster(s, kIdentity, kIdentity, W, H)).differing, 0u); }
             }
 }
 
@@ -283,8 +286,8 @@ TEST_F(ComputeRaster, SharedEdgeCoversEveryPixelExactlyOnce) {
     // Quads split along diagonals of several slopes, at several sub-pixel offsets; each half
     // rasterized alone, so a pixel drawn twice or not at all shows in the sum.
     const std::vector<std::array<glm::vec2, 4>> quads = {
-        {{{2, 2}, {30, 2}, {30, 30}, {2, 30}}},          // slope 1
-        {{{1.5f, 4}, {31, 1.5f}, {29, 31}, {3, 27.5f}}}, // irregular
+        {{{2, 2}, {30, 2}, {30, 30}, {2, 30}}},           // slope 1
+        {{{1.5f, 4}, {31, 1.5f}, {29, 31}, {3, 27.5f}}},  // irregular
         {{{4, 1}, {28, 6}, {27, 31}, {1, 25}}},
         {{{16, 0.5f}, {31.5f, 16}, {16, 31.5f}, {0.5f, 16}}},  // a diamond: edges through lattice points
     };
@@ -355,7 +358,8 @@ TEST_F(ComputeRaster, NearlyCoplanarSurfacesOrderAsInTheHardware) {
     cam.target = {0, 0, 1};
     glm::mat4 view = cameraView(cam), proj = cameraProj(cam, W, H);
     for (bool nearFirst : {true, false}) {
-        Scene s = nearFirst ? triangleScene({quad(10.0f, 3.0f), quad(10.0001f, 4.0f)}) : triangleScene({quad(10.0001f, 4.0f), quad(10.0f, 3.0f)});
+        Scene s =
+            nearFirst ? triangleScene({quad(10.0f, 3.0f), quad(10.0001f, 4.0f)}) : triangleScene({quad(10.0001f, 4.0f), quad(10.0f, 3.0f)});
         Raster sw = computeRaster(s, view, proj, W, H), hw = hardwareRaster(s, view, proj, W, H);
         EXPECT_EQ(compare(sw, hw).differing, 0u) << "near first " << nearFirst;
         uint32_t nearIds = nearFirst ? 1u : 3u;  // the nearer quad's two triangles: ids 1, 2 or 3, 4

@@ -53,7 +53,8 @@ TEST_F(GeometryPaths, VisibilityGivesTheGBufferPathsImageOnATexturedNormalMapped
 
 TEST_F(GeometryPaths, VisibilityWithMsaaGivesTheGBufferPathsImage) {
     for (const char* doc : {"demo", "gltf"}) {
-        double p = psnrBetween(std::string(doc) == "demo" ? demoSceneDocument() : clearCoatScene(), "gbuffer", "visibility", 96, 54, "msaa");
+        double p =
+            psnrBetween(std::string(doc) == "demo" ? demoSceneDocument() : clearCoatScene(), "gbuffer", "visibility", 96, 54, "msaa");
         RecordProperty(std::string("psnr_db_") + doc, std::to_string(p));
         EXPECT_GT(p, 45.0) << doc;
     }
