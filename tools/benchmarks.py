@@ -22,6 +22,49 @@ out = ["# Benchmarks", "",
        "timed one by one on the host (its timestamps do not bracket compute work); on GPUs with GPU "
        "timestamps.", ""]
 
+def scaling_plot(report, rows):
+    """An SVG (log-log) of geometry ms against triangles, a line per path; returns its path from the root."""
+    import math
+    paths = {}
+    for s in rows:
+        if s["geometry_ms"] > 0:
+            paths.setdefault(s["geometry"], []).append((s["triangles"], s["geometry_ms"]))
+    pts = [p for v in paths.values() for p in v]
+    if not pts:
+        return ""
+    lx = [math.log10(t) for t, _ in pts]
+    ly = [math.log10(m) for _, m in pts]
+    x0, x1 = math.floor(min(lx)), math.ceil(max(lx))
+    y0, y1 = math.floor(min(ly)), math.ceil(max(ly))
+    W, H, L, B = 560, 340, 60, 40
+    def X(t): return L + (math.log10(t) - x0) / max(x1 - x0, 1) * (W - L - 20)
+    def Y(m): return H - B - (math.log10(m) - y0) / max(y1 - y0, 1) * (H - B - 20)
+    svg = [f'<svg xmlns="http://www.w3.org/2000/svg" width="{W}" height="{H}" font-family="sans-serif" font-size="11">',
+           f'<rect width="{W}" height="{H}" fill="white"/>']
+    for e in range(x0, x1 + 1):
+        x = L + (e - x0) / max(x1 - x0, 1) * (W - L - 20)
+        svg += [f'<line x1="{x:.1f}" y1="20" x2="{x:.1f}" y2="{H - B}" stroke="#ddd"/>',
+                f'<text x="{x:.1f}" y="{H - B + 14}" text-anchor="middle">1e{e}</text>']
+    for e in range(y0, y1 + 1):
+        y = H - B - (e - y0) / max(y1 - y0, 1) * (H - B - 20)
+        svg += [f'<line x1="{L}" y1="{y:.1f}" x2="{W - 20}" y2="{y:.1f}" stroke="#ddd"/>',
+                f'<text x="{L - 6}" y="{y + 4:.1f}" text-anchor="end">{10.0 ** e:g} ms</text>']
+    svg.append(f'<text x="{(W + L) / 2}" y="{H - 6}" text-anchor="middle">triangles drawn</text>')
+    colours = {"gbuffer": "#1f77b4", "visibility": "#d62728", "compute": "#2ca02c"}
+    for i, (path, v) in enumerate(paths.items()):
+        v.sort()
+        c = colours.get(path, "#555")
+        svg.append(f'<polyline fill="none" stroke="{c}" stroke-width="2" points="'
+                   + " ".join(f"{X(t):.1f},{Y(m):.1f}" for t, m in v) + '"/>')
+        svg += [f'<circle cx="{X(t):.1f}" cy="{Y(m):.1f}" r="3" fill="{c}"/>' for t, m in v]
+        svg.append(f'<text x="{L + 10}" y="{34 + 14 * i}" fill="{c}">{path}</text>')
+    svg.append("</svg>")
+    rel = os.path.join("docs", "img", "scaling-" + os.path.splitext(report)[0] + ".svg")
+    with open(os.path.join(root, rel), "w") as f:
+        f.write("\n".join(svg) + "\n")
+    return rel
+
+
 def mib(b):
     return f"{b / 1048576:.1f} MiB"
 
@@ -61,10 +104,21 @@ for name, r in reports:
                 out.append(f"| {v['comparison']} | {x['variant']} | {x['ms']:.3f} | {x['ratio_to_first']:.2f} | {x['frame_ms']:.3f} |")
         out.append("")
     if r.get("scaling"):
-        out += ["Scaling with triangle count (the scene's teapot instanced N times):", "",
-                "| instances | triangles | gbuffer ms | frame ms |", "|---|---|---|---|"]
-        for s in r["scaling"]:
-            out.append(f"| {s['instances']} | {s['triangles']} | {s['gbuffer_ms']:.3f} | {s['frame_ms']:.3f} |")
+        rows = r["scaling"]
+        if "geometry" not in rows[0]:  # reports before render.geometry: the G-buffer alone
+            out += ["Scaling with triangle count (the scene's teapot instanced N times):", "",
+                    "| instances | triangles | gbuffer ms | frame ms |", "|---|---|---|---|"]
+            for s in rows:
+                out.append(f"| {s['instances']} | {s['triangles']} | {s['gbuffer_ms']:.3f} | {s['frame_ms']:.3f} |")
+        else:
+            plot = scaling_plot(name, rows)
+            out += ["Scaling with triangle count, per geometry path (`render.geometry`; N teapots, then N Stanford dragons "
+                    "of 871k triangles; geometry = the path's raster and resolve passes, the shadow map apart):", "",
+                    f"![geometry ms against triangles]({plot})", "",
+                    "| path | model | instances | triangles | geometry ms | Mtriangles/s | frame ms |", "|---|---|---|---|---|---|---|"]
+            for s in rows:
+                out.append(f"| {s['geometry']} | {s['model']} | {s['instances']} | {s['triangles']} | {s['geometry_ms']:.3f} | "
+                           f"{s['triangles_per_second'] / 1e6:.1f} | {s['frame_ms']:.3f} |")
         out.append("")
 
 # Scene loading (tools/scene_load.py): many entries of one model file, imported once and instanced.
