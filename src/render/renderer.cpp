@@ -297,45 +297,34 @@ ResourceId Renderer::addAmbientVisibility(const FrameRequest& req, const post::F
 
 // FrameRequest::ambientOcclusion into aoOverride_ (made again when its size changes, which
 // changes the graph's shape too).
-void Renderer::uploadAmbientOcclusion(const Image& v, glm::uvec2 size) {
+// An image given in place of a pass's output (FrameRequest::ambientOcclusion, ::reflection):
+// RGBA floats of exactly `size`, its first `channels` uploaded as half floats into `slot`, which is
+// (re)made at that size. `what` and `of` name it and its size in the error.
+static void uploadOverride(gpu::Context& ctx, std::unique_ptr<gpu::Image>& slot, const Image& v, glm::uvec2 size, uint32_t channels,
+                           const char* what, const char* of) {
     if (v.type != Image::Type::F32 || v.f32.size() != size_t(v.width) * size_t(v.height) * 4 || uint32_t(v.width) != size.x ||
         uint32_t(v.height) != size.y)
-        throw Error("ambient occlusion",
-                    fmt::format("the given visibility is not an RGBA float image of the lit size {}x{}", size.x, size.y));
-    if (!aoOverride_ || aoOverride_->desc().width != uint32_t(v.width) || aoOverride_->desc().height != uint32_t(v.height)) {
-        vkDeviceWaitIdle(ctx_.device());  // a frame in flight may still read the old one
+        throw Error(what, fmt::format("the given image is not an RGBA float image of {} {}x{}", of, size.x, size.y));
+    if (!slot || slot->desc().width != size.x || slot->desc().height != size.y) {
+        vkDeviceWaitIdle(ctx.device());  // a frame in flight may still read the old one
         gpu::ImageDesc d;
-        d.format = VK_FORMAT_R16G16_SFLOAT;
-        d.width = uint32_t(v.width);
-        d.height = uint32_t(v.height);
-        d.usage = VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT;
-        aoOverride_ = std::make_unique<gpu::Image>(ctx_, d);
-    }
-    std::vector<uint16_t> rg(size_t(v.width) * size_t(v.height) * 2);
-    for (size_t i = 0; i < rg.size() / 2; ++i) {
-        rg[i * 2] = glm::packHalf1x16(v.f32[i * 4]);
-        rg[i * 2 + 1] = glm::packHalf1x16(v.f32[i * 4 + 1]);
-    }
-    gpu::uploadImage(ctx_, *aoOverride_, std::span(reinterpret_cast<const uint8_t*>(rg.data()), rg.size() * 2));
-}
-
-// FrameRequest::reflection into reflectionOverride_ (RGBA16F; made again when its size changes).
-void Renderer::uploadReflection(const Image& v, glm::uvec2 size) {
-    if (v.type != Image::Type::F32 || v.f32.size() != size_t(v.width) * size_t(v.height) * 4 || uint32_t(v.width) != size.x ||
-        uint32_t(v.height) != size.y)
-        throw Error("reflection", fmt::format("the given reflection is not an RGBA float image of the scene size {}x{}", size.x, size.y));
-    if (!reflectionOverride_ || reflectionOverride_->desc().width != size.x || reflectionOverride_->desc().height != size.y) {
-        vkDeviceWaitIdle(ctx_.device());  // a frame in flight may still read the old one
-        gpu::ImageDesc d;
-        d.format = VK_FORMAT_R16G16B16A16_SFLOAT;
+        d.format = channels == 2 ? VK_FORMAT_R16G16_SFLOAT : VK_FORMAT_R16G16B16A16_SFLOAT;
         d.width = size.x;
         d.height = size.y;
         d.usage = VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT;
-        reflectionOverride_ = std::make_unique<gpu::Image>(ctx_, d);
+        slot = std::make_unique<gpu::Image>(ctx, d);
     }
-    std::vector<uint16_t> half(v.f32.size());
-    for (size_t i = 0; i < half.size(); ++i) half[i] = glm::packHalf1x16(v.f32[i]);
-    gpu::uploadImage(ctx_, *reflectionOverride_, std::span(reinterpret_cast<const uint8_t*>(half.data()), half.size() * 2));
+    std::vector<uint16_t> half(size_t(size.x) * size.y * channels);
+    for (size_t i = 0; i < half.size(); ++i) half[i] = glm::packHalf1x16(v.f32[i / channels * 4 + i % channels]);
+    gpu::uploadImage(ctx, *slot, std::span(reinterpret_cast<const uint8_t*>(half.data()), half.size() * 2));
+}
+
+void Renderer::uploadAmbientOcclusion(const Image& v, glm::uvec2 size) {
+    uploadOverride(ctx_, aoOverride_, v, size, 2, "ambient occlusion", "the lit size");
+}
+
+void Renderer::uploadReflection(const Image& v, glm::uvec2 size) {
+    uploadOverride(ctx_, reflectionOverride_, v, size, 4, "reflection", "the scene size");
 }
 
 // ---- debug view: any single-sample image, mapped for display, in place of the final image
