@@ -5,11 +5,14 @@
 //  5 velocity (UV units): hue is the direction of motion (red +x, towards yellow-green +y, i.e.
 //    down), brightness its length, full at 16 output pixels × 2^-EV; still pixels are black
 //  6 R as a grey level, as it is (a visibility such as ao.visibility)
+// mainIds: an integer image (the visibility buffer's triangle ids), its first channel hashed to
+// a colour per value, 0 black.
 #include "common/frame.hlsli"
 
 BIND(0) Texture2D<float4> source;
 BIND(1) SamplerState pointClamp;
 BIND(2) RWTexture2D<float4> output;
+BIND(3) Texture2D<uint4> idSource;
 
 #include "render/debug_view_push.hlsli"
 [[vk::push_constant]] ConstantBuffer<DebugViewPush> pc;
@@ -41,5 +44,23 @@ void main(uint3 id : SV_DispatchThreadID) {
     }
     else if (pc.mode == 6) c = v.rrr;
     else c = v.aaa;
+    output[id.xy] = float4(c, 1.0);
+}
+
+[numthreads(8, 8, 1)]
+void mainIds(uint3 id : SV_DispatchThreadID) {
+    if (any(id.xy >= pc.size)) return;
+    uint w, h;
+    idSource.GetDimensions(w, h);
+    int2 p = int2((float2(id.xy) + 0.5) / float2(pc.size) * float2(w, h));
+    uint v = idSource.Load(int3(p, 0)).r;
+    // A 32-bit integer hash (Wellons' "lowbias32") spreads neighbouring ids over distinct colours.
+    uint x = v;
+    x ^= x >> 16;
+    x *= 0x7feb352du;
+    x ^= x >> 15;
+    x *= 0x846ca68bu;
+    x ^= x >> 16;
+    float3 c = v == 0u ? 0.0 : 0.25 + 0.75 * float3(x & 255u, (x >> 8) & 255u, (x >> 16) & 255u) / 255.0;
     output[id.xy] = float4(c, 1.0);
 }

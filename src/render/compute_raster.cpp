@@ -244,8 +244,8 @@ VisibilityImages addComputeRasterPass(ScenePassContext& sp, const FrameShape& f)
     sp.graph
         .addPass("compute_raster", PassKind::Compute,
                  [&](graph::PassBuilder& b) {
-                     vis.id = b.create("compute_raster.id", w, h, kVisibilityIdFormat, Usage::StorageWrite);
-                     vis.depth = b.create("compute_raster.depth", w, h, VK_FORMAT_R32_SFLOAT, Usage::StorageWrite);
+                     vis.id = b.create("visibility.id", w, h, kVisibilityIdFormat, Usage::StorageWrite);
+                     vis.depth = b.create("gbuffer.depth", w, h, VK_FORMAT_R32_SFLOAT, Usage::StorageWrite);
                      b.viewAs(vis.depth, graph::ViewAs::Depth);
                  })
         .execute([=](graph::PassContext& p) {

@@ -357,7 +357,9 @@ ResourceId Renderer::addDebugView(const std::string& name, uint32_t w, uint32_t 
                           : as == graph::ViewAs::Gray     ? 6u
                                                           : 0u;
     using Push = shader::DebugViewPush;
-    const gpu::Pipeline& pipe = pipelines_.compute({"render/debug_view.hlsl", "main", VK_SHADER_STAGE_COMPUTE_BIT, {}}, sizeof(Push));
+    const bool ids = d.format == VK_FORMAT_R32_UINT || d.format == VK_FORMAT_R32G32B32A32_UINT;  // the visibility buffer's
+    const gpu::Pipeline& pipe =
+        pipelines_.compute({"render/debug_view.hlsl", ids ? "mainIds" : "main", VK_SHADER_STAGE_COMPUTE_BIT, {}}, sizeof(Push));
     const float* ev = &debugExposure_;  // numeric: read when the pass runs, never a graph rebuild
     VkSampler point = samplers_.pointClamp.handle();
     ResourceId view = -1;
@@ -367,7 +369,11 @@ ResourceId Renderer::addDebugView(const std::string& name, uint32_t w, uint32_t 
       }).execute([=, &pipe](graph::PassContext& p) {
         Push push{{w, h}, mode, 50.0f, std::exp2(*ev)};
         gpu::bindPipeline(p.cmd, pipe);
-        gpu::Descriptors().sampled(0, p.image(src).view()).sampler(1, point).storage(2, p.image(view).view()).push(*ctx, p.cmd, pipe);
+        gpu::Descriptors()
+            .sampled(ids ? 3 : 0, p.image(src).view())
+            .sampler(1, point)
+            .storage(2, p.image(view).view())
+            .push(*ctx, p.cmd, pipe);
         gpu::pushConstants(p.cmd, pipe, push);
         gpu::dispatch2D(p.cmd, w, h);
     });

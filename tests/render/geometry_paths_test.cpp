@@ -2,6 +2,7 @@
 // give the G-buffer path's image; texture mips from the resolve's analytic derivatives match the
 // hardware's; what a path cannot take is refused with a line naming the setting.
 #include <cmath>
+#include <set>
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "analysis/metrics.h"
@@ -137,4 +138,26 @@ TEST(GeometryCulling, BoxesOutsideTheViewAreSkipped) {
     EXPECT_FALSE(render::boxInFrustum(at({20, 0, -5}), lo, hi)) << "beyond the right edge";
     EXPECT_FALSE(render::boxInFrustum(at({0, -20, -5}), lo, hi)) << "below";
     EXPECT_FALSE(render::boxInFrustum(at({0, 0, -200}), lo, hi)) << "past the far plane";
+}
+
+// The debug view shows the visibility buffer's ids (an integer image) as a colour per triangle,
+// on both paths that make one: many distinct colours where geometry is, black where the sky is.
+TEST_F(GeometryPaths, DebugViewShowsTheTriangleIds) {
+    for (const char* path : {"visibility", "compute"}) {
+        Scene scene = parseScene(withGeometry(demoSceneDocument(), path), {});
+        render::Renderer r(context(), compiler(), scene);
+        render::FrameRequest req;
+        req.width = 96;
+        req.height = 54;
+        req.debugView = "visibility.id";
+        Image img = r.render(req).ldr;
+        std::set<uint32_t> colours;
+        for (int y = 30; y < 54; ++y)
+            for (int x = 0; x < 96; ++x) {
+                const uint8_t* p = &img.u8[size_t(y * 96 + x) * 4];
+                colours.insert(uint32_t(p[0]) << 16 | uint32_t(p[1]) << 8 | p[2]);
+            }
+        EXPECT_GT(colours.size(), 20u) << path << ": the lower half holds many triangles";
+        EXPECT_EQ(ldrAt(img, 2, 1), glm::vec3(0.0f)) << path << ": the sky has no triangle";
+    }
 }
