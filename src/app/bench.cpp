@@ -426,8 +426,9 @@ struct BenchRun {
     // this device and those settings take (compute needs 64-bit buffer atomics and no MSAA).
     std::vector<RenderSettings> geometryPaths() const {
         std::vector<RenderSettings> out;
+        const RenderSettings base = sceneWith(o, {}).render;  // one load of the scene
         for (Geometry g : {Geometry::gbuffer, Geometry::visibility, Geometry::compute}) {
-            RenderSettings rs = sceneWith(o, {}).render;
+            RenderSettings rs = base;
             rs.geometry = g;
             if (errorMessage([&] { render::geometryPath(ctx, rs); }).empty()) out.push_back(rs);
         }

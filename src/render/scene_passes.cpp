@@ -145,6 +145,16 @@ gpu::Descriptors materialBindings(gpu::Descriptors d, const SceneGpu& sg, const 
     return d;
 }
 
+void createGBufferTargets(graph::PassBuilder& b, const FrameShape& f, VkFormat albedoFormat, Usage firstUse, GBuffer& g) {
+    const uint32_t rw = f.renderWidth, rh = f.renderHeight;
+    g.albedo = b.create("gbuffer.albedo", rw, rh, albedoFormat, firstUse, 1, f.samples);
+    g.normal = b.create("gbuffer.normal", rw, rh, kNormalFormat, firstUse, 1, f.samples);
+    g.material = b.create("gbuffer.material", rw, rh, kMaterialFormat, firstUse, 1, f.samples);
+    g.emissive = b.create("gbuffer.emissive", rw, rh, kEmissiveFormat, firstUse, 1, f.samples);
+    g.velocity = b.create("gbuffer.velocity", rw, rh, kVelocityFormat, firstUse, 1, f.samples);
+    b.viewAs(g.velocity, graph::ViewAs::Velocity);
+}
+
 // One instance's material textures and samplers, its front face and its draw.
 static void drawInstance(VkCommandBuffer cmd, gpu::Context& ctx, const SceneGpu& sg, const Scene& scene, size_t i,
                          const gpu::Pipeline& pipe, VkSampler fallbackSampler) {
@@ -172,13 +182,8 @@ GBuffer addGBufferPass(ScenePassContext& sp, const FrameShape& f) {
     sp.graph
         .addPass("gbuffer", PassKind::Graphics,
                  [&](graph::PassBuilder& b) {
-                     g.albedo = b.create("gbuffer.albedo", rw, rh, kAlbedoFormat, Usage::ColorAttachment, 1, f.samples);
-                     g.normal = b.create("gbuffer.normal", rw, rh, kNormalFormat, Usage::ColorAttachment, 1, f.samples);
-                     g.material = b.create("gbuffer.material", rw, rh, kMaterialFormat, Usage::ColorAttachment, 1, f.samples);
-                     g.emissive = b.create("gbuffer.emissive", rw, rh, kEmissiveFormat, Usage::ColorAttachment, 1, f.samples);
+                     createGBufferTargets(b, f, kAlbedoFormat, Usage::ColorAttachment, g);
                      g.depth = b.create("gbuffer.depth", rw, rh, kDepthFormat, Usage::DepthAttachment, 1, f.samples);
-                     g.velocity = b.create("gbuffer.velocity", rw, rh, kVelocityFormat, Usage::ColorAttachment, 1, f.samples);
-                     b.viewAs(g.velocity, graph::ViewAs::Velocity);
                  })
         .execute([=](graph::PassContext& p) {
             beginRendering(p.cmd,

@@ -64,6 +64,11 @@ LitFrame addSsaaResolvePass(ScenePassContext& sp, const FrameShape& f, const GBu
 // the G-buffer pass's draws and the visibility resolve's dispatches.
 gpu::Descriptors materialBindings(gpu::Descriptors d, const SceneGpu& sg, const Material& m, VkSampler fallbackSampler);
 
+// The G-buffer's five targets (all but depth) at the render size and sample count, first used as
+// `firstUse`: the raster pass's colour attachments, or the visibility resolve's storage images
+// (whose albedo, `albedoFormat`, is then UNORM: see GBuffer::albedoEncoded).
+void createGBufferTargets(graph::PassBuilder& b, const FrameShape& f, VkFormat albedoFormat, graph::Usage firstUse, GBuffer& g);
+
 // Dynamic rendering into `colors` and `depth` (each cleared to 0; depth may be VK_NULL_HANDLE),
 // with the viewport and scissor over w×h. End with vkCmdEndRendering.
 void beginRendering(VkCommandBuffer cmd, const std::vector<VkImageView>& colors, VkImageView depth, uint32_t w, uint32_t h);

@@ -170,14 +170,9 @@ static const gpu::Pipeline& resolvePipeline(gpu::PipelineCache& pipelines, VkSam
 
 // The G-buffer targets at the render size (multisampled with MSAA) and the 8×8 tiles' classes.
 static ResourceId createResolveTargets(graph::PassBuilder& b, const FrameShape& f, GBuffer& g) {
-    const uint32_t rw = f.renderWidth, rh = f.renderHeight;
-    g.albedo = b.create("gbuffer.albedo", rw, rh, kAlbedoEncodedFormat, Usage::StorageWrite, 1, f.samples);
-    g.normal = b.create("gbuffer.normal", rw, rh, kNormalFormat, Usage::StorageWrite, 1, f.samples);
-    g.material = b.create("gbuffer.material", rw, rh, kMaterialFormat, Usage::StorageWrite, 1, f.samples);
-    g.emissive = b.create("gbuffer.emissive", rw, rh, kEmissiveFormat, Usage::StorageWrite, 1, f.samples);
-    g.velocity = b.create("gbuffer.velocity", rw, rh, kVelocityFormat, Usage::StorageWrite, 1, f.samples);
-    b.viewAs(g.velocity, graph::ViewAs::Velocity);
-    return b.create("visibility.tiles", (rw + 7) / 8, (rh + 7) / 8, VK_FORMAT_R32G32B32A32_UINT, Usage::StorageWrite);
+    createGBufferTargets(b, f, kAlbedoEncodedFormat, Usage::StorageWrite, g);
+    return b.create("visibility.tiles", (f.renderWidth + 7) / 8, (f.renderHeight + 7) / 8, VK_FORMAT_R32G32B32A32_UINT,
+                    Usage::StorageWrite);
 }
 
 GBuffer addVisibilityResolvePass(ScenePassContext& sp, const FrameShape& f, const VisibilityImages& vis) {

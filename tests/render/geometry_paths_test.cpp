@@ -2,8 +2,8 @@
 // give the G-buffer path's image; texture mips from the resolve's analytic derivatives match the
 // hardware's; what a path cannot take is refused with a line naming the setting.
 #include <cmath>
-#include <set>
 #include <glm/gtc/matrix_transform.hpp>
+#include <set>
 
 #include "analysis/metrics.h"
 #include "core/file.h"
