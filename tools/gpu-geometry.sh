@@ -16,7 +16,7 @@ AG=.gpu/bin/afterglow
 nvidia-smi --query-gpu=name,driver_version,clocks.max.sm,clocks.max.mem --format=csv > $R/gpu.txt 2>&1
 if [ -x .gpu/bin/afterglow_tests ]; then
   mkdir -p /work build/release && ln -sfn "$PWD" /work/main && ln -sf ../../.gpu/bin/afterglow build/release/afterglow
-  timeout 150 .gpu/bin/afterglow_tests --gtest_brief=1 --gtest_filter='GeometryPaths*:ComputeRaster*:Demo*' > $R/tests.txt 2>&1
+  timeout 150 .gpu/bin/afterglow_tests --gtest_brief=1 --gtest_filter='GeometryPaths*:ComputeRaster*:Demo*:Ssr*' > $R/tests.txt 2>&1
   echo "tests rc $?: $(tail -3 $R/tests.txt | tr '\n' ' ')"
 fi
 bench() {  # name, then bench arguments

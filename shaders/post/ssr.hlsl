@@ -14,7 +14,11 @@
 // the environment map. Output: rgb = reflected radiance, a = confidence. GLOSSY: the hit's colour
 // comes from the colour pyramid at the width of the GGX lobe's cone there (Uludag's cone trace)
 // and rough surfaces keep their confidence; without it the sharp hit fades with roughness.
-#include "common/frame.hlsli"
+// STOCHASTIC (glossy_method = stochastic; Stachowiak 2015, "Stochastic Screen-Space
+// Reflections"): traceStochastic traces one ray per pixel in a direction drawn from the GGX lobe,
+// and resolveStochastic averages RESOLVE_RAYS rays of the pixels within RESOLVE_RADIUS of each
+// pixel, each weighted by this pixel's lobe over the density it was drawn with.
+#include "common/brdf.hlsli"
 
 #ifndef VARIANT
 #define VARIANT 1
@@ -27,6 +31,15 @@
 #endif
 #ifndef VIEW_CORRECTION
 #define VIEW_CORRECTION 0
+#endif
+#ifndef STOCHASTIC
+#define STOCHASTIC 0
+#endif
+#ifndef RESOLVE_RADIUS
+#define RESOLVE_RADIUS 3
+#endif
+#ifndef RESOLVE_RAYS
+#define RESOLVE_RAYS 16
 #endif
 
 BIND(0) Texture2D<float4> hdr;
@@ -41,6 +54,8 @@ BIND(8) Texture2D<float4> reflection;  // composite: the trace's output
 BIND(9) Texture2D<float4> specular;    // composite: lighting's outSpecular (rgb weight, a 1 where the environment was added)
 BIND(11) Texture2D<float> depthPyramid;   // trace, hiz: the closest depth per cell, level 0 padded
 BIND(12) RWTexture2D<float4> hitsOut;     // trace, STATISTICS: hit pixel x, y, steps, confidence
+BIND(13) RWTexture2D<float4> rayHitOut;   // traceStochastic: the hit's view position (a miss: the ray's direction), confidence
+BIND(14) Texture2D<float4> rayHits;       // resolveStochastic: traceStochastic's rayHitOut
 BIND(15) RWTexture2D<float4> pyramidDst;  // pyramid: the level written
 BIND(16) Texture2D<float4> pyramidSrc;    // pyramid: the level before (a one-mip view, general layout)
 BIND(17) Texture2D<float4> colorPyramid;  // trace, GLOSSY: the image's pyramid, every level
@@ -209,19 +224,18 @@ float3 traceHiZ(float3 P, float3 R, inout uint steps) {
 }
 #endif
 
-// The radiance the hit reflects: the sharp hit, or (GLOSSY, Uludag's cone trace) the colour
-// pyramid averaged over the footprint the GGX lobe's cone (post/ssr.h kGlossyConeSlope) has at
-// the hit's distance. The image holds each surface's light toward the camera; VIEW_CORRECTION
-// re-aims the part of it that depends most on where it is seen from, the hit's own environment
-// reflection (lighting's specular weight says how much it added), at the ray's direction
-// instead of the camera's. The weight stays the camera's split-sum factor: its n·v is not
-// re-evaluated.
-float3 hitRadiance(float3 P, float3 R, float2 hitUV, float roughness, float3 Nh) {
+// The radiance the hit reflects: the sharp hit, or (GLOSSY) the colour pyramid averaged over the
+// footprint at the hit's distance of a cone about R whose half-angle has tangent coneTan (the GGX
+// lobe's for Uludag's cone trace, one ray's share of the lobe for STOCHASTIC). The image holds
+// each surface's light toward the camera; VIEW_CORRECTION re-aims the part of it that depends
+// most on where it is seen from, the hit's own environment reflection (lighting's specular weight
+// says how much it added), at the ray's direction instead of the camera's. The weight stays the
+// camera's split-sum factor: its n·v is not re-evaluated.
+float3 hitRadiance(float3 P, float3 R, float2 hitUV, float3 Nh, float coneTan) {
     int2 px = clamp(int2(hitUV * float2(pc.size)), int2(0, 0), int2(pc.size) - 1);
     float3 Q = viewPos(hitUV, depthTex.Load(int3(px, 0)));
 #if GLOSSY
-    float footprint = 2.0 * pc.invView1.w * roughness * roughness * length(Q - P) * (0.5 * abs(pc.proj.y) * float(pc.size.y)) /
-                      max(-Q.z, 1e-4);
+    float footprint = 2.0 * coneTan * length(Q - P) * (0.5 * abs(pc.proj.y) * float(pc.size.y)) / max(-Q.z, 1e-4);
     float lod = clamp(log2(max(footprint, 1.0)), 0.0, pc.invView0.w - 1.0);
     float3 c = colorPyramid.SampleLevel(linearClamp, hitUV, lod).rgb;
 #else
@@ -238,6 +252,36 @@ float3 hitRadiance(float3 P, float3 R, float2 hitUV, float roughness, float3 Nh)
     return c;
 }
 
+// What a ray from P along R hit: where (uv), how sure (confidence, 0 on a miss: faded near the
+// screen's edges and for surfaces facing away from the ray) and the hit's normal.
+struct RayHit {
+    float2 uv;
+    float conf;
+    float3 Nh;
+};
+
+RayHit traceRay(float3 P, float3 R, uint2 pixel, inout uint steps) {
+#if VARIANT == 0
+    float3 hit = traceLinear(P, R, steps);
+#elif VARIANT == 1
+    float3 hit = traceDDA(P, R, pixel, steps);
+#else
+    float3 hit = traceHiZ(P, R, steps);
+#endif
+    RayHit h;
+    h.uv = hit.xy;
+    h.conf = hit.z;
+    h.Nh = float3(0.0, 0.0, 1.0);
+    if (h.conf > 0.0) {
+        float2 e = min(hit.xy, 1.0 - hit.xy);
+        h.conf *= saturate(min(e.x, e.y) * 10.0);
+        h.Nh = decodeNormal(normalTex.SampleLevel(linearClamp, hit.xy, 0));
+        h.conf *= saturate(-dot(h.Nh, R) * 4.0);
+        h.Nh = normalize(h.Nh);
+    }
+    return h;
+}
+
 [numthreads(8, 8, 1)]
 void main(uint3 id : SV_DispatchThreadID) {
     if (any(id.xy >= pc.size)) return;
@@ -250,36 +294,173 @@ void main(uint3 id : SV_DispatchThreadID) {
     if (m.b <= 0.0 || d <= 0.0) { output[id.xy] = 0.0; return; }
     float3 P = viewPos(uv, d);
     float3 N = decodeNormal(normalTex.Load(int3(id.xy, 0)));
-    float3 V = normalize(P);
-    float3 R = normalize(reflect(V, N));
+    float3 R = normalize(reflect(normalize(P), N));
     float roughness = m.r;
     uint steps = 0;
-#if VARIANT == 0
-    float3 hit = traceLinear(P, R, steps);
-#elif VARIANT == 1
-    float3 hit = traceDDA(P, R, id.xy, steps);
-#else
-    float3 hit = traceHiZ(P, R, steps);
-#endif
-    float conf = hit.z;
-    float3 Nh = 0.0;
-    if (conf > 0.0) {
-        // Fade near the screen edges and for hits on surfaces facing away from the ray.
-        float2 e = min(hit.xy, 1.0 - hit.xy);
-        conf *= saturate(min(e.x, e.y) * 10.0);
-        Nh = decodeNormal(normalTex.SampleLevel(linearClamp, hit.xy, 0));
-        conf *= saturate(-dot(Nh, R) * 4.0);
+    RayHit h = traceRay(P, R, id.xy, steps);
 #if !GLOSSY
-        conf *= 1.0 - roughness;  // a sharp hit stands for less of a wider lobe
+    h.conf *= 1.0 - roughness;  // a sharp hit stands for less of a wider lobe
 #endif
-    }
 #if STATISTICS
-    hitsOut[id.xy] = float4(conf > 0.0 ? hit.xy * float2(pc.size) : float2(-1.0, -1.0), float(steps), conf);
+    hitsOut[id.xy] = float4(h.conf > 0.0 ? h.uv * float2(pc.size) : float2(-1.0, -1.0), float(steps), h.conf);
 #endif
-    float3 hitColor = conf > 0.0 ? hitRadiance(P, R, hit.xy, roughness, normalize(Nh)) : 0.0;
-    float3 refl = hitColor * conf + environment(R, roughness) * (1.0 - conf);
-    output[id.xy] = float4(refl, conf);
+    float coneTan = pc.invView1.w * roughness * roughness;
+    float3 hitColor = h.conf > 0.0 ? hitRadiance(P, R, h.uv, h.Nh, coneTan) : 0.0;
+    output[id.xy] = float4(hitColor * h.conf + environment(R, roughness) * (1.0 - h.conf), h.conf);
 }
+
+#if STOCHASTIC
+// The density over reflected directions L of drawing GGX half vectors with density D(h)(n·h) at
+// the view direction v (toward the camera): D(h)(n·h) / (4 v·h).
+float lobePdf(float3 N, float3 v, float3 L, float a) {
+    float3 H = normalize(v + L);
+    return D_GGX(saturate(dot(N, H)), a) * saturate(dot(N, H)) / (4.0 * max(dot(v, H), 1e-4));
+}
+
+// A frame about unit n (Duff et al. 2017, "Building an Orthonormal Basis, Revisited").
+float3 toFrame(float3 n, float3 v) {
+    float sgn = n.z >= 0.0 ? 1.0 : -1.0, a = -1.0 / (sgn + n.z), b = n.x * n.y * a;
+    float3 t = float3(1.0 + sgn * n.x * n.x * a, sgn * b, -sgn * n.x), s = float3(b, sgn + n.y * n.y * a, -n.y);
+    return t * v.x + s * v.y + n * v.z;
+}
+
+// How far on screen, in pixels, the lobe's median reflected direction turns from the mirror's
+// (kGlossyConeSlope·α, seen as far as the environment): rays of pixels further apart than this
+// were drawn about directions this pixel's lobe barely holds. Under kMirrorPixels the lobe is
+// a mirror's as far as the screen can tell: one deterministic ray, as the cone traces it.
+static const float kMirrorPixels = 2.0;
+float lobePixels(float a) { return pc.invView1.w * a * 0.5 * abs(pc.proj.y) * float(pc.size.y); }
+
+// This pixel's point of the ray pattern: interleaved gradient noise (Jimenez 2014) for the angle
+// about the normal, which spreads any window's values evenly over [0, 1) so that every resolve
+// gathers rays all round the lobe without a tile's seams, and a hash for the angle from it;
+// turned by pc.jitter each frame.
+float2 rayPattern(uint2 pixel) {
+    float2 p = float2(pixel);
+    float ign = frac(52.9829189 * frac(dot(p, float2(0.06711056, 0.00583715))));
+    return frac(float2(ign, hash(pixel)) + pc.jitter * float2(1.0, 0.7548777));
+}
+
+// The environment toward L blurred over one ray's share of the lobe: the solid angle 1/(n·pdf)
+// of the n rays a resolve averages, as the GGX lobe of the roughness whose reflected lobe covers
+// it (4πα² for small α): filtered importance sampling (Křivánek & Colbert 2008) on the
+// prefiltered chain.
+float3 environmentForRay(float3 L, float pdf, float rays) {
+    float angle = 1.0 / (rays * pdf + 1e-8);
+    return environment(L, sqrt(sqrt(angle / (4.0 * PI))));
+}
+
+// One ray per pixel from the GGX lobe: output rgb = what its hit reflects (0 on a miss), a = its
+// density (0: no ray); rayHitOut = where it hit and how sure.
+[numthreads(8, 8, 1)]
+void traceStochastic(uint3 id : SV_DispatchThreadID) {
+    if (any(id.xy >= pc.size)) return;
+    float2 uv = (float2(id.xy) + 0.5) / float2(pc.size);
+    float4 m = materialTex.Load(int3(id.xy, 0));
+    float d = depthTex.Load(int3(id.xy, 0));
+    output[id.xy] = 0.0;
+    rayHitOut[id.xy] = 0.0;
+#if STATISTICS
+    hitsOut[id.xy] = float4(-1.0, -1.0, 0.0, 0.0);
+#endif
+    if (m.b <= 0.0 || d <= 0.0) return;
+    float3 P = viewPos(uv, d);
+    float3 N = decodeNormal(normalTex.Load(int3(id.xy, 0)));
+    float3 v = -normalize(P);
+    float a = max(m.r * m.r, 2e-3);
+    float2 u = rayPattern(id.xy);
+    float cosH = sqrt((1.0 - u.y) / (1.0 + (a * a - 1.0) * u.y)), sinH = sqrt(1.0 - cosH * cosH);
+    float3 H = lobePixels(a) < kMirrorPixels ? N : toFrame(N, float3(sinH * cos(2.0 * PI * u.x), sinH * sin(2.0 * PI * u.x), cosH));
+    float3 L = reflect(-v, H);
+    if (dot(N, L) <= 1e-4) return;  // below the surface: the resolve counts no ray here
+    float pdf = lobePdf(N, v, L, a);
+    uint steps = 0;
+    RayHit h = traceRay(P, L, id.xy, steps);
+#if STATISTICS
+    hitsOut[id.xy] = float4(h.conf > 0.0 ? h.uv * float2(pc.size) : float2(-1.0, -1.0), float(steps), h.conf);
+#endif
+    float3 c = 0.0, where = L;
+    if (h.conf > 0.0) {
+        int2 px = clamp(int2(h.uv * float2(pc.size)), int2(0, 0), int2(pc.size) - 1);
+        where = viewPos(h.uv, depthTex.Load(int3(px, 0)));
+        // The cone of this ray's share of the lobe: the solid angle 1/(n·pdf) of the resolve's n rays.
+        float coneTan = pc.invView1.w * a;  // a mirror ray's cone is the lobe's
+        if (lobePixels(a) >= kMirrorPixels) {
+            coneTan = sqrt(1.0 / (PI * float(RESOLVE_RAYS) * pdf + 1e-8));
+        }
+        c = hitRadiance(P, L, h.uv, h.Nh, coneTan);
+    }
+    output[id.xy] = float4(c, pdf);
+    rayHitOut[id.xy] = float4(where, h.conf);
+}
+
+// Whether neighbour q's ray may stand in for this pixel's: a reflective surface at about the
+// same depth facing about the same way.
+bool sameSurface(int2 q, float z, float3 N) {
+    float dq = depthTex.Load(int3(q, 0));
+    if (dq <= 0.0 || materialTex.Load(int3(q, 0)).b <= 0.0) return false;
+    return abs(viewZ(dq) - z) < 0.05 * abs(z) && dot(decodeNormal(normalTex.Load(int3(q, 0))), N) > 0.9;
+}
+
+// The reflection as this pixel's lobe sees the rays around it: the ratio estimator of
+// Stachowiak 2015, Σ L·w / Σ w with w = n·l · pdf_here(l) / pdf_drawn, l toward each ray's hit
+// (or along it, on a miss), so a bright hit a neighbour's ray found spreads as far as this
+// pixel's lobe reaches. What the rays missed (weight × (1 − confidence)) is the environment
+// prefiltered over this pixel's whole lobe, as the cone's miss is: exact where nothing is hit,
+// and without the noise of single environment samples. Output a: the weighted confidence.
+[numthreads(8, 8, 1)]
+void resolveStochastic(uint3 id : SV_DispatchThreadID) {
+    if (any(id.xy >= pc.size)) return;
+    float2 uv = (float2(id.xy) + 0.5) / float2(pc.size);
+    float4 m = materialTex.Load(int3(id.xy, 0));
+    float d = depthTex.Load(int3(id.xy, 0));
+    if (m.b <= 0.0 || d <= 0.0) { output[id.xy] = 0.0; return; }
+    float3 P = viewPos(uv, d);
+    float3 N = decodeNormal(normalTex.Load(int3(id.xy, 0)));
+    float3 v = -normalize(P);
+    float a = max(m.r * m.r, 2e-3);
+    // Reuse only the rays of pixels within the lobe's spread on screen: a neighbour further away
+    // drew its ray about a direction this lobe barely holds, and with few such rays the ratio
+    // estimator (consistent, but biased) blurs. A mirror's ray is its own.
+    float spread = lobePixels(a);
+    float3 R = normalize(reflect(-v, N));
+    if (spread < kMirrorPixels) {
+        float4 ray = reflection.Load(int3(id.xy, 0)), hit = rayHits.Load(int3(id.xy, 0));
+        output[id.xy] = float4(lerp(environment(R, m.r), ray.rgb, hit.w), ray.a > 0.0 ? hit.w : 0.0);
+        return;
+    }
+    // This pixel's ray and RESOLVE_RAYS - 1 of its neighbours' on a Vogel spiral over the disc
+    // of the reuse radius, turned by a hash of the pixel: adjacent pixels share rays without
+    // sharing the same set, so a bright ray shows as scattered noise (which TAA averages), not as
+    // a square.
+    float radius = min(float(RESOLVE_RADIUS), spread);
+    float turn = 2.0 * PI * hash(id.xy + uint2(3571u, 1399u));
+    float3 sum = 0.0;
+    float weight = 0.0, conf = 0.0;
+    for (int k = 0; k < RESOLVE_RAYS; ++k) {
+        float rk = k == 0 ? 0.0 : radius * sqrt((float(k) - 0.5) / float(RESOLVE_RAYS - 1));
+        float phi = float(k) * 2.3999632 + turn;  // the golden angle
+        int2 q = int2(id.xy) + int2(round(rk * float2(cos(phi), sin(phi))));
+        if (any(q < 0) || any(q >= int2(pc.size))) continue;
+        bool own = all(q == int2(id.xy));
+        if (own && k > 0) continue;  // a neighbour's offset that rounded to this pixel
+        float4 ray = reflection.Load(int3(q, 0));
+        if (ray.a <= 0.0 || (!own && !sameSurface(q, P.z, N))) continue;
+        float4 hit = rayHits.Load(int3(q, 0));
+        float3 L = hit.w > 0.0 ? normalize(hit.xyz - P) : hit.xyz;
+        float NoL = dot(N, L);
+        if (NoL <= 0.0) continue;
+        // This pixel's own ray was drawn from this lobe: its ratio is 1 (recomputing it from
+        // the hit's depth would lose a near-mirror's spike).
+        float w = own ? NoL : NoL * lobePdf(N, v, L, a) / ray.a;
+        float3 env = hit.w < 1.0 ? environmentForRay(L, ray.a, float(RESOLVE_RAYS)) : 0.0;
+        sum += lerp(env, ray.rgb, hit.w) * w;
+        weight += w;
+        conf += hit.w * w;
+    }
+    output[id.xy] = weight > 0.0 ? float4(sum / weight, conf / weight) : float4(environment(R, m.r), 0.0);
+}
+#endif
 
 // GLOSSY, the colour pyramid the cone reads: level 0 the image, each level the mean of 2×2 of the
 // one before. Sizes halve with truncation, so 2x+1 stays inside; an odd edge drops its last texel.

@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <ctime>
 #include <functional>
+#include <optional>
 
 #include "afterglow_commit.h"
 #include "analysis/metrics.h"
@@ -215,7 +216,7 @@ struct StudyRun {
 
     // Reflections: each SSR variant's reflection against the ray-traced one (Embree), on the
     // reflective pixels only.
-    static size_t reflectionSteps() { return 3 + 2 * post::findEffect("ssr")->variants().size(); }
+    static size_t reflectionSteps() { return 3 + 2 * (post::findEffect("ssr")->variants().size() + 1); }
     void reflectionsFrom(const std::string& camName, const Camera& camera) {
         progress(done, total, camName + " ray-traced reflections");
         auto rtStart = std::chrono::steady_clock::now();
@@ -235,18 +236,31 @@ struct StudyRun {
         report.entries.push_back(truth);
         ++done;
         for (const std::string& variant : post::findEffect("ssr")->variants()) reflectionVariant(camName, camera, rt, truth, variant);
+        reflectionVariant(camName, camera, rt, truth, "hiz", post::SsrGlossy::stochastic);
         finalFramesWithReflections(camName, camera, rt);
+    }
+
+    // The name of an SSR variant with a glossy method other than the chain's: "hiz stochastic".
+    static std::string ssrName(const std::string& variant, std::optional<post::SsrGlossy> glossy) {
+        return glossy ? variant + " " + std::string(nameOf(*glossy)) : variant;
+    }
+    // Sets the SSR variant (and the glossy method, if given) of r's chain.
+    static void setSsr(render::Renderer& r, const std::string& variant, std::optional<post::SsrGlossy> glossy) {
+        post::SsrSettings& ssr = r.postSettings().get<post::SsrSettings>();
+        parseChoice(variant, ssr.variant);
+        if (glossy) ssr.glossyMethod = *glossy;
     }
 
     // One SSR variant's reflection against the ray-traced one, on the reflective pixels, with
     // its fall-back fraction and (from ssr.statistics) its steps per ray.
     void reflectionVariant(const std::string& camName, const Camera& camera, const analysis::ReflectionReference& rt,
-                           const analysis::StudyEntry& truth, const std::string& variant) {
-        progress(done, total, camName + " ssr " + variant + " vs ray traced");
+                           const analysis::StudyEntry& truth, const std::string& variant,
+                           std::optional<post::SsrGlossy> glossy = std::nullopt) {
+        progress(done, total, camName + " ssr " + ssrName(variant, glossy) + " vs ray traced");
         render::Renderer& r = *rendererFor({}).second;
         r.postSettings() = baseChain;
         post::applyEffectList(r.postSettings(), "ssr");
-        parseChoice(variant, r.postSettings().get<post::SsrSettings>().variant);
+        setSsr(r, variant, glossy);
         render::FrameResult f = renderTwice(r, camera, "ssr.reflection");
         Image refl = f.resource;
         size_t missed = 0, reflective = 0;
@@ -260,7 +274,7 @@ struct StudyRun {
         }
         analysis::StudyEntry e;
         e.camera = camName;
-        e.name = fmt::format("ssr={} reflections", variant);
+        e.name = fmt::format("ssr={} reflections", ssrName(variant, glossy));
         e.group = "ssr_vs_ray_traced";
         e.reference = truth.name;
         e.image = analysis::displayEncode(refl);
@@ -300,11 +314,12 @@ struct StudyRun {
     void finalFramesWithReflections(const std::string& camName, const Camera& camera, const analysis::ReflectionReference& rt) {
         static constexpr const char* kTruth = "final, ray-traced reflections";
         const size_t truthIndex = report.entries.size();
-        auto frame = [&](const std::string& name, const std::string& variant, const Image* given) {
+        auto frame = [&](const std::string& name, const std::string& variant, const Image* given,
+                         std::optional<post::SsrGlossy> glossy = std::nullopt) {
             render::Renderer& r = *rendererFor({}).second;
             r.postSettings() = baseChain;
             post::applyEffectList(r.postSettings(), variant.empty() ? "tonemap" : "ssr,tonemap");
-            if (!variant.empty()) parseChoice(variant, r.postSettings().get<post::SsrSettings>().variant);
+            if (!variant.empty()) setSsr(r, variant, glossy);
             render::FrameResult f = renderTwice(r, camera, "", nullptr, given);
             analysis::StudyEntry e;
             e.camera = camName;
@@ -331,6 +346,8 @@ struct StudyRun {
             progress(done, total, camName + " frame with ssr " + variant);
             frame(fmt::format("final, ssr={}", variant), variant, nullptr);
         }
+        progress(done, total, camName + " frame with ssr hiz stochastic");
+        frame("final, ssr=hiz stochastic", "hiz", nullptr, post::SsrGlossy::stochastic);
         progress(done, total, camName + " frame without ssr");
         frame("final, no ssr", "", nullptr);
     }

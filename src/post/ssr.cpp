@@ -82,10 +82,10 @@ uint32_t colorPyramidLevels(uint32_t w, uint32_t h) {
 
 // GLOSSY: the image's mean pyramid (ssr.hlsl's pyramid entries), one pass, a dispatch per
 // level, for the trace's cone to read at its footprint's width.
-graph::ResourceId addColorPyramid(PostContext& pc, graph::ResourceId hdr, const std::function<shader::SsrPush()>& makePush) {
+graph::ResourceId addColorPyramid(PostContext& pc, graph::ResourceId hdr, uint32_t levels,
+                                  const std::function<shader::SsrPush()>& makePush) {
     const FrameInputs& f = pc.frame;
     const uint32_t w = f.width, h = f.height;
-    const uint32_t levels = colorPyramidLevels(w, h);
     auto pipe = [&](const char* entry) -> const gpu::Pipeline& {
         return pc.pipelines.compute({"post/ssr.hlsl", entry, VK_SHADER_STAGE_COMPUTE_BIT, {}}, sizeof(shader::SsrPush));
     };
@@ -125,36 +125,15 @@ const char* variantDefine(SsrVariant v) { return v == SsrVariant::linear ? "0" :
 
 }  // namespace
 
-SsrOutputs addSsr(PostContext& pc, graph::ResourceId hdr, const SsrSettings& s) {
-    const FrameInputs& f = pc.frame;
-    const uint32_t w = f.width, h = f.height;
-    using Push = shader::SsrPush;
-    // The variant, glossy, statistics and the pyramid's levels shape the graph; the numbers are
-    // read from the live settings when the pass is recorded.
-    SsrPassIo trace;
-    trace.outputs.push_back({6, "ssr.reflection", VK_FORMAT_R16G16B16A16_SFLOAT, graph::ViewAs::Alpha});  // debug view: where it hit
-    if (s.statistics) trace.outputs.push_back({12, "ssr.hits"});
-    DepthPyramid depthPyramid;
-    if (s.variant == SsrVariant::hiz) {
-        depthPyramid = addDepthPyramid(pc, uint32_t(s.hiz.levels), "ssr.depth_pyramid");
-        trace.extra.push_back({11, depthPyramid.image});
-    }
-    const float colorLevels = s.glossy ? float(colorPyramidLevels(w, h)) : 0.0f;
-    // The hit's environment reflection re-aimed at the ray needs lighting's specular weight.
-    const bool viewCorrection = f.specular >= 0;
-    if (viewCorrection) trace.extra.push_back({9, f.specular});
-    const gpu::Pipeline& tracePipe = pc.pipelines.compute({"post/ssr.hlsl",
-                                                           "main",
-                                                           VK_SHADER_STAGE_COMPUTE_BIT,
-                                                           {{"VARIANT", variantDefine(s.variant)},
-                                                            {"GLOSSY", s.glossy ? "1" : "0"},
-                                                            {"STATISTICS", s.statistics ? "1" : "0"},
-                                                            {"VIEW_CORRECTION", viewCorrection ? "1" : "0"}}},
-                                                          sizeof(Push));
+namespace {
+
+using Push = shader::SsrPush;
+
+// The push constants of every ssr.hlsl pass, read from the live settings when it is recorded.
+std::function<Push()> ssrPush(const PostContext& pc, const SsrSettings& s, float depthLevels, float colorLevels) {
     const FrameInputs* fp = &pc.frame;
     const SsrSettings* sp = &s;
-    const float depthLevels = float(depthPyramid.levels);
-    auto makePush = [fp, sp, w, h, depthLevels, colorLevels]() {
+    return [fp, sp, depthLevels, colorLevels]() {
         const FrameInputs& f = *fp;
         const SsrSettings& s = *sp;
         Push push{};
@@ -165,25 +144,86 @@ SsrOutputs addSsr(PostContext& pc, graph::ResourceId hdr, const SsrSettings& s) 
         push.invView2 = {r[0][2], r[1][2], r[2][2], depthLevels};
         push.env = {f.envIntensity, f.envRotation, f.envMips, f.envHasMap ? 1.0f : 0.0f};
         push.envColor = glm::vec4(f.envColor, s.strength);  // w: the brdf composite's strength
-        push.size[0] = w;
-        push.size[1] = h;
+        push.size[0] = f.width;
+        push.size[1] = f.height;
         push.maxSteps = uint32_t(s.maxSteps);
         push.stride = s.variant == SsrVariant::linear ? s.stride * kLinearStrideUnit : s.stride;
         push.thickness = s.thickness;
         push.maxDistance = s.maxDistance;
-        push.jitter = s.dda.jitter;
+        // dda: the start offset's scale; stochastic: the ray pattern's rotation, turned every
+        // frame (by the golden ratio) while an effect accumulates frames, else held still.
+        const bool stochastic = stochasticGlossy(s, f.accumulates);
+        push.jitter = !stochastic ? s.dda.jitter : f.accumulates ? float(f.params.index % 4096u) * 0.6180340f : 0.0f;
         push.refine = uint32_t(s.dda.refine);
         return push;
     };
+}
 
-    SsrOutputs out;
-    if (f.reflection >= 0) {
-        out.mask = f.reflection;  // a given reflection (the study's ray-traced one) in place of the trace
+// The trace's outputs: ssr.reflection (rgb reflection, a confidence) and with statistics ssr.hits.
+// `stochastic`: one ray per pixel from the GGX lobe, then the resolve of the rays around each pixel.
+struct Traced {
+    graph::ResourceId reflection = -1, hits = -1;
+};
+Traced addTrace(PostContext& pc, graph::ResourceId hdr, const SsrSettings& s, SsrPassIo trace, const std::function<Push()>& makePush,
+                const std::vector<std::pair<std::string, std::string>>& defines) {
+    const bool stochastic = stochasticGlossy(s, pc.frame.accumulates);
+    const char* entry = stochastic ? "traceStochastic" : "main";
+    if (stochastic) {
+        trace.outputs.push_back({6, "ssr.rays", VK_FORMAT_R32G32B32A32_SFLOAT});  // what each ray reflects, its density
+        trace.outputs.push_back({13, "ssr.ray_hits", VK_FORMAT_R32G32B32A32_SFLOAT});
     } else {
-        if (s.glossy) trace.extra.push_back({17, addColorPyramid(pc, hdr, makePush)});
-        std::vector<graph::ResourceId> traced = addSsrPass(pc, "ssr.trace", tracePipe, hdr, trace, makePush);
-        out.mask = traced[0];
-        if (s.statistics) out.hits = traced.back();
+        trace.outputs.push_back({6, "ssr.reflection", VK_FORMAT_R16G16B16A16_SFLOAT, graph::ViewAs::Alpha});  // debug view: where it hit
+    }
+    if (s.statistics) trace.outputs.push_back({12, "ssr.hits"});
+    const gpu::Pipeline& pipe = pc.pipelines.compute({"post/ssr.hlsl", entry, VK_SHADER_STAGE_COMPUTE_BIT, defines}, sizeof(Push));
+    std::vector<graph::ResourceId> traced = addSsrPass(pc, "ssr.trace", pipe, hdr, trace, makePush);
+    Traced out{traced[0], s.statistics ? traced.back() : -1};
+    if (stochastic) {
+        const gpu::Pipeline& resolve =
+            pc.pipelines.compute({"post/ssr.hlsl", "resolveStochastic", VK_SHADER_STAGE_COMPUTE_BIT, defines}, sizeof(Push));
+        SsrPassIo io{{{8, traced[0]}, {14, traced[1]}}, {{6, "ssr.reflection", VK_FORMAT_R16G16B16A16_SFLOAT, graph::ViewAs::Alpha}}};
+        out.reflection = addSsrPass(pc, "ssr.resolve", resolve, hdr, io, makePush)[0];
+    }
+    return out;
+}
+
+}  // namespace
+
+bool stochasticGlossy(const SsrSettings& s, bool accumulates) {
+    return s.glossy && (s.glossyMethod == SsrGlossy::stochastic || (s.glossyMethod == SsrGlossy::automatic && accumulates));
+}
+
+SsrOutputs addSsr(PostContext& pc, graph::ResourceId hdr, const SsrSettings& s) {
+    const FrameInputs& f = pc.frame;
+    SsrOutputs out;
+    const bool traces = f.reflection < 0;  // else a given reflection (the study's ray-traced one) stands in for the trace
+    // The variant, glossy, statistics and the pyramids' levels shape the graph; the numbers are
+    // read from the live settings when the passes are recorded.
+    SsrPassIo trace;
+    DepthPyramid depthPyramid;
+    if (traces && s.variant == SsrVariant::hiz) {
+        depthPyramid = addDepthPyramid(pc, uint32_t(s.hiz.levels), "ssr.depth_pyramid");
+        trace.extra.push_back({11, depthPyramid.image});
+    }
+    const uint32_t colorLevels = traces && s.glossy ? colorPyramidLevels(f.width, f.height) : 0;
+    auto makePush = ssrPush(pc, s, float(depthPyramid.levels), float(colorLevels));
+    if (traces) {
+        // The hit's environment reflection re-aimed at the ray needs lighting's specular weight.
+        const bool viewCorrection = f.specular >= 0;
+        if (viewCorrection) trace.extra.push_back({9, f.specular});
+        if (s.glossy) trace.extra.push_back({17, addColorPyramid(pc, hdr, colorLevels, makePush)});
+        std::vector<std::pair<std::string, std::string>> defines = {{"VARIANT", variantDefine(s.variant)},
+                                                                    {"GLOSSY", s.glossy ? "1" : "0"},
+                                                                    {"STOCHASTIC", stochasticGlossy(s, f.accumulates) ? "1" : "0"},
+                                                                    {"RESOLVE_RADIUS", std::to_string(s.resolveRadius)},
+                                                                    {"RESOLVE_RAYS", std::to_string(s.resolveRays)},
+                                                                    {"STATISTICS", s.statistics ? "1" : "0"},
+                                                                    {"VIEW_CORRECTION", viewCorrection ? "1" : "0"}};
+        Traced traced = addTrace(pc, hdr, s, trace, makePush, defines);
+        out.mask = traced.reflection;
+        out.hits = traced.hits;
+    } else {
+        out.mask = f.reflection;
     }
     if (f.specular >= 0 && s.composite == SsrComposite::brdf) {
         // The reflection in place of the environment's specular light (ssr.hlsl's composite entry).

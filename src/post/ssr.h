@@ -1,8 +1,8 @@
 #pragma once
 // Screen-space reflections: `linear` (the thesis's fixed-step view-space march), `dda` (McGuire &
 // Mara 2014 screen-space DDA) or `hiz` (a hierarchical march over the closest-depth pyramid,
-// Uludag 2014), glossy by a cone into the colour pyramid, composited by the BRDF or the thesis's
-// mirror blend.
+// Uludag 2014), glossy by a cone into the colour pyramid or by rays drawn from the GGX lobe,
+// composited by the BRDF or the thesis's mirror blend.
 #include <string>
 
 #include "post/effect.h"
@@ -18,6 +18,16 @@ AFTERGLOW_CHOICE(SsrVariant, "linear", "dda", "hiz")
 // the image lerped toward the reflection by the material's reflectivity.
 enum class SsrComposite { brdf, mirror };
 AFTERGLOW_CHOICE(SsrComposite, "brdf", "mirror")
+
+// How rough surfaces blur what they reflect. `cone` (Uludag 2014): one ray along the mirror
+// direction, its hit read from the colour pyramid at the width of the GGX lobe there; no noise,
+// but a bright thing spreads only as far as its mirror image. `stochastic` (Stachowiak 2015): one
+// ray per pixel drawn from the GGX lobe, and a resolve that averages the rays of the pixels
+// around, each weighted by the pixel's own lobe: bright hits streak as far as the lobe reaches,
+// with noise that TAA's accumulation (the pattern turns every frame under it) takes away. `auto`:
+// stochastic where an effect accumulates frames (TAA), else cone, so a still frame has no noise.
+enum class SsrGlossy { automatic, cone, stochastic };
+AFTERGLOW_CHOICE(SsrGlossy, "auto", "cone", "stochastic")
 
 // The linear march's step is `stride` × this many view units: the thesis's step was 0.05, and
 // `stride` counts in it so that the two variants' default of 1 means "the method's own unit".
@@ -45,6 +55,11 @@ struct SsrSettings {
     // ray hit (Uludag 2014's cone trace) instead of the sharp hit, and keep their confidence
     // (the sharp hit fades with roughness): blurred as the BRDF says, one ray per pixel, no noise.
     bool glossy = true;
+    SsrGlossy glossyMethod = SsrGlossy::automatic;
+    // stochastic: the resolve averages `resolve_rays` rays (the pixel's own and its neighbours')
+    // within `resolve_radius` pixels, or fewer where the lobe spreads less on screen.
+    int resolveRadius = 3;
+    int resolveRays = 16;
     // Also write ssr.hits (RGBA16F): per pixel the hit's pixel position (x, y; -1 on a miss), the
     // trace's steps (depth fetches) and its confidence, for the debug view, the study and tests.
     bool statistics = false;
@@ -69,10 +84,16 @@ struct SsrSettings {
         if (v.when(variant == SsrVariant::dda)) v.field("refine", dda.refine, 0, 16);
         if (v.when(variant == SsrVariant::hiz)) v.field("levels", hiz.levels, 1, 12);
         v.field("glossy", glossy);
+        if (v.when(glossy)) v.choice("glossy_method", glossyMethod);
+        if (v.when(glossy && glossyMethod != SsrGlossy::cone)) v.field("resolve_radius", resolveRadius, 0, 8);
+        if (v.when(glossy && glossyMethod != SsrGlossy::cone)) v.field("resolve_rays", resolveRays, 1, 64);
         v.field("statistics", statistics);
         v.field("strength", strength, 0.0f, 1.0f);
     }
 };
+
+// Whether the glossy reflection is stochastic in a frame that does (or does not) accumulate.
+bool stochasticGlossy(const SsrSettings& s, bool accumulates);
 
 struct SsrOutputs {
     graph::ResourceId hdr = -1;   // composited image

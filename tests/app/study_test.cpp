@@ -89,8 +89,10 @@ TEST(Study, SmallStudyReportsEveryEffectAndVariant) {
                              "ssr=dda reflections",
                              "ssr=linear reflections",
                              "ssr=hiz reflections",
+                             "ssr=hiz stochastic reflections",
                              "final, ray-traced reflections",
                              "final, ssr=hiz",
+                             "final, ssr=hiz stochastic",
                              "final, no ssr",
                              "ao, ray traced",
                              "ao=ssao visibility",
@@ -115,6 +117,7 @@ TEST(Study, SmallStudyReportsEveryEffectAndVariant) {
     // Reflections: the frame with SSR is closer to the frame with the ray-traced reflection than
     // the frame without, and hiz counts its steps.
     EXPECT_LT(double(ao["final, ssr=hiz"]["flip"]), double(ao["final, no ssr"]["flip"]));
+    EXPECT_LT(double(ao["final, ssr=hiz stochastic"]["flip"]), double(ao["final, no ssr"]["flip"]));
     EXPECT_GT(double(ao["ssr=hiz reflections"]["settings"]["steps_per_ray"]), 1.0);
     for (const char* v : {"ao=ssao", "ao=ssao, half resolution", "ao=gtao", "ao=gtao, half resolution"}) {
         const Json& s = ao[std::string(v) + " visibility"]["settings"];
