@@ -56,9 +56,7 @@ BIND(11) Texture2D<float> depthPyramid;   // trace, hiz: the closest depth per c
 BIND(12) RWTexture2D<float4> hitsOut;     // trace, STATISTICS: hit pixel x, y, steps, confidence
 BIND(13) RWTexture2D<float4> rayHitOut;   // traceStochastic: the hit's view position (a miss: the ray's direction), confidence
 BIND(14) Texture2D<float4> rayHits;       // resolveStochastic: traceStochastic's rayHitOut
-BIND(15) RWTexture2D<float4> pyramidDst;  // pyramid: the level written
-BIND(16) Texture2D<float4> pyramidSrc;    // pyramid: the level before (a one-mip view, general layout)
-BIND(17) Texture2D<float4> colorPyramid;  // trace, GLOSSY: the image's pyramid, every level
+BIND(17) Texture2D<float4> colorPyramid;  // trace, GLOSSY: the image's mean pyramid (post/pyramid.h), every level
 
 #include "post/ssr_push.hlsli"
 [[vk::push_constant]] ConstantBuffer<SsrPush> pc;
@@ -461,22 +459,6 @@ void resolveStochastic(uint3 id : SV_DispatchThreadID) {
     output[id.xy] = weight > 0.0 ? float4(sum / weight, conf / weight) : float4(environment(R, m.r), 0.0);
 }
 #endif
-
-// GLOSSY, the colour pyramid the cone reads: level 0 the image, each level the mean of 2×2 of the
-// one before. Sizes halve with truncation, so 2x+1 stays inside; an odd edge drops its last texel.
-[numthreads(8, 8, 1)]
-void pyramidLevel0(uint3 id : SV_DispatchThreadID) {
-    if (any(id.xy >= pc.size)) return;
-    pyramidDst[id.xy] = hdr.Load(int3(id.xy, 0));
-}
-
-[numthreads(8, 8, 1)]
-void pyramidDown(uint3 id : SV_DispatchThreadID) {
-    if (any(id.xy >= pc.size)) return;  // pc.size: this level's
-    int2 s = int2(id.xy) * 2;
-    pyramidDst[id.xy] = 0.25 * (pyramidSrc.Load(int3(s, 0)) + pyramidSrc.Load(int3(s + int2(1, 0), 0)) +
-                                pyramidSrc.Load(int3(s + int2(0, 1), 0)) + pyramidSrc.Load(int3(s + int2(1, 1), 0)));
-}
 
 // composite = brdf (post/ssr.h): the environment's specular light that lighting added (weight ×
 // environment toward R) is replaced by the trace's reflection with the same weight. Where the

@@ -1,6 +1,6 @@
 #include "post/ssr.h"
 
-#include "post/depth_pyramid.h"
+#include "post/pyramid.h"
 #include "post/ssr_composite_push.hlsli"
 #include "post/ssr_push.hlsli"
 
@@ -74,58 +74,7 @@ std::vector<graph::ResourceId> addSsrPass(PostContext& pc, const std::string& na
     return outs;
 }
 
-uint32_t colorPyramidLevels(uint32_t w, uint32_t h) {
-    uint32_t levels = 1;
-    while (levels < kColorPyramidLevels && std::max(w, h) >> levels > 0) ++levels;
-    return levels;
-}
-
-// GLOSSY: the image's mean pyramid (ssr.hlsl's pyramid entries), one pass, a dispatch per
-// level, for the trace's cone to read at its footprint's width.
-graph::ResourceId addColorPyramid(PostContext& pc, graph::ResourceId hdr, uint32_t levels,
-                                  const std::function<shader::SsrPush()>& makePush) {
-    const FrameInputs& f = pc.frame;
-    const uint32_t w = f.width, h = f.height;
-    auto pipe = [&](const char* entry) -> const gpu::Pipeline& {
-        return pc.pipelines.compute({"post/ssr.hlsl", entry, VK_SHADER_STAGE_COMPUTE_BIT, {}}, sizeof(shader::SsrPush));
-    };
-    const gpu::Pipeline &first = pipe("pyramidLevel0"), &down = pipe("pyramidDown");
-    gpu::Context* ctx = &pc.ctx;
-    graph::ResourceId image = -1;
-    pc.graph
-        .addPass("ssr.color_pyramid", graph::PassKind::Compute,
-                 [&](graph::PassBuilder& b) {
-                     b.read(hdr);
-                     image = b.create("ssr.color_pyramid", w, h, VK_FORMAT_R16G16B16A16_SFLOAT, graph::Usage::StorageWrite, levels);
-                 })
-        .execute([=, &first, &down](graph::PassContext& p) {
-            const gpu::Image& pyr = p.image(image);
-            shader::SsrPush push = makePush();
-            for (uint32_t m = 0; m < levels; ++m) {
-                const gpu::Pipeline& pl = m == 0 ? first : down;
-                gpu::Descriptors d;
-                if (m == 0) d.sampled(0, p.image(hdr).view());
-                else d.sampled(16, pyr.mipView(m - 1), VK_IMAGE_LAYOUT_GENERAL);
-                d.storage(15, pyr.mipView(m));
-                if (m > 0)
-                    gpu::memoryBarrier(p.cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
-                                       VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_SAMPLED_READ_BIT);
-                gpu::bindPipeline(p.cmd, pl);
-                d.push(*ctx, p.cmd, pl);
-                push.size[0] = std::max(1u, w >> m);
-                push.size[1] = std::max(1u, h >> m);
-                gpu::pushConstants(p.cmd, pl, &push, sizeof(push));
-                gpu::dispatch2D(p.cmd, push.size[0], push.size[1]);
-            }
-        });
-    return image;
-}
-
 const char* variantDefine(SsrVariant v) { return v == SsrVariant::linear ? "0" : v == SsrVariant::dda ? "1" : "2"; }
-
-}  // namespace
-
-namespace {
 
 using Push = shader::SsrPush;
 
@@ -205,13 +154,13 @@ SsrOutputs addSsr(PostContext& pc, graph::ResourceId hdr, const SsrSettings& s) 
         depthPyramid = addDepthPyramid(pc, uint32_t(s.hiz.levels), "ssr.depth_pyramid");
         trace.extra.push_back({11, depthPyramid.image});
     }
-    const uint32_t colorLevels = traces && s.glossy ? colorPyramidLevels(f.width, f.height) : 0;
+    const uint32_t colorLevels = traces && s.glossy ? colorPyramidLevels(f.width, f.height, kColorPyramidLevels) : 0;
     auto makePush = ssrPush(pc, s, float(depthPyramid.levels), float(colorLevels));
     if (traces) {
         // The hit's environment reflection re-aimed at the ray needs lighting's specular weight.
         const bool viewCorrection = f.specular >= 0;
         if (viewCorrection) trace.extra.push_back({9, f.specular});
-        if (s.glossy) trace.extra.push_back({17, addColorPyramid(pc, hdr, colorLevels, makePush)});
+        if (s.glossy) trace.extra.push_back({17, addColorPyramid(pc, hdr, colorLevels, "ssr.color_pyramid")});
         std::vector<std::pair<std::string, std::string>> defines = {{"VARIANT", variantDefine(s.variant)},
                                                                     {"GLOSSY", s.glossy ? "1" : "0"},
                                                                     {"STOCHASTIC", stochasticGlossy(s, f.accumulates) ? "1" : "0"},

@@ -1,0 +1,26 @@
+#pragma once
+// Mip pyramids of a frame's images, built in one pass with one dispatch per level
+// (shaders/post/pyramid.hlsl): the closest-depth pyramid a hierarchical (Hi-Z) screen-space march
+// skips empty space with, and the mean-colour pyramid a cone trace reads blurred light from.
+#include "post/effect.h"
+
+namespace afterglow::post {
+
+// The closest depth (reversed Z: the maximum) per cell. Level 0 is the screen padded to a
+// multiple of 2^(levels-1) with the far plane, so a level-i cell is exactly 2^i pixels wide.
+struct DepthPyramid {
+    graph::ResourceId image = -1;  // R32F, `levels` mips
+    uint32_t levels = 0;
+    uint32_t width = 0, height = 0;  // level 0 (padded)
+};
+inline constexpr uint32_t kMaxDepthPyramidLevels = 12;
+uint32_t paddedPyramidSize(uint32_t n, uint32_t levels);
+DepthPyramid addDepthPyramid(PostContext& pc, uint32_t levels, const std::string& name);
+
+// The mean colour of `image`: level 0 the image, each level the mean of 2×2 of the one before
+// (sizes halve with truncation; an odd edge drops its last texel). RGBA16F, `levels` mips.
+graph::ResourceId addColorPyramid(PostContext& pc, graph::ResourceId image, uint32_t levels, const std::string& name);
+// The levels a colour pyramid of a w × h image has, at most `most`.
+uint32_t colorPyramidLevels(uint32_t w, uint32_t h, uint32_t most);
+
+}  // namespace afterglow::post
