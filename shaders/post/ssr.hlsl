@@ -324,9 +324,11 @@ float3 toFrame(float3 n, float3 v) {
 
 // How far on screen, in pixels, the lobe's median reflected direction turns from the mirror's
 // (kGlossyConeSlope·α, seen as far as the environment): rays of pixels further apart than this
-// were drawn about directions this pixel's lobe barely holds. Under kMirrorPixels the lobe is
-// a mirror's as far as the screen can tell: one deterministic ray, as the cone traces it.
-static const float kMirrorPixels = 2.0;
+// were drawn about directions this pixel's lobe barely holds. Under kMirrorPixels the lobe takes
+// one deterministic mirror ray, as the cone does: a few rays drawn from a lobe that narrow add
+// the noise of GGX's long tail for no visible blur (scenes/reflections.json's floor of roughness
+// 0.02, 3.5 px at 1280×720: FLIP 0.162 drawn, 0.113 mirrored, against the cone's 0.117).
+static const float kMirrorPixels = 4.0;
 float lobePixels(float a) { return pc.invView1.w * a * 0.5 * abs(pc.proj.y) * float(pc.size.y); }
 
 // This pixel's point of the ray pattern: interleaved gradient noise (Jimenez 2014) for the angle
