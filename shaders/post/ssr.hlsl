@@ -368,9 +368,10 @@ void traceStochastic(uint3 id : SV_DispatchThreadID) {
     float3 N = decodeNormal(normalTex.Load(int3(id.xy, 0)));
     float3 v = -normalize(P);
     float a = max(m.r * m.r, 2e-3);
+    const bool mirror = lobePixels(a) < kMirrorPixels;
     float2 u = rayPattern(id.xy);
     float cosH = sqrt((1.0 - u.y) / (1.0 + (a * a - 1.0) * u.y)), sinH = sqrt(1.0 - cosH * cosH);
-    float3 H = lobePixels(a) < kMirrorPixels ? N : toFrame(N, float3(sinH * cos(2.0 * PI * u.x), sinH * sin(2.0 * PI * u.x), cosH));
+    float3 H = mirror ? N : toFrame(N, float3(sinH * cos(2.0 * PI * u.x), sinH * sin(2.0 * PI * u.x), cosH));
     float3 L = reflect(-v, H);
     if (dot(N, L) <= 1e-4) return;  // below the surface: the resolve counts no ray here
     float pdf = lobePdf(N, v, L, a);
@@ -383,11 +384,9 @@ void traceStochastic(uint3 id : SV_DispatchThreadID) {
     if (h.conf > 0.0) {
         int2 px = clamp(int2(h.uv * float2(pc.size)), int2(0, 0), int2(pc.size) - 1);
         where = viewPos(h.uv, depthTex.Load(int3(px, 0)));
-        // The cone of this ray's share of the lobe: the solid angle 1/(n·pdf) of the resolve's n rays.
-        float coneTan = pc.invView1.w * a;  // a mirror ray's cone is the lobe's
-        if (lobePixels(a) >= kMirrorPixels) {
-            coneTan = sqrt(1.0 / (PI * float(RESOLVE_RAYS) * pdf + 1e-8));
-        }
+        // A mirror ray's cone is the lobe's; a drawn ray's, its share of the lobe: the solid angle
+        // 1/(n·pdf) of the resolve's n rays.
+        float coneTan = mirror ? pc.invView1.w * a : sqrt(1.0 / (PI * float(RESOLVE_RAYS) * pdf + 1e-8));
         c = hitRadiance(P, L, h.uv, h.Nh, coneTan);
     }
     output[id.xy] = float4(c, pdf);
@@ -405,9 +404,9 @@ bool sameSurface(int2 q, float z, float3 N) {
 // The reflection as this pixel's lobe sees the rays around it: the ratio estimator of
 // Stachowiak 2015, Σ L·w / Σ w with w = n·l · pdf_here(l) / pdf_drawn, l toward each ray's hit
 // (or along it, on a miss), so a bright hit a neighbour's ray found spreads as far as this
-// pixel's lobe reaches. What the rays missed (weight × (1 − confidence)) is the environment
-// prefiltered over this pixel's whole lobe, as the cone's miss is: exact where nothing is hit,
-// and without the noise of single environment samples. Output a: the weighted confidence.
+// pixel's lobe reaches. What a ray missed (its 1 − confidence) is the environment along it,
+// blurred over the ray's share of the lobe (environmentForRay), so a grazing view's stretched
+// lobe stretches the sky's reflection too. Output a: the weighted confidence.
 [numthreads(8, 8, 1)]
 void resolveStochastic(uint3 id : SV_DispatchThreadID) {
     if (any(id.xy >= pc.size)) return;
