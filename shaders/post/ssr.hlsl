@@ -41,6 +41,9 @@
 #ifndef RESOLVE_RAYS
 #define RESOLVE_RAYS 16
 #endif
+#ifndef BACK_DEPTH
+#define BACK_DEPTH 0
+#endif
 
 BIND(0) Texture2D<float4> hdr;
 BIND(1) Texture2D<float> depthTex;
@@ -52,6 +55,7 @@ BIND(6) RWTexture2D<float4> output;
 BIND(7) SamplerState envSampler;
 BIND(8) Texture2D<float4> reflection;  // composite: the trace's output
 BIND(9) Texture2D<float4> specular;    // composite: lighting's outSpecular (rgb weight, a 1 where the environment was added)
+BIND(10) Texture2D<float> backDepthTex;   // trace, BACK_DEPTH: the closest back face's depth (0: none)
 BIND(11) Texture2D<float> depthPyramid;   // trace, hiz: the closest depth per cell, level 0 padded
 BIND(12) RWTexture2D<float4> hitsOut;     // trace, STATISTICS: hit pixel x, y, steps, confidence
 BIND(13) RWTexture2D<float4> rayHitOut;   // traceStochastic: the hit's view position (a miss: the ray's direction), confidence
@@ -76,10 +80,24 @@ float2 projectUV(float3 p) {
     return ndc * 0.5 + 0.5;
 }
 
+int2 pixelAt(float2 uv) { return clamp(int2(uv * float2(pc.size)), int2(0, 0), int2(pc.size) - 1); }
+
 // Depth is fetched, not filtered (depth formats need not support linear filtering).
-float sceneZAt(float2 uv) {
-    int2 p = clamp(int2(uv * float2(pc.size)), int2(0, 0), int2(pc.size) - 1);
-    return viewZ(depthTex.Load(int3(p, 0)));
+float sceneZAt(float2 uv) { return viewZ(depthTex.Load(int3(pixelAt(uv), 0))); }
+
+// How far behind the surface seen at pixel px (view z frontZ) a ray may be and still hit it: the
+// thickness setting, or the object's own depth there where the back-face pass bounds it and it
+// is thinner (a ray that passes just behind a ball's flank, beside its contact with a mirror
+// floor, then goes on instead of hitting the air beside the ball). Never more than thickness:
+// a ray deep inside a large object would take the colour of its front for its hidden side,
+// further from the truth than the environment on the demo (FLIP 0.264 → 0.272 at 640×360).
+float thicknessAt(int2 px, float frontZ) {
+#if BACK_DEPTH
+    float back = backDepthTex.Load(int3(px, 0));
+    float extent = back > 0.0 ? frontZ - viewZ(back) : 0.0;
+    if (extent > 0.0) return min(extent, pc.thickness);
+#endif
+    return pc.thickness;
 }
 
 float3 toWorld(float3 v) { return float3(dot(pc.invView0.xyz, v), dot(pc.invView1.xyz, v), dot(pc.invView2.xyz, v)); }
@@ -107,7 +125,7 @@ float3 traceLinear(float3 P, float3 R, inout uint steps) {
         float2 uv = projectUV(Q);
         if (any(uv < 0.0) || any(uv > 1.0)) break;
         float sz = sceneZAt(uv);
-        if (Q.z <= sz && sz - Q.z < pc.thickness) return float3(uv, 1.0 - t / pc.maxDistance);
+        if (Q.z <= sz && sz - Q.z < thicknessAt(pixelAt(uv), sz)) return float3(uv, 1.0 - t / pc.maxDistance);
     }
     return 0.0;
 }
@@ -148,7 +166,7 @@ float3 traceDDA(float3 P, float3 R, uint2 pixel, inout uint stepCount) {
         float2 uv = px / size;
         if (any(uv < 0.0) || any(uv > 1.0)) break;
         float sz = sceneZAt(uv);
-        if (zMin <= sz && zMax >= sz - pc.thickness) {
+        if (zMin <= sz && zMax >= sz - thicknessAt(pixelAt(uv), sz)) {
             // Binary refinement between the previous and this step.
             float2 sa = S - dS, sb = S;
             float3 qa = Q - dQ, qb = Q;
@@ -212,7 +230,7 @@ float3 traceHiZ(float3 P, float3 R, inout uint steps) {
             }
         } else if (mip > 0) {
             --mip;  // something in the cell is in front of the ray: find out at the finer level
-        } else if (viewZ(closest) - viewZ(pos.z) < pc.thickness) {
+        } else if (viewZ(closest) - viewZ(pos.z) < thicknessAt(int2(c), viewZ(closest))) {
             return hizHit(P, pos);  // entered the pixel just behind its surface: it hides the ray
         } else {
             t = tb;  // far behind the pixel's surface: the ray passes behind it
@@ -230,14 +248,17 @@ float3 traceHiZ(float3 P, float3 R, inout uint steps) {
 // says how much it added), at the ray's direction instead of the camera's. The weight stays the
 // camera's split-sum factor: its n·v is not re-evaluated.
 float3 hitRadiance(float3 P, float3 R, float2 hitUV, float3 Nh, float coneTan) {
-    int2 px = clamp(int2(hitUV * float2(pc.size)), int2(0, 0), int2(pc.size) - 1);
+    int2 px = pixelAt(hitUV);
     float3 Q = viewPos(hitUV, depthTex.Load(int3(px, 0)));
+    // The colour at the centre of the pixel the ray hit: between pixels, a hit on a silhouette
+    // (a sphere's lowest pixel, seen from the floor at contact) would take in what lies beside it.
+    float2 centre = (float2(px) + 0.5) / float2(pc.size);
 #if GLOSSY
     float footprint = 2.0 * coneTan * length(Q - P) * (0.5 * abs(pc.proj.y) * float(pc.size.y)) / max(-Q.z, 1e-4);
     float lod = clamp(log2(max(footprint, 1.0)), 0.0, pc.invView0.w - 1.0);
-    float3 c = colorPyramid.SampleLevel(linearClamp, hitUV, lod).rgb;
+    float3 c = colorPyramid.SampleLevel(linearClamp, centre, lod).rgb;
 #else
-    float3 c = hdr.SampleLevel(linearClamp, hitUV, 0).rgb;
+    float3 c = hdr.Load(int3(px, 0)).rgb;
 #endif
 #if VIEW_CORRECTION
     float4 w = specular.Load(int3(px, 0));
@@ -274,7 +295,14 @@ RayHit traceRay(float3 P, float3 R, uint2 pixel, inout uint steps) {
         float2 e = min(hit.xy, 1.0 - hit.xy);
         h.conf *= saturate(min(e.x, e.y) * 10.0);
         h.Nh = decodeNormal(normalTex.SampleLevel(linearClamp, hit.xy, 0));
-        h.conf *= saturate(-dot(h.Nh, R) * 4.0);
+        // A surface facing away from the ray was reached from behind: a guess of thickness,
+        // faded. Within an object the back-face pass bounds, the ray met its hidden side.
+#if BACK_DEPTH
+        bool bounded = backDepthTex.Load(int3(pixelAt(hit.xy), 0)) > 0.0;
+#else
+        bool bounded = false;
+#endif
+        if (!bounded) h.conf *= saturate(-dot(h.Nh, R) * 4.0);
         h.Nh = normalize(h.Nh);
     }
     return h;
@@ -382,7 +410,7 @@ void traceStochastic(uint3 id : SV_DispatchThreadID) {
 #endif
     float3 c = 0.0, where = L;
     if (h.conf > 0.0) {
-        int2 px = clamp(int2(h.uv * float2(pc.size)), int2(0, 0), int2(pc.size) - 1);
+        int2 px = pixelAt(h.uv);
         where = viewPos(h.uv, depthTex.Load(int3(px, 0)));
         // A mirror ray's cone is the lobe's; a drawn ray's, its share of the lobe: the solid angle
         // 1/(n·pdf) of the resolve's n rays.

@@ -44,6 +44,7 @@ struct FrameInputs {
     graph::ResourceId velocity = -1;                     // motion since the previous frame, UV units (RG), sky included
     graph::ResourceId specular = -1;                     // the environment specular's weight (rgb) and whether it was added (a)
     graph::ResourceId reflection = -1;                   // render::FrameRequest::reflection: in place of SSR's trace
+    graph::ResourceId backDepth = -1;                    // the closest back face's reversed-Z depth (hdr's size, 1 sample; 0: none)
     uint32_t width = 0, height = 0;                      // what the effects work at: the render size, or
                                                          // the output size after an upscaling effect
     uint32_t outputWidth = 0, outputHeight = 0;          // the final image's size (render.resolution_scale)

@@ -160,6 +160,9 @@ SsrOutputs addSsr(PostContext& pc, graph::ResourceId hdr, const SsrSettings& s) 
         // The hit's environment reflection re-aimed at the ray needs lighting's specular weight.
         const bool viewCorrection = f.specular >= 0;
         if (viewCorrection) trace.extra.push_back({9, f.specular});
+        // Each object's own depth, where the renderer gives its back faces, in place of thickness.
+        const bool backDepth = s.backFaces && f.backDepth >= 0;
+        if (backDepth) trace.extra.push_back({10, f.backDepth});
         if (s.glossy) trace.extra.push_back({17, addColorPyramid(pc, hdr, colorLevels, "ssr.color_pyramid")});
         std::vector<std::pair<std::string, std::string>> defines = {{"VARIANT", variantDefine(s.variant)},
                                                                     {"GLOSSY", s.glossy ? "1" : "0"},
@@ -167,7 +170,8 @@ SsrOutputs addSsr(PostContext& pc, graph::ResourceId hdr, const SsrSettings& s) 
                                                                     {"RESOLVE_RADIUS", std::to_string(s.resolveRadius)},
                                                                     {"RESOLVE_RAYS", std::to_string(s.resolveRays)},
                                                                     {"STATISTICS", s.statistics ? "1" : "0"},
-                                                                    {"VIEW_CORRECTION", viewCorrection ? "1" : "0"}};
+                                                                    {"VIEW_CORRECTION", viewCorrection ? "1" : "0"},
+                                                                    {"BACK_DEPTH", backDepth ? "1" : "0"}};
         Traced traced = addTrace(pc, hdr, s, trace, makePush, defines);
         out.mask = traced.reflection;
         out.hits = traced.hits;

@@ -47,8 +47,12 @@ struct SsrSettings {
     SsrVariant variant = SsrVariant::hiz;
     SsrComposite composite = SsrComposite::brdf;
     int maxSteps = 64;
-    float stride = 1.0f;        // linear: view-space step in units of kLinearStrideUnit; dda: pixels per step
-    float thickness = 0.3f;     // how far behind the depth buffer a hit may lie (view units)
+    float stride = 1.0f;     // linear: view-space step in units of kLinearStrideUnit; dda: pixels per step
+    float thickness = 0.3f;  // how far behind the depth buffer a hit may lie (view units)
+    // A closed object thinner than `thickness` where the ray passes is only as deep as its back
+    // faces say (render/back_depth.hlsl): a ray just behind a ball's flank goes on instead of
+    // hitting it, so its reflection grows no shoulders at the contact with a mirror floor.
+    bool backFaces = true;
     float maxDistance = 30.0f;  // ray length (view units)
     float strength = 1.0f;      // brdf: multiplies the reflection's weight; mirror: the material's reflectivity
     // Rough surfaces reflect the colour pyramid at the width of their GGX lobe's cone where the
@@ -79,6 +83,7 @@ struct SsrSettings {
         v.field("max_steps", maxSteps, 1, 4096);
         if (v.when(variant != SsrVariant::hiz)) v.field("stride", stride, 0.01f, 64.0f);
         v.field("thickness", thickness, 0.0f, 100.0f);
+        v.field("back_faces", backFaces);
         v.field("max_distance", maxDistance, 0.01f, 1e5f);
         if (v.when(variant == SsrVariant::dda)) v.field("jitter", dda.jitter, 0.0f, 1.0f);
         if (v.when(variant == SsrVariant::dda)) v.field("refine", dda.refine, 0, 16);

@@ -171,6 +171,45 @@ static void drawInstance(VkCommandBuffer cmd, gpu::Context& ctx, const SceneGpu&
     vkCmdDrawIndexed(cmd, r.indexCount, 1, r.firstIndex, r.vertexOffset, 0);
 }
 
+ResourceId addBackDepthPass(ScenePassContext& sp, const FrameShape& f) {
+    gpu::Pipeline::GraphicsDesc d;
+    d.vertex = {"render/back_depth.hlsl", "vsMain", VK_SHADER_STAGE_VERTEX_BIT, {}};
+    d.depthFormat = kDepthFormat;
+    d.cull = VK_CULL_MODE_FRONT_BIT;
+    d.positionOnly = true;
+    d.dynamicFrontFace = true;
+    d.pushBytes = sizeof(shader::GBufferPush);
+    const gpu::Pipeline& pipe = sp.pipelines.graphics("back_depth", d);
+    gpu::Context* ctx = &sp.ctx;
+    const SceneGpu* sg = &sp.gpu;
+    const Scene* scene = &sp.scene;
+    const uint32_t w = f.width, h = f.height;
+    ResourceId depth = -1;
+    sp.graph
+        .addPass("back_depth", PassKind::Graphics,
+                 [&](graph::PassBuilder& b) { depth = b.create("back_depth.depth", w, h, kDepthFormat, Usage::DepthAttachment); })
+        .execute([=, &pipe](graph::PassContext& p) {
+            beginRendering(p.cmd, {}, p.image(depth).view(), w, h);
+            gpu::bindPipeline(p.cmd, pipe);
+            gpu::Descriptors().buffer(1, sg->instances.handle()).push(*ctx, p.cmd, pipe);
+            bindSceneGeometry(p.cmd, *sg);
+            for (size_t i = 0; i < scene->instances.size(); ++i) {
+                const Instance& inst = scene->instances[i];
+                const Mesh& mesh = scene->meshes[size_t(inst.mesh)];
+                // Open and cut-out surfaces bound nothing: their pixels keep SSR's thickness.
+                const Material& m = scene->materials[size_t(mesh.material)];
+                if (m.doubleSided || m.alphaMask || !instanceInView(*sg, *scene, i)) continue;
+                bool mirrored = glm::determinant(glm::mat3(inst.transform)) < 0.0f;
+                vkCmdSetFrontFace(p.cmd, mirrored ? VK_FRONT_FACE_CLOCKWISE : VK_FRONT_FACE_COUNTER_CLOCKWISE);
+                gpu::pushConstants(p.cmd, pipe, shader::GBufferPush{uint32_t(i), uint32_t(mesh.material)});
+                const auto& r = sg->meshes[size_t(inst.mesh)];
+                vkCmdDrawIndexed(p.cmd, r.indexCount, 1, r.firstIndex, r.vertexOffset, 0);
+            }
+            vkCmdEndRendering(p.cmd);
+        });
+    return depth;
+}
+
 GBuffer addGBufferPass(ScenePassContext& sp, const FrameShape& f) {
     std::array<const gpu::Pipeline*, 2> pipes = gbufferPipelines(sp.pipelines, f.samples);
     VkSampler matSampler = sp.samplers.linearRepeat.handle();  // for the 1×1 stand-ins of absent textures

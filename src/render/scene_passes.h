@@ -52,6 +52,10 @@ struct LitFrame {
 // The shadow-casting light's depth map, or the 1×1 "everything lit" stand-in without one.
 graph::ResourceId addShadowPass(ScenePassContext& sp, uint32_t mapSize);
 GBuffer addGBufferPass(ScenePassContext& sp, const FrameShape& f);
+// The closest back face's reversed-Z depth, single-sample at the lit image's size (FrameInputs::
+// backDepth): front faces culled; double-sided and alpha-masked materials left out (0 there).
+// The graph culls it unless an effect reads it (SSR's trace).
+graph::ResourceId addBackDepthPass(ScenePassContext& sp, const FrameShape& f);
 // With MSAA also resolves depth, normal and material to single-sample images for the post chain.
 // `ambient`: the visibility of ambient and image-based light (RG, post::addSceneInputs), at the
 // G-buffer's size or a 1×1 image of 1.

@@ -1,6 +1,7 @@
 // Facts about the reflection tracer: the Hi-Z march finds what a pixel-by-pixel march finds in
 // fewer steps, glossy reflections blur as their roughness says, a sphere resting on a mirror
-// floor reflects as the ray-traced reference does, and bad settings are one-line errors.
+// floor reflects as the ray-traced reference does (its contact too), and bad settings are
+// one-line errors.
 #include "post/ssr.h"
 
 #include <cmath>
@@ -172,6 +173,49 @@ TEST_F(Ssr, ASphereOnAMirrorFloorReflectsAsTheRayTracedReferenceDoes) {
     EXPECT_GT(psnr, 20.0) << "the sphere's reflection against the ray-traced one";
 }
 
+TEST_F(Ssr, ABallOnAMirrorNeitherSmearsNorPartsFromItsReflection) {
+    // An emissive ball resting on a perfect mirror under a black sky: the floor shows the ball's
+    // mirror image, touching it at the contact point. Rays from the floor beside the contact pass
+    // just behind the ball's flank: with one thickness for every object they hit it there and
+    // the image grows shoulders; bounded by the ball's back faces they go on, as the ray-traced
+    // reference's do. Counted: floor pixels where the two disagree on showing the ball, off the
+    // reference image's outline (where a pixel's centre decides).
+    const uint32_t W = 256, H = 160;
+    Json doc = {{"models",
+                 {{{"shape", "plane"},
+                   {"scale", 30.0},
+                   {"material", {{"base_color", {1, 1, 1}}, {"metallic", 1.0}, {"roughness", 0.0}, {"reflectivity", 1.0}}}},
+                  {{"shape", "sphere"},
+                   {"position", {0, 0.6, 0}},
+                   {"scale", 1.2},
+                   {"material", {{"base_color", {0, 0, 0}}, {"emissive", {1.0, 0.5, 0.2}}}}}}},
+                {"environment", {{"color", {0, 0, 0}}, {"ibl", false}}},
+                {"render", {{"ambient", 0.0}, {"aa", "none"}}},
+                {"camera", {{"position", {0, 1.0, -4}}, {"target", {0, 0.4, 0}}, {"fov", 45.0}}}};
+    Scene scene = parseScene(doc, {});
+    analysis::ReflectionReference rt = analysis::traceReflections(scene, scene.camera, int(W), int(H));
+    auto ball = [&](const Image& img, uint32_t x, uint32_t y) { return img.f32[(size_t(y) * W + x) * 4] > 0.5f; };
+    auto onOutline = [&](uint32_t x, uint32_t y) {
+        for (int dy = -1; dy <= 1; ++dy)
+            for (int dx = -1; dx <= 1; ++dx)
+                if (ball(rt.reflection, x + dx, y + dy) != ball(rt.reflection, x, y)) return true;
+        return false;
+    };
+    auto wrongPixels = [&](bool backFaces) {
+        Image refl = ssrResource(doc, {{"variant", "hiz"}, {"back_faces", backFaces}}, "ssr.reflection", W, H);
+        int wrong = 0;
+        for (uint32_t y = 1; y + 1 < H; ++y)
+            for (uint32_t x = 1; x + 1 < W; ++x)
+                if (rt.reflectivity[size_t(y) * W + x] > 0 && ball(rt.reflection, x, y) != ball(refl, x, y) && !onOutline(x, y)) ++wrong;
+        return wrong;
+    };
+    int bounded = wrongPixels(true), thick = wrongPixels(false);
+    std::printf("floor pixels wrong about the ball: %d with its back faces, %d with one thickness\n", bounded, thick);
+    // Measured on lavapipe: 0 with back faces, 20 without (the shoulders beside the contact).
+    EXPECT_LE(bounded, 2) << "with the ball's back faces";
+    EXPECT_GE(thick, 8) << "without them, the error this test looks for should show (else the scene tests nothing)";
+}
+
 TEST_F(Ssr, StochasticGlossySpreadsABrightPanelAsTheRayTracedReferenceDoes) {
     // A narrow bright panel standing behind a rough floor under a black sky: the reference's
     // floor shows the panel's glossy streak far below its mirror image, where the cone's mirror
@@ -197,7 +241,7 @@ TEST_F(Ssr, StochasticGlossySpreadsABrightPanelAsTheRayTracedReferenceDoes) {
     };
     double cone = psnrOf("cone"), stochastic = psnrOf("stochastic");
     std::printf("floor against the ray-traced reflection: cone %.1f dB, stochastic %.1f dB\n", cone, stochastic);
-    // Measured on lavapipe: cone 17.8 dB, stochastic 20.2 dB (16 rays a resolve).
+    // Measured on lavapipe: cone 17.7 dB, stochastic 20.0 dB (16 rays a resolve).
     EXPECT_GT(stochastic, cone + 1.0) << "cone " << cone << " dB, stochastic " << stochastic << " dB";
 }
 
