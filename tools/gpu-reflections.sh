@@ -16,7 +16,7 @@ bench() {  # name, then --set arguments
   # shellcheck disable=SC2086
   $AG bench $ARGS "$@" -o "$OUT/bench_$name.json" > "$OUT/bench_$name.txt" 2>&1
   echo "$name: $(grep -E 'frame GPU' "$OUT/bench_$name.txt" | head -1)"
-  grep -E 'ssr' "$OUT/bench_$name.txt" | head -8
+  grep -E 'ssr|back_depth' "$OUT/bench_$name.txt" | head -9
 }
 SSR="--effects ssr --set post.ssr.max_distance=30"
 # shellcheck disable=SC2086
@@ -24,6 +24,7 @@ SSR="--effects ssr --set post.ssr.max_distance=30"
 bench ssr_linear $SSR --set post.ssr.variant=linear --set post.ssr.max_steps=600
 bench ssr_dda $SSR --set post.ssr.variant=dda
 bench ssr_hiz $SSR --set post.ssr.variant=hiz
+bench ssr_hiz_no_back_faces $SSR --set post.ssr.variant=hiz --set post.ssr.back_faces=false
 bench ssr_hiz_128 $SSR --set post.ssr.variant=hiz --set post.ssr.max_steps=128
 bench ssr_linear_sharp $SSR --set post.ssr.variant=linear --set post.ssr.max_steps=600 --set post.ssr.glossy=false
 bench ssr_hiz_sharp $SSR --set post.ssr.variant=hiz --set post.ssr.glossy=false
