@@ -32,5 +32,6 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
         Scene s;
         importModel(s, file);
     } catch (const Error&) {}
+    std::filesystem::remove_all(dir);
     return 0;
 }

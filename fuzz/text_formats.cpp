@@ -19,5 +19,6 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
         if (data[0] & 1) (void)view::loadScript(file.string());
         else (void)loadCameraPath(file);
     } catch (const Error&) {}
+    std::filesystem::remove(file);
     return 0;
 }

@@ -33,9 +33,11 @@ std::vector<float> grade(const std::vector<float>& img, const post::GradingSetti
     return runPointwise(img, uint32_t(img.size() / 4), 1, {{"grading", &settings}});
 }
 
-// A .cube file of `f` on an n³ lattice, written to the test's temporary folder.
+// A .cube file of `f` on an n³ lattice, written to a temporary folder that is removed when the
+// test program exits.
 std::string writeCube(const std::string& name, int n, const std::function<glm::vec3(glm::vec3)>& f) {
-    std::filesystem::path p = std::filesystem::temp_directory_path() / fmt::format("afterglow-grading-{}-{}.cube", name, ::getpid());
+    static const TempDir dir;
+    std::filesystem::path p = dir.path / fmt::format("{}.cube", name);
     std::ofstream o(p);
     o << "TITLE \"" << name << "\"\n# made by grading_test\nLUT_3D_SIZE " << n << "\n";
     for (int b = 0; b < n; ++b)
