@@ -19,6 +19,15 @@ float V_SmithGGXCorrelated(float NoV, float NoL, float a) {
 
 float3 F_Schlick(float3 f0, float VoH) { return f0 + (1.0 - f0) * pow(1.0 - VoH, 5.0); }
 
+// A GGX half vector about +z (the normal's frame) for the uniform pair u, drawn with density
+// D(h)(n·h) by inverting its CDF: u.x turns it about the normal, u.y sets cos θh. The IBL
+// prefilter and SSR's stochastic rays draw with it.
+float3 ggxHalfVector(float a, float2 u) {
+    float cosH = sqrt((1.0 - u.y) / (1.0 + (a * a - 1.0) * u.y)), sinH = sqrt(1.0 - cosH * cosH);
+    float ph = 2.0 * PI * u.x;
+    return float3(sinH * cos(ph), sinH * sin(ph), cosH);
+}
+
 // Outgoing radiance for one light of incident radiance `radiance` from direction L.
 float3 shadeGGX(float3 N, float3 V, float3 L, float3 albedo, float roughness, float metallic, float3 radiance) {
     float NoL = saturate(dot(N, L));

@@ -295,14 +295,11 @@ RayHit traceRay(float3 P, float3 R, uint2 pixel, inout uint steps) {
         float2 e = min(hit.xy, 1.0 - hit.xy);
         h.conf *= saturate(min(e.x, e.y) * 10.0);
         h.Nh = decodeNormal(normalTex.SampleLevel(linearClamp, hit.xy, 0));
-        // A surface facing away from the ray was reached from behind: a guess of thickness,
-        // faded. Within an object the back-face pass bounds, the ray met its hidden side.
-#if BACK_DEPTH
-        bool bounded = backDepthTex.Load(int3(pixelAt(hit.xy), 0)) > 0.0;
-#else
-        bool bounded = false;
-#endif
-        if (!bounded) h.conf *= saturate(-dot(h.Nh, R) * 4.0);
+        // A surface facing away from the ray was reached from behind: a guess, faded. (Not
+        // fading it within an object the back faces bound, whose hidden side the ray met, was
+        // tried: the ball's contact gained, but the linear march, whose steps land inside
+        // objects, lost: FLIP 0.116 → 0.143 on scenes/reflections.json at 640×360.)
+        h.conf *= saturate(-dot(h.Nh, R) * 4.0);
         h.Nh = normalize(h.Nh);
     }
     return h;
@@ -398,8 +395,7 @@ void traceStochastic(uint3 id : SV_DispatchThreadID) {
     float a = max(m.r * m.r, 2e-3);
     const bool mirror = lobePixels(a) < kMirrorPixels;
     float2 u = rayPattern(id.xy);
-    float cosH = sqrt((1.0 - u.y) / (1.0 + (a * a - 1.0) * u.y)), sinH = sqrt(1.0 - cosH * cosH);
-    float3 H = mirror ? N : toFrame(N, float3(sinH * cos(2.0 * PI * u.x), sinH * sin(2.0 * PI * u.x), cosH));
+    float3 H = mirror ? N : toFrame(N, ggxHalfVector(a, u));
     float3 L = reflect(-v, H);
     if (dot(N, L) <= 1e-4) return;  // below the surface: the resolve counts no ray here
     float pdf = lobePdf(N, v, L, a);

@@ -32,14 +32,14 @@ void main(uint3 id : SV_DispatchThreadID) {
     float3 N = equirectDirection(uv);
     float3 up = abs(N.y) < 0.999 ? float3(0, 1, 0) : float3(1, 0, 0);
     float3 T = normalize(cross(up, N)), B = cross(N, T);
-    float a = pc.roughness * pc.roughness, a2 = a * a;
+    float a = pc.roughness * pc.roughness;
     float3 sum = 0.0;
     float weight = 0.0;
     for (uint i = 0; i < pc.samples; ++i) {
         float2 xi = float2((float(i) + 0.5) / float(pc.samples), radicalInverse(i));
-        float cosH = sqrt((1.0 - xi.y) / (1.0 + (a2 - 1.0) * xi.y)), sinH = sqrt(1.0 - cosH * cosH);
-        float ph = 2.0 * PI * xi.x;
-        float3 H = T * (sinH * cos(ph)) + B * (sinH * sin(ph)) + N * cosH;
+        float3 h = ggxHalfVector(a, xi);
+        float cosH = h.z;
+        float3 H = T * h.x + B * h.y + N * h.z;
         float3 L = 2.0 * dot(N, H) * H - N;
         float NoL = dot(N, L);
         if (NoL <= 0.0) continue;

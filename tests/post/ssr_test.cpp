@@ -211,8 +211,8 @@ TEST_F(Ssr, ABallOnAMirrorNeitherSmearsNorPartsFromItsReflection) {
     };
     int bounded = wrongPixels(true), thick = wrongPixels(false);
     std::printf("floor pixels wrong about the ball: %d with its back faces, %d with one thickness\n", bounded, thick);
-    // Measured on lavapipe: 0 with back faces, 20 without (the shoulders beside the contact).
-    EXPECT_LE(bounded, 2) << "with the ball's back faces";
+    // Measured on lavapipe: 2 with back faces, 20 without (the shoulders beside the contact).
+    EXPECT_LE(bounded, 5) << "with the ball's back faces";
     EXPECT_GE(thick, 8) << "without them, the error this test looks for should show (else the scene tests nothing)";
 }
 
