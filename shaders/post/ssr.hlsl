@@ -90,12 +90,14 @@ float sceneZAt(float2 uv) { return viewZ(depthTex.Load(int3(pixelAt(uv), 0))); }
 // is thinner (a ray that passes just behind a ball's flank, beside its contact with a mirror
 // floor, then goes on instead of hitting the air beside the ball). Never more than thickness:
 // a ray deep inside a large object would take the colour of its front for its hidden side,
-// further from the truth than the environment on the demo (FLIP 0.264 → 0.272 at 640×360).
+// further from the truth than the environment on the demo (FLIP 0.264 → 0.272 at 640×360). Never
+// less than a third of it: a model of parts that pass through each other (the demo's engine)
+// has inner back faces just behind its front, which let rays through it in holes.
 float thicknessAt(int2 px, float frontZ) {
 #if BACK_DEPTH
     float back = backDepthTex.Load(int3(px, 0));
     float extent = back > 0.0 ? frontZ - viewZ(back) : 0.0;
-    if (extent > 0.0) return min(extent, pc.thickness);
+    if (extent > 0.0) return clamp(extent, pc.thickness / 3.0, pc.thickness);
 #endif
     return pc.thickness;
 }
