@@ -196,7 +196,9 @@ ResourceId addBackDepthPass(ScenePassContext& sp, const FrameShape& f) {
             for (size_t i = 0; i < scene->instances.size(); ++i) {
                 const Instance& inst = scene->instances[i];
                 const Mesh& mesh = scene->meshes[size_t(inst.mesh)];
-                // Open and cut-out surfaces bound nothing: their pixels keep SSR's thickness.
+                // Open and cut-out surfaces bound nothing: their pixels keep SSR's thickness, or
+                // (a closed object's back faces lying behind them) the gap to those, at least a
+                // third of it (ssr.hlsl's thicknessAt).
                 const Material& m = scene->materials[size_t(mesh.material)];
                 if (m.doubleSided || m.alphaMask || !instanceInView(*sg, *scene, i)) continue;
                 bool mirrored = glm::determinant(glm::mat3(inst.transform)) < 0.0f;

@@ -211,9 +211,10 @@ TEST_F(Ssr, ABallOnAMirrorNeitherSmearsNorPartsFromItsReflection) {
     };
     int bounded = wrongPixels(true), thick = wrongPixels(false);
     std::printf("floor pixels wrong about the ball: %d with its back faces, %d with one thickness\n", bounded, thick);
-    // Measured on lavapipe: 2 with back faces, 20 without (the shoulders beside the contact).
-    EXPECT_LE(bounded, 5) << "with the ball's back faces";
-    EXPECT_GE(thick, 8) << "without them, the error this test looks for should show (else the scene tests nothing)";
+    // Measured on lavapipe: 2 with back faces, 20 without (the shoulders beside the contact);
+    // the bounds leave another rasteriser a few pixels either way.
+    EXPECT_LE(bounded, 7) << "with the ball's back faces";
+    EXPECT_GE(thick, 12) << "without them, the error this test looks for should show (else the scene tests nothing)";
 }
 
 TEST_F(Ssr, StochasticGlossySpreadsABrightPanelAsTheRayTracedReferenceDoes) {
