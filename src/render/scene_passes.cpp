@@ -155,6 +155,18 @@ void createGBufferTargets(graph::PassBuilder& b, const FrameShape& f, VkFormat a
     b.viewAs(g.velocity, graph::ViewAs::Velocity);
 }
 
+// Instance i's push constants, front face and draw: a mirroring transform (negative
+// determinant) turns counter-clockwise triangles clockwise on screen, so the front face flips
+// and culling keeps the outside (or, front faces culled, the inside).
+static void drawFacing(VkCommandBuffer cmd, const SceneGpu& sg, const Scene& scene, size_t i, const gpu::Pipeline& pipe) {
+    const Instance& inst = scene.instances[i];
+    bool mirrored = glm::determinant(glm::mat3(inst.transform)) < 0.0f;
+    vkCmdSetFrontFace(cmd, mirrored ? VK_FRONT_FACE_CLOCKWISE : VK_FRONT_FACE_COUNTER_CLOCKWISE);
+    gpu::pushConstants(cmd, pipe, shader::GBufferPush{uint32_t(i), uint32_t(scene.meshes[size_t(inst.mesh)].material)});
+    const auto& r = sg.meshes[size_t(inst.mesh)];
+    vkCmdDrawIndexed(cmd, r.indexCount, 1, r.firstIndex, r.vertexOffset, 0);
+}
+
 // One instance's material textures and samplers, its front face and its draw.
 static void drawInstance(VkCommandBuffer cmd, gpu::Context& ctx, const SceneGpu& sg, const Scene& scene, size_t i,
                          const gpu::Pipeline& pipe, VkSampler fallbackSampler) {
@@ -162,13 +174,7 @@ static void drawInstance(VkCommandBuffer cmd, gpu::Context& ctx, const SceneGpu&
     const Mesh& mesh = scene.meshes[size_t(inst.mesh)];
     const Material& m = scene.materials[size_t(mesh.material)];
     materialBindings(gpu::Descriptors(), sg, m, fallbackSampler).push(ctx, cmd, pipe);
-    // A mirroring transform (negative determinant) turns counter-clockwise triangles clockwise
-    // on screen: flip the front face so culling keeps the outside.
-    bool mirrored = glm::determinant(glm::mat3(inst.transform)) < 0.0f;
-    vkCmdSetFrontFace(cmd, mirrored ? VK_FRONT_FACE_CLOCKWISE : VK_FRONT_FACE_COUNTER_CLOCKWISE);
-    gpu::pushConstants(cmd, pipe, shader::GBufferPush{uint32_t(i), uint32_t(mesh.material)});
-    const auto& r = sg.meshes[size_t(inst.mesh)];
-    vkCmdDrawIndexed(cmd, r.indexCount, 1, r.firstIndex, r.vertexOffset, 0);
+    drawFacing(cmd, sg, scene, i, pipe);
 }
 
 ResourceId addBackDepthPass(ScenePassContext& sp, const FrameShape& f) {
@@ -194,18 +200,12 @@ ResourceId addBackDepthPass(ScenePassContext& sp, const FrameShape& f) {
             gpu::Descriptors().buffer(1, sg->instances.handle()).push(*ctx, p.cmd, pipe);
             bindSceneGeometry(p.cmd, *sg);
             for (size_t i = 0; i < scene->instances.size(); ++i) {
-                const Instance& inst = scene->instances[i];
-                const Mesh& mesh = scene->meshes[size_t(inst.mesh)];
                 // Open and cut-out surfaces bound nothing: their pixels keep SSR's thickness, or
                 // (a closed object's back faces lying behind them) the gap to those, at least a
                 // third of it (ssr.hlsl's thicknessAt).
-                const Material& m = scene->materials[size_t(mesh.material)];
+                const Material& m = scene->materials[size_t(scene->meshes[size_t(scene->instances[i].mesh)].material)];
                 if (m.doubleSided || m.alphaMask || !instanceInView(*sg, *scene, i)) continue;
-                bool mirrored = glm::determinant(glm::mat3(inst.transform)) < 0.0f;
-                vkCmdSetFrontFace(p.cmd, mirrored ? VK_FRONT_FACE_CLOCKWISE : VK_FRONT_FACE_COUNTER_CLOCKWISE);
-                gpu::pushConstants(p.cmd, pipe, shader::GBufferPush{uint32_t(i), uint32_t(mesh.material)});
-                const auto& r = sg->meshes[size_t(inst.mesh)];
-                vkCmdDrawIndexed(p.cmd, r.indexCount, 1, r.firstIndex, r.vertexOffset, 0);
+                drawFacing(p.cmd, *sg, *scene, i, pipe);
             }
             vkCmdEndRendering(p.cmd);
         });
