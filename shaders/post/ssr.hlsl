@@ -17,7 +17,9 @@
 // STOCHASTIC (glossy_method = stochastic; Stachowiak 2015, "Stochastic Screen-Space
 // Reflections"): traceStochastic traces one ray per pixel in a direction drawn from the GGX lobe,
 // and resolveStochastic averages RESOLVE_RAYS rays of the pixels within RESOLVE_RADIUS of each
-// pixel, each weighted by this pixel's lobe over the density it was drawn with.
+// pixel, each weighted by this pixel's lobe over the density it was drawn with. RAYS_AVERAGED:
+// how many rays a pixel's reflection ends up averaging, RESOLVE_RAYS times the frames TAA
+// accumulates, so that each ray stands for its share of the lobe.
 #include "common/brdf.hlsli"
 
 #ifndef VARIANT
@@ -40,6 +42,9 @@
 #endif
 #ifndef RESOLVE_RAYS
 #define RESOLVE_RAYS 16
+#endif
+#ifndef RAYS_AVERAGED
+#define RAYS_AVERAGED RESOLVE_RAYS
 #endif
 #ifndef BACK_DEPTH
 #define BACK_DEPTH 0
@@ -369,11 +374,11 @@ float2 rayPattern(uint2 pixel) {
 }
 
 // The environment toward L blurred over one ray's share of the lobe: the solid angle 1/(n·pdf)
-// of the n rays a resolve averages, as the GGX lobe of the roughness whose reflected lobe covers
-// it (4πα² for small α): filtered importance sampling (Křivánek & Colbert 2008) on the
+// of the n rays averaged (RAYS_AVERAGED), as the GGX lobe of the roughness whose reflected lobe
+// covers it (4πα² for small α): filtered importance sampling (Křivánek & Colbert 2008) on the
 // prefiltered chain.
-float3 environmentForRay(float3 L, float pdf, float rays) {
-    float angle = 1.0 / (rays * pdf + 1e-8);
+float3 environmentForRay(float3 L, float pdf) {
+    float angle = 1.0 / (float(RAYS_AVERAGED) * pdf + 1e-8);
     return environment(L, sqrt(sqrt(angle / (4.0 * PI))));
 }
 
@@ -411,8 +416,11 @@ void traceStochastic(uint3 id : SV_DispatchThreadID) {
         int2 px = pixelAt(h.uv);
         where = viewPos(h.uv, depthTex.Load(int3(px, 0)));
         // A mirror ray's cone is the lobe's; a drawn ray's, its share of the lobe: the solid angle
-        // 1/(n·pdf) of the resolve's n rays.
-        float coneTan = mirror ? pc.invView1.w * a : sqrt(1.0 / (PI * float(RESOLVE_RAYS) * pdf + 1e-8));
+        // 1/(n·pdf) of the n rays averaged. A share wider than that loses light: a bright thing
+        // blurred over it darkens this ray, and the neighbouring rays that missed it gain nothing
+        // (the demo's emissive panels, FLIP 0.215 with the resolve's 16 rays, 0.185 as a point,
+        // 16 frames accumulated).
+        float coneTan = mirror ? pc.invView1.w * a : sqrt(1.0 / (PI * float(RAYS_AVERAGED) * pdf + 1e-8));
         c = hitRadiance(P, L, h.uv, h.Nh, coneTan);
     }
     output[id.xy] = float4(c, pdf);
@@ -478,7 +486,7 @@ void resolveStochastic(uint3 id : SV_DispatchThreadID) {
         // This pixel's own ray was drawn from this lobe: its ratio is 1 (recomputing it from
         // the hit's depth would lose a near-mirror's spike).
         float w = own ? NoL : NoL * lobePdf(N, v, L, a) / ray.a;
-        float3 env = hit.w < 1.0 ? environmentForRay(L, ray.a, float(RESOLVE_RAYS)) : 0.0;
+        float3 env = hit.w < 1.0 ? environmentForRay(L, ray.a) : 0.0;
         sum += lerp(env, ray.rgb, hit.w) * w;
         weight += w;
         conf += hit.w * w;

@@ -261,9 +261,15 @@ public:
         : origin_(cam.position),
           w_(w),
           h_(h),
-          inv_(glm::inverse(perspectiveReversedZ(glm::radians(cam.fov), float(w) / float(h), cam.zNear, cam.zFar) *
-                            viewMatrix(cam.position, cam.target))) {}
+          viewProj_(perspectiveReversedZ(glm::radians(cam.fov), float(w) / float(h), cam.zNear, cam.zFar) *
+                    viewMatrix(cam.position, cam.target)),
+          inv_(glm::inverse(viewProj_)) {}
     glm::vec3 origin() const { return origin_; }
+    // Whether the camera's frustum holds world point p (in front of the camera, on screen).
+    bool onScreen(glm::vec3 p) const {
+        glm::vec4 c = viewProj_ * glm::vec4(p, 1.0f);
+        return c.w > 0.0f && std::abs(c.x) <= c.w && std::abs(c.y) <= c.w;
+    }
     glm::vec3 direction(int x, int y) const {
         glm::vec2 ndc((x + 0.5f) / w_ * 2 - 1, (y + 0.5f) / h_ * 2 - 1);
         glm::vec4 farP = inv_ * glm::vec4(ndc, 0.5f, 1.0f);
@@ -273,7 +279,7 @@ public:
 private:
     glm::vec3 origin_;
     int w_, h_;
-    glm::mat4 inv_;
+    glm::mat4 viewProj_, inv_;
 };
 
 // PCG hash (Jarzynski & Olano 2020): decorrelates neighbouring pixels' sample rotations.
@@ -351,15 +357,27 @@ void forEachRowInParallel(int h, const Row& row) {
 // direction (its normals h drawn from D(h)(n·h), l = reflect(d, h)): the split sum's first factor
 // (Karis 2013), the quantity SSR's reflection stands for, traced. Roughness under 0.02: the
 // mirror ray alone.
-static glm::vec3 glossyReflection(const Tracer& tracer, const Tracer::Hit& hit, glm::vec3 d, const std::vector<glm::vec2>& pts,
-                                  glm::vec2 shift) {
+// Also, from the same rays, what a perfect screen-space tracer would give (`screenOnly`): a hit
+// the camera sees is shaded toward the camera (SSR reads the frame's pixel), one it does not
+// (off screen, hidden, a back face) is the environment along the ray, as SSR falls back to.
+struct Reflected {
+    glm::vec3 full{0.0f}, screenOnly{0.0f};
+};
+static Reflected glossyReflection(const Tracer& tracer, const CameraRays* camera, const Tracer::Hit& hit, glm::vec3 d,
+                                  const std::vector<glm::vec2>& pts, glm::vec2 shift) {
     auto radiance = [&](glm::vec3 l) {
         Tracer::Hit second = tracer.intersect(hit.p + hit.n * 1e-3f, l);
-        return second.hit ? tracer.shade(second, l) : tracer.sky(l);
+        if (!second.hit) return Reflected{tracer.sky(l), tracer.sky(l)};
+        if (!camera) return Reflected{tracer.shade(second, l), glm::vec3(0.0f)};
+        glm::vec3 toHit = second.p - camera->origin();
+        float dist = glm::length(toHit);
+        Tracer::Hit seen = tracer.intersect(camera->origin(), toHit / dist);
+        bool visible = camera->onScreen(second.p) && seen.hit && seen.t > dist * (1.0f - 1e-3f) - 1e-3f;
+        return Reflected{tracer.shade(second, l), visible ? tracer.shade(second, toHit / dist) : tracer.sky(l)};
     };
     if (hit.roughness < 0.02f) return radiance(glm::normalize(glm::reflect(d, hit.n)));
     const float a = std::max(hit.roughness * hit.roughness, 2e-3f);
-    glm::vec3 sum(0.0f);
+    Reflected sum;
     float weight = 0.0f;
     for (glm::vec2 u : pts) {
         u += shift;
@@ -368,13 +386,28 @@ static glm::vec3 glossyReflection(const Tracer& tracer, const Tracer::Hit& hit, 
         glm::vec3 l = glm::reflect(d, h);
         float NoL = glm::dot(hit.n, l);
         if (NoL <= 0.0f) continue;
-        sum += radiance(glm::normalize(l)) * NoL;
+        Reflected r = radiance(glm::normalize(l));
+        sum.full += r.full * NoL;
+        sum.screenOnly += r.screenOnly * NoL;
         weight += NoL;
     }
-    return weight > 0.0f ? sum / weight : glm::vec3(0.0f);
+    if (weight > 0.0f) {
+        sum.full /= weight;
+        sum.screenOnly /= weight;
+    }
+    return sum;
 }
 
-ReflectionReference traceReflections(const Scene& scene, const Camera& cam, int w, int h) {
+// Pixel i of RGBA32F image img set to (c, 1).
+static void setPixel(Image& img, size_t i, glm::vec3 c) {
+    float* p = &img.f32[i * 4];
+    p[0] = c.r;
+    p[1] = c.g;
+    p[2] = c.b;
+    p[3] = 1.0f;
+}
+
+ReflectionReference traceReflections(const Scene& scene, const Camera& cam, int w, int h, bool bounds) {
     Tracer tracer(scene);
     CameraRays rays(cam, w, h);
     ReflectionReference out;
@@ -382,6 +415,7 @@ ReflectionReference traceReflections(const Scene& scene, const Camera& cam, int 
     out.reflection.height = h;
     out.reflection.type = Image::Type::F32;
     out.reflection.f32.assign(size_t(w) * h * 4, 0.0f);
+    if (bounds) out.screenSpaceBound = out.secondDraw = out.reflection;
     out.reflectivity.assign(size_t(w) * h, 0.0f);
     const std::vector<glm::vec2> pts = hammersley(kGlossySamples);
     forEachRowInParallel(h, [&](int y) {
@@ -389,15 +423,15 @@ ReflectionReference traceReflections(const Scene& scene, const Camera& cam, int 
             glm::vec3 d = rays.direction(x, y);
             Tracer::Hit hit = tracer.intersect(rays.origin(), d);
             if (!hit.hit || hit.m->reflectivity <= 0.0f) continue;
-            uint32_t seed = pcgHash(uint32_t(y * w + x));
-            glm::vec2 shift(float(seed & 0xffffu) / 65536.0f, float(seed >> 16) / 65536.0f);
-            glm::vec3 c = glossyReflection(tracer, hit, d, pts, shift);
-            float* p = &out.reflection.f32[(size_t(y) * w + x) * 4];
-            p[0] = c.r;
-            p[1] = c.g;
-            p[2] = c.b;
-            p[3] = 1.0f;
-            out.reflectivity[size_t(y) * w + x] = hit.m->reflectivity;
+            size_t i = size_t(y) * w + x;
+            auto shift = [](uint32_t seed) { return glm::vec2(float(seed & 0xffffu), float(seed >> 16)) / 65536.0f; };
+            setPixel(out.reflection, i, glossyReflection(tracer, nullptr, hit, d, pts, shift(pcgHash(uint32_t(i)))).full);
+            out.reflectivity[i] = hit.m->reflectivity;
+            if (!bounds) continue;
+            // Rays independent of the reference's: the bound carries the reference's own noise.
+            Reflected again = glossyReflection(tracer, &rays, hit, d, pts, shift(pcgHash(uint32_t(i) ^ 0x9e3779b9u)));
+            setPixel(out.secondDraw, i, again.full);
+            setPixel(out.screenSpaceBound, i, again.screenOnly);
         }
     });
     return out;

@@ -17,11 +17,17 @@ namespace afterglow::analysis {
 constexpr int kGlossySamples = 256;  // reflected rays per rough reflective pixel (64 left fireflies of the emissive panels)
 
 struct ReflectionReference {
-    Image reflection;                 // RGBA32F: reflected radiance, alpha 1 on reflective pixels
+    Image reflection;  // RGBA32F: reflected radiance, alpha 1 on reflective pixels
+    // With bounds, two more from a second draw of rays, independent of the first:
+    // the reference again (its difference from `reflection` is the reference's own noise), and
+    // what a perfect screen-space tracer sees of those rays: a hit the camera sees, shaded toward
+    // the camera (the frame's pixel); any other ray, the environment along it. The error no
+    // screen-space method goes below in this view (SSR has only what is on screen).
+    Image secondDraw, screenSpaceBound;
     std::vector<float> reflectivity;  // per pixel, 0 where the surface does not reflect
 };
 
-ReflectionReference traceReflections(const Scene& scene, const Camera& camera, int width, int height);
+ReflectionReference traceReflections(const Scene& scene, const Camera& camera, int width, int height, bool bounds = false);
 
 // Ray-traced ambient occlusion: for each pixel's camera-ray hit, the cosine-weighted fraction of
 // the hemisphere about the surface normal whose rays travel `radius` world units without hitting

@@ -167,6 +167,12 @@ struct StudyRun {
     // The second of two frames: the first builds pipelines and settles auto exposure one step.
     render::FrameResult renderTwice(render::Renderer& r, const Camera& camera, const std::string& readResource = "",
                                     const Image* ambientOcclusion = nullptr, const Image* reflection = nullptr) {
+        render::FrameRequest req = request(camera, readResource, ambientOcclusion, reflection);
+        r.render(req);
+        return r.render(req);
+    }
+    render::FrameRequest request(const Camera& camera, const std::string& readResource = "", const Image* ambientOcclusion = nullptr,
+                                 const Image* reflection = nullptr) const {
         render::FrameRequest req;
         req.width = uint32_t(o.width);
         req.height = uint32_t(o.height);
@@ -175,8 +181,7 @@ struct StudyRun {
         req.readResource = readResource;
         req.ambientOcclusion = ambientOcclusion;
         req.reflection = reflection;
-        r.render(req);
-        return r.render(req);
+        return req;
     }
 
     static void compare(analysis::StudyEntry& e, const analysis::StudyEntry& ref, double ppd, int w, int h) {
@@ -220,7 +225,7 @@ struct StudyRun {
     void reflectionsFrom(const std::string& camName, const Camera& camera) {
         progress(done, total, camName + " ray-traced reflections");
         auto rtStart = std::chrono::steady_clock::now();
-        analysis::ReflectionReference rt = analysis::traceReflections(base, camera, o.width, o.height);
+        analysis::ReflectionReference rt = analysis::traceReflections(base, camera, o.width, o.height, true);
         double rtMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - rtStart).count();
         analysis::StudyEntry truth;
         truth.camera = camName;
@@ -235,9 +240,58 @@ struct StudyRun {
             {"cpu_ms", rtMs}};
         report.entries.push_back(truth);
         ++done;
+        reflectionBounds(camName, rt, truth);
         for (const std::string& variant : post::findEffect("ssr")->variants()) reflectionVariant(camName, camera, rt, truth, variant);
         reflectionVariant(camName, camera, rt, truth, "hiz", post::SsrGlossy::stochastic);
         finalFramesWithReflections(camName, camera, rt);
+    }
+
+    // The frames a stochastic reflection is averaged over: more than TAA's 10 even frames
+    // (post::kAccumulatedFrames), as its exponential history holds about 19.
+    static constexpr int kStochasticFrames = 16;
+    // The mean of resource `name` over the next `frames` frames.
+    Image meanOfFrames(render::Renderer& r, const Camera& camera, const std::string& name, int frames) {
+        Image sum;
+        const render::FrameRequest req = request(camera, name);
+        for (int k = 0; k < frames; ++k) {
+            Image one = r.render(req).resource;
+            if (k == 0) sum = std::move(one);
+            else
+                for (size_t i = 0; i < sum.f32.size(); ++i) sum.f32[i] += one.f32[i];
+        }
+        for (float& v : sum.f32) v /= float(frames);
+        return sum;
+    }
+
+    // PSNR and FLIP of e's image against the ray-traced reflection over the reflective pixels only.
+    void compareReflective(analysis::StudyEntry& e, const analysis::StudyEntry& truth, const analysis::ReflectionReference& rt) const {
+        e.psnr = analysis::psnrMasked(e.image, truth.image, rt.reflectivity);
+        e.ssim = analysis::ssim(e.image, truth.image);
+        analysis::FlipResult fl = analysis::flip(truth.image, e.image, o.pixelsPerDegree);
+        e.flip = analysis::maskedMean(fl.map, rt.reflectivity);
+        e.flipMap = analysis::colourMap(fl.map, o.width, o.height);
+        e.diffMap = analysis::differenceHeatmap(e.image, truth.image);
+    }
+
+    // Two bounds on what SSR can reach in this view, each against the reference: the reference
+    // traced again with other rays (its own noise: the floor of every comparison) and those rays
+    // as a perfect screen-space tracer sees them (ReflectionReference::screenSpaceBound).
+    void reflectionBounds(const std::string& camName, const analysis::ReflectionReference& rt, const analysis::StudyEntry& truth) {
+        auto bound = [&](const char* name, const Image& image, const char* method) {
+            analysis::StudyEntry e;
+            e.camera = camName;
+            e.name = name;
+            e.group = "ssr_vs_ray_traced";
+            e.reference = truth.name;
+            e.image = analysis::displayEncode(image);
+            compareReflective(e, truth, rt);
+            e.settings = {{"method", method}};
+            report.entries.push_back(std::move(e));
+        };
+        bound("reflections, ray traced again", rt.secondDraw, "the reference with an independent draw of rays: its own noise");
+        bound("reflections, screen-space bound", rt.screenSpaceBound,
+              "an independent draw of the reference's rays, each hit the camera sees shaded toward the camera (the "
+              "frame's pixel) and every other ray the environment: a perfect screen-space tracer");
     }
 
     // The name of an SSR variant with a glossy method other than the chain's: "hiz stochastic".
@@ -259,10 +313,13 @@ struct StudyRun {
         progress(done, total, camName + " ssr " + ssrName(variant, glossy) + " vs ray traced");
         render::Renderer& r = *rendererFor({}).second;
         r.postSettings() = baseChain;
-        post::applyEffectList(r.postSettings(), "ssr");
+        // Stochastic rays are meant to be accumulated (glossy_method = auto takes them under
+        // TAA): measured as the mean of the frames TAA's history holds, the pattern turning.
+        const bool stochastic = glossy == post::SsrGlossy::stochastic;
+        post::applyEffectList(r.postSettings(), stochastic ? "ssr,taa" : "ssr");
         setSsr(r, variant, glossy);
         render::FrameResult f = renderTwice(r, camera, "ssr.reflection");
-        Image refl = f.resource;
+        Image refl = stochastic ? meanOfFrames(r, camera, "ssr.reflection", kStochasticFrames) : f.resource;
         size_t missed = 0, reflective = 0;
         for (size_t i = 0; i < rt.reflectivity.size(); ++i) {
             if (rt.reflectivity[i] <= 0) {
@@ -278,18 +335,13 @@ struct StudyRun {
         e.group = "ssr_vs_ray_traced";
         e.reference = truth.name;
         e.image = analysis::displayEncode(refl);
-        // PSNR and FLIP over the reflective pixels only.
-        e.psnr = analysis::psnrMasked(e.image, truth.image, rt.reflectivity);
-        e.ssim = analysis::ssim(e.image, truth.image);
-        analysis::FlipResult fl = analysis::flip(truth.image, e.image, o.pixelsPerDegree);
-        e.flip = analysis::maskedMean(fl.map, rt.reflectivity);
-        e.flipMap = analysis::colourMap(fl.map, o.width, o.height);
-        e.diffMap = analysis::differenceHeatmap(e.image, truth.image);
+        compareReflective(e, truth, rt);
         e.gpuMs = f.gpuMs;
         for (auto& t : f.timings) e.passes.push_back({t.name, t.ms});
         e.settings = {{"post", post::writeChainSettings(r.postSettings())},
                       {"reflective_pixels", reflective},
                       {"ssr_fallback_fraction", reflective ? double(missed) / double(reflective) : 0.0},
+                      {"frames_averaged", stochastic ? kStochasticFrames : 1},
                       {"steps_per_ray", stepsPerRay(r, camera)}};
         report.entries.push_back(std::move(e));
         ++done;

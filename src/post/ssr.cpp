@@ -142,6 +142,8 @@ bool stochasticGlossy(const SsrSettings& s, bool accumulates) {
     return s.glossy && (s.glossyMethod == SsrGlossy::stochastic || (s.glossyMethod == SsrGlossy::automatic && accumulates));
 }
 
+int raysAveraged(const SsrSettings& s, bool accumulates) { return s.resolveRays * (accumulates ? kAccumulatedFrames : 1); }
+
 SsrOutputs addSsr(PostContext& pc, graph::ResourceId hdr, const SsrSettings& s) {
     const FrameInputs& f = pc.frame;
     SsrOutputs out;
@@ -169,6 +171,7 @@ SsrOutputs addSsr(PostContext& pc, graph::ResourceId hdr, const SsrSettings& s) 
                                                                     {"STOCHASTIC", stochasticGlossy(s, f.accumulates) ? "1" : "0"},
                                                                     {"RESOLVE_RADIUS", std::to_string(s.resolveRadius)},
                                                                     {"RESOLVE_RAYS", std::to_string(s.resolveRays)},
+                                                                    {"RAYS_AVERAGED", std::to_string(raysAveraged(s, f.accumulates))},
                                                                     {"STATISTICS", s.statistics ? "1" : "0"},
                                                                     {"VIEW_CORRECTION", viewCorrection ? "1" : "0"},
                                                                     {"BACK_DEPTH", backDepth ? "1" : "0"}};

@@ -100,6 +100,13 @@ struct SsrSettings {
 // Whether the glossy reflection is stochastic in a frame that does (or does not) accumulate.
 bool stochasticGlossy(const SsrSettings& s, bool accumulates);
 
+// The frames an accumulating effect averages: TAA's default min_blend of 0.1 averages a still
+// pixel's first 10 frames evenly (post/taa.h).
+inline constexpr int kAccumulatedFrames = 10;
+// The rays a stochastic pixel's reflection averages: the resolve's, times the frames accumulated.
+// Each ray is blurred over its share of the lobe, the solid angle 1/(this · pdf).
+int raysAveraged(const SsrSettings& s, bool accumulates);
+
 struct SsrOutputs {
     graph::ResourceId hdr = -1;   // composited image
     graph::ResourceId mask = -1;  // ssr.reflection: rgb reflection, a confidence

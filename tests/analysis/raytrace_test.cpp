@@ -31,10 +31,11 @@ Scene mirrorScene(glm::vec3 quadPos, float quadRotX) {
     return parseScene(doc, "");
 }
 
-glm::vec3 at(const analysis::ReflectionReference& r, glm::vec3 px) {
-    const float* p = &r.reflection.f32[(size_t(int(px.y)) * r.reflection.width + size_t(int(px.x))) * 4];
+glm::vec3 at(const Image& img, glm::vec3 px) {
+    const float* p = &img.f32[(size_t(int(px.y)) * img.width + size_t(int(px.x))) * 4];
     return {p[0], p[1], p[2]};
 }
+glm::vec3 at(const analysis::ReflectionReference& r, glm::vec3 px) { return at(r.reflection, px); }
 
 // A floor (y = 0, 40 wide) meeting a wall (z = kWallZ, facing the camera, 20 wide and 10 tall
 // above the floor): for the radius used (2) and points within 1 of x = 0, both act as infinite.
@@ -111,6 +112,42 @@ TEST(RayTrace, SeesWhatIsBehindTheCamera) {
     // Near the image corner the returning ray passes beside the 2×2 quad: the sky.
     glm::vec3 sky = at(r, {1.0f, 1.0f, 0});
     EXPECT_NEAR(sky.b, 0.4f, 1e-3);
+}
+
+TEST(RayTrace, ScreenSpaceBoundHasOnlyWhatTheCameraSees) {
+    // The quad behind the camera (SeesWhatIsBehindTheCamera): the reference traced again shows
+    // it, a perfect screen-space tracer shows the sky there. The quad standing on the mirror
+    // floor in view: both show it.
+    const int W = 64, H = 48;
+    {
+        Json doc = {{"models",
+                     {{{"shape", "plane"},
+                       {"position", {0, 1, 2}},
+                       {"rotation", {-90, 0, 0}},
+                       {"scale", 20.0},
+                       {"material", {{"base_color", {0, 0, 0}}, {"roughness", 0.0}, {"reflectivity", 1.0}}}},
+                      {{"shape", "plane"},
+                       {"position", {0, 1, -9}},
+                       {"rotation", {90, 0, 0}},
+                       {"scale", 2.0},
+                       {"material", {{"base_color", {0, 0, 0}}, {"emissive", {0.9, 0.2, 0.1}}, {"double_sided", true}}}}}},
+                    {"environment", {{"color", {0.1, 0.2, 0.4}}, {"ibl", false}}},
+                    {"render", {{"ambient", 0.0}}},
+                    {"camera", {{"position", {0, 1, -5}}, {"target", {0, 1, 2}}, {"fov", 50.0}}}};
+        Scene s = parseScene(doc, "");
+        analysis::ReflectionReference r = analysis::traceReflections(s, s.camera, W, H, true);
+        glm::vec3 centre{float(W / 2), float(H / 2), 0};
+        EXPECT_NEAR(at(r.secondDraw, centre).r, 0.9f, 1e-3);
+        EXPECT_NEAR(at(r.screenSpaceBound, centre).r, 0.1f, 1e-3);
+        EXPECT_NEAR(at(r.screenSpaceBound, centre).b, 0.4f, 1e-3);
+    }
+    Scene s = mirrorScene({0, 1.0f, 1.0f}, -90.0f);
+    analysis::ReflectionReference r = analysis::traceReflections(s, s.camera, W, H, true);
+    glm::mat4 vp = perspectiveReversedZ(glm::radians(50.0f), float(W) / H, 0.1f, 1000.0f) * viewMatrix(s.camera.position, s.camera.target);
+    glm::vec3 mirrored = projectToPixel(vp, {0, -1.0f, 1.0f}, W, H);
+    EXPECT_NEAR(at(r.screenSpaceBound, mirrored).r, 0.9f, 1e-3);
+    EXPECT_NEAR(at(r.screenSpaceBound, mirrored).g, 0.2f, 1e-3);
+    EXPECT_TRUE(r.screenSpaceBound.f32.size() == r.reflection.f32.size() && r.secondDraw.f32.size() == r.reflection.f32.size());
 }
 
 TEST(RayTracedAmbientOcclusion, FloorBesideAWallMatchesTheClosedForm) {

@@ -44,11 +44,10 @@ TEST(Study, SmallStudyReportsEveryEffectAndVariant) {
         if (e["camera"] == "cam0") names.push_back(e["name"]);
         lensEntries += lensPart(e);
         EXPECT_TRUE(e["gpu_ms"].is_number()) << e["name"];
-        // The references are CPU ray tracing or averages of many renders.
-        if (e["group"] != "ssr_reference" && e["group"] != "ao_reference" && e["group"] != "dof_reference" &&
-            e["group"] != "motion_blur_reference") {
-            EXPECT_GT(e["gpu_ms"].get<double>(), 0.0) << e["name"];
-        }
+        // The references (and the reflections' bounds) are CPU ray tracing or averages of many renders.
+        const bool cpu = e["group"] == "ssr_reference" || e["group"] == "ao_reference" || e["group"] == "dof_reference" ||
+                         e["group"] == "motion_blur_reference" || e["name"].get<std::string>().rfind("reflections, ", 0) == 0;
+        if (!cpu) { EXPECT_GT(e["gpu_ms"].get<double>(), 0.0) << e["name"]; }
         if (e["reference"] != "") {
             EXPECT_TRUE(e["ssim"].is_number() && std::isfinite(e["ssim"].get<double>())) << e["name"];
             EXPECT_TRUE(e["flip"].get<double>() >= 0.0 && e["flip"].get<double>() <= 1.0) << e["name"];
@@ -86,6 +85,8 @@ TEST(Study, SmallStudyReportsEveryEffectAndVariant) {
                              "ssaa 2x2",
                              "fxaa",
                              "reflections, ray traced",
+                             "reflections, ray traced again",
+                             "reflections, screen-space bound",
                              "ssr=dda reflections",
                              "ssr=linear reflections",
                              "ssr=hiz reflections",
@@ -119,6 +120,11 @@ TEST(Study, SmallStudyReportsEveryEffectAndVariant) {
     EXPECT_LT(double(ao["final, ssr=hiz"]["flip"]), double(ao["final, no ssr"]["flip"]));
     EXPECT_LT(double(ao["final, ssr=hiz stochastic"]["flip"]), double(ao["final, no ssr"]["flip"]));
     EXPECT_GT(double(ao["ssr=hiz reflections"]["settings"]["steps_per_ray"]), 1.0);
+    // The bounds: the reference's own noise is above 0 and below what a screen-space tracer,
+    // which loses whatever is off screen or hidden, reaches; the stochastic trace is averaged.
+    EXPECT_GT(double(ao["reflections, ray traced again"]["flip"]), 0.0);
+    EXPECT_LE(double(ao["reflections, ray traced again"]["flip"]), double(ao["reflections, screen-space bound"]["flip"]));
+    EXPECT_EQ(ao["ssr=hiz stochastic reflections"]["settings"]["frames_averaged"].get<int>(), 16);
     for (const char* v : {"ao=ssao", "ao=ssao, half resolution", "ao=gtao", "ao=gtao, half resolution"}) {
         const Json& s = ao[std::string(v) + " visibility"]["settings"];
         ASSERT_TRUE(s["bias"].is_number() && s["mae"].is_number()) << v;
