@@ -5,8 +5,11 @@
 
 SHADER_INTERFACE_BEGIN
 struct PyramidPush {
-    uint2 dstSize;  // the level being written
-    uint2 srcSize;  // the level it reads (level 0: the source image)
+    uint2 depthSize0;       // the depth pyramid's level 0 (padded)
+    uint2 depthSourceSize;  // the depth image it is built from
+    uint2 colorSize0;       // the colour pyramid's level 0 (its source's size)
+    uint level;             // the first level this dispatch writes
+    uint pad;
 };
 SHADER_INTERFACE_END
 

@@ -1,7 +1,8 @@
 #pragma once
-// Mip pyramids of a frame's images, built in one pass with one dispatch per level
-// (shaders/post/pyramid.hlsl): the closest-depth pyramid a hierarchical (Hi-Z) screen-space march
-// skips empty space with, and the mean-colour pyramid a cone trace reads blurred light from.
+// Mip pyramids of a frame's images, built together in one pass (shaders/post/pyramid.hlsl: each
+// dispatch writes four levels of each, three of them from groupshared memory): the closest-depth
+// pyramid a hierarchical (Hi-Z) screen-space march skips empty space with, and the mean-colour
+// pyramid a cone trace reads blurred light from.
 #include "post/effect.h"
 
 namespace afterglow::post {
@@ -15,12 +16,21 @@ struct DepthPyramid {
 };
 inline constexpr uint32_t kMaxDepthPyramidLevels = 12;
 uint32_t paddedPyramidSize(uint32_t n, uint32_t levels);
-DepthPyramid addDepthPyramid(PostContext& pc, uint32_t levels, const std::string& name);
 
-// The mean colour of `image`: level 0 the image, each level the mean of 2×2 of the one before
+// The mean colour of an image: level 0 the image, each level the mean of 2×2 of the one before
 // (sizes halve with truncation; an odd edge drops its last texel). RGBA16F, `levels` mips.
-graph::ResourceId addColorPyramid(PostContext& pc, graph::ResourceId image, uint32_t levels, const std::string& name);
+struct ColorPyramid {
+    graph::ResourceId image = -1;
+    uint32_t levels = 0;
+};
 // The levels a colour pyramid of a w × h image has, at most `most`.
 uint32_t colorPyramidLevels(uint32_t w, uint32_t h, uint32_t most);
+
+struct Pyramids {
+    DepthPyramid depth;  // of the frame's depth; none (image -1) for 0 levels
+    ColorPyramid color;  // of `colorSource`; none for 0 levels
+};
+// One pass named `name` writing images `name`.depth and `name`.color.
+Pyramids addPyramids(PostContext& pc, uint32_t depthLevels, graph::ResourceId colorSource, uint32_t colorLevels, const std::string& name);
 
 }  // namespace afterglow::post

@@ -151,13 +151,13 @@ SsrOutputs addSsr(PostContext& pc, graph::ResourceId hdr, const SsrSettings& s) 
     // The variant, glossy, statistics and the pyramids' levels shape the graph; the numbers are
     // read from the live settings when the passes are recorded.
     SsrPassIo trace;
-    DepthPyramid depthPyramid;
-    if (traces && s.variant == SsrVariant::hiz) {
-        depthPyramid = addDepthPyramid(pc, uint32_t(s.hiz.levels), "ssr.depth_pyramid");
-        trace.extra.push_back({11, depthPyramid.image});
-    }
-    const uint32_t colorLevels = traces && s.glossy ? colorPyramidLevels(f.width, f.height, kColorPyramidLevels) : 0;
-    auto makePush = ssrPush(pc, s, float(depthPyramid.levels), float(colorLevels));
+    // hiz marches the depth pyramid, glossy reads the colour pyramid: built together.
+    Pyramids pyramids;
+    if (traces && (s.variant == SsrVariant::hiz || s.glossy))
+        pyramids = addPyramids(pc, s.variant == SsrVariant::hiz ? uint32_t(s.hiz.levels) : 0, hdr,
+                               s.glossy ? colorPyramidLevels(f.width, f.height, kColorPyramidLevels) : 0, "ssr.pyramids");
+    if (pyramids.depth.image >= 0) trace.extra.push_back({11, pyramids.depth.image});
+    auto makePush = ssrPush(pc, s, float(pyramids.depth.levels), float(pyramids.color.levels));
     if (traces) {
         // The hit's environment reflection re-aimed at the ray needs lighting's specular weight.
         const bool viewCorrection = f.specular >= 0;
@@ -165,7 +165,7 @@ SsrOutputs addSsr(PostContext& pc, graph::ResourceId hdr, const SsrSettings& s) 
         // Each object's own depth, where the renderer gives its back faces, in place of thickness.
         const bool backDepth = s.backFaces && f.backDepth >= 0;
         if (backDepth) trace.extra.push_back({10, f.backDepth});
-        if (s.glossy) trace.extra.push_back({17, addColorPyramid(pc, hdr, colorLevels, "ssr.color_pyramid")});
+        if (pyramids.color.image >= 0) trace.extra.push_back({17, pyramids.color.image});
         std::vector<std::pair<std::string, std::string>> defines = {{"VARIANT", variantDefine(s.variant)},
                                                                     {"GLOSSY", s.glossy ? "1" : "0"},
                                                                     {"STOCHASTIC", stochasticGlossy(s, f.accumulates) ? "1" : "0"},
