@@ -90,6 +90,13 @@ int2 pixelAt(float2 uv) { return clamp(int2(uv * float2(pc.size)), int2(0, 0), i
 // Depth is fetched, not filtered (depth formats need not support linear filtering).
 float sceneZAt(float2 uv) { return viewZ(depthTex.Load(int3(pixelAt(uv), 0))); }
 
+// The confidence of a hit after `used` of the ray's reach (0 to 1): whole until its last fifth,
+// then fading to nothing at its end, so that what leaves reach does not pop in. (A fade over the
+// whole reach, as before, blended the environment into every distant hit: a third of a hit 10
+// units away at max_distance 30, the demo's emissive panels' streaks on its floor.)
+static const float kEndFade = 0.2;
+float endFade(float used) { return saturate((1.0 - used) / kEndFade); }
+
 // How far behind the surface seen at pixel px (view z frontZ) a ray may be and still hit it: the
 // thickness setting, or the object's own depth there where the back-face pass bounds it and it
 // is thinner (a ray that passes just behind a ball's flank, beside its contact with a mirror
@@ -132,7 +139,7 @@ float3 traceLinear(float3 P, float3 R, inout uint steps) {
         float2 uv = projectUV(Q);
         if (any(uv < 0.0) || any(uv > 1.0)) break;
         float sz = sceneZAt(uv);
-        if (Q.z <= sz && sz - Q.z < thicknessAt(pixelAt(uv), sz)) return float3(uv, 1.0 - t / pc.maxDistance);
+        if (Q.z <= sz && sz - Q.z < thicknessAt(pixelAt(uv), sz)) return float3(uv, endFade(t / pc.maxDistance));
     }
     return 0.0;
 }
@@ -187,7 +194,7 @@ float3 traceDDA(float3 P, float3 R, uint2 pixel, inout uint stepCount) {
                 if (qm.z / km <= sceneZAt(uvm)) { sb = sm; qb = qm; kb = km; } else { sa = sm; qa = qm; ka = km; }
             }
             float2 hit = (permute ? sb.yx : sb) / size;
-            return float3(hit, 1.0 - i / steps);
+            return float3(hit, endFade(i / steps));
         }
     }
     return 0.0;
@@ -199,7 +206,7 @@ float3 screenPoint(float3 p) { return float3(projectUV(p) * float2(pc.size), dep
 
 float3 hizHit(float3 P, float3 pos) {
     float2 uv = pos.xy / float2(pc.size);
-    return float3(uv, saturate(1.0 - length(viewPos(uv, pos.z) - P) / pc.maxDistance));
+    return float3(uv, endFade(length(viewPos(uv, pos.z) - P) / pc.maxDistance));
 }
 
 float3 traceHiZ(float3 P, float3 R, inout uint steps) {

@@ -4,6 +4,7 @@
 // one-line errors.
 #include "post/ssr.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -130,6 +131,37 @@ int redPixelsWithGreen(const Image& refl) {
 }
 
 }  // namespace
+
+TEST_F(Ssr, AHitWellWithinReachIsWholeAndOneNearItsEndFades) {
+    // The boxes on the mirror lie within a few view units of the floor points that reflect them.
+    // Within a reach of 40 a hit away from the screen's edges keeps its whole confidence (a fade
+    // over the whole reach took a third off a hit 10 units away); within a reach of 3 the hits in
+    // its last fifth fade.
+    const uint32_t W = 160, H = 96;
+    for (const char* variant : {"linear", "dda", "hiz"}) {
+        auto confidences = [&](double reach) {
+            Json ssr = {{"variant", variant}, {"glossy", false}, {"statistics", true}, {"max_distance", reach}, {"max_steps", 1024}};
+            Image hits = ssrResource(boxesOnAMirror(), ssr, "ssr.hits", W, H);
+            std::vector<float> c;
+            for (uint32_t y = H / 10; y < H - H / 10; ++y)
+                for (uint32_t x = W / 10; x < W - W / 10; ++x) {
+                    const float* p = &hits.f32[(size_t(y) * W + x) * 4];
+                    if (p[0] >= 0.0f && p[2] > 0.0f) c.push_back(p[3]);
+                }
+            std::sort(c.begin(), c.end());
+            return c;
+        };
+        std::vector<float> far = confidences(40.0), near = confidences(3.0);
+        ASSERT_GT(far.size(), 100u) << variant;
+        ASSERT_GT(near.size(), 100u) << variant;
+        std::printf("%s: hit confidence, reach 40: median %.3f, 10th percentile %.3f; reach 3: median %.3f, 10th %.3f\n", variant,
+                    far[far.size() / 2], far[far.size() / 10], near[near.size() / 2], near[near.size() / 10]);
+        // Measured: medians 1.000 (0.960 linear, 0.690 dda, 0.949 hiz with the fade over the whole reach).
+        EXPECT_GT(far[far.size() / 2], 0.99f) << variant << ": the median hit within reach";
+        // The linear march's hits at a reach of 3 all lie before its last fifth.
+        if (std::string(variant) != "linear") EXPECT_LT(near[near.size() / 10], 0.95f) << variant << ": hits at the end of a short reach";
+    }
+}
 
 TEST_F(Ssr, GlossyReflectionsBlurAsTheirRoughnessSays) {
     // The cone's footprint grows with roughness: a rough floor mixes the two boxes' light across
