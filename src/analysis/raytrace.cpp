@@ -398,6 +398,9 @@ static Reflected glossyReflection(const Tracer& tracer, const CameraRays* camera
     return sum;
 }
 
+// A rotation of the sample set in [0, 1)², from a hash.
+static glm::vec2 shift(uint32_t seed) { return glm::vec2(float(seed & 0xffffu), float(seed >> 16)) / 65536.0f; }
+
 // Pixel i of RGBA32F image img set to (c, 1).
 static void setPixel(Image& img, size_t i, glm::vec3 c) {
     float* p = &img.f32[i * 4];
@@ -424,7 +427,6 @@ ReflectionReference traceReflections(const Scene& scene, const Camera& cam, int 
             Tracer::Hit hit = tracer.intersect(rays.origin(), d);
             if (!hit.hit || hit.m->reflectivity <= 0.0f) continue;
             size_t i = size_t(y) * w + x;
-            auto shift = [](uint32_t seed) { return glm::vec2(float(seed & 0xffffu), float(seed >> 16)) / 65536.0f; };
             setPixel(out.reflection, i, glossyReflection(tracer, nullptr, hit, d, pts, shift(pcgHash(uint32_t(i)))).full);
             out.reflectivity[i] = hit.m->reflectivity;
             if (!bounds) continue;

@@ -1,6 +1,6 @@
 #pragma once
 // Mip pyramids of a frame's images, built together in one pass (shaders/post/pyramid.hlsl: each
-// dispatch writes four levels of each, three of them from groupshared memory): the closest-depth
+// dispatch writes four levels of one of them, three from groupshared memory): the closest-depth
 // pyramid a hierarchical (Hi-Z) screen-space march skips empty space with, and the mean-colour
 // pyramid a cone trace reads blurred light from.
 #include "post/effect.h"

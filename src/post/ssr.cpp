@@ -156,7 +156,6 @@ SsrOutputs addSsr(PostContext& pc, graph::ResourceId hdr, const SsrSettings& s) 
     if (traces && (s.variant == SsrVariant::hiz || s.glossy))
         pyramids = addPyramids(pc, s.variant == SsrVariant::hiz ? uint32_t(s.hiz.levels) : 0, hdr,
                                s.glossy ? colorPyramidLevels(f.width, f.height, kColorPyramidLevels) : 0, "ssr.pyramids");
-    if (pyramids.depth.image >= 0) trace.extra.push_back({11, pyramids.depth.image});
     auto makePush = ssrPush(pc, s, float(pyramids.depth.levels), float(pyramids.color.levels));
     if (traces) {
         // The hit's environment reflection re-aimed at the ray needs lighting's specular weight.
@@ -165,6 +164,7 @@ SsrOutputs addSsr(PostContext& pc, graph::ResourceId hdr, const SsrSettings& s) 
         // Each object's own depth, where the renderer gives its back faces, in place of thickness.
         const bool backDepth = s.backFaces && f.backDepth >= 0;
         if (backDepth) trace.extra.push_back({10, f.backDepth});
+        if (pyramids.depth.image >= 0) trace.extra.push_back({11, pyramids.depth.image});
         if (pyramids.color.image >= 0) trace.extra.push_back({17, pyramids.color.image});
         std::vector<std::pair<std::string, std::string>> defines = {{"VARIANT", variantDefine(s.variant)},
                                                                     {"GLOSSY", s.glossy ? "1" : "0"},

@@ -31,6 +31,26 @@ Scene mirrorScene(glm::vec3 quadPos, float quadRotX) {
     return parseScene(doc, "");
 }
 
+// A mirror wall in front of the camera (z = 2, facing it) that reflects the view back past the
+// camera onto an emissive quad behind it (z = -9), under a blue sky.
+Scene quadBehindTheCamera() {
+    Json doc = {{"models",
+                 {{{"shape", "plane"},
+                   {"position", {0, 1, 2}},
+                   {"rotation", {-90, 0, 0}},
+                   {"scale", 20.0},
+                   {"material", {{"base_color", {0, 0, 0}}, {"roughness", 0.0}, {"reflectivity", 1.0}}}},
+                  {{"shape", "plane"},
+                   {"position", {0, 1, -9}},
+                   {"rotation", {90, 0, 0}},
+                   {"scale", 2.0},
+                   {"material", {{"base_color", {0, 0, 0}}, {"emissive", {0.9, 0.2, 0.1}}, {"double_sided", true}}}}}},
+                {"environment", {{"color", {0.1, 0.2, 0.4}}, {"ibl", false}}},
+                {"render", {{"ambient", 0.0}}},
+                {"camera", {{"position", {0, 1, -5}}, {"target", {0, 1, 2}}, {"fov", 50.0}}}};
+    return parseScene(doc, "");
+}
+
 glm::vec3 at(const Image& img, glm::vec3 px) {
     const float* p = &img.f32[(size_t(int(px.y)) * img.width + size_t(int(px.x))) * 4];
     return {p[0], p[1], p[2]};
@@ -89,21 +109,7 @@ TEST(RayTrace, SeesWhatIsBehindTheCamera) {
     // camera onto a quad behind it (z = -9): the reference shows the quad, which no screen-space
     // method could, since it is off screen.
     const int W = 64, H = 48;
-    Json doc = {{"models",
-                 {{{"shape", "plane"},
-                   {"position", {0, 1, 2}},
-                   {"rotation", {-90, 0, 0}},
-                   {"scale", 20.0},
-                   {"material", {{"base_color", {0, 0, 0}}, {"roughness", 0.0}, {"reflectivity", 1.0}}}},
-                  {{"shape", "plane"},
-                   {"position", {0, 1, -9}},
-                   {"rotation", {90, 0, 0}},
-                   {"scale", 2.0},
-                   {"material", {{"base_color", {0, 0, 0}}, {"emissive", {0.9, 0.2, 0.1}}, {"double_sided", true}}}}}},
-                {"environment", {{"color", {0.1, 0.2, 0.4}}, {"ibl", false}}},
-                {"render", {{"ambient", 0.0}}},
-                {"camera", {{"position", {0, 1, -5}}, {"target", {0, 1, 2}}, {"fov", 50.0}}}};
-    Scene s = parseScene(doc, "");
+    Scene s = quadBehindTheCamera();
     analysis::ReflectionReference r = analysis::traceReflections(s, s.camera, W, H);
     // The centre ray (0,0,1) hits the wall at (0,1,2) and returns along (0,0,-1) to (0,1,-9).
     glm::vec3 c = at(r, {float(W / 2), float(H / 2), 0});
@@ -120,21 +126,7 @@ TEST(RayTrace, ScreenSpaceBoundHasOnlyWhatTheCameraSees) {
     // floor in view: both show it.
     const int W = 64, H = 48;
     {
-        Json doc = {{"models",
-                     {{{"shape", "plane"},
-                       {"position", {0, 1, 2}},
-                       {"rotation", {-90, 0, 0}},
-                       {"scale", 20.0},
-                       {"material", {{"base_color", {0, 0, 0}}, {"roughness", 0.0}, {"reflectivity", 1.0}}}},
-                      {{"shape", "plane"},
-                       {"position", {0, 1, -9}},
-                       {"rotation", {90, 0, 0}},
-                       {"scale", 2.0},
-                       {"material", {{"base_color", {0, 0, 0}}, {"emissive", {0.9, 0.2, 0.1}}, {"double_sided", true}}}}}},
-                    {"environment", {{"color", {0.1, 0.2, 0.4}}, {"ibl", false}}},
-                    {"render", {{"ambient", 0.0}}},
-                    {"camera", {{"position", {0, 1, -5}}, {"target", {0, 1, 2}}, {"fov", 50.0}}}};
-        Scene s = parseScene(doc, "");
+        Scene s = quadBehindTheCamera();
         analysis::ReflectionReference r = analysis::traceReflections(s, s.camera, W, H, true);
         glm::vec3 centre{float(W / 2), float(H / 2), 0};
         EXPECT_NEAR(at(r.secondDraw, centre).r, 0.9f, 1e-3);
