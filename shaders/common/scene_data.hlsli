@@ -25,10 +25,19 @@ struct FrameConstants {
     float4 shadowParams;       // x bias, y PCF radius (texels), z 1/size, w shadowed light index or -1
     uint4 counts;              // x lights, y MSAA samples, z SSAA factor
     float4 sh[9];              // irradiance as 9 spherical-harmonic coefficients (rgb)
+    // The G-buffer keeps the vertices with dot(clipPlane, (view position, 1)) >= 0: (0, 0, 0, 1)
+    // for the camera, the reflecting plane's far side clipped for its mirrored view
+    // (render/planar_reflection.h).
+    float4 clipPlane;
+    // render.planar_reflection's plane in this view's space, (n, -n·p): the surface whose
+    // reflection the planar resolve fills in (w unused by other passes).
+    float4 reflectionPlane;
 };
 
 // ENV_DFG_LUT: the specular lookup reads the GGX-prefiltered map and the DFG table (render.ibl_specular = ggx).
-static const uint ENV_BACKGROUND = 1, ENV_IBL = 2, ENV_HAS_MAP = 4, ENV_DFG_LUT = 8;
+// ENV_COVERAGE: lighting writes alpha 1 where a surface was drawn and 0 elsewhere (the mirrored
+// view's image, whose sky the planar resolve takes from the prefiltered map instead).
+static const uint ENV_BACKGROUND = 1, ENV_IBL = 2, ENV_HAS_MAP = 4, ENV_DFG_LUT = 8, ENV_COVERAGE = 16;
 
 struct InstanceData {
     float4x4 modelView;

@@ -49,6 +49,9 @@
 #ifndef BACK_DEPTH
 #define BACK_DEPTH 0
 #endif
+#ifndef PLANAR
+#define PLANAR 0
+#endif
 
 BIND(0) Texture2D<float4> hdr;
 BIND(1) Texture2D<float> depthTex;
@@ -66,6 +69,7 @@ BIND(12) RWTexture2D<float4> hitsOut;     // trace, STATISTICS: hit pixel x, y, 
 BIND(13) RWTexture2D<float4> rayHitOut;   // traceStochastic: the hit's view position (a miss: the ray's direction), confidence
 BIND(14) Texture2D<float4> rayHits;       // resolveStochastic: traceStochastic's rayHitOut
 BIND(17) Texture2D<float4> colorPyramid;  // trace, GLOSSY: the image's mean pyramid (post/pyramid.h), every level
+BIND(18) Texture2D<float4> planarTex;     // trace, PLANAR: render.planar_reflection's (rgb, coverage; a = -1 off its plane)
 
 #include "post/ssr_push.hlsli"
 [[vk::push_constant]] ConstantBuffer<SsrPush> pc;
@@ -319,6 +323,19 @@ RayHit traceRay(float3 P, float3 R, uint2 pixel, inout uint steps) {
     return h;
 }
 
+// PLANAR: the planar reflection where this pixel lies on its plane (a >= 0). It holds what the
+// screen cannot (render/planar_reflection.h) and stands in for the trace there, its coverage as
+// the confidence.
+bool planarAt(uint2 pixel, out float4 r) {
+    r = 0.0;
+#if PLANAR
+    uint w, h;
+    planarTex.GetDimensions(w, h);
+    r = planarTex.Load(int3(min(pixel * uint2(w, h) / pc.size, uint2(w, h) - 1), 0));
+#endif
+    return PLANAR && r.a >= 0.0;
+}
+
 [numthreads(8, 8, 1)]
 void main(uint3 id : SV_DispatchThreadID) {
     if (any(id.xy >= pc.size)) return;
@@ -329,6 +346,8 @@ void main(uint3 id : SV_DispatchThreadID) {
     hitsOut[id.xy] = float4(-1.0, -1.0, 0.0, 0.0);
 #endif
     if (m.b <= 0.0 || d <= 0.0) { output[id.xy] = 0.0; return; }
+    float4 planar;
+    if (planarAt(id.xy, planar)) { output[id.xy] = planar; return; }
     float3 P = viewPos(uv, d);
     float3 N = decodeNormal(normalTex.Load(int3(id.xy, 0)));
     float3 R = normalize(reflect(normalize(P), N));
@@ -402,7 +421,8 @@ void traceStochastic(uint3 id : SV_DispatchThreadID) {
 #if STATISTICS
     hitsOut[id.xy] = float4(-1.0, -1.0, 0.0, 0.0);
 #endif
-    if (m.b <= 0.0 || d <= 0.0) return;
+    float4 planar;
+    if (m.b <= 0.0 || d <= 0.0 || planarAt(id.xy, planar)) return;  // no ray: the resolve takes the planar reflection
     float3 P = viewPos(uv, d);
     float3 N = decodeNormal(normalTex.Load(int3(id.xy, 0)));
     float3 v = -normalize(P);
@@ -455,6 +475,8 @@ void resolveStochastic(uint3 id : SV_DispatchThreadID) {
     float4 m = materialTex.Load(int3(id.xy, 0));
     float d = depthTex.Load(int3(id.xy, 0));
     if (m.b <= 0.0 || d <= 0.0) { output[id.xy] = 0.0; return; }
+    float4 planar;
+    if (planarAt(id.xy, planar)) { output[id.xy] = planar; return; }
     float3 P = viewPos(uv, d);
     float3 N = decodeNormal(normalTex.Load(int3(id.xy, 0)));
     float3 v = -normalize(P);

@@ -32,12 +32,14 @@ struct VSOut {
     // (clip coordinates are linear on the triangle) and divided per fragment.
     float4 clipNow : TEXCOORD1;
     float4 clipPrev : TEXCOORD2;
+    float clipDistance : SV_ClipDistance0;  // frame.clipPlane's side
 };
 
 VSOut vsMain(VSIn i) {
     InstanceData inst = instances[pc.instance];
     VSOut o;
     o.clip = mul(inst.modelViewProj, float4(i.position, 1.0));
+    o.clipDistance = dot(frame.clipPlane, float4(mul(inst.modelView, float4(i.position, 1.0)).xyz, 1.0));
     o.normal = mul((float3x3)inst.normalView, i.normal);
     // normalView[3][3] is -1 for a mirroring instance, whose bitangent flips with it.
     o.tangent = float4(mul((float3x3)inst.modelView, i.tangent.xyz), i.tangent.w * inst.normalView[3][3]);

@@ -240,7 +240,8 @@ void main(uint3 id : SV_DispatchThreadID) {
     outMaterial[id.xy] = s0.material;
 #else
     float4 spec;
-    outColor[id.xy] = float4(shade(s0, uv, spec), 1.0);
+    bool coverage = (uint(frame.envParams.w) & ENV_COVERAGE) != 0;
+    outColor[id.xy] = float4(shade(s0, uv, spec), coverage && s0.depth <= 0.0 ? 0.0 : 1.0);
     outSpecular[id.xy] = spec;
 #endif
 }

@@ -73,7 +73,9 @@ Json demoSceneDocument() {
         // f/0.1 (a 0.29 m aperture at 29 mm): a miniature's depth of field, so that post.dof shows in
         // a scene ten metres deep (at f/2.8 its circles of confusion are under a pixel).
         {"camera", {{"position", {0.0, 2.2, -10.0}}, {"target", {0.0, 0.6, 0.0}}, {"fov", 45.0}, {"aperture", 0.1}}},
-        {"render", {{"aa", "msaa"}, {"msaa_samples", 4}}},
+        // The floor's top (y = 0) as a planar reflection: SSR takes the floor's whole reflection
+        // from the mirrored view, which also holds what the camera cannot see.
+        {"render", {{"aa", "msaa"}, {"msaa_samples", 4}, {"planar_reflection", true}}},
         // Ambient occlusion, so that the objects sit on the floor (off by default elsewhere).
         {"post", {{"ao", {{"enabled", true}}}}},
     };

@@ -161,6 +161,12 @@ struct RenderSettings {
     IblSpecular iblSpecular = IblSpecular::ggx;
     int iblSamples = 64;  // ggx: GGX samples per texel of each prefiltered mip
     Geometry geometry = Geometry::automatic;
+    // Planar reflection (render/planar_reflection.h): the scene drawn again mirrored in the plane
+    // n·p = offset, from which SSR takes the reflection of every surface on that plane.
+    bool planarReflection = false;
+    glm::vec3 planarNormal{0.0f, 1.0f, 0.0f};
+    float planarOffset = 0.0f;
+    float planarScale = 1.0f;  // the mirrored image's size as a fraction of the scene's
 
     bool msaa() const { return aa == AntiAliasing::msaa && msaaSamples > 1; }
     bool ssaa() const { return aa == AntiAliasing::ssaa && ssaaFactor > 1; }
@@ -179,6 +185,12 @@ struct RenderSettings {
         v.choice("ibl_specular", iblSpecular);
         if (v.when(iblSpecular == IblSpecular::ggx)) v.field("ibl_samples", iblSamples, 1, 4096);
         v.choice("geometry", geometry);
+        v.field("planar_reflection", planarReflection);
+        if (v.when(planarReflection)) {
+            v.field("planar_normal", planarNormal);
+            v.field("planar_offset", planarOffset, -1e6f, 1e6f);
+            v.field("planar_scale", planarScale, 0.25f, 1.0f);
+        }
     }
 };
 

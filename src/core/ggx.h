@@ -11,6 +11,12 @@
 
 namespace afterglow {
 
+// The half-angle tangent per α (α = roughness²) of the cone a glossy reflection blurs over (SSR's
+// cone trace, the planar reflection's resolve): half of GGX's half vectors lie within tan θh = α
+// of the normal (the CDF tan²θh = α²ξ/(1−ξ) at ξ = ½), and the reflected direction turns twice
+// as far.
+inline constexpr float kGlossyConeSlope = 2.0f;
+
 template <class T>
 T ggxD(T NoH, T a) {
     T a2 = a * a, d = NoH * NoH * (a2 - 1) + 1;

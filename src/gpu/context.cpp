@@ -249,6 +249,8 @@ void Context::createDevice() {
     vkGetPhysicalDeviceFeatures(phys_, &supported);
     if (!supported.shaderStorageImageWriteWithoutFormat)
         throw Error("vulkan", fmt::format("{}: lacks shaderStorageImageWriteWithoutFormat", info_.name));
+    // The G-buffer's vertices carry a clip distance (the mirrored view of render.planar_reflection).
+    if (!supported.shaderClipDistance) throw Error("vulkan", fmt::format("{}: lacks shaderClipDistance", info_.name));
     anisotropy_ = supported.samplerAnisotropy;
     VkPhysicalDeviceVulkan12Features has12{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_2_FEATURES};
     VkPhysicalDeviceFeatures2 has{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2};
@@ -268,6 +270,7 @@ void Context::createDevice() {
     VkPhysicalDeviceFeatures2 f2{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2};
     f2.pNext = &f12;
     f2.features.shaderStorageImageWriteWithoutFormat = VK_TRUE;
+    f2.features.shaderClipDistance = VK_TRUE;
     f2.features.samplerAnisotropy = anisotropy_;
     f2.features.imageCubeArray = supported.imageCubeArray;
     f2.features.depthClamp = supported.depthClamp;

@@ -37,14 +37,17 @@ struct CameraLens {
 };
 
 struct FrameInputs {
-    graph::ResourceId hdr = -1;                          // linear HDR colour (RGBA16F)
-    graph::ResourceId depth = -1;                        // reversed-Z depth (R of a depth or R32F image)
-    graph::ResourceId normal = -1;                       // view-space normal, octahedral (RG)
-    graph::ResourceId material = -1;                     // roughness, metallic/Ks, reflectivity, model
-    graph::ResourceId velocity = -1;                     // motion since the previous frame, UV units (RG), sky included
-    graph::ResourceId specular = -1;                     // the environment specular's weight (rgb) and whether it was added (a)
-    graph::ResourceId reflection = -1;                   // render::FrameRequest::reflection: in place of SSR's trace
-    graph::ResourceId backDepth = -1;                    // the closest back face's reversed-Z depth (hdr's size, 1 sample; 0: none)
+    graph::ResourceId hdr = -1;         // linear HDR colour (RGBA16F)
+    graph::ResourceId depth = -1;       // reversed-Z depth (R of a depth or R32F image)
+    graph::ResourceId normal = -1;      // view-space normal, octahedral (RG)
+    graph::ResourceId material = -1;    // roughness, metallic/Ks, reflectivity, model
+    graph::ResourceId velocity = -1;    // motion since the previous frame, UV units (RG), sky included
+    graph::ResourceId specular = -1;    // the environment specular's weight (rgb) and whether it was added (a)
+    graph::ResourceId reflection = -1;  // render::FrameRequest::reflection: in place of SSR's trace
+    graph::ResourceId backDepth = -1;   // the closest back face's reversed-Z depth (hdr's size, 1 sample; 0: none)
+    // render.planar_reflection's reflection (render/planar_reflection.h; -1 without it), hdr's size:
+    // rgb the radiance reflected by a surface on its plane, a its coverage, a = -1 off the plane.
+    graph::ResourceId planarReflection = -1;
     uint32_t width = 0, height = 0;                      // what the effects work at: the render size, or
                                                          // the output size after an upscaling effect
     uint32_t outputWidth = 0, outputHeight = 0;          // the final image's size (render.resolution_scale)

@@ -131,6 +131,8 @@ Traced addTrace(PostContext& pc, graph::ResourceId hdr, const SsrSettings& s, Ss
         const gpu::Pipeline& resolve =
             pc.pipelines.compute({"post/ssr.hlsl", "resolveStochastic", VK_SHADER_STAGE_COMPUTE_BIT, defines}, sizeof(Push));
         SsrPassIo io{{{8, traced[0]}, {14, traced[1]}}, {{6, "ssr.reflection", VK_FORMAT_R16G16B16A16_SFLOAT, graph::ViewAs::Alpha}}};
+        for (auto& [binding, r] : trace.extra)
+            if (binding == 18) io.extra.push_back({binding, r});  // the planar reflection, which it takes on its plane
         out.reflection = addSsrPass(pc, "ssr.resolve", resolve, hdr, io, makePush)[0];
     }
     return out;
@@ -166,6 +168,9 @@ SsrOutputs addSsr(PostContext& pc, graph::ResourceId hdr, const SsrSettings& s) 
         if (backDepth) trace.extra.push_back({10, f.backDepth});
         if (pyramids.depth.image >= 0) trace.extra.push_back({11, pyramids.depth.image});
         if (pyramids.color.image >= 0) trace.extra.push_back({17, pyramids.color.image});
+        // The planar reflection, where the renderer draws one, in place of the trace on its plane.
+        const bool planar = f.planarReflection >= 0;
+        if (planar) trace.extra.push_back({18, f.planarReflection});
         std::vector<std::pair<std::string, std::string>> defines = {{"VARIANT", variantDefine(s.variant)},
                                                                     {"GLOSSY", s.glossy ? "1" : "0"},
                                                                     {"STOCHASTIC", stochasticGlossy(s, f.accumulates) ? "1" : "0"},
@@ -174,7 +179,8 @@ SsrOutputs addSsr(PostContext& pc, graph::ResourceId hdr, const SsrSettings& s) 
                                                                     {"RAYS_AVERAGED", std::to_string(raysAveraged(s, f.accumulates))},
                                                                     {"STATISTICS", s.statistics ? "1" : "0"},
                                                                     {"VIEW_CORRECTION", viewCorrection ? "1" : "0"},
-                                                                    {"BACK_DEPTH", backDepth ? "1" : "0"}};
+                                                                    {"BACK_DEPTH", backDepth ? "1" : "0"},
+                                                                    {"PLANAR", planar ? "1" : "0"}};
         Traced traced = addTrace(pc, hdr, s, trace, makePush, defines);
         out.mask = traced.reflection;
         out.hits = traced.hits;

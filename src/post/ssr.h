@@ -5,6 +5,7 @@
 // composited by the BRDF or the thesis's mirror blend.
 #include <string>
 
+#include "core/ggx.h"
 #include "post/effect.h"
 #include "post/registry.h"
 
@@ -34,10 +35,7 @@ AFTERGLOW_CHOICE(SsrGlossy, "auto", "cone", "stochastic")
 inline constexpr float kLinearStrideUnit = 0.05f;
 
 // Glossy reflections read the colour pyramid over a cone about the mirror ray whose half-angle
-// has tangent kGlossyConeSlope·α (α = roughness²): half of GGX's half vectors lie within
-// tan θh = α of the normal (the CDF tan²θh = α²ξ/(1−ξ) at ξ = ½), and the reflected direction
-// turns twice as far.
-inline constexpr float kGlossyConeSlope = 2.0f;
+// has tangent kGlossyConeSlope·α (core/ggx.h).
 // Levels of the colour pyramid: a footprint of 2^7 = 128 pixels is as blurred as a screen-space
 // hit is worth; wider lobes are the environment's.
 inline constexpr uint32_t kColorPyramidLevels = 8;

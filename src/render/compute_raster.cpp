@@ -159,8 +159,8 @@ void bindStage(const RasterJob& j, VkCommandBuffer cmd, const gpu::Pipeline& p, 
                VkImageView depth = VK_NULL_HANDLE) {
     gpu::bindPipeline(cmd, p);
     gpu::Descriptors d;
-    d.uniform(0, j.sg->frameUbo.handle())
-        .buffer(1, j.sg->instances.handle())
+    d.uniform(0, j.sg->camera.frameUbo.handle())
+        .buffer(1, j.sg->camera.instances.handle())
         .buffer(2, j.sg->draws.handle())
         .buffer(3, j.sg->indices.handle())
         .buffer(4, j.sg->vertices.handle())

@@ -14,6 +14,7 @@
 #include "post/tonemap.h"
 #include "render/debug_view_push.hlsli"
 #include "render/ibl.h"
+#include "render/planar_reflection.h"
 #include "render/scene_gpu.h"
 #include "render/scene_passes.h"
 #include "render/specular_ibl.h"
@@ -31,7 +32,7 @@ namespace {
 using shader::FrameConstants;
 using shader::InstanceData;
 using shader::LightData;
-static_assert(sizeof(FrameConstants) == 768 && sizeof(InstanceData) == 320 && sizeof(LightData) == 64);
+static_assert(sizeof(FrameConstants) == 800 && sizeof(InstanceData) == 320 && sizeof(LightData) == 64);
 
 }  // namespace
 
@@ -110,22 +111,23 @@ FrameConstants frameConstants(const SceneGpu& g, const Scene& scene, const Camer
 
 // `prevModels`: each instance's transform in the previous frame (for its motion), or empty when
 // there is none to compare with (then it did not move).
-void uploadInstances(SceneGpu& g, const Scene& scene, const FrameConstants& f, const std::vector<glm::mat4>& prevModels) {
+void uploadInstances(ViewBuffers& g, const Scene& scene, const FrameConstants& f, const std::vector<glm::mat4>& prevModels) {
     std::vector<InstanceData> inst;
     const bool hasPrev = prevModels.size() == scene.instances.size();
     for (size_t k = 0; k < scene.instances.size(); ++k) {
         const glm::mat4& model = scene.instances[k].transform;
         glm::mat4 mv = f.view * model;
         glm::mat4 nv = glm::mat4(normalMatrix(mv));
-        // A mirror reverses the bitangent's handedness too: the shader multiplies tangent.w by this.
-        nv[3][3] = glm::determinant(glm::mat3(model)) < 0.0f ? -1.0f : 1.0f;
+        // A mirror (the instance's, or the planar reflection's view) reverses the bitangent's
+        // handedness too: the shader multiplies tangent.w by this.
+        nv[3][3] = glm::determinant(glm::mat3(mv)) < 0.0f ? -1.0f : 1.0f;
         glm::mat4 prevModel = hasPrev ? prevModels[k] : model;
         inst.push_back({mv, nv, f.proj * mv, f.viewProjUnjittered * model, f.prevViewProjUnjittered * prevModel});
     }
     if (!inst.empty()) g.instances.write(inst.data(), inst.size() * sizeof(InstanceData));
 }
 
-void uploadLights(SceneGpu& g, const Scene& scene, const FrameConstants& f) {
+void uploadLights(ViewBuffers& g, const Scene& scene, const FrameConstants& f) {
     std::vector<LightData> lights;
     for (const Light& l : scene.lights) {
         float type = l.type == Light::Type::Directional ? 0.0f : l.type == Light::Type::Point ? 1.0f : 2.0f;
@@ -235,9 +237,17 @@ void Renderer::updateFrameData(const FrameRequest& req) {
     const bool hasPrevious = frameIndex_ > 0 && frameInputs_.outputWidth == req.width && frameInputs_.outputHeight == req.height;
     f.viewProjUnjittered = unjittered * f.view;
     f.prevViewProjUnjittered = hasPrevious ? prevViewProj_ : f.viewProjUnjittered;
-    g.frameUbo.write(&f, sizeof(f));
-    uploadInstances(g, scene_, f, hasPrevious ? prevModels_ : std::vector<glm::mat4>{});
-    uploadLights(g, scene_, f);
+    f.clipPlane = {0.0f, 0.0f, 0.0f, 1.0f};
+    if (scene_.render.planarReflection) {
+        f.reflectionPlane = glm::transpose(f.invView) * reflectionPlane(scene_.render);
+        FrameConstants m = mirrorFrameConstants(f, scene_.render, mirrorSize(size, scene_.render));
+        g.mirror.frameUbo.write(&m, sizeof(m));
+        uploadInstances(g.mirror, scene_, m, {});
+        uploadLights(g.mirror, scene_, m);
+    }
+    g.camera.frameUbo.write(&f, sizeof(f));
+    uploadInstances(g.camera, scene_, f, hasPrevious ? prevModels_ : std::vector<glm::mat4>{});
+    uploadLights(g.camera, scene_, f);
     prevViewProj_ = f.viewProjUnjittered;
     prevModels_.clear();
     for (const Instance& i : scene_.instances) prevModels_.push_back(i.transform);
@@ -274,6 +284,8 @@ void Renderer::buildGraph(const FrameRequest& req) {
     frameInputs_.velocity = lit.velocity;
     frameInputs_.specular = lit.specular;
     frameInputs_.backDepth = addBackDepthPass(sp, shape);
+    frameInputs_.planarReflection =
+        scene_.render.planarReflection ? addPlanarReflection(sp, *postState_, frameInputsPlanar_, lit, shadow, size) : -1;
     frameInputs_.reflection = req.reflection ? graph_->import("ssr.given", *reflectionOverride_, VK_IMAGE_LAYOUT_READ_ONLY_OPTIMAL) : -1;
     frameInputsAtOutput_ = atOutputSize(frameInputs_, req);  // the ids just set, for the effects' building
     post::PostContext pc{ctx_, *postState_, pipelines_, samplers_, *graph_, frameInputs_, &frameInputsAtOutput_};
@@ -473,6 +485,7 @@ FrameResult Renderer::render(const FrameRequest& req) {
         fmt::format("{}x{}|{}x{}|{}|{}|{}|{}|{}|{}|{}|{}|{}|{}|{}|{}", req.width, req.height, size.x, size.y, nameOf(rs.aa), rs.msaaSamples,
                     rs.ssaaFactor, rs.shadowMapSize, req.readLdr, req.readHdr, post::chainShapeKey(post_), req.readResource, req.debugView,
                     req.ambientOcclusion != nullptr, req.reflection != nullptr, nameOf(rs.geometry));
+    if (rs.planarReflection) key += fmt::format("|planar {}", rs.planarScale);
     // An effect that wants the projection jittered (TAA) adds its offset to the request's.
     FrameRequest jittered = req;
     jittered.jitter += post::chainJitter(post_, frameIndex_, rs.resolutionScale);

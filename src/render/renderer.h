@@ -115,6 +115,7 @@ private:
     post::FrameInputs frameInputs_;
     post::FrameInputs frameInputsAtOutput_;           // the same at the output size (after TAA upscales)
     post::FrameInputs frameInputsScene_;              // the same on the G-buffer, for the scene inputs (AO)
+    post::FrameInputs frameInputsPlanar_;             // the mirrored image's size, for its pyramid (render/planar_reflection.h)
     std::unique_ptr<gpu::Image> aoOverride_;          // FrameRequest::ambientOcclusion, uploaded
     std::unique_ptr<gpu::Image> reflectionOverride_;  // FrameRequest::reflection, uploaded
     std::unique_ptr<post::PostState> postState_;

@@ -23,6 +23,12 @@ inline constexpr VkFormat kHdrFormat = VK_FORMAT_R16G16B16A16_SFLOAT;
 
 struct ComputeRasterState;  // render/compute_raster.cpp
 
+// One view's per-frame buffers, rewritten each frame: the frame's uniform block, the instances'
+// transforms and the lights, in that view's space.
+struct ViewBuffers {
+    gpu::Buffer frameUbo, instances, lights;
+};
+
 struct SceneGpu {
     gpu::Buffer vertices, indices, materials;
     struct MeshRange {
@@ -42,7 +48,8 @@ struct SceneGpu {
     VkImageView specularView() const { return envSpecular.handle() ? envSpecular.view() : env.view(); }
     std::array<glm::vec3, 9> sh{};
     gpu::Image noShadow;  // 1×1 depth 0 (= far, reversed Z): everything lit
-    gpu::Buffer frameUbo, instances, lights;
+    ViewBuffers camera;   // the camera's view
+    ViewBuffers mirror;   // render.planar_reflection's mirrored view (render/planar_reflection.h)
     // Per instance, where its triangles lie among all drawn ones and in the geometry buffers
     // (render/visibility_data.hlsli's DrawRecord): the visibility and compute geometry paths.
     gpu::Buffer draws;
@@ -69,8 +76,8 @@ float materialAnisotropy(gpu::Context& ctx, const Scene& scene);
 // (reversed Z: 0 ≤ z ≤ w): false when all eight corners lie beyond one of its planes. Boxes that
 // cross the camera plane are kept.
 bool boxInFrustum(const glm::mat4& clipFromObject, const glm::vec3& lo, const glm::vec3& hi);
-// Instance i's box against this frame's view (its modelViewProj as last uploaded).
-bool instanceInView(const SceneGpu& g, const Scene& scene, size_t i);
+// Instance i's box against view v's frustum (its modelViewProj as last uploaded).
+bool instanceInView(const ViewBuffers& v, const SceneGpu& g, const Scene& scene, size_t i);
 
 // The shadow-casting light's view-projection: an orthographic box around the scene's bounds.
 glm::mat4 shadowViewProj(const SceneGpu& g, const Light& l);

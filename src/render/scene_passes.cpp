@@ -124,11 +124,12 @@ static std::array<const gpu::Pipeline*, 2> gbufferPipelines(gpu::PipelineCache& 
     return pipes;
 }
 
-gpu::Descriptors materialBindings(gpu::Descriptors d, const SceneGpu& sg, const Material& m, VkSampler fallbackSampler) {
+gpu::Descriptors materialBindings(gpu::Descriptors d, const ViewBuffers& v, const SceneGpu& sg, const Material& m,
+                                  VkSampler fallbackSampler) {
     auto tex = [&](int t, const gpu::Image& fallback) { return t >= 0 ? sg.textures[size_t(t)].view() : fallback.view(); };
     auto smp = [&](int t) { return t >= 0 ? sg.textureSamplers[size_t(t)] : fallbackSampler; };
-    d.uniform(0, sg.frameUbo.handle())
-        .buffer(1, sg.instances.handle())
+    d.uniform(0, v.frameUbo.handle())
+        .buffer(1, v.instances.handle())
         .buffer(2, sg.materials.handle())
         .sampled(3, tex(m.baseColorTex, sg.white))
         .sampled(4, tex(m.normalTex, sg.flatNormal))
@@ -145,13 +146,14 @@ gpu::Descriptors materialBindings(gpu::Descriptors d, const SceneGpu& sg, const 
     return d;
 }
 
-void createGBufferTargets(graph::PassBuilder& b, const FrameShape& f, VkFormat albedoFormat, Usage firstUse, GBuffer& g) {
+void createGBufferTargets(graph::PassBuilder& b, const FrameShape& f, VkFormat albedoFormat, Usage firstUse, GBuffer& g,
+                          const std::string& prefix) {
     const uint32_t rw = f.renderWidth, rh = f.renderHeight;
-    g.albedo = b.create("gbuffer.albedo", rw, rh, albedoFormat, firstUse, 1, f.samples);
-    g.normal = b.create("gbuffer.normal", rw, rh, kNormalFormat, firstUse, 1, f.samples);
-    g.material = b.create("gbuffer.material", rw, rh, kMaterialFormat, firstUse, 1, f.samples);
-    g.emissive = b.create("gbuffer.emissive", rw, rh, kEmissiveFormat, firstUse, 1, f.samples);
-    g.velocity = b.create("gbuffer.velocity", rw, rh, kVelocityFormat, firstUse, 1, f.samples);
+    g.albedo = b.create(prefix + "gbuffer.albedo", rw, rh, albedoFormat, firstUse, 1, f.samples);
+    g.normal = b.create(prefix + "gbuffer.normal", rw, rh, kNormalFormat, firstUse, 1, f.samples);
+    g.material = b.create(prefix + "gbuffer.material", rw, rh, kMaterialFormat, firstUse, 1, f.samples);
+    g.emissive = b.create(prefix + "gbuffer.emissive", rw, rh, kEmissiveFormat, firstUse, 1, f.samples);
+    g.velocity = b.create(prefix + "gbuffer.velocity", rw, rh, kVelocityFormat, firstUse, 1, f.samples);
     b.viewAs(g.velocity, graph::ViewAs::Velocity);
 }
 
@@ -168,12 +170,12 @@ static void drawFacing(VkCommandBuffer cmd, const SceneGpu& sg, const Scene& sce
 }
 
 // One instance's material textures and samplers, its front face and its draw.
-static void drawInstance(VkCommandBuffer cmd, gpu::Context& ctx, const SceneGpu& sg, const Scene& scene, size_t i,
+static void drawInstance(VkCommandBuffer cmd, gpu::Context& ctx, const ViewBuffers& v, const SceneGpu& sg, const Scene& scene, size_t i,
                          const gpu::Pipeline& pipe, VkSampler fallbackSampler) {
     const Instance& inst = scene.instances[i];
     const Mesh& mesh = scene.meshes[size_t(inst.mesh)];
     const Material& m = scene.materials[size_t(mesh.material)];
-    materialBindings(gpu::Descriptors(), sg, m, fallbackSampler).push(ctx, cmd, pipe);
+    materialBindings(gpu::Descriptors(), v, sg, m, fallbackSampler).push(ctx, cmd, pipe);
     drawFacing(cmd, sg, scene, i, pipe);
 }
 
@@ -197,14 +199,14 @@ ResourceId addBackDepthPass(ScenePassContext& sp, const FrameShape& f) {
         .execute([=, &pipe](graph::PassContext& p) {
             beginRendering(p.cmd, {}, p.image(depth).view(), w, h);
             gpu::bindPipeline(p.cmd, pipe);
-            gpu::Descriptors().buffer(1, sg->instances.handle()).push(*ctx, p.cmd, pipe);
+            gpu::Descriptors().buffer(1, sg->camera.instances.handle()).push(*ctx, p.cmd, pipe);
             bindSceneGeometry(p.cmd, *sg);
             for (size_t i = 0; i < scene->instances.size(); ++i) {
                 // Open and cut-out surfaces bound nothing: their pixels keep SSR's thickness, or
                 // (a closed object's back faces lying behind them) the gap to those, at least a
                 // third of it (ssr.hlsl's thicknessAt).
                 const Material& m = scene->materials[size_t(scene->meshes[size_t(scene->instances[i].mesh)].material)];
-                if (m.doubleSided || m.alphaMask || !instanceInView(*sg, *scene, i)) continue;
+                if (m.doubleSided || m.alphaMask || !instanceInView(sg->camera, *sg, *scene, i)) continue;
                 drawFacing(p.cmd, *sg, *scene, i, pipe);
             }
             vkCmdEndRendering(p.cmd);
@@ -217,14 +219,15 @@ GBuffer addGBufferPass(ScenePassContext& sp, const FrameShape& f) {
     VkSampler matSampler = sp.samplers.linearRepeat.handle();  // for the 1×1 stand-ins of absent textures
     gpu::Context* ctx = &sp.ctx;
     const SceneGpu* sg = &sp.gpu;
+    const ViewBuffers* view = &sp.buffers();
     const Scene* scene = &sp.scene;
     const uint32_t rw = f.renderWidth, rh = f.renderHeight;
     GBuffer g;
     sp.graph
-        .addPass("gbuffer", PassKind::Graphics,
+        .addPass(sp.name("gbuffer"), PassKind::Graphics,
                  [&](graph::PassBuilder& b) {
-                     createGBufferTargets(b, f, kAlbedoFormat, Usage::ColorAttachment, g);
-                     g.depth = b.create("gbuffer.depth", rw, rh, kDepthFormat, Usage::DepthAttachment, 1, f.samples);
+                     createGBufferTargets(b, f, kAlbedoFormat, Usage::ColorAttachment, g, sp.prefix);
+                     g.depth = b.create(sp.name("gbuffer.depth"), rw, rh, kDepthFormat, Usage::DepthAttachment, 1, f.samples);
                  })
         .execute([=](graph::PassContext& p) {
             beginRendering(p.cmd,
@@ -234,11 +237,11 @@ GBuffer addGBufferPass(ScenePassContext& sp, const FrameShape& f) {
             bindSceneGeometry(p.cmd, *sg);
             const gpu::Pipeline* bound = nullptr;
             for (size_t i = 0; i < scene->instances.size(); ++i) {
-                if (!instanceInView(*sg, *scene, i)) continue;
+                if (!instanceInView(*view, *sg, *scene, i)) continue;
                 const Mesh& mesh = scene->meshes[size_t(scene->instances[i].mesh)];
                 const gpu::Pipeline* pipe = pipes[scene->materials[size_t(mesh.material)].doubleSided ? 1 : 0];
                 if (pipe != bound) gpu::bindPipeline(p.cmd, *pipe), bound = pipe;
-                drawInstance(p.cmd, *ctx, *sg, *scene, i, *pipe, matSampler);
+                drawInstance(p.cmd, *ctx, *view, *sg, *scene, i, *pipe, matSampler);
             }
             vkCmdEndRendering(p.cmd);
         });
@@ -257,16 +260,17 @@ LitFrame addLightingPass(ScenePassContext& sp, const FrameShape& f, const GBuffe
               pointSampler = sp.samplers.pointClamp.handle(), linearSampler = sp.samplers.linearClamp.handle();
     gpu::Context* ctx = &sp.ctx;
     const SceneGpu* sg = &sp.gpu;
+    const ViewBuffers* view = &sp.buffers();
     const uint32_t w = f.width, h = f.height, rw = f.renderWidth, rh = f.renderHeight;
     sp.graph
-        .addPass("lighting", PassKind::Compute,
+        .addPass(sp.name("lighting"), PassKind::Compute,
                  [&](graph::PassBuilder& b) {
                      for (ResourceId r : {g.albedo, g.normal, g.material, g.emissive, g.depth, g.velocity, shadow, ambient}) b.read(r);
-                     lit.hdr = b.create(f.ssaa() ? "lighting.hdr_hires" : "lighting.hdr", rw, rh, kHdrFormat, Usage::StorageWrite);
-                     lit.velocity = b.create("lighting.velocity", rw, rh, kVelocityFormat, Usage::StorageWrite);
+                     lit.hdr = b.create(sp.name(f.ssaa() ? "lighting.hdr_hires" : "lighting.hdr"), rw, rh, kHdrFormat, Usage::StorageWrite);
+                     lit.velocity = b.create(sp.name("lighting.velocity"), rw, rh, kVelocityFormat, Usage::StorageWrite);
                      b.viewAs(lit.velocity, graph::ViewAs::Velocity);
-                     lit.specular =
-                         b.create(f.ssaa() ? "lighting.specular_hires" : "lighting.specular", rw, rh, kHdrFormat, Usage::StorageWrite);
+                     lit.specular = b.create(sp.name(f.ssaa() ? "lighting.specular_hires" : "lighting.specular"), rw, rh, kHdrFormat,
+                                             Usage::StorageWrite);
                      if (msaa) {
                          lit.depth = b.create("lighting.depth", w, h, VK_FORMAT_R32_SFLOAT, Usage::StorageWrite);
                          lit.normal = b.create("lighting.normal", w, h, kNormalFormat, Usage::StorageWrite);
@@ -276,8 +280,8 @@ LitFrame addLightingPass(ScenePassContext& sp, const FrameShape& f, const GBuffe
         .execute([=, &pipe](graph::PassContext& p) {
             gpu::bindPipeline(p.cmd, pipe);
             gpu::Descriptors d;
-            d.uniform(0, sg->frameUbo.handle())
-                .buffer(1, sg->lights.handle())
+            d.uniform(0, view->frameUbo.handle())
+                .buffer(1, view->lights.handle())
                 .sampled(2, p.image(g.albedo).view())
                 .sampled(3, p.image(g.normal).view())
                 .sampled(4, p.image(g.material).view())

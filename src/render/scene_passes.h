@@ -19,6 +19,12 @@ struct ScenePassContext {
     graph::RenderGraph& graph;
     SceneGpu& gpu;
     const Scene& scene;
+    // The view the G-buffer and lighting passes draw (the camera's unless set) and what their
+    // passes' and images' names begin with ("planar." for the mirrored view).
+    const ViewBuffers* view = nullptr;
+    std::string prefix;
+    const ViewBuffers& buffers() const { return view ? *view : gpu.camera; }
+    std::string name(const char* n) const { return prefix + n; }
 };
 
 // The sizes and sample count of this frame's scene passes.
@@ -63,15 +69,18 @@ LitFrame addLightingPass(ScenePassContext& sp, const FrameShape& f, const GBuffe
 // Filters the k×-size lit image and surface down to the output size.
 LitFrame addSsaaResolvePass(ScenePassContext& sp, const FrameShape& f, const GBuffer& g, const LitFrame& hires);
 
-// The frame, instance and material buffers and material `m`'s six textures with their samplers
-// (1×1 stand-ins for those it lacks), at bindings 0..14 as render/surface.hlsli declares them:
-// the G-buffer pass's draws and the visibility resolve's dispatches.
-gpu::Descriptors materialBindings(gpu::Descriptors d, const SceneGpu& sg, const Material& m, VkSampler fallbackSampler);
+// View v's frame and instance buffers, the material buffer and material `m`'s six textures with
+// their samplers (1×1 stand-ins for those it lacks), at bindings 0..14 as render/surface.hlsli
+// declares them: the G-buffer pass's draws and the visibility resolve's dispatches.
+gpu::Descriptors materialBindings(gpu::Descriptors d, const ViewBuffers& v, const SceneGpu& sg, const Material& m,
+                                  VkSampler fallbackSampler);
 
 // The G-buffer's five targets (all but depth) at the render size and sample count, first used as
 // `firstUse`: the raster pass's colour attachments, or the visibility resolve's storage images
-// (whose albedo, `albedoFormat`, is then UNORM: see GBuffer::albedoEncoded).
-void createGBufferTargets(graph::PassBuilder& b, const FrameShape& f, VkFormat albedoFormat, graph::Usage firstUse, GBuffer& g);
+// (whose albedo, `albedoFormat`, is then UNORM: see GBuffer::albedoEncoded). Their names begin
+// with `prefix`.
+void createGBufferTargets(graph::PassBuilder& b, const FrameShape& f, VkFormat albedoFormat, graph::Usage firstUse, GBuffer& g,
+                          const std::string& prefix = "");
 
 // Dynamic rendering into `colors` and `depth` (each cleared to 0; depth may be VK_NULL_HANDLE),
 // with the viewport and scissor over w×h. End with vkCmdEndRendering.

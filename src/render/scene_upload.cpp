@@ -178,10 +178,13 @@ void createFrameBuffers(gpu::Context& ctx, const Scene& scene, SceneGpu& g) {
                           VK_IMAGE_LAYOUT_READ_ONLY_OPTIMAL);
     });
 
-    g.frameUbo = gpu::Buffer(ctx, sizeof(FrameConstants), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, true);
-    g.instances =
-        gpu::Buffer(ctx, std::max<size_t>(1, scene.instances.size()) * sizeof(InstanceData), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, true);
-    g.lights = gpu::Buffer(ctx, std::max<size_t>(1, scene.lights.size()) * sizeof(LightData), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, true);
+    for (ViewBuffers* v : {&g.camera, &g.mirror}) {
+        v->frameUbo = gpu::Buffer(ctx, sizeof(FrameConstants), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, true);
+        v->instances =
+            gpu::Buffer(ctx, std::max<size_t>(1, scene.instances.size()) * sizeof(InstanceData), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, true);
+        v->lights =
+            gpu::Buffer(ctx, std::max<size_t>(1, scene.lights.size()) * sizeof(LightData), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, true);
+    }
     for (size_t i = 0; i < scene.lights.size(); ++i)
         if (scene.lights[i].type == Light::Type::Directional && scene.lights[i].shadow) {
             g.hasShadow = !scene.instances.empty();
@@ -223,8 +226,8 @@ bool boxInFrustum(const glm::mat4& clipFromObject, const glm::vec3& lo, const gl
     return true;
 }
 
-bool instanceInView(const SceneGpu& g, const Scene& scene, size_t i) {
-    const auto* data = static_cast<const shader::InstanceData*>(g.instances.mapped());
+bool instanceInView(const ViewBuffers& v, const SceneGpu& g, const Scene& scene, size_t i) {
+    const auto* data = static_cast<const shader::InstanceData*>(v.instances.mapped());
     const auto& [lo, hi] = g.meshBounds[size_t(scene.instances[i].mesh)];
     return !data || boxInFrustum(data[i].modelViewProj, lo, hi);
 }

@@ -73,7 +73,7 @@ static void drawVisibility(VkCommandBuffer cmd, gpu::Context& ctx, gpu::Pipeline
     gpu::bindPipeline(cmd, pipe);
     int t = m.baseColorTex;
     gpu::Descriptors()
-        .buffer(0, sg.instances.handle())
+        .buffer(0, sg.camera.instances.handle())
         .buffer(1, sg.materials.handle())
         .sampled(2, t >= 0 ? sg.textures[size_t(t)].view() : sg.white.view())
         .sampler(3, t >= 0 ? sg.textureSamplers[size_t(t)] : fallbackSampler)
@@ -113,7 +113,8 @@ VisibilityImages addVisibilityPass(ScenePassContext& sp, const FrameShape& f) {
             vkCmdBindIndexBuffer(p.cmd, sg->indices.handle(), 0, VK_INDEX_TYPE_UINT32);
             uint32_t first = 0;
             for (size_t i = 0; i < scene->instances.size(); ++i) {
-                if (instanceInView(*sg, *scene, i)) drawVisibility(p.cmd, *ctx, *pipelines, *sg, *scene, i, samples, matSampler, first);
+                if (instanceInView(sg->camera, *sg, *scene, i))
+                    drawVisibility(p.cmd, *ctx, *pipelines, *sg, *scene, i, samples, matSampler, first);
                 first += sg->meshes[size_t(scene->instances[i].mesh)].indexCount / 3;
             }
             vkCmdEndRendering(p.cmd);
@@ -144,7 +145,7 @@ static void dispatchResolve(VkCommandBuffer cmd, gpu::Context& ctx, const gpu::P
     static const Material none{};  // a scene without materials draws nothing; its dispatch clears
     const Material& m = material < scene.materials.size() ? scene.materials[material] : none;
     gpu::bindPipeline(cmd, pipe);
-    materialBindings(gpu::Descriptors(), sg, m, fallbackSampler)
+    materialBindings(gpu::Descriptors(), sg.camera, sg, m, fallbackSampler)
         .buffer(15, sg.draws.handle())
         .buffer(16, sg.vertices.handle())
         .buffer(17, sg.indices.handle())

@@ -67,12 +67,12 @@ void upload(const Scene& s, const glm::mat4& view, const glm::mat4& proj, SceneG
         inst[i].modelView = view * s.instances[i].transform;
         inst[i].modelViewProj = proj * inst[i].modelView;
     }
-    g.instances.write(inst.data(), inst.size() * sizeof(inst[0]));
+    g.camera.instances.write(inst.data(), inst.size() * sizeof(inst[0]));
     shader::FrameConstants f{};
     f.view = view;
     f.invView = glm::inverse(view);
     if (g.hasShadow) f.shadowFromView = render::shadowViewProj(g, s.lights[size_t(g.shadowLight)]) * f.invView;
-    g.frameUbo.write(&f, sizeof(f));
+    g.camera.frameUbo.write(&f, sizeof(f));
 }
 
 void addReadback(graph::RenderGraph& graph, graph::ResourceId r, gpu::Buffer& buf, VkImageAspectFlags aspect) {
@@ -170,7 +170,7 @@ render::VisibilityImages addHardwarePass(render::ScenePassContext& sp, SceneGpu&
                 const Instance& in = s->instances[i];
                 const gpu::Pipeline& pipe = *pipes[s->materials[size_t(s->meshes[size_t(in.mesh)].material)].doubleSided ? 1 : 0];
                 gpu::bindPipeline(p.cmd, pipe);
-                gpu::Descriptors().buffer(0, g.instances.handle()).push(*ctx, p.cmd, pipe);
+                gpu::Descriptors().buffer(0, g.camera.instances.handle()).push(*ctx, p.cmd, pipe);
                 bool mirrored = glm::determinant(glm::mat3(in.transform)) < 0.0f;
                 vkCmdSetFrontFace(p.cmd, mirrored ? VK_FRONT_FACE_CLOCKWISE : VK_FRONT_FACE_COUNTER_CLOCKWISE);
                 const auto& r = g.meshes[size_t(in.mesh)];
