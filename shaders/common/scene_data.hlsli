@@ -19,7 +19,7 @@ struct FrameConstants {
     float4x4 prevViewProjUnjittered;
     float4 viewport;           // width, height, 1/width, 1/height (of the pass's output)
     float4 cameraPosWorld;
-    float4 ambient;            // rgb: constant ambient (the thesis's 0.2); a: unused
+    float4 ambient;            // rgb: constant ambient (the thesis's 0.2); a: the frame's index while frames accumulate, else 0
     float4 envParams;          // x intensity, y rotation (radians), z mip count, w flags
     float4 envColor;           // uniform sky radiance when there is no map
     float4 shadowParams;       // x bias, y PCF radius (texels), z 1/size, w shadowed light index or -1

@@ -13,10 +13,10 @@
 #include "common/brdf.hlsli"
 
 #ifndef SAMPLES
-#define SAMPLES 16
+#define SAMPLES 32
 #endif
 #ifndef MARCH
-#define MARCH 20
+#define MARCH 10
 #endif
 
 BIND(0) ConstantBuffer<FrameConstants> frame;  // the camera's
@@ -61,8 +61,8 @@ float3 mirrorPointAt(float2 muv, float d) { return viewPosition(frame.invProj, f
 // (muv). A point counts when it lies behind the drawn surface by less than the step that
 // reached it.
 float marchMirror(float3 P, float3 D, out float2 muv) {
-    float s = length(P) / 32.0, before = 0.0;
-    for (int j = 0; j < MARCH; ++j, before = s, s *= 1.41421356) {
+    float s = length(P) / 16.0, before = 0.0;
+    for (int j = 0; j < MARCH; ++j, before = s, s *= 2.0) {
         float3 Q = P + s * D;
         muv = mirrorUvOf(Q);
         if (Q.z >= 0.0 || any(muv < 0.0) || any(muv > 1.0)) return 0.0;
@@ -118,7 +118,9 @@ float2 sampleShift(uint2 p) {
     float ign = frac(52.9829189 * frac(dot(float2(p), float2(0.06711056, 0.00583715))));
     uint h = p.x * 73856093u ^ p.y * 19349663u;
     h = (h ^ (h >> 13)) * 1274126177u;
-    return float2(ign, float(h & 0xffffu) / 65536.0);
+    // Turned by the golden ratio each frame while frames accumulate (frame.ambient.w), so that
+    // TAA averages other rays each frame; held still otherwise.
+    return frac(float2(ign, float(h & 0xffffu) / 65536.0) + frame.ambient.w * float2(0.6180340, 0.7548777));
 }
 
 [numthreads(8, 8, 1)]
@@ -141,6 +143,10 @@ void main(uint3 id : SV_DispatchThreadID) {
     float3 Q = P + (t > 0.0 ? t : 1e4) * (R - 2.0 * dot(R, n) * n);
     float lobePixels = 2.0 * pc.coneSlope * a * (t > 0.0 ? t : 1e4) * 0.5 * abs(frame.proj[1][1]) * float(pc.mirrorSize.y) / max(-Q.z, 1e-4);
     if (lobePixels < 2.0) { output[id.xy] = lightAlong(P, R, n, t, 0.0, roughness); return; }
+    // Where nothing was drawn within twice the lobe's width of the mirror ray's landing, every
+    // ray leaves for the sky: none marches (four fifths of the demo's floor; on the H100 at
+    // 1080p the resolve took 0.88 ms with every ray marching).
+    bool near = t > 0.0 || mirrorColor.SampleLevel(linearClamp, float2(uv.x, 1.0 - uv.y), clamp(log2(2.0 * lobePixels), 0.0, pc.levels - 1.0)).a > 0.0;
     float4 sum = 0.0;
     float weight = 0.0;
     float2 shift = sampleShift(id.xy);
@@ -155,7 +161,8 @@ void main(uint3 id : SV_DispatchThreadID) {
         float NoH = saturate(dot(N, H));
         float pdf = D_GGX(NoH, a) * NoH / (4.0 * max(dot(V, H), 1e-4));
         float share = 1.0 / (float(SAMPLES) * pdf + 1e-8);
-        sum += lightAlong(P, L, n, t, sqrt(share / PI), sqrt(sqrt(share / (4.0 * PI)))) * NoL;
+        float envRoughness = sqrt(sqrt(share / (4.0 * PI)));
+        sum += (near ? lightAlong(P, L, n, t, sqrt(share / PI), envRoughness) : float4(environment(L, envRoughness), 0.0)) * NoL;
         weight += NoL;
     }
     output[id.xy] = weight > 0.0 ? sum / weight : float4(environment(R, roughness), 0.0);

@@ -167,6 +167,7 @@ struct RenderSettings {
     glm::vec3 planarNormal{0.0f, 1.0f, 0.0f};
     float planarOffset = 0.0f;
     float planarScale = 1.0f;  // the mirrored image's size as a fraction of the scene's
+    int planarSamples = 32;    // rays per pixel drawn from a rough surface's GGX lobe
 
     bool msaa() const { return aa == AntiAliasing::msaa && msaaSamples > 1; }
     bool ssaa() const { return aa == AntiAliasing::ssaa && ssaaFactor > 1; }
@@ -190,6 +191,7 @@ struct RenderSettings {
             v.field("planar_normal", planarNormal);
             v.field("planar_offset", planarOffset, -1e6f, 1e6f);
             v.field("planar_scale", planarScale, 0.25f, 1.0f);
+            v.field("planar_samples", planarSamples, 1, 256);
         }
     }
 };

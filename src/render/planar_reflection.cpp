@@ -64,7 +64,9 @@ namespace {
 ResourceId addResolvePass(ScenePassContext& sp, const LitFrame& camera, ResourceId mirrorDepth, const post::ColorPyramid& mirror,
                           glm::uvec2 size, glm::uvec2 mirrorSize) {
     using Push = shader::PlanarResolvePush;
-    const gpu::Pipeline& pipe = sp.pipelines.compute({"render/planar_resolve.hlsl", "main", VK_SHADER_STAGE_COMPUTE_BIT, {}}, sizeof(Push));
+    const gpu::Pipeline& pipe = sp.pipelines.compute(
+        {"render/planar_resolve.hlsl", "main", VK_SHADER_STAGE_COMPUTE_BIT, {{"SAMPLES", std::to_string(sp.scene.render.planarSamples)}}},
+        sizeof(Push));
     gpu::Context* ctx = &sp.ctx;
     const SceneGpu* sg = &sp.gpu;
     VkSampler envSampler = sp.samplers.linearWrapU.handle(), linear = sp.samplers.linearClamp.handle();

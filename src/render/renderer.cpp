@@ -238,6 +238,9 @@ void Renderer::updateFrameData(const FrameRequest& req) {
     f.viewProjUnjittered = unjittered * f.view;
     f.prevViewProjUnjittered = hasPrevious ? prevViewProj_ : f.viewProjUnjittered;
     f.clipPlane = {0.0f, 0.0f, 0.0f, 1.0f};
+    // The frame's index while an effect accumulates frames (TAA), else 0: the planar reflection's
+    // rays turn with it, so that the frames average different rays.
+    f.ambient.w = post::chainAccumulates(post_) ? float(frameIndex_ % 4096u) : 0.0f;
     if (scene_.render.planarReflection) {
         f.reflectionPlane = glm::transpose(f.invView) * reflectionPlane(scene_.render);
         FrameConstants m = mirrorFrameConstants(f, scene_.render, mirrorSize(size, scene_.render));
@@ -485,7 +488,7 @@ FrameResult Renderer::render(const FrameRequest& req) {
         fmt::format("{}x{}|{}x{}|{}|{}|{}|{}|{}|{}|{}|{}|{}|{}|{}|{}", req.width, req.height, size.x, size.y, nameOf(rs.aa), rs.msaaSamples,
                     rs.ssaaFactor, rs.shadowMapSize, req.readLdr, req.readHdr, post::chainShapeKey(post_), req.readResource, req.debugView,
                     req.ambientOcclusion != nullptr, req.reflection != nullptr, nameOf(rs.geometry));
-    if (rs.planarReflection) key += fmt::format("|planar {}", rs.planarScale);
+    if (rs.planarReflection) key += fmt::format("|planar {} {}", rs.planarScale, rs.planarSamples);
     // An effect that wants the projection jittered (TAA) adds its offset to the request's.
     FrameRequest jittered = req;
     jittered.jitter += post::chainJitter(post_, frameIndex_, rs.resolutionScale);
