@@ -23,6 +23,8 @@ SSR="--effects ssr --set post.ssr.variant=hiz"
 {
 bench planar_ssr $SSR
 bench planar_half_ssr $SSR --set render.planar_scale=0.5
+bench planar_64_ssr $SSR --set render.planar_samples=64
+bench planar_16_ssr $SSR --set render.planar_samples=16
 bench no_planar_ssr $SSR --set render.planar_reflection=false
 bench planar_default
 bench no_planar_default --set render.planar_reflection=false
