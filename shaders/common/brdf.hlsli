@@ -28,6 +28,17 @@ float3 ggxHalfVector(float a, float2 u) {
     return float3(sinH * cos(ph), sinH * sin(ph), cosH);
 }
 
+// v (given about +z) in a frame about unit n (Duff et al. 2017, "Building an Orthonormal Basis,
+// Revisited").
+float3 toFrame(float3 n, float3 v) {
+    float sgn = n.z >= 0.0 ? 1.0 : -1.0, a = -1.0 / (sgn + n.z), b = n.x * n.y * a;
+    float3 t = float3(1.0 + sgn * n.x * n.x * a, sgn * b, -sgn * n.x), s = float3(b, sgn + n.y * n.y * a, -n.y);
+    return t * v.x + s * v.y + n * v.z;
+}
+
+// The base-2 radical inverse of i (van der Corput): the second coordinate of a Hammersley set.
+float radicalInverse(uint i) { return float(reversebits(i)) * 2.3283064365386963e-10; }
+
 // Outgoing radiance for one light of incident radiance `radiance` from direction L.
 float3 shadeGGX(float3 N, float3 V, float3 L, float3 albedo, float roughness, float metallic, float3 radiance) {
     float NoL = saturate(dot(N, L));

@@ -373,13 +373,6 @@ float lobePdf(float3 N, float3 v, float3 L, float a) {
     return D_GGX(saturate(dot(N, H)), a) * saturate(dot(N, H)) / (4.0 * max(dot(v, H), 1e-4));
 }
 
-// A frame about unit n (Duff et al. 2017, "Building an Orthonormal Basis, Revisited").
-float3 toFrame(float3 n, float3 v) {
-    float sgn = n.z >= 0.0 ? 1.0 : -1.0, a = -1.0 / (sgn + n.z), b = n.x * n.y * a;
-    float3 t = float3(1.0 + sgn * n.x * n.x * a, sgn * b, -sgn * n.x), s = float3(b, sgn + n.y * n.y * a, -n.y);
-    return t * v.x + s * v.y + n * v.z;
-}
-
 // How far on screen, in pixels, the lobe's median reflected direction turns from the mirror's
 // (kGlossyConeSlope·α, seen as far as the environment): rays of pixels further apart than this
 // were drawn about directions this pixel's lobe barely holds. Under kMirrorPixels the lobe takes

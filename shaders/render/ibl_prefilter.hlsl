@@ -13,8 +13,6 @@ BIND(2) RWTexture2D<float4> output;
 
 [[vk::push_constant]] ConstantBuffer<IblPrefilterPush> pc;
 
-float radicalInverse(uint i) { return float(reversebits(i)) * 2.3283064365386963e-10; }
-
 // The direction of equirect texture coordinate uv (equirectUV's inverse, rotation 0).
 float3 equirectDirection(float2 uv) {
     float phi = (uv.x - 0.5) * 2.0 * PI, theta = uv.y * PI;

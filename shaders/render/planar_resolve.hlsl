@@ -102,15 +102,6 @@ float4 lightAlong(float3 P, float3 L, float3 n, float t, float coneTan, float en
     return float4(c.rgb + (1.0 - c.a) * environment(L, envRoughness), c.a);
 }
 
-// A frame about unit n (Duff et al. 2017, "Building an Orthonormal Basis, Revisited").
-float3 toFrame(float3 n, float3 v) {
-    float sgn = n.z >= 0.0 ? 1.0 : -1.0, a = -1.0 / (sgn + n.z), b = n.x * n.y * a;
-    float3 t = float3(1.0 + sgn * n.x * n.x * a, sgn * b, -sgn * n.x), s = float3(b, sgn + n.y * n.y * a, -n.y);
-    return t * v.x + s * v.y + n * v.z;
-}
-
-float radicalInverse(uint i) { return float(reversebits(i)) * 2.3283064365386963e-10; }
-
 // This pixel's shift of the sample set (Cranley-Patterson rotation): interleaved gradient noise
 // (Jimenez 2014) and a hash, so that neighbours' rays fill each other's gaps. One set for all
 // pixels drew a bright source as SAMPLES sharp copies.
