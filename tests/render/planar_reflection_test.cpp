@@ -5,6 +5,7 @@
 #include "render/planar_reflection.h"
 
 #include <cmath>
+#include <cstdio>
 
 #include "analysis/metrics.h"
 #include "analysis/raytrace.h"
@@ -103,7 +104,7 @@ TEST_F(PlanarReflection, WhatLiesBehindThePlaneStaysOutOfIt) {
 TEST_F(PlanarReflection, ARoughFloorBlursItAsTheReferenceDoes) {
     // Roughness 0.3: the box's reflection spreads over the GGX lobe, its tail far beyond the
     // lobe's half-width. The spread of the light (its second moment about its centre) and its
-    // total are the reference's: 17.3 px against 18.2 and 547 against 548 on lavapipe. (A ray
+    // total are the reference's: 18.1 px against 18.2 and 578 against 548 on lavapipe. (A ray
     // that hit, read thinned by the sky beside the box, lost half the light: 0.48 of it, 11 px.)
     Json doc = floorUnderAHighBox(0.3);
     Scene scene = parseScene(doc, {});
@@ -120,9 +121,12 @@ TEST_F(PlanarReflection, ARoughFloorBlursItAsTheReferenceDoes) {
         return std::sqrt(m2 / std::max(l.total, 1e-9));
     };
     const double sharp = spread(reflectionOf(floorUnderAHighBox(0.0), true)), truth = spread(rt.reflection), ours = spread(planar);
+    const double light = lightIn(planar, 1).total, lightTruth = lightIn(rt.reflection, 1).total;
+    std::printf("rough floor: spread %.1f px (reference %.1f, sharp %.1f), light %.0f (reference %.0f)\n", ours, truth, sharp, light,
+                lightTruth);
     EXPECT_GT(truth, 1.5 * sharp) << "the reference blurs: the roughness is not visible in this view";
     EXPECT_NEAR(ours / truth, 1.0, 1.0 / 3.0) << "spread " << ours << " px against the reference's " << truth << " (sharp " << sharp << ")";
-    EXPECT_NEAR(lightIn(planar, 1).total / lightIn(rt.reflection, 1).total, 1.0, 0.15);
+    EXPECT_NEAR(light / lightTruth, 1.0, 0.15);
 }
 
 TEST(PlanarReflectionSettings, AZeroNormalIsAOneLineError) {
