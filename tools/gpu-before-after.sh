@@ -5,11 +5,10 @@
 # `.gpu-before.tar.xz` (.gpu-before/bin/afterglow, the earlier commit's stripped executable, and
 # .gpu-before/shaders, its tree's shaders; it uses this bundle's libraries). Reports land in $OUT.
 set -uo pipefail
-for f in .gl/*.deb; do dpkg -x "$f" /; done; ldconfig
-export VK_DRIVER_FILES=/usr/local/nvidia/share/vulkan/icd.d/nvidia_icd.json
-tar -xJf .gpu.tar.xz && tar -xJf .gpu-before.tar.xz && cp -r .gpu/assets/usr /
-mkdir -p /work build/release && ln -sfn "$PWD" /work/main && ln -sf ../../.gpu/bin/afterglow build/release/afterglow
-export VK_LAYER_PATH=$PWD/.gpu/layer
+source tools/gpu-bench-common.sh
+gpu_setup
+gpu_link_build
+tar -xJf .gpu-before.tar.xz
 ARGS="demo --resolutions ${RESOLUTIONS:-1280x720,1920x1080} --frames ${FRAMES:-200} --warmup 20 --no-scaling"
 LD_LIBRARY_PATH=$PWD/.gpu/lib timeout 240 .gpu/bin/afterglow_tests --gtest_brief=1 > "$OUT/tests.txt" 2>&1
 echo "tests rc $?: $(tail -3 "$OUT/tests.txt" | tr '\n' ' ')"

@@ -7,24 +7,17 @@
 # (tools/gpu-reflections.sh). Carry `.gl`, `.gpu.tar.xz` (tools/gpu-bundle.sh) and `.dragon`.
 # Everything lands in $OUT/results.tgz (the machine returns 8 files at most).
 set -uo pipefail
-for f in .gl/*.deb; do dpkg -x "$f" /; done; ldconfig
-export VK_DRIVER_FILES=/usr/local/nvidia/share/vulkan/icd.d/nvidia_icd.json
-tar -xJf .gpu.tar.xz && cp -r .gpu/assets/usr /
-export LD_LIBRARY_PATH=$PWD/.gpu/lib VK_LAYER_PATH=$PWD/.gpu/layer
+source tools/gpu-bench-common.sh
+gpu_setup
 R=/tmp/results && mkdir -p $R
-AG=.gpu/bin/afterglow
 nvidia-smi --query-gpu=name,driver_version,clocks.max.sm,clocks.max.mem --format=csv > $R/gpu.txt 2>&1
 if [ -x .gpu/bin/afterglow_tests ]; then
-  mkdir -p /work build/release && ln -sfn "$PWD" /work/main && ln -sf ../../.gpu/bin/afterglow build/release/afterglow
+  gpu_link_build
   timeout 150 .gpu/bin/afterglow_tests --gtest_brief=1 --gtest_filter='GeometryPaths*:ComputeRaster*:Demo*:Ssr*' > $R/tests.txt 2>&1
   echo "tests rc $?: $(tail -3 $R/tests.txt | tr '\n' ' ')"
 fi
-bench() {  # name, then bench arguments
-  local name=$1; shift
-  timeout 150 $AG bench demo --frames "${FRAMES:-200}" --warmup 20 --no-variants --no-scaling "$@" -o $R/$name.json > $R/$name.txt 2>&1
-  echo "$name rc $?: $(grep 'frame GPU' $R/$name.txt | tr '\n' ' ')"
-  grep -E '^  (shadow|gbuffer|visibility|compute_|lighting|post stack)' $R/$name.txt
-}
+BENCH_ARGS="demo --frames ${FRAMES:-200} --warmup 20 --no-variants --no-scaling" BENCH_DIR=$R BENCH_TIMEOUT=150
+BENCH_SHOW='frame GPU|^  (shadow|gbuffer|visibility|compute_|lighting|post stack)' BENCH_LINES=40
 for g in gbuffer visibility compute; do
   bench $g --resolutions 1920x1080,3840x2160 --set render.aa=none --set render.geometry=$g
 done

@@ -5,19 +5,9 @@
 # whole default frame with and without it.
 # Carry `.gl` and `.gpu.tar.xz` (tools/gpu-bundle.sh --bench-only). Reports land in $OUT.
 set -uo pipefail
-for f in .gl/*.deb; do dpkg -x "$f" /; done; ldconfig
-export VK_DRIVER_FILES=/usr/local/nvidia/share/vulkan/icd.d/nvidia_icd.json
-tar -xJf .gpu.tar.xz && cp -r .gpu/assets/usr /
-export LD_LIBRARY_PATH=$PWD/.gpu/lib
-AG=.gpu/bin/afterglow
-ARGS="demo --resolutions ${RESOLUTION:-1920x1080} --frames ${FRAMES:-200} --warmup 20 --no-variants --no-scaling"
-bench() {  # name, then --set arguments
-  local name=$1; shift
-  # shellcheck disable=SC2086
-  $AG bench $ARGS "$@" -o "$OUT/bench_$name.json" > "$OUT/bench_$name.txt" 2>&1
-  echo "$name: $(grep -E 'frame GPU' "$OUT/bench_$name.txt" | head -1)"
-  grep -E 'ssr|back_depth|planar|^ *(gbuffer|lighting)' "$OUT/bench_$name.txt" | head -12
-}
+source tools/gpu-bench-common.sh
+gpu_setup
+BENCH_SHOW='ssr|back_depth|planar|^ *(gbuffer|lighting)'
 SSR="--effects ssr --set post.ssr.variant=hiz"
 # shellcheck disable=SC2086
 {

@@ -5,19 +5,9 @@
 # need 600 of them to reach it), glossy on and off, cone and stochastic, and the whole frame with hiz as the default.
 # Carry `.gl` and `.gpu.tar.xz` (tools/gpu-bundle.sh --bench-only). Reports land in $OUT.
 set -uo pipefail
-for f in .gl/*.deb; do dpkg -x "$f" /; done; ldconfig
-export VK_DRIVER_FILES=/usr/local/nvidia/share/vulkan/icd.d/nvidia_icd.json
-tar -xJf .gpu.tar.xz && cp -r .gpu/assets/usr /
-export LD_LIBRARY_PATH=$PWD/.gpu/lib
-AG=.gpu/bin/afterglow
-ARGS="demo --resolutions ${RESOLUTION:-1920x1080} --frames ${FRAMES:-200} --warmup 20 --no-variants --no-scaling"
-bench() {  # name, then --set arguments
-  local name=$1; shift
-  # shellcheck disable=SC2086
-  $AG bench $ARGS "$@" -o "$OUT/bench_$name.json" > "$OUT/bench_$name.txt" 2>&1
-  echo "$name: $(grep -E 'frame GPU' "$OUT/bench_$name.txt" | head -1)"
-  grep -E 'ssr|back_depth' "$OUT/bench_$name.txt" | head -9
-}
+source tools/gpu-bench-common.sh
+gpu_setup
+BENCH_SHOW='ssr|back_depth' BENCH_LINES=9
 SSR="--effects ssr --set post.ssr.max_distance=30"
 # shellcheck disable=SC2086
 {

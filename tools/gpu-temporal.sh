@@ -8,13 +8,10 @@
 # what changed in the scene passes). Carry `.gl`, `.gpu.tar.xz` (tools/gpu-bundle.sh) and
 # `.gpu-before.tar.xz` (see tools/gpu-before-after.sh). Reports land in $OUT.
 set -uo pipefail
-for f in .gl/*.deb; do dpkg -x "$f" /; done; ldconfig
-export VK_DRIVER_FILES=/usr/local/nvidia/share/vulkan/icd.d/nvidia_icd.json
-tar -xJf .gpu.tar.xz && cp -r .gpu/assets/usr /
+source tools/gpu-bench-common.sh
+gpu_setup
+gpu_link_build
 [ -f .gpu-before.tar.xz ] && tar -xJf .gpu-before.tar.xz
-mkdir -p /work build/release && ln -sfn "$PWD" /work/main && ln -sf ../../.gpu/bin/afterglow build/release/afterglow
-export VK_LAYER_PATH=$PWD/.gpu/layer LD_LIBRARY_PATH=$PWD/.gpu/lib
-AG=.gpu/bin/afterglow
 # CAMERA_ONLY=1: the GPU tests of the camera effects and their benches alone (a short lease).
 if [ ! -x .gpu/bin/afterglow_tests ]; then
   echo "no test executable in the bundle (tools/gpu-bundle.sh --bench-only)" > "$OUT/tests.txt"
@@ -24,13 +21,8 @@ else
   timeout 300 .gpu/bin/afterglow_tests --gtest_brief=1 > "$OUT/tests.txt" 2>&1
 fi
 echo "tests rc $?: $(tail -3 "$OUT/tests.txt" | tr '\n' ' ')"
-ARGS="demo --resolutions ${RESOLUTION:-1920x1080} --frames ${FRAMES:-200} --warmup 20 --no-variants --no-scaling"
-bench() {  # name, then --set/--preset arguments
-  local name=$1; shift
-  $AG bench $ARGS "$@" -o "$OUT/bench_$name.json" > "$OUT/bench_$name.txt" 2>&1
-  echo "$name: $(grep -E 'frame GPU' "$OUT/bench_$name.txt" | head -1)"
-  grep -E 'taa|smaa|fxaa|ao\.|fog|chromatic|grading|vignette|film_grain|tonemap|bloom.composite' "$OUT/bench_$name.txt" | head -14
-}
+ARGS=$BENCH_ARGS
+BENCH_SHOW='taa|smaa|fxaa|ao\.|fog|chromatic|grading|vignette|film_grain|tonemap|bloom.composite' BENCH_LINES=14
 [ -n "${CAMERA_ONLY:-}" ] || {
 bench default
 bench ao_off --set render.aa=none --set post.ao.enabled=false
@@ -53,13 +45,7 @@ for p in low medium high ultra; do bench "preset_$p" --preset "$p"; done
 }
 # Depth of field and motion blur on their scene, the camera orbiting 1° a frame (motion to blur).
 CAM="scenes/camera-effects.json --resolutions ${RESOLUTION:-1920x1080} --frames ${FRAMES:-200} --warmup 20 --no-variants --no-scaling --orbit 1"
-camera_bench() {  # name, then --set arguments
-  local name=$1; shift
-  # shellcheck disable=SC2086
-  $AG bench $CAM "$@" -o "$OUT/bench_$name.json" > "$OUT/bench_$name.txt" 2>&1
-  echo "$name: $(grep -E 'frame GPU' "$OUT/bench_$name.txt" | head -1)"
-  grep -E 'dof|motion_blur|floor' "$OUT/bench_$name.txt" | head -14
-}
+camera_bench() { BENCH_ARGS=$CAM BENCH_SHOW='dof|motion_blur|floor' bench "$@"; }
 camera_bench camera_off --set post.dof.enabled=false --set post.motion_blur.enabled=false
 camera_bench dof_gather --set post.motion_blur.enabled=false
 camera_bench dof_gaussian --set post.motion_blur.enabled=false --set post.dof.variant=gaussian
