@@ -79,6 +79,13 @@ float3 skyRadiance(Texture2D<float4> map, SamplerState s, bool hasMap, float3 di
     return map.SampleLevel(s, equirectUV(dirWorld, rotation), lod).rgb * intensity;
 }
 
+// The environment of a frame's FrameConstants (envParams: intensity, rotation, specular mips,
+// flags; envColor: the uniform sky) toward world direction d at mip `lod`: lighting's and the
+// planar resolve's.
+float3 frameSky(Texture2D<float4> map, SamplerState s, float4 envParams, float3 envColor, float3 dirWorld, float lod) {
+    return skyRadiance(map, s, (uint(envParams.w) & ENV_HAS_MAP) != 0, dirWorld, envParams.x, envParams.y, envColor, lod);
+}
+
 // The weight of a sample in an HDR resolve (MSAA edges, SSAA): 1/(1+max(rgb)), so that one very
 // bright sample does not take over an edge pixel.
 float resolveWeight(float3 c) { return 1.0 / (1.0 + max(c.r, max(c.g, c.b))); }

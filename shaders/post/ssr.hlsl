@@ -21,6 +21,7 @@
 // how many rays a pixel's reflection ends up averaging, RESOLVE_RAYS times the frames TAA
 // accumulates, so that each ray stands for its share of the lobe.
 #include "common/brdf.hlsli"
+#include "common/noise.hlsli"
 
 #ifndef VARIANT
 #define VARIANT 1
@@ -126,12 +127,6 @@ float3 environment(float3 dirView, float roughness) {
                        specularLod(roughness, pc.env.z));
 }
 
-float hash(uint2 p) {
-    uint h = p.x * 1973u + p.y * 9277u + 26699u;
-    h = (h << 13) ^ h;
-    return float((h * (h * h * 15731u + 789221u) + 1376312589u) & 0x7fffffffu) / 2147483647.0;
-}
-
 // Returns hit uv (xy), confidence in [0,1] (z), 0 on a miss.
 float3 traceLinear(float3 P, float3 R, inout uint steps) {
     float t = pc.stride;
@@ -168,7 +163,7 @@ float3 traceDDA(float3 P, float3 R, uint2 pixel, inout uint stepCount) {
     float2 dS = float2(stepDir, delta.y * invdx) * stride;
     float3 dQ = (Q1 - Q0) * invdx * stride;
     float dk = (k1 - k0) * invdx * stride;
-    float j = pc.jitter * hash(pixel);
+    float j = pc.jitter * pixelHash(pixel);
     float2 S = S0 + dS * j;
     float3 Q = Q0 + dQ * j;
     float k = k0 + dk * j;
@@ -387,9 +382,7 @@ float lobePixels(float a) { return pc.invView1.w * a * 0.5 * abs(pc.proj.y) * fl
 // gathers rays all round the lobe without a tile's seams, and a hash for the angle from it;
 // turned by pc.jitter each frame.
 float2 rayPattern(uint2 pixel) {
-    float2 p = float2(pixel);
-    float ign = frac(52.9829189 * frac(dot(p, float2(0.06711056, 0.00583715))));
-    return frac(float2(ign, hash(pixel)) + pc.jitter * float2(1.0, 0.7548777));
+    return pixelSampleShift(pixel, pc.jitter * float2(1.0, 0.7548777));
 }
 
 // The environment toward L blurred over one ray's share of the lobe: the solid angle 1/(n·pdf)
@@ -489,7 +482,7 @@ void resolveStochastic(uint3 id : SV_DispatchThreadID) {
     // sharing the same set, so a bright ray shows as scattered noise (which TAA averages), not as
     // a square.
     float radius = min(float(RESOLVE_RADIUS), spread);
-    float turn = 2.0 * PI * hash(id.xy + uint2(3571u, 1399u));
+    float turn = 2.0 * PI * pixelHash(id.xy + uint2(3571u, 1399u));
     float3 sum = 0.0;
     float weight = 0.0, conf = 0.0;
     for (int k = 0; k < RESOLVE_RAYS; ++k) {

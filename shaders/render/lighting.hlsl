@@ -90,8 +90,7 @@ Surface fetch(int2 p, int s) {
 float3 worldDir(float3 viewDir) { return normalize(mul((float3x3)frame.invView, viewDir)); }
 
 float3 sky(float3 dirWorld, float lod) {
-    return skyRadiance(envMap, envSampler, (uint(frame.envParams.w) & ENV_HAS_MAP) != 0, dirWorld, frame.envParams.x, frame.envParams.y,
-                       frame.envColor.rgb, lod);
+    return frameSky(envMap, envSampler, frame.envParams, frame.envColor.rgb, dirWorld, lod);
 }
 
 float shadowFactor(float3 posView) {

@@ -11,6 +11,7 @@
 // the reference's does. A lobe under two pixels wide takes the mirror ray alone, sharp.
 // Output: rgb the reflected radiance, a its coverage by surfaces; a = -1 off the plane.
 #include "common/brdf.hlsli"
+#include "common/noise.hlsli"
 
 #ifndef SAMPLES
 #define SAMPLES 32
@@ -35,8 +36,7 @@ BIND(9) RWTexture2D<float4> output;
 
 float3 environment(float3 dirView, float roughness) {
     float3 d = normalize(mul((float3x3)frame.invView, dirView));
-    return skyRadiance(envMap, envSampler, (uint(frame.envParams.w) & ENV_HAS_MAP) != 0, d, frame.envParams.x, frame.envParams.y,
-                       frame.envColor.rgb, specularLod(roughness, frame.envParams.z));
+    return frameSky(envMap, envSampler, frame.envParams, frame.envColor.rgb, d, specularLod(roughness, frame.envParams.z));
 }
 
 // Where the mirrored view shows view-space point Q (of the mirrored scene): the camera's uv of Q,
@@ -102,17 +102,10 @@ float4 lightAlong(float3 P, float3 L, float3 n, float t, float coneTan, float en
     return float4(c.rgb + (1.0 - c.a) * environment(L, envRoughness), c.a);
 }
 
-// This pixel's shift of the sample set (Cranley-Patterson rotation): interleaved gradient noise
-// (Jimenez 2014) and a hash, so that neighbours' rays fill each other's gaps. One set for all
-// pixels drew a bright source as SAMPLES sharp copies.
-float2 sampleShift(uint2 p) {
-    float ign = frac(52.9829189 * frac(dot(float2(p), float2(0.06711056, 0.00583715))));
-    uint h = p.x * 73856093u ^ p.y * 19349663u;
-    h = (h ^ (h >> 13)) * 1274126177u;
-    // Turned by the golden ratio each frame while frames accumulate (frame.ambient.w), so that
-    // TAA averages other rays each frame; held still otherwise.
-    return frac(float2(ign, float(h & 0xffffu) / 65536.0) + frame.ambient.w * float2(0.6180340, 0.7548777));
-}
+// This pixel's shift of the ray set, turned each frame by the R2 sequence's step while frames
+// accumulate (frame.ambient.w, the frame's index then), so that TAA averages other rays each
+// frame; held still otherwise.
+float2 sampleShift(uint2 p) { return pixelSampleShift(p, frame.ambient.w * float2(0.6180340, 0.7548777)); }
 
 [numthreads(8, 8, 1)]
 void main(uint3 id : SV_DispatchThreadID) {
