@@ -240,6 +240,7 @@ struct StudyRun {
             {"cpu_ms", rtMs}};
         report.entries.push_back(truth);
         ++done;
+        planarPixels_ = planarPixels(camera);
         reflectionBounds(camName, rt, truth);
         for (const std::string& variant : post::findEffect("ssr")->variants()) reflectionVariant(camName, camera, rt, truth, variant);
         reflectionVariant(camName, camera, rt, truth, "hiz", post::SsrGlossy::stochastic);
@@ -263,14 +264,38 @@ struct StudyRun {
         return sum;
     }
 
-    // PSNR and FLIP of e's image against the ray-traced reflection over the reflective pixels only.
-    void compareReflective(analysis::StudyEntry& e, const analysis::StudyEntry& truth, const analysis::ReflectionReference& rt) const {
+    // Per pixel, 1 where the planar reflection gives the reflection (render/planar_reflection.h),
+    // 0 elsewhere; empty when the scene has none.
+    std::vector<float> planarPixels_;
+    std::vector<float> planarPixels(const Camera& camera) {
+        if (!base.render.planarReflection) return {};
+        render::Renderer& r = *rendererFor({}).second;
+        r.postSettings() = baseChain;
+        post::applyEffectList(r.postSettings(), "ssr");  // its one reader: without it the graph culls the planar passes
+        Image planar = renderTwice(r, camera, "planar.reflection").resource;
+        std::vector<float> mask(planar.f32.size() / 4);
+        for (size_t i = 0; i < mask.size(); ++i) mask[i] = planar.f32[i * 4 + 3] >= 0.0f ? 1.0f : 0.0f;
+        return mask;
+    }
+
+    // PSNR and FLIP of e's image against the ray-traced reflection over the reflective pixels
+    // only; returns, when the scene has a planar reflection, the FLIP over its pixels and over the
+    // other reflective ones.
+    Json compareReflective(analysis::StudyEntry& e, const analysis::StudyEntry& truth, const analysis::ReflectionReference& rt) const {
         e.psnr = analysis::psnrMasked(e.image, truth.image, rt.reflectivity);
         e.ssim = analysis::ssim(e.image, truth.image);
         analysis::FlipResult fl = analysis::flip(truth.image, e.image, o.pixelsPerDegree);
         e.flip = analysis::maskedMean(fl.map, rt.reflectivity);
         e.flipMap = analysis::colourMap(fl.map, o.width, o.height);
         e.diffMap = analysis::differenceHeatmap(e.image, truth.image);
+        if (planarPixels_.size() != rt.reflectivity.size()) return Json::object();
+        std::vector<float> on(rt.reflectivity.size()), off(on.size());
+        for (size_t i = 0; i < on.size(); ++i) {
+            on[i] = rt.reflectivity[i] > 0 && planarPixels_[i] > 0 ? 1.0f : 0.0f;
+            off[i] = rt.reflectivity[i] > 0 && planarPixels_[i] <= 0 ? 1.0f : 0.0f;
+        }
+        return {{"flip_planar_pixels", analysis::maskedMean(fl.map, on)},
+                {"flip_other_reflective_pixels", analysis::maskedMean(fl.map, off)}};
     }
 
     // Two bounds on what SSR can reach in this view, each against the reference: the reference
@@ -284,8 +309,8 @@ struct StudyRun {
             e.group = "ssr_vs_ray_traced";
             e.reference = truth.name;
             e.image = analysis::displayEncode(image);
-            compareReflective(e, truth, rt);
-            e.settings = {{"method", method}};
+            e.settings = compareReflective(e, truth, rt);
+            e.settings["method"] = method;
             report.entries.push_back(std::move(e));
         };
         bound("reflections, ray traced again", rt.secondDraw, "the reference with an independent draw of rays: its own noise");
@@ -335,14 +360,14 @@ struct StudyRun {
         e.group = "ssr_vs_ray_traced";
         e.reference = truth.name;
         e.image = analysis::displayEncode(refl);
-        compareReflective(e, truth, rt);
+        e.settings = compareReflective(e, truth, rt);
         e.gpuMs = f.gpuMs;
         for (auto& t : f.timings) e.passes.push_back({t.name, t.ms});
-        e.settings = {{"post", post::writeChainSettings(r.postSettings())},
-                      {"reflective_pixels", reflective},
-                      {"ssr_fallback_fraction", reflective ? double(missed) / double(reflective) : 0.0},
-                      {"frames_averaged", stochastic ? kStochasticFrames : 1},
-                      {"steps_per_ray", stepsPerRay(r, camera)}};
+        e.settings.update({{"post", post::writeChainSettings(r.postSettings())},
+                           {"reflective_pixels", reflective},
+                           {"ssr_fallback_fraction", reflective ? double(missed) / double(reflective) : 0.0},
+                           {"frames_averaged", stochastic ? kStochasticFrames : 1},
+                           {"steps_per_ray", stepsPerRay(r, camera)}});
         report.entries.push_back(std::move(e));
         ++done;
     }
