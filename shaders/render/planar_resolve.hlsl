@@ -6,9 +6,10 @@
 // hit is taken at the distance the mirrored depth gives where the ray lands (once corrected), and
 // its light from the mirrored image's mean pyramid over the ray's share of the lobe, the solid
 // angle 1/(n·pdf) (filtered importance sampling, Křivánek & Colbert 2008), or from the
-// prefiltered environment where the mirrored view drew nothing (its alpha is coverage, its sky
-// black). The rays follow the lobe, so a grazing view's reflection stretches toward the viewer as
-// the reference's does. A lobe under two pixels wide takes the mirror ray alone, sharp.
+// environment map along the ray itself where the mirrored view drew nothing (its alpha is
+// coverage, its sky black). The rays follow the lobe, so a grazing view's reflection stretches
+// toward the viewer as the reference's does. A lobe under two pixels wide takes the mirror ray
+// alone, sharp, and the environment prefiltered to its roughness.
 // Output: rgb the reflected radiance, a its coverage by surfaces; a = -1 off the plane.
 #include "common/brdf.hlsli"
 #include "common/noise.hlsli"
@@ -141,11 +142,15 @@ void main(uint3 id : SV_DispatchThreadID) {
         float NoL = dot(N, L);
         if (NoL <= 0.0) continue;
         // pdf of L: D(h)(n·h) / (4 v·h); the ray stands for the solid angle 1/(SAMPLES·pdf), a
-        // cone of that solid angle, and the GGX lobe that covers it for the environment (4πα²).
+        // cone of that solid angle in the mirrored image. The environment is read along the ray
+        // unblurred, as the reference's rays read it: blurred over the ray's share (the GGX lobe
+        // of 4πα² = share, on the prefiltered mips) the demo's floor at 640×360 measured FLIP
+        // 0.157 on its pixels, at half that roughness 0.136, unblurred 0.125 (the screen-space
+        // bound: 0.111). Noise the unblurred rays add is left to TAA, which turns the ray set.
         float NoH = saturate(dot(N, H));
         float pdf = D_GGX(NoH, a) * NoH / (4.0 * max(dot(V, H), 1e-4));
         float share = 1.0 / (float(SAMPLES) * pdf + 1e-8);
-        float envRoughness = sqrt(sqrt(share / (4.0 * PI)));
+        const float envRoughness = 0.0;
         // Its cone: half the radius of a disc of that solid angle. The mean pyramid's box and
         // its trilinear reads blur more than the disc (measured on the demo at 640×360: the full
         // radius gave hiz 0.1725 and stochastic 0.1627, half 0.1710 and 0.1543).
