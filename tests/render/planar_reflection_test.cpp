@@ -1,7 +1,7 @@
 // Facts about the planar reflection (render/planar_reflection.h): a mirror floor shows, where the
 // ray-traced reference does, what lies above the camera's frame (which SSR cannot see); what lies
-// behind the plane stays out of it; a rough floor blurs it as the reference does; and a zero
-// normal is a one-line error.
+// behind the plane stays out of it; a rough floor blurs it, and reflects the sky, as the
+// reference does; and a zero normal is a one-line error.
 #include "render/planar_reflection.h"
 
 #include <cmath>
@@ -104,7 +104,7 @@ TEST_F(PlanarReflection, WhatLiesBehindThePlaneStaysOutOfIt) {
 TEST_F(PlanarReflection, ARoughFloorBlursItAsTheReferenceDoes) {
     // Roughness 0.3: the box's reflection spreads over the GGX lobe, its tail far beyond the
     // lobe's half-width. The spread of the light (its second moment about its centre) and its
-    // total are the reference's: 18.1 px against 18.2 and 578 against 548 on lavapipe. (A ray
+    // total are the reference's: 18.6 px against 18.2 and 590 against 548 on lavapipe. (A ray
     // that hit, read thinned by the sky beside the box, lost half the light: 0.48 of it, 11 px.)
     Json doc = floorUnderAHighBox(0.3);
     Scene scene = parseScene(doc, {});
@@ -127,6 +127,31 @@ TEST_F(PlanarReflection, ARoughFloorBlursItAsTheReferenceDoes) {
     EXPECT_GT(truth, 1.5 * sharp) << "the reference blurs: the roughness is not visible in this view";
     EXPECT_NEAR(ours / truth, 1.0, 1.0 / 3.0) << "spread " << ours << " px against the reference's " << truth << " (sharp " << sharp << ")";
     EXPECT_NEAR(light / lightTruth, 1.0, 0.15);
+}
+
+TEST_F(PlanarReflection, ARoughFloorReflectsTheSkyAsTheReferenceDoes) {
+    // The demo's floor (roughness 0.15) alone under the sunset map, seen at a grazing angle: every
+    // ray of the resolve meets the sky. Its FLIP against Embree's over the floor, beside the
+    // reference's own (a second draw of its rays): each ray reading the map along itself, as the
+    // reference's do, measured 0.057 against the reference's 0.023 on lavapipe; reading it
+    // blurred over the ray's share of the lobe (the prefiltered mips) 0.122.
+    Json doc = {{"models",
+                 {{{"shape", "box"},
+                   {"position", {0.0, -0.1, 0.0}},
+                   {"scale", {40.0, 0.2, 40.0}},
+                   {"material", {{"base_color", {0.05, 0.05, 0.06}}, {"roughness", 0.15}, {"metallic", 0.0}, {"reflectivity", 0.8}}}}}},
+                {"environment", {{"path", "/usr/share/blender/datafiles/studiolights/world/sunset.exr"}}},
+                {"render", {{"aa", "none"}}},
+                {"camera", {{"position", {0, 1.2, -5}}, {"target", {0, 0.6, 2}}, {"fov", 50.0}}}};
+    Scene scene = parseScene(doc, {});
+    analysis::ReflectionReference rt = analysis::traceReflections(scene, scene.camera, int(W), int(H), true);
+    const Image truth = analysis::displayEncode(rt.reflection);
+    auto flipOnFloor = [&](const Image& img) {
+        return analysis::maskedMean(analysis::flip(truth, analysis::displayEncode(img)).map, rt.reflectivity);
+    };
+    const double ours = flipOnFloor(reflectionOf(doc, true)), again = flipOnFloor(rt.secondDraw);
+    std::printf("rough floor under the sky: FLIP %.3f (the reference again: %.3f)\n", ours, again);
+    EXPECT_LT(ours, again + 0.06) << "the floor's sky against the ray-traced one";
 }
 
 TEST(PlanarReflectionSettings, AZeroNormalIsAOneLineError) {
