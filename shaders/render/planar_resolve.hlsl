@@ -150,12 +150,12 @@ void main(uint3 id : SV_DispatchThreadID) {
         float NoH = saturate(dot(N, H));
         float pdf = D_GGX(NoH, a) * NoH / (4.0 * max(dot(V, H), 1e-4));
         float share = 1.0 / (float(SAMPLES) * pdf + 1e-8);
-        const float envRoughness = 0.0;
         // Its cone: half the radius of a disc of that solid angle. The mean pyramid's box and
         // its trilinear reads blur more than the disc (measured on the demo at 640×360: the full
         // radius gave hiz 0.1725 and stochastic 0.1627, half 0.1710 and 0.1543).
         float coneTan = 0.5 * sqrt(share / PI);
-        sum += (near ? lightAlong(P, L, n, t, coneTan, envRoughness) : float4(environment(L, envRoughness), 0.0)) * NoL;
+        // Environment roughness 0: the map itself, along the ray.
+        sum += (near ? lightAlong(P, L, n, t, coneTan, 0.0) : float4(environment(L, 0.0), 0.0)) * NoL;
         weight += NoL;
     }
     output[id.xy] = weight > 0.0 ? sum / weight : float4(environment(R, roughness), 0.0);
