@@ -1,16 +1,18 @@
 # Sourced by the tools/gpu-*.sh scripts on the NVIDIA machine (shared/GPU.md): the set-up every
 # run needs and the one `bench` helper they share, so that each script says only what it measures.
-# Carry `.gl` and `.gpu.tar.xz` (tools/gpu-bundle.sh). Running it twice in one call is harmless.
+# Carry `.gl` and `.gpu.tar.xz` (tools/gpu-bundle.sh).
 
 # The driver from .gl, the bundle's executables, libraries, layer and the Debian assets the demo
 # reads, at the paths they were built with.
 gpu_setup() {
+  AG=.gpu/bin/afterglow
+  # A script run by another (gpu-geometry.sh runs gpu-reflections.sh) finds it done.
+  [ -n "${AFTERGLOW_GPU_READY:-}" ] && [ -x "$AG" ] && return 0
   for f in .gl/*.deb; do dpkg -x "$f" /; done
   ldconfig
   export VK_DRIVER_FILES=/usr/local/nvidia/share/vulkan/icd.d/nvidia_icd.json
   tar -xJf .gpu.tar.xz && cp -r .gpu/assets/usr /
-  export LD_LIBRARY_PATH=$PWD/.gpu/lib VK_LAYER_PATH=$PWD/.gpu/layer
-  AG=.gpu/bin/afterglow
+  export LD_LIBRARY_PATH=$PWD/.gpu/lib VK_LAYER_PATH=$PWD/.gpu/layer AFTERGLOW_GPU_READY=1
 }
 
 # The GPU tests find the executable and the tree where they were built.
