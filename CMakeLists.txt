@@ -8,6 +8,17 @@ if(CCACHE_PROGRAM AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
   set(CMAKE_CXX_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
 endif()
 
+# Unity build: each batch of 8 sources compiles as one translation unit, so the headers every file
+# pulls in (nlohmann/json, fmt, glm, Vulkan, gtest) are parsed and their templates instantiated
+# once a batch instead of once a file. Measured on the 2-core dev box, Release from clean without
+# ccache: 7.2 min (1085 s of compiler time) as single files, 2.3 min as batches of 8 (issue 40).
+# Names at file scope must therefore be unique across files, anonymous namespaces included.
+# -DCMAKE_UNITY_BUILD=OFF builds file by file (one edit then recompiles one file, not a batch).
+if(NOT DEFINED CMAKE_UNITY_BUILD)
+  set(CMAKE_UNITY_BUILD ON)
+endif()
+set(CMAKE_UNITY_BUILD_BATCH_SIZE 8)
+
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
@@ -99,7 +110,9 @@ target_link_libraries(afterglow PRIVATE afterglow_lib CLI11::CLI11)
 enable_testing()
 file(GLOB_RECURSE TEST_SOURCES CONFIGURE_DEPENDS tests/*.cpp)
 add_executable(afterglow_tests ${TEST_SOURCES} $<TARGET_OBJECTS:imgui_stb>)
-target_compile_options(afterglow_tests PRIVATE ${WARNINGS})
+# -Wno-subobject-linkage: in a unity batch a test file is not the "main file", so GCC warns that
+# each TEST_F's class derives from a fixture in an anonymous namespace; within one file that is fine.
+target_compile_options(afterglow_tests PRIVATE ${WARNINGS} -Wno-subobject-linkage)
 target_compile_definitions(afterglow_tests PRIVATE
   AFTERGLOW_EXE="$<TARGET_FILE:afterglow>")
 target_include_directories(afterglow_tests PRIVATE tests)

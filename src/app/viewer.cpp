@@ -6,6 +6,7 @@
 
 #include <chrono>
 #include <cstdio>
+#include <thread>
 
 #include "app/frame_clock.h"
 #include "app/gpu_session.h"
@@ -43,8 +44,24 @@ struct Loop {
         SDL_Event ev;
         while (SDL_PollEvent(&ev))
             if (handleSdlEvent(st, ev, in, window)) haveSwapchain = false;
-        while (nextEvent < script.size() && script[nextEvent].frame <= st.frame) applyScriptEvent(st, script[nextEvent++], in, window);
+        while (nextEvent < script.size() && script[nextEvent].frame <= st.frame) {
+            const ScriptEvent& e = script[nextEvent++];
+            if (e.action == "wait_reloads") waitForReloads(int(e.value));
+            else applyScriptEvent(st, e, in, window);
+        }
         return in;
+    }
+
+    // A script's wait_reloads: the frame holds until the watcher has tried `count` shader reloads
+    // since the start, so a script that edits shaders plays the same however long a frame or a
+    // compile takes. After 120 s it gives up and says so; the script then goes on.
+    void waitForReloads(int count) {
+        const Clock::time_point start = Clock::now();
+        while (st.reloads < count && Clock::now() - start < std::chrono::seconds(120)) {
+            std::this_thread::sleep_for(std::chrono::milliseconds(20));
+            watchShaders(Clock::now());
+        }
+        if (st.reloads < count) log::error("script: wait_reloads {}: only {} shader reload(s) after 120 s", count, st.reloads);
     }
 
     void watchShaders(Clock::time_point now) {

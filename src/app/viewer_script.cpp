@@ -22,7 +22,7 @@ std::vector<ScriptEvent> loadScript(const std::string& path) {
     const std::vector<std::string> actions = {
         "key",        "mouse",          "screenshot",   "window_screenshot", "toggle",         "set",          "resize",    "minimize",
         "restore",    "split",          "print_camera", "print_timings",     "reload_shaders", "add_keyframe", "play_path", "save_path",
-        "debug_view", "debug_exposure", "memory",       "frame_scene",       "focus",          "quit"};
+        "debug_view", "debug_exposure", "memory",       "frame_scene",       "focus",          "wait_reloads", "quit"};
     for (size_t i = 0; i < events->size(); ++i) {
         JsonObject o((*events)[i], fmt::format("events[{}]", i), path);
         ScriptEvent e;
@@ -45,6 +45,9 @@ std::vector<ScriptEvent> loadScript(const std::string& path) {
         } else if (found == "debug_exposure") {
             if (!v.is_number() || !std::isfinite(v.get<double>()) || std::abs(v.get<double>()) > 64)
                 o.fail(found, "expected EV in [-64, 64]");
+            e.value = v.get<float>();
+        } else if (found == "wait_reloads") {
+            if (!v.is_number_integer() || v.get<int64_t>() < 1 || v.get<int64_t>() > 1000) o.fail(found, "expected a count in [1, 1000]");
             e.value = v.get<float>();
         } else if (found == "key" || found == "screenshot" || found == "window_screenshot" || found == "toggle" || found == "set" ||
                    found == "save_path" || found == "debug_view" || found == "memory") {

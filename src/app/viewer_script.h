@@ -11,11 +11,11 @@ struct ScriptEvent {
     int frame = 0;
     std::string action;  // key | mouse | screenshot | window_screenshot | toggle | set | resize | minimize | restore |
                          // split | print_camera | print_timings | reload_shaders | add_keyframe | play_path |
-                         // save_path | debug_view | debug_exposure | memory | frame_scene | quit
+                         // save_path | debug_view | debug_exposure | memory | frame_scene | wait_reloads | quit
     std::string text;    // key name, path, effect, assignment
     bool down = true;
     glm::vec2 xy{0.0f};
-    float value = 0.0f;  // debug_exposure: EV
+    float value = 0.0f;  // debug_exposure: EV; wait_reloads: the count of shader reloads to wait for
 };
 
 // Throws Error(path, ...) on malformed scripts.

@@ -101,6 +101,7 @@ void ViewerState::focusAt(glm::vec2 uv) {
 }
 
 void ViewerState::reloadShaders() {
+    ++reloads;
     try {
         renderer->pipelines().reloadAll();
         if (rendererB) rendererB->pipelines().reloadAll();

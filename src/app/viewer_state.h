@@ -51,6 +51,7 @@ struct ViewerState {
     CameraControl camera;
     CameraInput held;
     bool looking = false, quit = false, minimized = false, showUi = true, reloadNow = false;
+    int reloads = 0;          // shader reloads tried (applied or failed), for a script's wait_reloads
     std::string pendingShot;  // path stem of the next screenshot; "" = none
     bool shotExr = false;
     std::string pendingWindowShot;  // the window as seen, UI included

@@ -74,9 +74,9 @@ unsigned keywordBit(std::string_view key) {
     return 0;
 }
 
-class Parser {
+class LutParser {
 public:
-    Parser(const std::string& name, size_t textBytes) : name_(name), textBytes_(textBytes) {}
+    LutParser(const std::string& name, size_t textBytes) : name_(name), textBytes_(textBytes) {}
     CubeLut run(std::string_view text);
 
 private:
@@ -103,7 +103,7 @@ private:
     size_t domainLine_ = 0;  // the last line that set the domain
 };
 
-CubeLut Parser::run(std::string_view text) {
+CubeLut LutParser::run(std::string_view text) {
     if (text.starts_with("\xEF\xBB\xBF")) text.remove_prefix(3);  // UTF-8 byte order mark
     while (!text.empty()) {
         size_t end = text.find('\n');
@@ -117,14 +117,14 @@ CubeLut Parser::run(std::string_view text) {
     return std::move(lut_);
 }
 
-void Parser::parseLine(std::string_view text) {
+void LutParser::parseLine(std::string_view text) {
     Words w = splitWords(text);
     if (w.count == 0 || w.at[0][0] == '#') return;  // blank or a comment
     if (isKeyword(w.at[0])) keyword(w, text);
     else row(w);
 }
 
-void Parser::keyword(const Words& w, std::string_view text) {
+void LutParser::keyword(const Words& w, std::string_view text) {
     std::string_view key = w.at[0];
     if (key == "LUT_1D_SIZE" || key == "LUT_1D_INPUT_RANGE") fail(fmt::format("1D LUTs are not supported ({})", key));
     unsigned bit = keywordBit(key);
@@ -148,7 +148,7 @@ void Parser::keyword(const Words& w, std::string_view text) {
 
 // The spec quotes the title; some writers do not (TITLE Warm look), and the title changes no
 // colour, so an unquoted one is taken as the rest of the line. Half-quoted ones are refused.
-void Parser::title(std::string_view rest) {
+void LutParser::title(std::string_view rest) {
     if (rest.find('"') == std::string_view::npos) {
         lut_.title = std::string(rest);
         return;
@@ -159,7 +159,7 @@ void Parser::title(std::string_view rest) {
     lut_.title = std::string(inner);
 }
 
-void Parser::sizeKeyword(const Words& w) {
+void LutParser::sizeKeyword(const Words& w) {
     expectCount(w, 1, 1, "LUT_3D_SIZE");
     std::string_view s = w.at[1];
     uint64_t n = 0;
@@ -171,7 +171,7 @@ void Parser::sizeKeyword(const Words& w) {
     lut_.size = uint32_t(n);
 }
 
-void Parser::row(const Words& w) {
+void LutParser::row(const Words& w) {
     if (lut_.size == 0) fail("table data before LUT_3D_SIZE");
     if (lut_.table.empty()) {
         checkDomain();  // the keywords are complete
@@ -182,19 +182,19 @@ void Parser::row(const Words& w) {
     lut_.table.push_back(triple(w, 0, "a table row"));
 }
 
-void Parser::expectCount(const Words& w, size_t first, size_t count, std::string_view what) const {
+void LutParser::expectCount(const Words& w, size_t first, size_t count, std::string_view what) const {
     size_t n = w.count - first;
     if (n < count) fail(fmt::format("{} needs {} number{}, found {}", what, count, count == 1 ? "" : "s", n));
     if (n > count)
         fail(fmt::format("{} needs {} number{}; found more: {}", what, count, count == 1 ? "" : "s", quoted(w.at[first + count])));
 }
 
-glm::vec3 Parser::triple(const Words& w, size_t first, std::string_view what) const {
+glm::vec3 LutParser::triple(const Words& w, size_t first, std::string_view what) const {
     expectCount(w, first, 3, what);
     return {number(w.at[first]), number(w.at[first + 1]), number(w.at[first + 2])};
 }
 
-float Parser::number(std::string_view w) const {
+float LutParser::number(std::string_view w) const {
     double d = 0;
     auto [end, ec] = std::from_chars(w.data(), w.data() + w.size(), d);
     if (ec == std::errc::invalid_argument || end != w.data() + w.size()) fail(fmt::format("{} is not a number", quoted(w)));
@@ -205,7 +205,7 @@ float Parser::number(std::string_view w) const {
     return float(d);
 }
 
-void Parser::checkDomain() const {
+void LutParser::checkDomain() const {
     for (int k = 0; k < 3; ++k)
         if (!(lut_.domainMin[k] < lut_.domainMax[k]))
             fail(fmt::format("the domain's minimum must be below its maximum ({}: {} is not below {})",
@@ -213,7 +213,7 @@ void Parser::checkDomain() const {
                  domainLine_);
 }
 
-void Parser::finish() const {
+void LutParser::finish() const {
     if (lut_.size == 0) throw Error(name_, "no LUT_3D_SIZE: not a 3D LUT");
     if (lut_.table.empty()) checkDomain();
     if (lut_.table.size() != entries())
@@ -271,7 +271,7 @@ glm::vec3 sampleTetrahedral(const CubeLut& lut, const Cell& cell) {
 
 }  // namespace
 
-CubeLut parseCubeLut(std::string_view text, const std::string& name) { return Parser(name, text.size()).run(text); }
+CubeLut parseCubeLut(std::string_view text, const std::string& name) { return LutParser(name, text.size()).run(text); }
 
 CubeLut loadCubeLut(const std::filesystem::path& path) { return parseCubeLut(readTextFile(path), path.string()); }
 

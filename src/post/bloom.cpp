@@ -10,7 +10,7 @@ namespace afterglow::post {
 
 namespace {
 
-using Push = shader::BloomPush;
+using shader::BloomPush;
 
 constexpr VkFormat kFormat = VK_FORMAT_R16G16B16A16_SFLOAT;
 
@@ -34,18 +34,18 @@ BloomSettings matchedGaussian(const BloomSettings& pyramid) {
 
 graph::ResourceId addBloom(PostContext& pc, graph::ResourceId hdr, const BloomSettings& s) {
     auto pipe = [&](const char* entry) -> const gpu::Pipeline& {
-        return pc.pipelines.compute({"post/bloom.hlsl", entry, VK_SHADER_STAGE_COMPUTE_BIT, {}}, sizeof(Push));
+        return pc.pipelines.compute({"post/bloom.hlsl", entry, VK_SHADER_STAGE_COMPUTE_BIT, {}}, sizeof(BloomPush));
     };
     const uint32_t w = pc.frame.width, h = pc.frame.height;
     // The variant, the levels and the iterations shape the graph; the numbers are read from the
     // live settings when each pass is recorded, so moving them never rebuilds it. `fill` sets the
     // pass's own fields from them.
-    using Fill = void (*)(Push&, const BloomSettings&);
+    using Fill = void (*)(BloomPush&, const BloomSettings&);
     const BloomSettings* sp = &s;
     // Every entry of bloom.hlsl reads two images and the dirt (only the composite uses it).
     const graph::ResourceId dirt = importLensDirt(pc, s.dirt, "bloom.dirt");
     auto pass = [&](const std::string& name, const char* entry, graph::ResourceId a, graph::ResourceId b, uint32_t ow, uint32_t oh,
-                    Push fixed, Fill fill) {
+                    BloomPush fixed, Fill fill) {
         const graph::ResourceDecl& in = pc.graph.resource(a);
         fixed.outSize[0] = ow;
         fixed.outSize[1] = oh;
@@ -53,7 +53,7 @@ graph::ResourceId addBloom(PostContext& pc, graph::ResourceId hdr, const BloomSe
         fixed.texelA[1] = 1.0f / float(in.height);
         return addFullscreenPass(pc, "bloom." + name, pipe(entry), {a, b, dirt}, "bloom." + name, ow, oh, kFormat,
                                  pushWhenRecorded([sp, fixed, fill] {
-                                     Push p = fixed;
+                                     BloomPush p = fixed;
                                      p.threshold = sp->threshold;
                                      p.knee = sp->pyramid.knee;
                                      p.intensity = sp->intensity;
@@ -67,11 +67,11 @@ graph::ResourceId addBloom(PostContext& pc, graph::ResourceId hdr, const BloomSe
         graph::ResourceId cur = pass("bright", "brightPass", hdr, hdr, w, h, {}, nullptr);
         for (int i = 0; i < s.gaussian.iterations; ++i) {
             graph::ResourceId hz = pass(fmt::format("blur{}h", i), "blur", cur, cur, w, h, {},
-                                        [](Push& p, const BloomSettings& b) { p.direction[0] = b.radius; });
+                                        [](BloomPush& p, const BloomSettings& b) { p.direction[0] = b.radius; });
             cur = pass(fmt::format("blur{}v", i), "blur", hz, hz, w, h, {},
-                       [](Push& p, const BloomSettings& b) { p.direction[1] = b.radius; });
+                       [](BloomPush& p, const BloomSettings& b) { p.direction[1] = b.radius; });
         }
-        Push comp{};
+        BloomPush comp{};
         comp.mode = 0;
         return pass("composite", "composite", hdr, cur, w, h, comp, nullptr);
     }
@@ -83,7 +83,7 @@ graph::ResourceId addBloom(PostContext& pc, graph::ResourceId hdr, const BloomSe
     for (int i = 0; i < s.pyramid.levels; ++i) {
         lw = std::max(1u, lw / 2);
         lh = std::max(1u, lh / 2);
-        Push p{};
+        BloomPush p{};
         p.firstLevel = i == 0;
         cur = pass(fmt::format("down{}", i), "downsample", cur, cur, lw, lh, p, nullptr);
         down.push_back(cur);
@@ -93,9 +93,9 @@ graph::ResourceId addBloom(PostContext& pc, graph::ResourceId hdr, const BloomSe
     for (int i = int(down.size()) - 2; i >= 0; --i) {
         const graph::ResourceDecl& d = pc.graph.resource(down[size_t(i)]);
         up = pass(fmt::format("up{}", i), "upsample", up, down[size_t(i)], d.width, d.height, {},
-                  [](Push& p, const BloomSettings& b) { p.scale = b.radius; });
+                  [](BloomPush& p, const BloomSettings& b) { p.scale = b.radius; });
     }
-    Push comp{};
+    BloomPush comp{};
     comp.mode = 1;
     comp.scale = 1.0f / float(down.size());
     return pass("composite", "composite", hdr, up, w, h, comp, nullptr);

@@ -24,15 +24,15 @@ CircleOfConfusion circleOfConfusion(const FrameInputs& f, const DofSettings& s) 
 
 namespace {
 
-using Push = shader::DofPush;
+using shader::DofPush;
 constexpr VkFormat kLayerFormat = VK_FORMAT_R16G16B16A16_SFLOAT;
 
 glm::uvec2 tileGrid(const FrameInputs& f) { return {(f.width + DOF_TILE - 1) / DOF_TILE, (f.height + DOF_TILE - 1) / DOF_TILE}; }
 
 // Every pass's push constants, from this frame and the live settings (read when recorded).
-Push dofPush(const FrameInputs& f, const DofSettings& s, glm::uvec2 outSize) {
+DofPush dofPush(const FrameInputs& f, const DofSettings& s, glm::uvec2 outSize) {
     CircleOfConfusion c = circleOfConfusion(f, s);
-    Push p{};
+    DofPush p{};
     p.proj = {f.proj[0][0], f.proj[1][1], f.proj[2][2], f.proj[3][2]};
     p.lens = {c.scale, c.focusDistance, c.maxRadius, s.blades >= 3 ? float(s.blades) : 0.0f};
     p.focusPoint = {s.focusX, s.focusY};
@@ -59,7 +59,7 @@ struct Output {
 std::vector<graph::ResourceId> addDofPass(PostContext& pc, const DofSettings& s, const std::string& name, const std::string& file,
                                           const std::string& entry, std::vector<std::pair<std::string, std::string>> defines,
                                           const std::vector<graph::ResourceId>& inputs, const std::vector<Output>& outputs) {
-    const gpu::Pipeline& pipe = pc.pipelines.compute({file, entry, VK_SHADER_STAGE_COMPUTE_BIT, std::move(defines)}, sizeof(Push));
+    const gpu::Pipeline& pipe = pc.pipelines.compute({file, entry, VK_SHADER_STAGE_COMPUTE_BIT, std::move(defines)}, sizeof(DofPush));
     std::vector<graph::ResourceId> outs;
     gpu::Context* ctx = &pc.ctx;
     VkSampler sampler = pc.samplers.linearClamp.handle();
@@ -81,7 +81,7 @@ std::vector<graph::ResourceId> addDofPass(PostContext& pc, const DofSettings& s,
             d.sampler(n, sampler);
             for (uint32_t i = 0; i < outs.size(); ++i) d.storage(n + 1 + i, p.image(outs[i]).view());
             d.push(*ctx, p.cmd, pipe);
-            Push push = dofPush(*fp, *sp, size);
+            DofPush push = dofPush(*fp, *sp, size);
             gpu::pushConstants(p.cmd, pipe, &push, sizeof(push));
             gpu::dispatch2D(p.cmd, size.x, size.y);
         });

@@ -9,7 +9,7 @@ namespace afterglow::post {
 
 namespace {
 
-using Push = shader::MotionBlurPush;
+using shader::MotionBlurPush;
 
 constexpr VkFormat kColorFormat = VK_FORMAT_R16G16B16A16_SFLOAT;
 constexpr VkFormat kTileFormat = VK_FORMAT_R16G16_SFLOAT;  // a half-motion in pixels
@@ -17,8 +17,8 @@ constexpr VkFormat kTileFormat = VK_FORMAT_R16G16_SFLOAT;  // a half-motion in p
 // This frame's values and the live settings, read when each pass is recorded: moving the shutter
 // scale or the radius never rebuilds the graph. (The sample count is read here too; being a whole
 // number, it is part of the chain's shape key all the same.)
-Push motionBlurPush(const MotionBlurSettings& s, const FrameInputs& f) {
-    Push p{};
+MotionBlurPush motionBlurPush(const MotionBlurSettings& s, const FrameInputs& f) {
+    MotionBlurPush p{};
     p.size = {f.width, f.height};
     // The share of the frame's motion made while the shutter is open (½: the blur spans ± half of
     // it). Without a previous frame the velocity means nothing: no blur.
@@ -37,7 +37,7 @@ Push motionBlurPush(const MotionBlurSettings& s, const FrameInputs& f) {
 }
 
 const gpu::Pipeline& pipeline(PostContext& pc, const char* file, const char* entry) {
-    return pc.pipelines.compute({file, entry, VK_SHADER_STAGE_COMPUTE_BIT, {}}, sizeof(Push));
+    return pc.pipelines.compute({file, entry, VK_SHADER_STAGE_COMPUTE_BIT, {}}, sizeof(MotionBlurPush));
 }
 
 // TileMax (two passes: rows of K pixels, then K rows) and NeighborMax. The images are sized for

@@ -8,7 +8,7 @@ namespace afterglow::post {
 
 namespace {
 
-using Push = shader::PyramidPush;
+using shader::PyramidPush;
 
 // Levels one dispatch writes of each pyramid: four, the last three from groupshared memory (its
 // 8×8 threads' texels reduced to 4×4, 2×2, 1).
@@ -25,7 +25,7 @@ const gpu::Pipeline& reducePipeline(PostContext& pc, uint32_t depthLevels, uint3
          "reduce",
          VK_SHADER_STAGE_COMPUTE_BIT,
          {{"DEPTH_LEVELS", std::to_string(depthLevels)}, {"COLOR_LEVELS", std::to_string(colorLevels)}, {"FIRST", first ? "1" : "0"}}},
-        sizeof(Push));
+        sizeof(PyramidPush));
 }
 
 // What one dispatch binds of a pyramid at `base` (pyramid.hlsl: source, the level before, four
@@ -101,7 +101,7 @@ Pyramids addPyramids(PostContext& pc, uint32_t depthLevels, graph::ResourceId co
                 if (cn > 0) bindLevels(d, 6, p.image(colorSource).view(), p.image(color), first, cn);
                 gpu::bindPipeline(p.cmd, *pipe);
                 d.push(*ctx, p.cmd, *pipe);
-                Push push{depthSize, {w, h}, colorSize, first, 0};
+                PyramidPush push{depthSize, {w, h}, colorSize, first, 0};
                 gpu::pushConstants(p.cmd, *pipe, push);
                 glm::uvec2 grid = dn > 0 ? levelSize(depthSize, first) : levelSize(colorSize, first);
                 gpu::dispatch2D(p.cmd, grid.x, grid.y);

@@ -76,16 +76,16 @@ std::vector<graph::ResourceId> addSsrPass(PostContext& pc, const std::string& na
 
 const char* variantDefine(SsrVariant v) { return v == SsrVariant::linear ? "0" : v == SsrVariant::dda ? "1" : "2"; }
 
-using Push = shader::SsrPush;
+using shader::SsrPush;
 
 // The push constants of every ssr.hlsl pass, read from the live settings when it is recorded.
-std::function<Push()> ssrPush(const PostContext& pc, const SsrSettings& s, float depthLevels, float colorLevels) {
+std::function<SsrPush()> ssrPush(const PostContext& pc, const SsrSettings& s, float depthLevels, float colorLevels) {
     const FrameInputs* fp = &pc.frame;
     const SsrSettings* sp = &s;
     return [fp, sp, depthLevels, colorLevels]() {
         const FrameInputs& f = *fp;
         const SsrSettings& s = *sp;
-        Push push{};
+        SsrPush push{};
         push.proj = {f.proj[0][0], f.proj[1][1], f.proj[2][2], f.proj[3][2]};
         glm::mat3 r(f.invView);  // columns; the shader wants rows
         push.invView0 = {r[0][0], r[1][0], r[2][0], colorLevels};
@@ -113,7 +113,7 @@ std::function<Push()> ssrPush(const PostContext& pc, const SsrSettings& s, float
 struct Traced {
     graph::ResourceId reflection = -1, hits = -1;
 };
-Traced addTrace(PostContext& pc, graph::ResourceId hdr, const SsrSettings& s, SsrPassIo trace, const std::function<Push()>& makePush,
+Traced addTrace(PostContext& pc, graph::ResourceId hdr, const SsrSettings& s, SsrPassIo trace, const std::function<SsrPush()>& makePush,
                 const std::vector<std::pair<std::string, std::string>>& defines) {
     const bool stochastic = stochasticGlossy(s, pc.frame.accumulates);
     const char* entry = stochastic ? "traceStochastic" : "main";
@@ -124,12 +124,12 @@ Traced addTrace(PostContext& pc, graph::ResourceId hdr, const SsrSettings& s, Ss
         trace.outputs.push_back({6, "ssr.reflection", VK_FORMAT_R16G16B16A16_SFLOAT, graph::ViewAs::Alpha});  // debug view: where it hit
     }
     if (s.statistics) trace.outputs.push_back({12, "ssr.hits"});
-    const gpu::Pipeline& pipe = pc.pipelines.compute({"post/ssr.hlsl", entry, VK_SHADER_STAGE_COMPUTE_BIT, defines}, sizeof(Push));
+    const gpu::Pipeline& pipe = pc.pipelines.compute({"post/ssr.hlsl", entry, VK_SHADER_STAGE_COMPUTE_BIT, defines}, sizeof(SsrPush));
     std::vector<graph::ResourceId> traced = addSsrPass(pc, "ssr.trace", pipe, hdr, trace, makePush);
     Traced out{traced[0], s.statistics ? traced.back() : -1};
     if (stochastic) {
         const gpu::Pipeline& resolve =
-            pc.pipelines.compute({"post/ssr.hlsl", "resolveStochastic", VK_SHADER_STAGE_COMPUTE_BIT, defines}, sizeof(Push));
+            pc.pipelines.compute({"post/ssr.hlsl", "resolveStochastic", VK_SHADER_STAGE_COMPUTE_BIT, defines}, sizeof(SsrPush));
         SsrPassIo io{{{8, traced[0]}, {14, traced[1]}}, {{6, "ssr.reflection", VK_FORMAT_R16G16B16A16_SFLOAT, graph::ViewAs::Alpha}}};
         for (auto& [binding, r] : trace.extra)
             if (binding == 18) io.extra.push_back({binding, r});  // the planar reflection, which it takes on its plane
@@ -189,7 +189,7 @@ SsrOutputs addSsr(PostContext& pc, graph::ResourceId hdr, const SsrSettings& s) 
     }
     if (f.specular >= 0 && s.composite == SsrComposite::brdf) {
         // The reflection in place of the environment's specular light (ssr.hlsl's composite entry).
-        const gpu::Pipeline& comp = pc.pipelines.compute({"post/ssr.hlsl", "composite", VK_SHADER_STAGE_COMPUTE_BIT, {}}, sizeof(Push));
+        const gpu::Pipeline& comp = pc.pipelines.compute({"post/ssr.hlsl", "composite", VK_SHADER_STAGE_COMPUTE_BIT, {}}, sizeof(SsrPush));
         out.hdr = addSsrPass(pc, "ssr.composite", comp, hdr, {{{8, out.mask}, {9, f.specular}}, {{6, "ssr.hdr"}}}, makePush)[0];
     } else {
         out.hdr = addMirrorComposite(pc, hdr, out.mask, s);

@@ -11,6 +11,7 @@
 
 #include "core/sanitizer.h"
 #include "support/gpu_fixture.h"
+#include "support/light_demo.h"
 
 using namespace afterglow;
 
@@ -38,11 +39,14 @@ TEST(Bench, FloorIsBytesOverMeasuredBandwidth) {
 }
 
 namespace {
-// Runs `afterglow bench demo ARGS` and reads the report it writes.
+// Runs `afterglow bench SCENE ARGS` on the light demo (test/support/light_demo.h: the demo's
+// render block and post chain on a few shapes, so a frame costs milliseconds on lavapipe, not the
+// demo's 60-90 ms) and reads the report it writes.
 void runBench(const std::string& args, Json& report) {
     test::TempDir dir;
     std::string out = (dir.path / "bench.json").string();
-    std::string cmd = std::string(AFTERGLOW_EXE) + " bench demo " + args + " -o " + out + " >/dev/null 2>&1";
+    std::string cmd =
+        std::string(AFTERGLOW_EXE) + " bench " + test::writeLightDemo(dir.path) + " " + args + " -o " + out + " >/dev/null 2>&1";
     ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
     std::ifstream in(out);
     report = Json::parse(in);

@@ -23,7 +23,7 @@ int run(const std::string& args, std::string& out) {
     return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
-const std::string kModels = "/usr/share/assimp/models/glTF2/";
+const std::string kGltfModels = "/usr/share/assimp/models/glTF2/";
 
 }  // namespace
 
@@ -32,7 +32,7 @@ TEST(ModelOpen, AGltfOrGlbOpensFramedWithLightAndSky) {
     for (std::string model : {"BoxTextured-glTF/BoxTextured.gltf", "2CylinderEngine-glTF-Binary/2CylinderEngine.glb"}) {
         std::string out, png = (dir.path / "depth.png").string();
         // The depth view: sky is dark blue (0, 0, 0.1), geometry grey by its depth.
-        ASSERT_EQ(run("render " + kModels + model + " --width 64 --height 36 --debug-view gbuffer.depth -o " + png, out), 0) << out;
+        ASSERT_EQ(run("render " + kGltfModels + model + " --width 64 --height 36 --debug-view gbuffer.depth -o " + png, out), 0) << out;
         Image d = loadImage(png);
         int geometry = 0;
         for (size_t i = 0; i < d.u8.size(); i += 4) geometry += d.u8[i] > 0;
@@ -42,7 +42,7 @@ TEST(ModelOpen, AGltfOrGlbOpensFramedWithLightAndSky) {
         EXPECT_GT(share, 0.08) << model << ": framed close enough to see";
         EXPECT_LT(share, 0.9) << model << ": all of it in view";
         out.clear();
-        ASSERT_EQ(run("render " + kModels + model + " --width 64 --height 36 -o " + png, out), 0) << out;
+        ASSERT_EQ(run("render " + kGltfModels + model + " --width 64 --height 36 -o " + png, out), 0) << out;
         Image lit = loadImage(png);
         double mean = 0;
         for (size_t i = 0; i < lit.u8.size(); i += 4) mean += lit.u8[i + 1];

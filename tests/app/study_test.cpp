@@ -152,10 +152,11 @@ TEST(Study, SmallStudyReportsEveryEffectAndVariant) {
         for (const std::string& v : post::findEffect(fx)->variants()) {
             const Json& e = ao[std::string(fx) + "=" + v];
             ASSERT_TRUE(e.is_object()) << fx << "=" << v;
-            if (v != "simple")
+            if (v != "simple") {
                 EXPECT_GT(e["psnr_db"].get<double>(), offPsnrLens) << fx << "=" << v << " closer to the accumulated truth than " << off;
+            }
             EXPECT_GT(e["settings"]["effect_ms"].get<double>(), 0.0) << fx << "=" << v;
-            if (std::string(fx) == "dof") EXPECT_TRUE(e["settings"]["flip_out_of_focus"].is_number()) << v;
+            if (std::string(fx) == "dof") { EXPECT_TRUE(e["settings"]["flip_out_of_focus"].is_number()) << v; }
         }
     }
 

@@ -12,6 +12,7 @@
 #include "core/sanitizer.h"
 #include "gpu/shader.h"
 #include "support/gpu_fixture.h"  // TempDir, floorRises
+#include "support/light_demo.h"
 
 using namespace afterglow;
 namespace fs = std::filesystem;
@@ -19,9 +20,9 @@ namespace fs = std::filesystem;
 namespace {
 
 int runViewer(const fs::path& dir, const std::string& script, const std::string& extra = "",
-              const std::string& size = "--width 160 --height 96") {
+              const std::string& size = "--width 160 --height 96", const std::string& scene = "demo") {
     std::ofstream(dir / "script.json") << script;
-    std::string cmd = "xvfb-run -a -s '-screen 0 1024x768x24' " + std::string(AFTERGLOW_EXE) + " view demo " + size +
+    std::string cmd = "xvfb-run -a -s '-screen 0 1024x768x24' " + std::string(AFTERGLOW_EXE) + " view " + scene + " " + size +
                       " --validate --script " + (dir / "script.json").string() + " " + extra + " > " + (dir / "viewer.log").string() +
                       " 2>&1";
     int rc = std::system(cmd.c_str());
@@ -144,7 +145,11 @@ TEST(Viewer, ThreeHundredResizesLeaveMemoryFlat) {
     }
     add(frame, "\"quit\": true");
     events.resize(events.size() - 2);  // the last ",\n"
-    ASSERT_EQ(runViewer(dir.path, "{\"events\": [\n" + events + "]}", "--set render.aa=none"), 0) << log(dir.path);
+    // The light demo: the frame's graph and every resource it resizes, without the demo's models.
+    ASSERT_EQ(runViewer(dir.path, "{\"events\": [\n" + events + "]}", "--set render.aa=none", "--width 160 --height 96",
+                        test::writeLightDemo(dir.path)),
+              0)
+        << log(dir.path);
     std::ifstream in(mem);
     Json samples = Json::parse(in);
     ASSERT_EQ(samples.size(), 24u);
@@ -196,8 +201,9 @@ TEST(Viewer, SuccessfulShaderReloadsKeepRendering) {
 TEST(Viewer, HotReloadEditBreakAndFixEachApply) {
     // Edit the tone mapper (the image darkens), break it (the last good pipeline stays), fix it
     // (the original applies again), each step once the viewer has printed the line before it.
-    // The screenshots are far apart in frames (the watcher looks every 500 ms of wall time and a
-    // frame here takes 10-50 ms), so each step has long finished before the next screenshot.
+    // The script holds its frame (wait_reloads) until the watcher has tried the reload each step
+    // makes, so the order is the same however long a frame or a compile takes on a loaded machine.
+    // The light demo: the frame's machinery with the tone mapper, at a few ms a frame.
     test::TempDir dir;
     fs::path shaders = dir.path / "shaders";
     fs::copy(gpu::ShaderCompiler::defaultRoot(), shaders, fs::copy_options::recursive);
@@ -209,14 +215,17 @@ TEST(Viewer, HotReloadEditBreakAndFixEachApply) {
     std::string d = dir.path.string() + "/";
     std::ofstream(dir.path / "script.json") << R"({"events": [
         {"frame": 2, "screenshot": ")" + d + R"(a.png"},
-        {"frame": 200, "screenshot": ")" + d + R"(b.png"},
-        {"frame": 500, "screenshot": ")" + d + R"(c.png"},
-        {"frame": 501, "quit": true}]})";
+        {"frame": 3, "wait_reloads": 1},
+        {"frame": 5, "screenshot": ")" + d + R"(b.png"},
+        {"frame": 6, "wait_reloads": 2},
+        {"frame": 8, "wait_reloads": 3},
+        {"frame": 10, "screenshot": ")" + d + R"(c.png"},
+        {"frame": 11, "quit": true}]})";
     // The shader cache is keyed by the preprocessed source: the copied shaders hit the shared
     // cache (a cold one costs a minute under ASan), and each edit is compiled anew.
     std::string cmd = "AFTERGLOW_SHADERS=" + shaders.string() + " xvfb-run -a -s '-screen 0 1024x768x24' " + std::string(AFTERGLOW_EXE) +
-                      " view demo --width 96 --height 64 --validate --set render.aa=none --script " + (dir.path / "script.json").string() +
-                      " 2>&1";
+                      " view " + test::writeLightDemo(dir.path) + " --width 96 --height 64 --validate --set render.aa=none --script " +
+                      (dir.path / "script.json").string() + " 2>&1";
     FILE* p = popen(cmd.c_str(), "r");
     ASSERT_NE(p, nullptr);
     // Each step: the line to wait for, and the source to write when it comes.

@@ -9,7 +9,7 @@
 
 using namespace afterglow;
 
-static const std::string kModels = "/usr/share/assimp/models/";
+static const std::string kLoaderModels = "/usr/share/assimp/models/";
 
 static std::string importError(const std::filesystem::path& p) {
     Scene s;
@@ -21,7 +21,7 @@ static std::string importError(const std::filesystem::path& p) {
 
 TEST(Loaders, ObjWithBackslashTexturePaths) {
     Scene s;
-    ImportedModel m = importModel(s, kModels + "OBJ/spider.obj");
+    ImportedModel m = importModel(s, kLoaderModels + "OBJ/spider.obj");
     EXPECT_GT(m.parts.size(), 0u);
     EXPECT_EQ(s.textures.size(), 5u) << "map_Kd paths written with '\\' resolve";
     bool phong = true;
@@ -33,7 +33,7 @@ TEST(Loaders, ObjWithBackslashTexturePaths) {
 
 TEST(Loaders, GltfMetallicRoughnessWithTexture) {
     Scene s;
-    importModel(s, kModels + "glTF2/BoxTextured-glTF/BoxTextured.gltf");
+    importModel(s, kLoaderModels + "glTF2/BoxTextured-glTF/BoxTextured.gltf");
     ASSERT_EQ(s.textures.size(), 1u);
     EXPECT_TRUE(s.textures[0].srgb) << "base colour is sRGB";
     const Material& m = s.materials[size_t(s.meshes[0].material)];
@@ -44,17 +44,17 @@ TEST(Loaders, GltfMetallicRoughnessWithTexture) {
 
 TEST(Loaders, GlbWithEmbeddedTextureAndNodeHierarchy) {
     Scene s;
-    ImportedModel m = importModel(s, kModels + "glTF2/BoxTextured-glTF-Binary/BoxTextured.glb");
+    ImportedModel m = importModel(s, kLoaderModels + "glTF2/BoxTextured-glTF-Binary/BoxTextured.glb");
     ASSERT_EQ(s.textures.size(), 1u);
     EXPECT_GT(s.textures[0].image.width, 0);
     Scene e;
-    ImportedModel engine = importModel(e, kModels + "glTF2/2CylinderEngine-glTF-Binary/2CylinderEngine.glb");
+    ImportedModel engine = importModel(e, kLoaderModels + "glTF2/2CylinderEngine-glTF-Binary/2CylinderEngine.glb");
     EXPECT_GT(engine.parts.size(), e.meshes.size()) << "meshes instanced by several nodes";
 }
 
 TEST(Loaders, GltfNormalMapsAreLinear) {
     Scene s;
-    importModel(s, kModels + "glTF2/ClearCoat-glTF/ClearCoatTest.gltf");
+    importModel(s, kLoaderModels + "glTF2/ClearCoat-glTF/ClearCoatTest.gltf");
     bool sawNormal = false;
     for (const Material& m : s.materials)
         if (m.normalTex >= 0) {
@@ -66,23 +66,23 @@ TEST(Loaders, GltfNormalMapsAreLinear) {
 
 TEST(Loaders, DaeAndPly) {
     Scene s;
-    importModel(s, kModels + "Collada/duck.dae");
+    importModel(s, kLoaderModels + "Collada/duck.dae");
     EXPECT_GT(s.meshes.size(), 0u);
     Scene p;
-    importModel(p, kModels + "PLY/cube.ply");
+    importModel(p, kLoaderModels + "PLY/cube.ply");
     EXPECT_EQ(p.meshes.size(), 1u);
     for (const Vertex& v : p.meshes[0].vertices) EXPECT_NEAR(glm::length(glm::vec3(v.tangent)), 1.0f, 1e-3) << "tangents generated";
 }
 
 TEST(Loaders, NodeSelection) {
     Scene s;
-    ImportedModel m = importModel(s, kModels + "Collada/teapot_instancenodes.DAE", "Teapot01-node");
+    ImportedModel m = importModel(s, kLoaderModels + "Collada/teapot_instancenodes.DAE", "Teapot01-node");
     EXPECT_EQ(m.parts.size(), 1u);
     Scene all;
-    EXPECT_EQ(importModel(all, kModels + "Collada/teapot_instancenodes.DAE").parts.size(), 2u) << "the file instances it twice";
+    EXPECT_EQ(importModel(all, kLoaderModels + "Collada/teapot_instancenodes.DAE").parts.size(), 2u) << "the file instances it twice";
     Scene none;
     try {
-        importModel(none, kModels + "Collada/duck.dae", "no-such-node");
+        importModel(none, kLoaderModels + "Collada/duck.dae", "no-such-node");
         FAIL();
     } catch (const Error& e) { EXPECT_NE(std::string(e.what()).find("no node named 'no-such-node'"), std::string::npos); }
 }
@@ -108,9 +108,9 @@ TEST(Loaders, ImagesRealAndBroken) {
     float maxv = 0;
     for (float v : exr.f32) maxv = std::max(maxv, v);
     EXPECT_GT(maxv, 1.0f) << "HDR values survive";
-    Image jpg = loadImage(kModels + "OBJ/SpiderTex.jpg");
+    Image jpg = loadImage(kLoaderModels + "OBJ/SpiderTex.jpg");
     EXPECT_GT(jpg.width, 0);
-    Image tga = loadImage(kModels + "Collada/duckCM.tga");
+    Image tga = loadImage(kLoaderModels + "Collada/duckCM.tga");
     EXPECT_GT(tga.width, 0);
 
     test::TempDir dir;

@@ -13,8 +13,8 @@
 using namespace afterglow;
 namespace fs = std::filesystem;
 
-static const std::string kModels = "/usr/share/assimp/models/";
-static const fs::path kBox = kModels + "glTF2/BoxTextured-glTF/";
+static const std::string kTextureModels = "/usr/share/assimp/models/";
+static const fs::path kBox = kTextureModels + "glTF2/BoxTextured-glTF/";
 
 namespace {
 
@@ -122,7 +122,7 @@ TEST(Textures, ZaeTexturesAreReadFromTheArchive) {
     for (const char* f : {"Collada/duck.zae", "Collada/human.zae"}) {
         StrictMode strict;  // not found would throw
         Scene s;
-        importModel(s, kModels + f);
+        importModel(s, kTextureModels + f);
         ASSERT_EQ(s.textures.size(), 1u) << f;
         EXPECT_NE(s.textures[0].key.find(".zae#"), std::string::npos) << s.textures[0].key;
         EXPECT_GT(s.textures[0].image.width, 0);
@@ -137,7 +137,7 @@ TEST(Textures, RealFilesWithExportersPathsRender) {
     for (const auto& [f, textures] : files) {
         StrictMode strict;
         Scene s;
-        importModel(s, kModels + f);
+        importModel(s, kTextureModels + f);
         EXPECT_EQ(s.textures.size(), textures) << f;
     }
 }

@@ -6,6 +6,7 @@
 #include "core/math.h"
 #include "render/specular_ibl.h"
 #include "support/gpu_fixture.h"
+#include "support/light_demo.h"
 
 using namespace afterglow;
 using namespace afterglow::test;
@@ -260,7 +261,9 @@ TEST_F(Effects, FxaaReducesEdgeErrorAgainstSupersampledReference) {
 }
 
 TEST_F(Effects, EveryOnOffCombinationRendersCleanly) {
-    Scene scene = parseScene(demoSceneDocument(), "");
+    // The light demo (support/light_demo.h): the demo's render block and effects on a few shapes,
+    // so each of the 160 graphs renders in milliseconds; what is checked is the graph, not the models.
+    Scene scene = parseScene(Json::parse(test::kLightDemo), "");
     render::Renderer r(context(), compiler(), scene);
     render::FrameRequest req;
     req.width = 48;

@@ -17,7 +17,7 @@ namespace {
 
 class LensFlareScreen : public GpuTest {};
 
-constexpr int kW = 160, kH = 90;
+constexpr int kFlareW = 160, kFlareH = 90;
 
 float luma(glm::vec3 c) { return glm::dot(c, glm::vec3(0.2126f, 0.7152f, 0.0722f)); }
 
@@ -30,19 +30,19 @@ struct FlareLayer {
 
 FlareLayer measure(const Image& off, const Image& on, float threshold) {
     FlareLayer m;
-    std::vector<glm::vec3> f(size_t(kW) * kH);
-    for (int y = 0; y < kH; ++y)
-        for (int x = 0; x < kW; ++x) {
+    std::vector<glm::vec3> f(size_t(kFlareW) * kFlareH);
+    for (int y = 0; y < kFlareH; ++y)
+        for (int x = 0; x < kFlareW; ++x) {
             glm::vec3 a = hdrAt(off, x, y), b = hdrAt(on, x, y);
-            f[size_t(y) * kW + x] = b - a;
+            f[size_t(y) * kFlareW + x] = b - a;
             m.brightPass += std::max(luma(a) - threshold, 0.0f);
             m.energy += luma(b - a);
             m.negative += std::max(-luma(b - a), 0.0f);
         }
     double diff = 0, sq = 0;
-    for (int y = 0; y + 1 < kH; ++y)
-        for (int x = 0; x + 1 < kW; ++x) {
-            glm::vec3 c = f[size_t(y) * kW + x], r = f[size_t(y) * kW + x + 1], d = f[size_t(y + 1) * kW + x];
+    for (int y = 0; y + 1 < kFlareH; ++y)
+        for (int x = 0; x + 1 < kFlareW; ++x) {
+            glm::vec3 c = f[size_t(y) * kFlareW + x], r = f[size_t(y) * kFlareW + x + 1], d = f[size_t(y + 1) * kFlareW + x];
             diff += glm::dot(c - r, c - r) + glm::dot(c - d, c - d);
             sq += glm::dot(c, c);
         }
@@ -62,9 +62,9 @@ TEST_F(LensFlareScreen, AddsBoundedSmoothLightFromSeveralCameras) {
                        {"bloom", {{"enabled", false}}},
                        {"fxaa", {{"enabled", false}}},
                        {"lens_flare", {{"enabled", false}}}};
-        Rendered off = renderWithPost(doc, kW, kH);
+        Rendered off = renderWithPost(doc, kFlareW, kFlareH);
         doc["post"]["lens_flare"] = {{"enabled", true}, {"variant", "screen"}};
-        Rendered on = renderWithPost(doc, kW, kH);
+        Rendered on = renderWithPost(doc, kFlareW, kFlareH);
         post::LensFlareSettings defaults;
         FlareLayer m = measure(off.frame.hdr, on.frame.hdr, defaults.screen.threshold);
         std::string at = fmt::format("camera ({}, {}, {}): energy {:.1f}, bright pass {:.1f}, roughness {:.4f}", cam.x, cam.y, cam.z,

@@ -23,7 +23,7 @@ class MotionBlur : public GpuTest {};
 
 namespace {
 
-constexpr float kNear = 0.1f;
+constexpr float kBlurNear = 0.1f;
 
 // An HDR image with its motion (pixels per frame) and each pixel's distance (metres).
 struct Input {
@@ -62,7 +62,7 @@ gpu::Image upload(VkFormat format, uint32_t w, uint32_t h, const std::vector<flo
 
 std::vector<float> blurred(const Input& in, post::MotionBlurSettings s, const Timing& t = {}) {
     std::vector<float> depth(in.distance.size());
-    for (size_t i = 0; i < depth.size(); ++i) depth[i] = kNear / in.distance[i];  // reversed Z, infinite far plane
+    for (size_t i = 0; i < depth.size(); ++i) depth[i] = kBlurNear / in.distance[i];  // reversed Z, infinite far plane
     gpu::Image depthImage = upload(VK_FORMAT_R32_SFLOAT, in.w, in.h, depth);
     gpu::Image velocityImage = upload(VK_FORMAT_R32G32_SFLOAT, in.w, in.h, in.velocity);
     s.enabled = true;
@@ -74,7 +74,7 @@ std::vector<float> blurred(const Input& in, post::MotionBlurSettings s, const Ti
             f.proj = glm::mat4(0.0f);
             f.proj[0][0] = f.proj[1][1] = 1.0f;
             f.proj[2][3] = -1.0f;
-            f.proj[3][2] = kNear;
+            f.proj[3][2] = kBlurNear;
             f.params.dt = t.dt;
             f.params.hasPrevious = t.hasPrevious;
             f.lens.shutter = t.shutter;

@@ -24,7 +24,7 @@ namespace {
 
 class Smaa : public test::GpuTest {};
 
-constexpr uint32_t kW = 64, kH = 48;
+constexpr uint32_t kSmaaW = 64, kSmaaH = 48;
 
 // Emissive shapes on a dark sky: a nearly horizontal slab (4°), slabs at 27°, 45° and 70°, and a
 // sphere (every angle), so that long and short steps, diagonals and curves all occur.
@@ -49,7 +49,7 @@ Json edgeScene(const Json& render = Json::object()) {
 // One frame with exactly `effects` on (the tone mapper off: clamp and encode).
 Image renderWith(const Json& doc, const std::string& effects, const std::function<void(post::ChainSettings&)>& tweak = {}) {
     Scene scene = parseScene(doc, "");
-    return test::renderEffects(scene, kW, kH, effects, 1, tweak);
+    return test::renderEffects(scene, kSmaaW, kSmaaH, effects, 1, tweak);
 }
 
 double meanError(const Image& a, const Image& b, const std::vector<bool>& mask = {}) { return test::meanRgbError(a, b, mask); }
@@ -64,7 +64,7 @@ TEST_F(Smaa, LowersEdgeErrorAgainstSupersamplingAsMuchAsFxaa) {
     Image none = renderWith(edgeScene(), "none"), fxaa = renderWith(edgeScene(), "fxaa"), luma = renderWith(edgeScene(), "smaa");
     Image color =
         renderWith(edgeScene(), "smaa", [](post::ChainSettings& s) { s.get<post::SmaaSettings>().variant = post::SmaaEdges::color; });
-    std::vector<bool> edge(size_t(kW) * kH);  // where the unfiltered frame is off by more than 8 of 255
+    std::vector<bool> edge(size_t(kSmaaW) * kSmaaH);  // where the unfiltered frame is off by more than 8 of 255
     for (size_t px = 0; px < edge.size(); ++px)
         for (size_t c = 0; c < 3; ++c) edge[px] = edge[px] || std::abs(int(none.u8[px * 4 + c]) - int(ref.u8[px * 4 + c])) > 8;
     double eNone = meanError(none, ref), eFxaa = meanError(fxaa, ref), eLuma = meanError(luma, ref), eColor = meanError(color, ref);
@@ -102,26 +102,26 @@ struct TextImage {
 // slope 1/4 (a staircase with 4-pixel steps), white under the line.
 TextImage textImage() {
     TextImage t;
-    t.rgba.assign(size_t(kW) * kH * 4, 1.0f);
-    t.staircaseRef.assign(size_t(kW) * kH, 0.0f);
+    t.rgba.assign(size_t(kSmaaW) * kSmaaH * 4, 1.0f);
+    t.staircaseRef.assign(size_t(kSmaaW) * kSmaaH, 0.0f);
     auto set = [&](int x, int y, float v) {
-        for (int c = 0; c < 3; ++c) t.rgba[(size_t(y) * kW + size_t(x)) * 4 + size_t(c)] = v;
+        for (int c = 0; c < 3; ++c) t.rgba[(size_t(y) * kSmaaW + size_t(x)) * 4 + size_t(c)] = v;
     };
-    for (int y = 0; y < int(kH); ++y)
-        for (int x = 0; x < int(kW); ++x) set(x, y, y < kTextBottom / 2 ? 0.0f : y < kTextBottom ? 0.15f : 0.0f);
+    for (int y = 0; y < int(kSmaaH); ++y)
+        for (int x = 0; x < int(kSmaaW); ++x) set(x, y, y < kTextBottom / 2 ? 0.0f : y < kTextBottom ? 0.15f : 0.0f);
     for (int line = 0; line < 2; ++line)
         for (int g = 0; g < 8; ++g)
             for (int row = 0; row < 7; ++row)
                 for (int col = 0; col < 5; ++col)
                     if (kGlyphs[g][row][col] == '#') set(4 + 7 * g + col, 2 + 11 * line + row, line == 0 ? 1.0f : 0.75f);
-    for (int y = kTextBottom; y < int(kH); ++y)
-        for (int x = 0; x < int(kW); ++x) {
+    for (int y = kTextBottom; y < int(kSmaaH); ++y)
+        for (int x = 0; x < int(kSmaaW); ++x) {
             auto below = [](double px, double py) { return py > 28.0 + 0.25 * px; };
             set(x, y, below(x + 0.5, y + 0.5) ? 1.0f : 0.0f);
             int inside = 0;  // 32 × 32 samples of the pixel: its coverage
             for (int i = 0; i < 32; ++i)
                 for (int j = 0; j < 32; ++j) inside += below(x + (i + 0.5) / 32.0, y + (j + 0.5) / 32.0);
-            t.staircaseRef[size_t(y) * kW + size_t(x)] = float(inside) / 1024.0f;
+            t.staircaseRef[size_t(y) * kSmaaW + size_t(x)] = float(inside) / 1024.0f;
         }
     return t;
 }
@@ -130,11 +130,11 @@ TextImage textImage() {
 double rowsError(const std::vector<float>& a, const std::vector<float>& b, int y0, int y1, bool bIsCoverage = false) {
     double sum = 0.0;
     for (int y = y0; y < y1; ++y)
-        for (int x = 0; x < int(kW); ++x) {
-            size_t px = size_t(y) * kW + size_t(x);
+        for (int x = 0; x < int(kSmaaW); ++x) {
+            size_t px = size_t(y) * kSmaaW + size_t(x);
             sum += std::abs(a[px * 4] - (bIsCoverage ? b[px] : b[px * 4]));
         }
-    return 255.0 * sum / double((y1 - y0) * int(kW));
+    return 255.0 * sum / double((y1 - y0) * int(kSmaaW));
 }
 
 // The mean value of the strokes of the first (white on black) line: 255 when untouched.
@@ -142,16 +142,16 @@ double strokeLevel(const std::vector<float>& out, const std::vector<float>& in) 
     double sum = 0.0;
     int n = 0;
     for (int y = 0; y < kTextBottom / 2; ++y)
-        for (int x = 0; x < int(kW); ++x)
-            if (in[(size_t(y) * kW + size_t(x)) * 4] > 0.5f) {
-                sum += out[(size_t(y) * kW + size_t(x)) * 4];
+        for (int x = 0; x < int(kSmaaW); ++x)
+            if (in[(size_t(y) * kSmaaW + size_t(x)) * 4] > 0.5f) {
+                sum += out[(size_t(y) * kSmaaW + size_t(x)) * 4];
                 ++n;
             }
     return 255.0 * sum / n;
 }
 
 std::vector<float> runSmaa(const std::vector<float>& in, const post::SmaaSettings& s = {}) {
-    return test::runEffect(in, kW, kH, [&](post::PostContext& pc, graph::ResourceId r) { return post::addSmaa(pc, r, s); });
+    return test::runEffect(in, kSmaaW, kSmaaH, [&](post::PostContext& pc, graph::ResourceId r) { return post::addSmaa(pc, r, s); });
 }
 
 }  // namespace
@@ -168,12 +168,12 @@ TEST_F(Smaa, KeepsMostOfOnePixelStrokesAndSmoothsAStaircaseBetterThanFxaa) {
     TextImage t = textImage();
     std::vector<float> smaaOut = runSmaa(t.rgba);
     std::vector<float> fxaaOut = test::runEffect(
-        t.rgba, kW, kH, [](post::PostContext& pc, graph::ResourceId r) { return post::addFxaa(pc, r, post::FxaaSettings{}); });
+        t.rgba, kSmaaW, kSmaaH, [](post::PostContext& pc, graph::ResourceId r) { return post::addFxaa(pc, r, post::FxaaSettings{}); });
     double textSmaa = rowsError(smaaOut, t.rgba, 0, kTextBottom), textFxaa = rowsError(fxaaOut, t.rgba, 0, kTextBottom);
     double levelSmaa = strokeLevel(smaaOut, t.rgba), levelFxaa = strokeLevel(fxaaOut, t.rgba);
-    double stairNone = rowsError(t.rgba, t.staircaseRef, kTextBottom, kH, true);
-    double stairSmaa = rowsError(smaaOut, t.staircaseRef, kTextBottom, kH, true);
-    double stairFxaa = rowsError(fxaaOut, t.staircaseRef, kTextBottom, kH, true);
+    double stairNone = rowsError(t.rgba, t.staircaseRef, kTextBottom, kSmaaH, true);
+    double stairSmaa = rowsError(smaaOut, t.staircaseRef, kTextBottom, kSmaaH, true);
+    double stairFxaa = rowsError(fxaaOut, t.staircaseRef, kTextBottom, kSmaaH, true);
     RecordProperty("text_change_smaa", std::to_string(textSmaa));
     RecordProperty("text_change_fxaa", std::to_string(textFxaa));
     RecordProperty("stroke_level_smaa", std::to_string(levelSmaa));
@@ -193,9 +193,10 @@ TEST_F(Smaa, BothEdgeDetectionsChangeEdgePixelsAndNotFlatAreas) {
     auto flat = [&](int x, int y) {  // the pixel and its 8 neighbours are the same colour
         for (int dy = -1; dy <= 1; ++dy)
             for (int dx = -1; dx <= 1; ++dx) {
-                int u = std::clamp(x + dx, 0, int(kW) - 1), v = std::clamp(y + dy, 0, int(kH) - 1);
+                int u = std::clamp(x + dx, 0, int(kSmaaW) - 1), v = std::clamp(y + dy, 0, int(kSmaaH) - 1);
                 for (int c = 0; c < 3; ++c)
-                    if (none.u8[(size_t(v) * kW + size_t(u)) * 4 + size_t(c)] != none.u8[(size_t(y) * kW + size_t(x)) * 4 + size_t(c)])
+                    if (none.u8[(size_t(v) * kSmaaW + size_t(u)) * 4 + size_t(c)] !=
+                        none.u8[(size_t(y) * kSmaaW + size_t(x)) * 4 + size_t(c)])
                         return false;
             }
         return true;
@@ -203,9 +204,9 @@ TEST_F(Smaa, BothEdgeDetectionsChangeEdgePixelsAndNotFlatAreas) {
     for (post::SmaaEdges variant : {post::SmaaEdges::luma, post::SmaaEdges::color}) {
         Image out = renderWith(edgeScene(), "smaa", [&](post::ChainSettings& s) { s.get<post::SmaaSettings>().variant = variant; });
         int changed = 0, flatChanged = 0, flatCount = 0;
-        for (int y = 0; y < int(kH); ++y)
-            for (int x = 0; x < int(kW); ++x) {
-                size_t i = (size_t(y) * kW + size_t(x)) * 4;
+        for (int y = 0; y < int(kSmaaH); ++y)
+            for (int x = 0; x < int(kSmaaW); ++x) {
+                size_t i = (size_t(y) * kSmaaW + size_t(x)) * 4;
                 bool differs = out.u8[i] != none.u8[i] || out.u8[i + 1] != none.u8[i + 1] || out.u8[i + 2] != none.u8[i + 2];
                 changed += differs;
                 if (flat(x, y)) {
@@ -215,7 +216,7 @@ TEST_F(Smaa, BothEdgeDetectionsChangeEdgePixelsAndNotFlatAreas) {
             }
         const char* name = nameOf(variant);
         RecordProperty(std::string("changed_pixels_") + name, changed);
-        EXPECT_GT(flatCount, int(kW * kH) / 2) << name;
+        EXPECT_GT(flatCount, int(kSmaaW * kSmaaH) / 2) << name;
         EXPECT_EQ(flatChanged, 0) << name << ": flat pixels changed";
         EXPECT_GT(changed, 60) << name << ": edge pixels changed";
     }
@@ -224,20 +225,20 @@ TEST_F(Smaa, BothEdgeDetectionsChangeEdgePixelsAndNotFlatAreas) {
 // A tilted edge between two colours of equal luma: only colour detection sees it. With the
 // effect off neither changes anything and the colour expectation fails.
 TEST_F(Smaa, ColorDetectionSeesAnEdgeOfEqualLuma) {
-    std::vector<float> img(size_t(kW) * kH * 4, 1.0f);
+    std::vector<float> img(size_t(kSmaaW) * kSmaaH * 4, 1.0f);
     const float kRed[3] = {0.8f, 0.2f, 0.2f};
     const float lumaRed = 0.2126f * 0.8f + 0.7152f * 0.2f + 0.0722f * 0.2f;
     const float kGreen[3] = {0.2f, (lumaRed - 0.2126f * 0.2f - 0.0722f * 0.2f) / 0.7152f, 0.2f};  // the same luma
-    for (int y = 0; y < int(kH); ++y)
-        for (int x = 0; x < int(kW); ++x)
+    for (int y = 0; y < int(kSmaaH); ++y)
+        for (int x = 0; x < int(kSmaaW); ++x)
             for (int c = 0; c < 3; ++c)
-                img[(size_t(y) * kW + size_t(x)) * 4 + size_t(c)] = (y + 0.5 > 10.0 + 0.4 * (x + 0.5) ? kRed : kGreen)[c];
+                img[(size_t(y) * kSmaaW + size_t(x)) * 4 + size_t(c)] = (y + 0.5 > 10.0 + 0.4 * (x + 0.5) ? kRed : kGreen)[c];
     auto changedPixels = [&](post::SmaaEdges variant) {
         post::SmaaSettings s;
         s.variant = variant;
         std::vector<float> out = runSmaa(img, s);
         int n = 0;
-        for (size_t px = 0; px < size_t(kW) * kH; ++px) n += std::abs(out[px * 4] - img[px * 4]) > 1.5f / 255.0f;
+        for (size_t px = 0; px < size_t(kSmaaW) * kSmaaH; ++px) n += std::abs(out[px * 4] - img[px * 4]) > 1.5f / 255.0f;
         return n;
     };
     int luma = changedPixels(post::SmaaEdges::luma), color = changedPixels(post::SmaaEdges::color);

@@ -159,7 +159,9 @@ TEST_F(Ssr, AHitWellWithinReachIsWholeAndOneNearItsEndFades) {
         // Measured: medians 1.000 (0.960 linear, 0.690 dda, 0.949 hiz with the fade over the whole reach).
         EXPECT_GT(far[far.size() / 2], 0.99f) << variant << ": the median hit within reach";
         // The linear march's hits at a reach of 3 all lie before its last fifth.
-        if (std::string(variant) != "linear") EXPECT_LT(near[near.size() / 10], 0.95f) << variant << ": hits at the end of a short reach";
+        if (std::string(variant) != "linear") {
+            EXPECT_LT(near[near.size() / 10], 0.95f) << variant << ": hits at the end of a short reach";
+        }
     }
 }
 

@@ -11,12 +11,12 @@ class Vignette : public GpuTest {};
 
 namespace {
 
-constexpr uint32_t kW = 96, kH = 54;
+constexpr uint32_t kVignetteW = 96, kVignetteH = 54;
 
 std::vector<float> vignetteOfWhite(const post::VignetteSettings& s) {
     post::SettingsOf<post::VignetteSettings> settings(s);
     settings.value.enabled = true;
-    return runPointwise(uniformImage(kW, kH, glm::vec3(1.0f)), kW, kH, {{"vignette", &settings}});
+    return runPointwise(uniformImage(kVignetteW, kVignetteH, glm::vec3(1.0f)), kVignetteW, kVignetteH, {{"vignette", &settings}});
 }
 
 }  // namespace
@@ -27,22 +27,25 @@ TEST_F(Vignette, OneAtTheCentreSymmetricMonotonicAndTheAmountAtTheCorners) {
     s.feather = 0.5f;
     s.intensity = 0.6f;
     std::vector<float> img = vignetteOfWhite(s);
-    EXPECT_NEAR(rgbAt(img, kW, kW / 2, kH / 2).r, 1.0f, 1e-3f);
-    for (uint32_t y = 0; y < kH; ++y)
-        for (uint32_t x = 0; x < kW; ++x) {
-            float v = rgbAt(img, kW, x, y).r;
-            EXPECT_NEAR(v, rgbAt(img, kW, kW - 1 - x, y).r, 1e-3f) << x << "," << y;
-            EXPECT_NEAR(v, rgbAt(img, kW, x, kH - 1 - y).r, 1e-3f) << x << "," << y;
+    EXPECT_NEAR(rgbAt(img, kVignetteW, kVignetteW / 2, kVignetteH / 2).r, 1.0f, 1e-3f);
+    for (uint32_t y = 0; y < kVignetteH; ++y)
+        for (uint32_t x = 0; x < kVignetteW; ++x) {
+            float v = rgbAt(img, kVignetteW, x, y).r;
+            EXPECT_NEAR(v, rgbAt(img, kVignetteW, kVignetteW - 1 - x, y).r, 1e-3f) << x << "," << y;
+            EXPECT_NEAR(v, rgbAt(img, kVignetteW, x, kVignetteH - 1 - y).r, 1e-3f) << x << "," << y;
         }
     // Outward along the row, the column and the diagonal through the centre: never brighter.
-    for (uint32_t i = 1; i < kW / 2; ++i) EXPECT_LE(rgbAt(img, kW, kW / 2 + i, kH / 2).r, rgbAt(img, kW, kW / 2 + i - 1, kH / 2).r + 1e-4f);
-    for (uint32_t i = 1; i < kH / 2; ++i) {
-        EXPECT_LE(rgbAt(img, kW, kW / 2, kH / 2 + i).r, rgbAt(img, kW, kW / 2, kH / 2 + i - 1).r + 1e-4f);
-        uint32_t x = kW / 2 + i * kW / kH, px = kW / 2 + (i - 1) * kW / kH;
-        EXPECT_LE(rgbAt(img, kW, x, kH / 2 + i).r, rgbAt(img, kW, px, kH / 2 + i - 1).r + 1e-4f);
+    for (uint32_t i = 1; i < kVignetteW / 2; ++i)
+        EXPECT_LE(rgbAt(img, kVignetteW, kVignetteW / 2 + i, kVignetteH / 2).r,
+                  rgbAt(img, kVignetteW, kVignetteW / 2 + i - 1, kVignetteH / 2).r + 1e-4f);
+    for (uint32_t i = 1; i < kVignetteH / 2; ++i) {
+        EXPECT_LE(rgbAt(img, kVignetteW, kVignetteW / 2, kVignetteH / 2 + i).r,
+                  rgbAt(img, kVignetteW, kVignetteW / 2, kVignetteH / 2 + i - 1).r + 1e-4f);
+        uint32_t x = kVignetteW / 2 + i * kVignetteW / kVignetteH, px = kVignetteW / 2 + (i - 1) * kVignetteW / kVignetteH;
+        EXPECT_LE(rgbAt(img, kVignetteW, x, kVignetteH / 2 + i).r, rgbAt(img, kVignetteW, px, kVignetteH / 2 + i - 1).r + 1e-4f);
     }
     // The corner pixel's centre is just inside distance 1: the full amount, within a pixel's worth.
-    EXPECT_NEAR(rgbAt(img, kW, 0, 0).r, 1.0f - s.intensity, 0.02f);
+    EXPECT_NEAR(rgbAt(img, kVignetteW, 0, 0).r, 1.0f - s.intensity, 0.02f);
 }
 
 TEST_F(Vignette, RoundnessOneIsACircleInPixels) {
@@ -53,12 +56,14 @@ TEST_F(Vignette, RoundnessOneIsACircleInPixels) {
     s.roundness = 1.0f;
     std::vector<float> round = vignetteOfWhite(s);
     // 20 px right of the centre and 20 px below it: the same darkening.
-    float right = rgbAt(round, kW, kW / 2 + 20, kH / 2).r, below = rgbAt(round, kW, kW / 2, kH / 2 + 20).r;
+    float right = rgbAt(round, kVignetteW, kVignetteW / 2 + 20, kVignetteH / 2).r,
+          below = rgbAt(round, kVignetteW, kVignetteW / 2, kVignetteH / 2 + 20).r;
     EXPECT_NEAR(right, below, 0.01f);
     EXPECT_LT(right, 0.99f) << "20 px out is inside the falloff";
     s.roundness = 0.0f;  // the frame's shape: 20 px below is relatively further out than 20 px right
     std::vector<float> frame = vignetteOfWhite(s);
-    EXPECT_LT(rgbAt(frame, kW, kW / 2, kH / 2 + 20).r, rgbAt(frame, kW, kW / 2 + 20, kH / 2).r - 0.02f);
+    EXPECT_LT(rgbAt(frame, kVignetteW, kVignetteW / 2, kVignetteH / 2 + 20).r,
+              rgbAt(frame, kVignetteW, kVignetteW / 2 + 20, kVignetteH / 2).r - 0.02f);
 }
 
 TEST_F(Vignette, BlendsTowardItsColour) {
@@ -68,7 +73,7 @@ TEST_F(Vignette, BlendsTowardItsColour) {
     s.feather = 0.5f;
     s.color = {1.0f, 0.0f, 0.0f};
     std::vector<float> img = vignetteOfWhite(s);
-    glm::vec3 corner = rgbAt(img, kW, 0, 0);
+    glm::vec3 corner = rgbAt(img, kVignetteW, 0, 0);
     EXPECT_NEAR(corner.r, 1.0f, 1e-3f);
     EXPECT_LT(corner.g, 0.05f);
 }

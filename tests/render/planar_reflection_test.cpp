@@ -17,7 +17,7 @@ using namespace afterglow::test;
 
 namespace {
 
-constexpr uint32_t W = 192, H = 108;
+constexpr uint32_t kPlanarW = 192, kPlanarH = 108;
 
 // A white metal slab (the demo's kind of floor: a box whose top is the plane y = 0) under a black
 // sky, seen from above, and a green emissive box high over the floor, above the camera's frame:
@@ -50,8 +50,8 @@ Image reflectionOf(Json doc, bool planar) {
     render::Renderer r(context(), compiler(), scene);
     post::applyEffectList(r.postSettings(), "ssr");
     render::FrameRequest req;
-    req.width = W;
-    req.height = H;
+    req.width = kPlanarW;
+    req.height = kPlanarH;
     req.readLdr = false;
     req.readResource = "ssr.reflection";
     return r.render(req).resource;
@@ -63,9 +63,9 @@ struct Glow {
 };
 Glow lightIn(const Image& img, int c) {
     Glow l;
-    for (uint32_t y = 0; y < H; ++y)
-        for (uint32_t x = 0; x < W; ++x) {
-            double v = img.f32[(size_t(y) * W + x) * 4 + size_t(c)];
+    for (uint32_t y = 0; y < kPlanarH; ++y)
+        for (uint32_t x = 0; x < kPlanarW; ++x) {
+            double v = img.f32[(size_t(y) * kPlanarW + x) * 4 + size_t(c)];
             l.total += v, l.x += v * (x + 0.5), l.y += v * (y + 0.5);
         }
     if (l.total > 0) l.x /= l.total, l.y /= l.total;
@@ -79,7 +79,7 @@ class PlanarReflection : public GpuTest {};
 TEST_F(PlanarReflection, AMirrorFloorShowsWhatIsAboveTheFrameWhereTheReferenceDoes) {
     Json doc = floorUnderAHighBox(0.0);
     Scene scene = parseScene(doc, {});
-    analysis::ReflectionReference rt = analysis::traceReflections(scene, scene.camera, int(W), int(H));
+    analysis::ReflectionReference rt = analysis::traceReflections(scene, scene.camera, int(kPlanarW), int(kPlanarH));
     const Glow truth = lightIn(rt.reflection, 1), planar = lightIn(reflectionOf(doc, true), 1), ssr = lightIn(reflectionOf(doc, false), 1);
     ASSERT_GT(truth.total, 100.0) << "the box's mirror image is in view";
     // The whole image of the box, where the reference has it: the mirrored view is the same
@@ -108,14 +108,14 @@ TEST_F(PlanarReflection, ARoughFloorBlursItAsTheReferenceDoes) {
     // that hit, read thinned by the sky beside the box, lost half the light: 0.48 of it, 11 px.)
     Json doc = floorUnderAHighBox(0.3);
     Scene scene = parseScene(doc, {});
-    analysis::ReflectionReference rt = analysis::traceReflections(scene, scene.camera, int(W), int(H));
+    analysis::ReflectionReference rt = analysis::traceReflections(scene, scene.camera, int(kPlanarW), int(kPlanarH));
     Image planar = reflectionOf(doc, true);
     auto spread = [](const Image& img) {
         Glow l = lightIn(img, 1);
         double m2 = 0;
-        for (uint32_t y = 0; y < H; ++y)
-            for (uint32_t x = 0; x < W; ++x) {
-                double v = img.f32[(size_t(y) * W + x) * 4 + 1], dx = x + 0.5 - l.x, dy = y + 0.5 - l.y;
+        for (uint32_t y = 0; y < kPlanarH; ++y)
+            for (uint32_t x = 0; x < kPlanarW; ++x) {
+                double v = img.f32[(size_t(y) * kPlanarW + x) * 4 + 1], dx = x + 0.5 - l.x, dy = y + 0.5 - l.y;
                 m2 += v * (dx * dx + dy * dy);
             }
         return std::sqrt(m2 / std::max(l.total, 1e-9));
@@ -144,7 +144,7 @@ TEST_F(PlanarReflection, ARoughFloorReflectsTheSkyAsTheReferenceDoes) {
                 {"render", {{"aa", "none"}}},
                 {"camera", {{"position", {0, 1.2, -5}}, {"target", {0, 0.6, 2}}, {"fov", 50.0}}}};
     Scene scene = parseScene(doc, {});
-    analysis::ReflectionReference rt = analysis::traceReflections(scene, scene.camera, int(W), int(H), true);
+    analysis::ReflectionReference rt = analysis::traceReflections(scene, scene.camera, int(kPlanarW), int(kPlanarH), true);
     const Image truth = analysis::displayEncode(rt.reflection);
     auto flipOnFloor = [&](const Image& img) {
         return analysis::maskedMean(analysis::flip(truth, analysis::displayEncode(img)).map, rt.reflectivity);
