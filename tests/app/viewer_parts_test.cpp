@@ -5,6 +5,7 @@
 #include <imgui.h>
 
 #include <algorithm>
+#include <fstream>
 #include <string>
 #include <vector>
 
@@ -14,12 +15,14 @@
 #include "app/path_recorder.h"
 #include "app/settings_ui.h"
 #include "app/viewer_panel.h"
+#include "app/viewer_script.h"
 #include "asset/scene.h"
 #include "post/bloom.h"
 #include "post/chain.h"
 #include "post/lens_flare.h"
 #include "post/ssr.h"
 #include "post/tonemap.h"
+#include "support/gpu_fixture.h"  // TempDir, errorOf
 
 using namespace afterglow;
 using namespace afterglow::view;
@@ -213,4 +216,21 @@ TEST(DynamicResolution, SettlesWhereTheFrameHoldsItsTargetAndStays) {
     // Off: nothing moves.
     d.targetMs = 0.0f;
     EXPECT_FALSE(d.update(1000.0f));
+}
+
+TEST(ViewerScript, WaitReloadsTakesACountAndRejectsAnythingElse) {
+    test::TempDir dir;
+    const std::string path = (dir.path / "script.json").string();
+    auto load = [&](const std::string& events) {
+        std::ofstream(path) << "{\"events\": [" + events + "]}";
+        return loadScript(path);
+    };
+    std::vector<ScriptEvent> ok = load(R"({"frame": 4, "wait_reloads": 3})");
+    ASSERT_EQ(ok.size(), 1u);
+    EXPECT_EQ(ok[0].action, "wait_reloads");
+    EXPECT_EQ(ok[0].value, 3.0f);
+    for (const char* bad : {"0", "1.5", "\"1\"", "1001"})
+        EXPECT_EQ(test::errorOf([&] { load(std::string(R"({"frame": 4, "wait_reloads": )") + bad + "}"); }),
+                  path + ": events[0].wait_reloads: expected a count in [1, 1000]")
+            << bad;
 }
