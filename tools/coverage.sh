@@ -15,7 +15,7 @@ cmake --build --preset coverage
 dir=build/coverage
 find "$dir" -name '*.gcda' -delete
 summary() {  # $1 = label: percent of src/ lines executed, and the JSON for the file list
-  gcovr -r . --filter 'src/' --exclude 'src/third_party/' -j 2 --json-summary "$dir/coverage-$1.json" "$dir" >/dev/null
+  gcovr --gcov-ignore-parse-errors -r . --filter 'src/' --exclude 'src/third_party/' -j 2 --json-summary "$dir/coverage-$1.json" "$dir" >/dev/null
   /usr/bin/python3 -c "import json,sys; j=json.load(open('$dir/coverage-$1.json')); print(f\"$1: {j['line_percent']:.1f}% of {j['line_total']} lines of src/\")"
 }
 ctest --test-dir "$dir" -j2 -E "$(skip_regex)" >"$dir/ctest-set.log" 2>&1 || echo "some tests failed in the set: see $dir/ctest-set.log"
