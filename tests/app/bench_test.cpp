@@ -55,7 +55,7 @@ void runBench(const std::string& args, Json& report) {
 
 TEST(Bench, ShortRunReportsEveryPass) {
     Json j;
-    ASSERT_NO_FATAL_FAILURE(runBench("--resolutions 64x36,96x54 --frames 2 --warmup 1 --validate", j));
+    ASSERT_NO_FATAL_FAILURE(runBench(std::string("--resolutions 64x36,96x54 --frames 2 --warmup 1") + test::validateFlag(), j));
     for (const char* k : {"date", "device", "driver", "timing", "settings", "resolutions", "variants", "scaling", "host_peak_rss_bytes"})
         EXPECT_TRUE(j.contains(k)) << k;
     ASSERT_EQ(j["resolutions"].size(), 2u);

@@ -145,8 +145,8 @@ TEST(Cli, GpuMemoryBudgetFailsCleanly) {
 TEST(Cli, RendersPngExrTimingsAndGraph) {
     afterglow::test::TempDir dir;
     std::string d = dir.path.string() + "/";
-    Result r = run("render demo --width 64 --height 36 --validate -o " + d + "a.png --exr " + d + "a.exr --timings " + d +
-                   "t.json --graph " + d + "g.dot");
+    Result r = run("render demo --width 64 --height 36" + std::string(test::validateFlag()) + " -o " + d + "a.png --exr " + d +
+                   "a.exr --timings " + d + "t.json --graph " + d + "g.dot");
     ASSERT_EQ(r.code, 0) << r.err;
     for (const char* f : {"a.png", "a.exr", "t.json", "g.dot"}) EXPECT_TRUE(fs::exists(dir.path / f)) << f;
     std::ifstream t(dir.path / "t.json");
@@ -275,7 +275,8 @@ TEST(Cli, FramesAdvanceTheScenesTime) {
       "render": {"aa": "none"}
     })";
     std::string scene = (dir.path / "moving.json").string(), d = dir.path.string() + "/";
-    Result seq = run("render " + scene + " --width 64 --height 36 --effects none --validate --frames 3 --fps 2 --frames-dir " + d + "f");
+    Result seq = run("render " + scene + " --width 64 --height 36 --effects none" + std::string(test::validateFlag()) +
+                     " --frames 3 --fps 2 --frames-dir " + d + "f");
     ASSERT_EQ(seq.code, 0) << seq.err;
     double x0 = brightCentreX(dir.path / "f/frame_00000.png"), x1 = brightCentreX(dir.path / "f/frame_00001.png"),
            x2 = brightCentreX(dir.path / "f/frame_00002.png");
@@ -301,8 +302,8 @@ TEST(Cli, TaaFramesConvergeAndEncodeToMp4) {
     std::ofstream(dir.path / "still.json") << R"({"fps": 8, "keyframes": [
       {"time": 0, "position": [0, 0, -3], "target": [0, 0, 0], "fov": 40}, {"time": 1.875, "position": [0, 0, -3], "target": [0, 0, 0], "fov": 40}]})";
     std::string scene = (dir.path / "edge.json").string(), d = dir.path.string() + "/";
-    Result seq = run("render " + scene + " --width 64 --height 36 --effects tonemap,taa --validate --camera-path " + d +
-                     "still.json --frames-dir " + d + "f --video " + d + "v.mp4");
+    Result seq = run("render " + scene + " --width 64 --height 36 --effects tonemap,taa" + std::string(test::validateFlag()) +
+                     " --camera-path " + d + "still.json --frames-dir " + d + "f --video " + d + "v.mp4");
     ASSERT_EQ(seq.code, 0) << seq.err;
     Result ref = run("render " + scene + " --width 64 --height 36 --effects tonemap --set render.aa=ssaa --set render.ssaa_factor=4 -o " +
                      d + "ref.png");

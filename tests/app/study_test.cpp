@@ -29,7 +29,8 @@ TEST(Study, SmallStudyReportsEveryEffectAndVariant) {
       "render": {"shadow_map_size": 256}})";
     std::string out = (dir.path / "report").string();
     std::string cmd = std::string(AFTERGLOW_EXE) + " study " + (dir.path / "tiny.json").string() +
-                      " --width 48 --height 32 --cameras 2 --temporal-frames 6 --lens-samples 32 --validate -o " + out + " >/dev/null 2>&1";
+                      " --width 48 --height 32 --cameras 2 --temporal-frames 6 --lens-samples 32" + std::string(test::validateFlag()) +
+                      " -o " + out + " >/dev/null 2>&1";
     ASSERT_EQ(std::system(cmd.c_str()), 0);
     for (const char* f : {"index.html", "results.json", "results.csv"}) EXPECT_TRUE(std::filesystem::exists(dir.path / "report" / f)) << f;
     std::ifstream in(dir.path / "report/results.json");
@@ -210,8 +211,8 @@ TEST(Study, PartsRunOnlyWhatTheyName) {
     TempDir dir;
     std::string out = (dir.path / "lens").string();
     std::string cmd = std::string(AFTERGLOW_EXE) + " study " + std::string(AFTERGLOW_SOURCE_DIR) +
-                      "/scenes/camera-effects.json --camera teapot --width 48 --height 27 --parts lens --lens-samples 8 --validate -o " +
-                      out + " >/dev/null 2>&1";
+                      "/scenes/camera-effects.json --camera teapot --width 48 --height 27 --parts lens --lens-samples 8" +
+                      std::string(test::validateFlag()) + " -o " + out + " >/dev/null 2>&1";
     ASSERT_EQ(std::system(cmd.c_str()), 0);
     std::ifstream in(dir.path / "lens/results.json");
     Json j = Json::parse(in);

@@ -23,8 +23,8 @@ int runViewer(const fs::path& dir, const std::string& script, const std::string&
               const std::string& size = "--width 160 --height 96", const std::string& scene = "demo") {
     std::ofstream(dir / "script.json") << script;
     std::string cmd = "xvfb-run -a -s '-screen 0 1024x768x24' " + std::string(AFTERGLOW_EXE) + " view " + scene + " " + size +
-                      " --validate --script " + (dir / "script.json").string() + " " + extra + " > " + (dir / "viewer.log").string() +
-                      " 2>&1";
+                      test::validateFlag() + " --script " + (dir / "script.json").string() + " " + extra + " > " +
+                      (dir / "viewer.log").string() + " 2>&1";
     int rc = std::system(cmd.c_str());
     return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
 }
@@ -224,8 +224,8 @@ TEST(Viewer, HotReloadEditBreakAndFixEachApply) {
     // The shader cache is keyed by the preprocessed source: the copied shaders hit the shared
     // cache (a cold one costs a minute under ASan), and each edit is compiled anew.
     std::string cmd = "AFTERGLOW_SHADERS=" + shaders.string() + " xvfb-run -a -s '-screen 0 1024x768x24' " + std::string(AFTERGLOW_EXE) +
-                      " view " + test::writeLightDemo(dir.path) + " --width 96 --height 64 --validate --set render.aa=none --script " +
-                      (dir.path / "script.json").string() + " 2>&1";
+                      " view " + test::writeLightDemo(dir.path) + " --width 96 --height 64" + test::validateFlag() +
+                      " --set render.aa=none --script " + (dir.path / "script.json").string() + " 2>&1";
     FILE* p = popen(cmd.c_str(), "r");
     ASSERT_NE(p, nullptr);
     // Each step: the line to wait for, and the source to write when it comes.
@@ -283,7 +283,7 @@ TEST(Viewer, RecordsACameraPathThatRenderReplaysToFrames) {
     ASSERT_EQ(p["keyframes"].size(), 2u);
     EXPECT_NE(p["keyframes"][0]["position"], p["keyframes"][1]["position"]) << "the camera moved between keyframes";
     EXPECT_NEAR(p["keyframes"][1]["time"].get<double>(), 0.5, 0.05) << "30 frames at 1/60 s";
-    std::string cmd = std::string(AFTERGLOW_EXE) + " render demo --width 64 --height 36 --validate --camera-path " + d +
+    std::string cmd = std::string(AFTERGLOW_EXE) + " render demo --width 64 --height 36" + test::validateFlag() + " --camera-path " + d +
                       "path.json --frames-dir " + d + "frames > /dev/null 2>&1";
     ASSERT_EQ(std::system(cmd.c_str()), 0);
     int frames = 0;

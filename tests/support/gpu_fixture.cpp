@@ -9,7 +9,7 @@ namespace afterglow::test {
 gpu::Context& context() {
     static std::unique_ptr<gpu::Context> ctx = [] {
         gpu::ContextOptions o;
-        o.validate = true;
+        o.validate = kValidate;
         return std::make_unique<gpu::Context>(o);
     }();
     return *ctx;

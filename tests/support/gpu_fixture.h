@@ -11,11 +11,19 @@
 
 #include "asset/scene.h"
 #include "core/error.h"
+#include "core/sanitizer.h"
 #include "gpu/context.h"
 #include "gpu/shader.h"
 #include "render/renderer.h"
 
 namespace afterglow::test {
+
+// The Khronos validation layer: on for every test of the Release suite (every message fails the
+// test), off in the sanitizer builds. Their set checks afterglow's own memory, and the layer,
+// which ASan does not instrument, was a large part of a GPU test's time there (docs/robustness.md).
+inline constexpr bool kValidate = !AFTERGLOW_ASAN;
+// " --validate" for an afterglow command line, as kValidate says.
+inline const char* validateFlag() { return kValidate ? " --validate" : ""; }
 
 gpu::Context& context();
 gpu::ShaderCompiler& compiler();
