@@ -8,7 +8,6 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
-#include "post/registry.h"
 #include "support/gpu_fixture.h"
 
 using namespace afterglow;
@@ -56,26 +55,19 @@ FlareLayer measure(const Image& off, const Image& on, float threshold) {
 TEST_F(LensFlareScreen, AddsBoundedSmoothLightFromSeveralCameras) {
     const std::vector<glm::vec3> cameras = {{0, 2.2f, -10}, {0, 3, -10}, {0, 4, -9}, {2, 3, -8}, {-3, 1.5f, -7}};
     // The demo is loaded once (its models and sky are most of a render's time here); each image
-    // is the first frame of a renderer of its own, as a single `afterglow render` would make it.
+    // is the first frame of a renderer of its own.
     Json doc = demoSceneDocument();
     doc["render"] = {{"aa", "none"}};
     doc["post"] = {{"ssr", {{"enabled", false}}}, {"bloom", {{"enabled", false}}}, {"fxaa", {{"enabled", false}}}};
     Scene scene = parseScene(doc, "");
-    auto renderHdr = [&](glm::vec3 cam, bool flare) {
-        scene.camera.position = cam;
-        render::Renderer r(context(), compiler(), scene);
-        r.postSettings().setEnabled("lens_flare", flare);
-        if (flare) post::selectVariant(*post::findEffect("lens_flare"), r.postSettings().at("lens_flare"), "screen");
-        render::FrameRequest req;
-        req.width = kFlareW;
-        req.height = kFlareH;
-        req.readHdr = true;
-        return r.render(req).hdr;
-    };
     for (glm::vec3 cam : cameras) {
-        Image off = renderHdr(cam, false), on = renderHdr(cam, true);
+        scene.camera.position = cam;
+        scene.post["lens_flare"] = {{"enabled", false}};
+        Rendered off = renderScene(scene, kFlareW, kFlareH, true);
+        scene.post["lens_flare"] = {{"enabled", true}, {"variant", "screen"}};
+        Rendered on = renderScene(scene, kFlareW, kFlareH, true);
         post::LensFlareSettings defaults;
-        FlareLayer m = measure(off, on, defaults.screen.threshold);
+        FlareLayer m = measure(off.frame.hdr, on.frame.hdr, defaults.screen.threshold);
         std::string at = fmt::format("camera ({}, {}, {}): energy {:.1f}, bright pass {:.1f}, roughness {:.4f}", cam.x, cam.y, cam.z,
                                      m.energy, m.brightPass, m.roughness);
         RecordProperty(fmt::format("camera_{}_{}_{}", cam.x, cam.y, cam.z), at);

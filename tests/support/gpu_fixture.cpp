@@ -22,7 +22,10 @@ gpu::ShaderCompiler& compiler() {
 }
 
 Rendered renderDoc(const Json& doc, uint32_t width, uint32_t height, const std::filesystem::path& dir, bool postEffects) {
-    Scene scene = parseScene(doc, dir.empty() ? std::filesystem::path() : dir / "scene.json");
+    return renderScene(parseScene(doc, dir.empty() ? std::filesystem::path() : dir / "scene.json"), width, height, postEffects);
+}
+
+Rendered renderScene(const Scene& scene, uint32_t width, uint32_t height, bool postEffects) {
     render::Renderer r(context(), compiler(), scene);
     if (!postEffects) post::applyEffectList(r.postSettings(), "none");
     render::FrameRequest req;

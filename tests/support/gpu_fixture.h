@@ -19,8 +19,8 @@
 namespace afterglow::test {
 
 // The Khronos validation layer: on for every test of the Release suite (every message fails the
-// test), off in the sanitizer builds. Their set checks afterglow's own memory, and the layer,
-// which ASan does not instrument, was a large part of a GPU test's time there (docs/robustness.md).
+// test), off in the sanitizer builds: their set checks afterglow's own memory, which the layer
+// (not instrumented by ASan) does not touch; it took about 10 s of the set's 345 s (docs/robustness.md).
 inline constexpr bool kValidate = !AFTERGLOW_ASAN;
 // " --validate" for an afterglow command line, as kValidate says.
 inline const char* validateFlag() { return kValidate ? " --validate" : ""; }
@@ -37,6 +37,9 @@ struct Rendered {
 // both the HDR and the 8-bit image. With `postEffects` false (tests of the scene passes) every
 // post effect is off and tone mapping is a plain clamp, whatever the document says.
 Rendered renderDoc(const Json& doc, uint32_t width, uint32_t height, const std::filesystem::path& dir = {}, bool postEffects = false);
+// The same for a scene already loaded (its `post` block, camera and render settings as they are
+// now): a test that renders one scene many ways loads its models once.
+Rendered renderScene(const Scene& scene, uint32_t width, uint32_t height, bool postEffects = false);
 inline Rendered renderWithPost(const Json& doc, uint32_t width, uint32_t height) { return renderDoc(doc, width, height, {}, true); }
 
 // Renders `frames` frames of `scene` at width × height with exactly the post effects in
