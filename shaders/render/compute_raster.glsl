@@ -12,8 +12,8 @@
 //   0 setup   one workgroup per cluster (128 triangles of one instance): instance and cluster
 //             bounds against the frustum, then one thread per triangle: fetch, transform,
 //             clip, cull; small triangles rasterized here, large ones queued
-//   1 bin     each queued triangle's 16×16 tiles that its edges may touch become (tile,
-//             triangle) pairs
+//   1 bin     one workgroup per queued triangle: its 16×16 tiles that its edges may touch
+//             become (tile, triangle) pairs
 //   2 tile    one workgroup of 16×16 threads per pair, a pixel each: a screen-filling floor
 //             spreads over many workgroups instead of serialising on one thread
 //   3 unpack  the 64-bit words to the id (R32_UINT) and depth (R32F) images
@@ -36,6 +36,9 @@
 #endif
 #ifndef DEPTH_ONLY
 #define DEPTH_ONLY 0
+#endif
+#ifndef SNAPPED_DEPTH
+#define SNAPPED_DEPTH 0
 #endif
 
 // The frame's uniform block (common/scene_data.hlsli's FrameConstants), as far as it is read here.
@@ -224,8 +227,13 @@ bool setupTri(vec4 c0, vec4 c1, vec4 c2, uint flags, uint id, out Tri t) {
     ivec2 lo = max((min(f0, min(f1, f2)) - HALF + ONE - 1) >> 8, ivec2(0));
     ivec2 hi = min((max(f0, max(f1, f2)) - HALF) >> 8, ivec2(pc.width, pc.height) - 1);
     if (any(greaterThan(lo, hi))) return false;
-    // The depth plane through the unsnapped vertices, as the hardware sets up its interpolation
-    // (snapping moves a tiny triangle's vertices by a large part of its size).
+    // The depth plane's window coordinates: the hardware's convention differs by device
+    // (render/compute_raster.cpp depthFromSnappedVertices). Lavapipe interpolates depth through
+    // the unsnapped vertices, NVIDIA through the snapped ones; on a tiny far triangle snapping
+    // moves a vertex by a large part of its size, so the wrong choice costs ~1e-3 relative depth.
+#if SNAPPED_DEPTH
+    s0 = vec2(f0) / float(ONE), s1 = vec2(f1) / float(ONE), s2 = vec2(f2) / float(ONE);
+#endif
     vec2 d1 = s1 - s0, d2 = s2 - s0;
     float det = d1.x * d2.y - d1.y * d2.x;
     float dz1 = z.y - z.x, dz2 = z.z - z.x;
@@ -341,30 +349,51 @@ bool tileTouched(Tri t, ivec2 tile) {
     return all(lessThanEqual(lo, hi)) && rectTouched(t, lo, hi);
 }
 
+ivec2 tileOf(ivec4 tiles, uint k) {
+    int across = tiles.z - tiles.x + 1;
+    return tiles.xy + ivec2(int(k) % across, int(k) / across);
+}
+
+shared uint groupPairs, groupBase;
+
+// One workgroup per queued triangle, its 64 threads sharing the triangle's tiles: a screen-
+// filling floor's thousands of tiles (16 000 in a 2048² shadow map) are tested 64 at a time, not
+// walked by one thread while the rest of the GPU waits. Each thread counts its tiles, the group
+// reserves their sum in the pair list with one atomic, and each thread writes its own run.
 void binTri(uint slot) {
     Tri t = loadTri(slot);
     ivec4 tiles = t.box / TILE;
-    uint count = 0u;
-    for (int y = tiles.y; y <= tiles.w; ++y)
-        for (int x = tiles.x; x <= tiles.z; ++x) count += tileTouched(t, ivec2(x, y)) ? 1u : 0u;
-    uint base = atomicAdd(pairCount, count);
+    uint total = uint((tiles.z - tiles.x + 1) * (tiles.w - tiles.y + 1)), lane = gl_LocalInvocationIndex;
+    if (lane == 0u) groupPairs = 0u;
+    barrier();
+    uint mine = 0u;
+    for (uint k = lane; k < total; k += 64u) mine += tileTouched(t, tileOf(tiles, k)) ? 1u : 0u;
+    uint at = atomicAdd(groupPairs, mine);
+    barrier();
+    if (lane == 0u) groupBase = atomicAdd(pairCount, groupPairs);
+    barrier();
+    uint base = groupBase, count = groupPairs;
     if (base + count > pc.pairCapacity) {
-        // The list is full: mark what was reserved within it as empty and draw the triangle here.
-        for (uint k = base; k < min(base + count, pc.pairCapacity); ++k) pairs[k] = uvec2(NO_PAIR);
-        atomicAdd(pairOverflow, 1u);
-        rasterRect(t, t.box.xy, t.box.zw);
-        return;
+        // The list is full: mark what was reserved within it as empty and draw the triangle here,
+        // a row per thread.
+        for (uint k = base + lane; k < min(base + count, pc.pairCapacity); k += 64u) pairs[k] = uvec2(NO_PAIR);
+        if (lane == 0u) atomicAdd(pairOverflow, 1u);
+        for (int y = t.box.y + int(lane); y <= t.box.w; y += 64) rasterRect(t, ivec2(t.box.x, y), ivec2(t.box.z, y));
+    } else {
+        at += base;
+        for (uint k = lane; k < total; k += 64u) {
+            ivec2 tile = tileOf(tiles, k);
+            if (tileTouched(t, tile)) pairs[at++] = uvec2(uint(tile.x) | (uint(tile.y) << 16), slot);
+        }
     }
-    for (int y = tiles.y; y <= tiles.w; ++y)
-        for (int x = tiles.x; x <= tiles.z; ++x)
-            if (tileTouched(t, ivec2(x, y))) pairs[base++] = uvec2(uint(x) | (uint(y) << 16), slot);
+    barrier();  // groupPairs and groupBase are read before the next triangle resets them
 }
 
-// A fixed grid of threads striding over the queue (see render/compute_raster.cpp for why).
+// A fixed grid of workgroups striding over the queue (see render/compute_raster.cpp for why).
 layout(local_size_x = 64) in;
 void main() {
     uint n = min(largeCount, pc.largeCapacity);
-    for (uint i = gl_GlobalInvocationID.x; i < n; i += gl_NumWorkGroups.x * 64u) binTri(i);
+    for (uint i = gl_WorkGroupID.x; i < n; i += gl_NumWorkGroups.x) binTri(i);
 }
 
 #elif STAGE == 2

@@ -129,6 +129,7 @@ static DeviceInfo describe(VkPhysicalDevice d) {
     info.driver = fmt::format("{} {}", driver.driverName, driver.driverInfo);
     info.type = deviceTypeName(p2.properties.deviceType);
     info.apiVersion = p2.properties.apiVersion;
+    info.driverId = driver.driverID;
     return info;
 }
 
@@ -275,6 +276,9 @@ void Context::createDevice() {
     f2.features.imageCubeArray = supported.imageCubeArray;
     f2.features.depthClamp = supported.depthClamp;
     f2.features.shaderInt64 = int64_;
+    // Not used by the product's shaders; on so that a double-precision experiment (a reference
+    // for a float formula, as in docs/geometry.md's depth-plane study) runs under validation.
+    f2.features.shaderFloat64 = supported.shaderFloat64;
     geometryShader_ = supported.geometryShader;
     f2.features.geometryShader = geometryShader_;
     // The visibility resolve writes multisampled G-buffers (render/visibility.h).

@@ -25,6 +25,7 @@ struct DeviceInfo {
     std::string driver;
     std::string type;  // discrete, integrated, cpu, ...
     uint32_t apiVersion = 0;
+    VkDriverId driverId = VkDriverId(0);  // which driver, as a number: conventions that differ by driver
 };
 
 class Context {

@@ -44,8 +44,9 @@ constexpr uint32_t kClusterTriangles = 128;  // the setup stage's workgroup size
 // list, rather than an indirect dispatch: their lengths are known only on the GPU, an indirect
 // dispatch would need one more dispatch to turn them into group counts, and the pair list can
 // outgrow the 65535 workgroups a dimension guarantees. The grids fill an H100 (132 SMs) several
-// times over; on lavapipe an idle workgroup costs microseconds.
-constexpr uint32_t kBinGroups = 64, kTileGroups = 1024;
+// times over; on lavapipe an idle workgroup costs microseconds. The bin stage's groups take one
+// triangle each at a time.
+constexpr uint32_t kBinGroups = 512, kTileGroups = 1024;
 
 // A cluster as the shader reads it: (instance, first triangle in its mesh, count, 0), box min, max.
 struct ClusterGpu {
@@ -125,12 +126,13 @@ struct RasterPipelines {
     const gpu::Pipeline *setup, *bin, *tile, *unpack;
 };
 
-RasterPipelines rasterPipelines(gpu::PipelineCache& cache, bool depthOnly) {
+RasterPipelines rasterPipelines(gpu::PipelineCache& cache, const gpu::DeviceInfo& device, bool depthOnly) {
+    std::string snapped = depthFromSnappedVertices(device) ? "1" : "0";
     auto stage = [&](int s) {
         return &cache.compute({"render/compute_raster.glsl",
                                "main",
                                VK_SHADER_STAGE_COMPUTE_BIT,
-                               {{"STAGE", std::to_string(s)}, {"DEPTH_ONLY", depthOnly ? "1" : "0"}}},
+                               {{"STAGE", std::to_string(s)}, {"DEPTH_ONLY", depthOnly ? "1" : "0"}, {"SNAPPED_DEPTH", snapped}}},
                               sizeof(Push));
     };
     return {stage(0), stage(1), stage(2), depthOnly ? nullptr : stage(3)};
@@ -152,7 +154,7 @@ RasterJob makeJob(ScenePassContext& sp, const ComputeRasterTarget& t, bool depth
     // within ±2^29, and the 64-bit edge functions cannot overflow.
     float guard = float(1u << 21) / float(std::max(t.width, t.height));
     Push push{t.width, t.height, st.clusterCount, t.largeCapacity, t.pairCapacity, guard};
-    return {&sp.ctx, &sp.gpu, &st, &t, rasterPipelines(sp.pipelines, depthOnly), push};
+    return {&sp.ctx, &sp.gpu, &st, &t, rasterPipelines(sp.pipelines, sp.ctx.info(), depthOnly), push};
 }
 
 void bindStage(const RasterJob& j, VkCommandBuffer cmd, const gpu::Pipeline& p, VkImageView id = VK_NULL_HANDLE,
@@ -212,6 +214,13 @@ void requireSupport(const gpu::Context& ctx) {
 }
 
 }  // namespace
+
+// Measured against each device's own depth pass (tests/render/compute_raster_test.cpp): NVIDIA's
+// (driver 580, H200) agrees with the plane through the snapped vertices, lavapipe's with the one
+// through the unsnapped vertices; each is off by ~1e-3 relative on small far triangles with the
+// other. Devices not measured yet take lavapipe's, the one the Vulkan spec's wording suggests
+// ("Basic Polygon Rasterization": attributes interpolated from the vertices' framebuffer positions).
+bool depthFromSnappedVertices(const gpu::DeviceInfo& device) { return device.driverId == VK_DRIVER_ID_NVIDIA_PROPRIETARY; }
 
 std::string computeRasterMissing(bool shaderInt64, bool bufferInt64Atomics) {
     if (!shaderInt64) return "shaderInt64";

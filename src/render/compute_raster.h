@@ -14,6 +14,9 @@ namespace afterglow::render {
 std::string computeRasterMissing(bool shaderInt64, bool bufferInt64Atomics);
 // Whether `ctx` can run it; else `missing` (when given) names the feature it lacks.
 bool computeRasterSupported(const gpu::Context& ctx, std::string* missing);
+// Whether the device's own depth pass interpolates depth through the vertices' snapped
+// (8 sub-pixel bit) window positions rather than the exact ones; the compute rasterizer follows.
+bool depthFromSnappedVertices(const gpu::DeviceInfo& device);
 
 // The visibility buffer's ids are 32-bit (shaders/render/visibility_data.hlsli): throws a
 // one-line Error naming render.geometry when the scene draws 2^32 - 1 triangles or more. For

@@ -191,9 +191,16 @@ Raster hardwareRaster(const Scene& s, const glm::mat4& view, const glm::mat4& pr
 // Pixels whose ids differ; where they agree, the largest relative depth difference and the
 // pixels over 1e-6 (the two evaluate the depth plane in different orders: float cancellation on
 // steep planes far from their reference vertex reaches a few 1e-6 on either side).
+// The worst pixel is kept to say where a device's convention differs (docs/geometry.md).
 struct Agreement {
     size_t differing = 0, depthOver1e6 = 0;
     double maxDepthError = 0;
+    size_t worst = 0;
+    float worstA = 0, worstB = 0;
+    std::string describe(uint32_t w) const {
+        return fmt::format("{} ids differ, {} depths over 1e-6, max relative depth error {:.3g} at ({}, {}): {:.9g} against {:.9g}",
+                           differing, depthOver1e6, maxDepthError, worst % w, worst / w, worstA, worstB);
+    }
 };
 Agreement compare(const Raster& a, const Raster& b) {
     Agreement r;
@@ -202,7 +209,7 @@ Agreement compare(const Raster& a, const Raster& b) {
             ++r.differing;
         } else if (a.id[i] != 0) {
             double e = std::abs(double(a.depth[i]) - b.depth[i]) / std::max(1e-30, double(b.depth[i]));
-            r.maxDepthError = std::max(r.maxDepthError, e);
+            if (e > r.maxDepthError) r.maxDepthError = e, r.worst = i, r.worstA = a.depth[i], r.worstB = b.depth[i];
             r.depthOver1e6 += e > 1e-6;
         }
     }
@@ -321,6 +328,7 @@ TEST_F(ComputeRaster, AgreesWithTheHardwareOnTheDemoScene) {
     size_t drawn = size_t(std::count_if(hw.id.begin(), hw.id.end(), [](uint32_t i) { return i != 0; }));
     RecordProperty("differing", std::to_string(a.differing));
     RecordProperty("max_depth_error", fmt::format("{:.3g}", a.maxDepthError));
+    fmt::print("demo {}x{}: {}\n", W, H, a.describe(W));
     EXPECT_GT(drawn, size_t(W * H / 4));
     EXPECT_LE(a.differing, size_t(W * H / 1000)) << a.differing << " of " << W * H << " pixels differ";
     EXPECT_LT(a.maxDepthError, 1e-5);
@@ -341,8 +349,7 @@ TEST_F(ComputeRaster, TrianglesCrossingTheNearPlaneMatchTheHardware) {
     Raster sw = computeRaster(s, view, proj, W, H), hw = hardwareRaster(s, view, proj, W, H);
     Agreement a = compare(sw, hw);
     RecordProperty("differing", std::to_string(a.differing));
-    fmt::print("near plane {}x{}: {} pixels' ids differ, {} depths over 1e-6, max relative depth error {:.3g}\n", W, H, a.differing,
-               a.depthOver1e6, a.maxDepthError);
+    fmt::print("near plane {}x{}: {}\n", W, H, a.describe(W));
     EXPECT_LE(a.differing, size_t(W * H / 1000)) << a.differing << " of " << W * H << " pixels differ";
     EXPECT_LT(a.maxDepthError, 1e-5);
 }
@@ -378,6 +385,49 @@ TEST_F(ComputeRaster, ScreenFillingTriangleGoesThroughTheBinsAndCoversEverything
     EXPECT_EQ(n.pairs, ((W + 15) / 16) * ((H + 15) / 16));
     EXPECT_EQ(n.largeOverflow + n.pairOverflow, 0u);
     for (float d : r.depth) ASSERT_EQ(d, 0.5f);
+}
+
+// The large-triangle path (queue, bin, tile) against the hardware on the shapes that stress it:
+// a screen-filling quad with sloped depth, a floor seen at a grazing angle (long thin tiles of
+// coverage, depth changing fast toward the horizon), and one triangle spanning a 4K frame (more
+// tiles than any bin stage workgroup has threads, 2160 rows).
+TEST_F(ComputeRaster, LargeTrianglesMatchTheHardware) {
+    struct Case {
+        std::string name;
+        Scene scene;
+        glm::mat4 view, proj;
+        uint32_t w, h;
+        double depthBound = 1e-5;
+    };
+    std::vector<Case> cases;
+    cases.push_back({"screen-filling quad",
+                     triangleScene({{{-1.05f, -1.05f, 0.2f}, {1.05f, -1.05f, 0.5f}, {1.05f, 1.05f, 0.8f}},
+                                    {{-1.05f, -1.05f, 0.2f}, {1.05f, 1.05f, 0.8f}, {-1.05f, 1.05f, 0.5f}}}),
+                     kIdentity, kIdentity, 160, 90});
+    Camera low;
+    low.position = {0, 0.02f, 0};
+    low.target = {0, 0.015f, 1};
+    Scene floor = parseScene(Json{{"models", {{{"shape", "plane"}, {"scale", 400.0}}}}}, {});
+    deindex(floor);
+    // The floor is clipped at the near plane under the eye, and its far pixels' depth (≈0.002)
+    // is extrapolated ~500 times the near distance from the clipped vertices: lavapipe's own
+    // depth there is 2.8e-5 from the exact plane (computed in double from the unclipped
+    // triangle), so the bound is 1e-4 here.
+    cases.push_back({"grazing floor", floor, cameraView(low), cameraProj(low, 160, 90), 160, 90, 1e-4});
+    cases.push_back({"4K triangle", triangleScene({{{-1.0f, -1.0f, 0.9f}, {3.0f, -1.0f, 0.1f}, {-1.0f, 3.0f, 0.5f}}}), kIdentity,
+                     kIdentity, 3840, 2160});
+    for (const Case& c : cases) {
+        render::ComputeRasterCounters n;
+        Raster sw = computeRaster(c.scene, c.view, c.proj, c.w, c.h, &n), hw = hardwareRaster(c.scene, c.view, c.proj, c.w, c.h);
+        Agreement a = compare(sw, hw);
+        size_t drawn = size_t(std::count_if(hw.id.begin(), hw.id.end(), [](uint32_t i) { return i != 0; }));
+        fmt::print("{} {}x{}: {} drawn, {} large, {} pairs; {}\n", c.name, c.w, c.h, drawn, n.large, n.pairs, a.describe(c.w));
+        EXPECT_GT(drawn, size_t(c.w) * c.h / 5) << c.name;
+        EXPECT_GE(n.large, 1u) << c.name << ": the binned path ran";
+        EXPECT_EQ(n.largeOverflow + n.pairOverflow, 0u) << c.name;
+        EXPECT_EQ(a.differing, 0u) << c.name;
+        EXPECT_LT(a.maxDepthError, c.depthBound) << c.name;
+    }
 }
 
 TEST_F(ComputeRaster, ShadowMapEqualsTheHardwareOne) {
