@@ -414,8 +414,8 @@ TEST_F(ComputeRaster, LargeTrianglesMatchTheHardware) {
     // depth there is 2.8e-5 from the exact plane (computed in double from the unclipped
     // triangle), so the bound is 1e-4 here.
     cases.push_back({"grazing floor", floor, cameraView(low), cameraProj(low, 160, 90), 160, 90, 1e-4});
-    cases.push_back({"4K triangle", triangleScene({{{-1.0f, -1.0f, 0.9f}, {3.0f, -1.0f, 0.1f}, {-1.0f, 3.0f, 0.5f}}}), kIdentity,
-                     kIdentity, 3840, 2160});
+    cases.push_back({"4K triangle", triangleScene({{{-1.0f, -1.0f, 0.9f}, {3.0f, -1.0f, 0.1f}, {-1.0f, 3.0f, 0.5f}}}), kIdentity, kIdentity,
+                     3840, 2160});
     for (const Case& c : cases) {
         render::ComputeRasterCounters n;
         Raster sw = computeRaster(c.scene, c.view, c.proj, c.w, c.h, &n), hw = hardwareRaster(c.scene, c.view, c.proj, c.w, c.h);
