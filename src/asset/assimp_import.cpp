@@ -18,6 +18,7 @@
 
 #include "core/error.h"
 #include "core/limits.h"
+#include "core/memory.h"
 #include "core/sanitizer.h"
 
 #if AFTERGLOW_ASAN
@@ -56,8 +57,11 @@ void writeAll(int fd, const void* data, size_t size) {
 }
 
 // The child's data segment may grow by limits().maxImportBytes beyond what it inherited (the
-// limit is relative, so it holds under ASan too, whose shadow memory is already mapped).
+// limit is relative, so it holds under ASan too, whose shadow memory is already mapped), and so
+// may what it holds through operator new: the parent's free heap, which the data segment's limit
+// does not see (a long-lived parent has plenty), counts too.
 void limitChildMemory() {
+    limitHeapGrowth(limits().maxImportBytes);
     std::ifstream status("/proc/self/status");
     std::string key;
     size_t kib = 0;

@@ -94,6 +94,8 @@ fs::path checkOutputPath(const fs::path& path) {
     return target;
 }
 
+void forgetInputsOfTheRun() { inputs().clear(); }
+
 // Creates the folder an output goes into, saying so: a typo in -o should not pass unnoticed.
 static void createOutputFolder(const fs::path& target) {
     fs::path dir = target.parent_path();

@@ -22,4 +22,10 @@ struct OwnedHeap {
 OwnedHeap ownedHeap();
 bool ownedHeapCounted();  // false in sanitizer builds (ASan keeps its own operator new)
 
+// From now on operator new fails (std::bad_alloc) once this process holds `bytes` more through it
+// than now, whoever allocates: for a child process that must not outgrow its share
+// (asset/assimp_import.cpp), where RLIMIT_DATA alone lets it reuse the free heap it inherited.
+// No effect in sanitizer builds.
+void limitHeapGrowth(uint64_t bytes);
+
 }  // namespace afterglow

@@ -15,6 +15,7 @@
 #include "core/sanitizer.h"
 
 #if !AFTERGLOW_ASAN
+#include <algorithm>
 #include <atomic>
 #include <cstdlib>
 #include <new>
@@ -26,6 +27,9 @@ namespace {
 
 std::atomic<int64_t> gOwnedBytes{0};
 std::atomic<int64_t> gOwnedBlocks{0};
+// limitHeapGrowth: while on, the bytes operator new may still hand out, whoever asks.
+std::atomic<bool> gLimited{false};
+std::atomic<int64_t> gGrowthLeft{0};
 
 struct alignas(16) Header {
     uint64_t size;
@@ -39,7 +43,9 @@ bool inExecutable(const void* ra) {
 }
 
 void* allocate(std::size_t n, const void* caller, bool nothrow) {
-    void* raw = std::malloc(sizeof(Header) + (n ? n : 1));
+    bool overBudget = gLimited.load(std::memory_order_relaxed) && gGrowthLeft.fetch_sub(int64_t(n)) < int64_t(n);
+    if (overBudget) gGrowthLeft.fetch_add(int64_t(n));
+    void* raw = overBudget ? nullptr : std::malloc(sizeof(Header) + (n ? n : 1));
     if (!raw) {
         if (nothrow) return nullptr;
         throw std::bad_alloc();
@@ -57,6 +63,7 @@ void* allocate(std::size_t n, const void* caller, bool nothrow) {
 void release(void* p) noexcept {
     if (!p) return;
     Header* h = static_cast<Header*>(p) - 1;
+    if (gLimited.load(std::memory_order_relaxed)) gGrowthLeft.fetch_add(int64_t(h->size));
     if (h->owned == kOwned) {
         gOwnedBytes.fetch_sub(int64_t(h->size), std::memory_order_relaxed);
         gOwnedBlocks.fetch_sub(1, std::memory_order_relaxed);
@@ -83,6 +90,10 @@ void operator delete[](void* p, const std::nothrow_t&) noexcept { release(p); }
 namespace afterglow {
 bool ownedHeapCounted() { return true; }
 OwnedHeap ownedHeap() { return {uint64_t(gOwnedBytes.load()), uint64_t(gOwnedBlocks.load())}; }
+void limitHeapGrowth(uint64_t bytes) {
+    gGrowthLeft.store(int64_t(std::min<uint64_t>(bytes, uint64_t(INT64_MAX) / 2)));
+    gLimited.store(true);
+}
 }  // namespace afterglow
 
 #else
@@ -90,6 +101,7 @@ OwnedHeap ownedHeap() { return {uint64_t(gOwnedBytes.load()), uint64_t(gOwnedBlo
 namespace afterglow {
 bool ownedHeapCounted() { return false; }
 OwnedHeap ownedHeap() { return {}; }
+void limitHeapGrowth(uint64_t) {}
 }  // namespace afterglow
 
 #endif
