@@ -9,9 +9,10 @@
 #include <cstdio>
 #include <cstring>
 #include <fstream>
-#include <set>
+#include <map>
 #include <sstream>
 #include <utility>
+#include <vector>
 
 #include "core/error.h"
 #include "core/limits.h"
@@ -24,10 +25,32 @@ namespace fs = std::filesystem;
 namespace {
 
 // The inputs of this run, by device and inode: an output may not replace any of them, whatever
-// path (link, "..", hard link) names it.
-std::set<std::pair<dev_t, ino_t>>& inputs() {
-    static std::set<std::pair<dev_t, ino_t>> s;
+// path (link, "..", hard link) names it. With each, the path it was read through and its status
+// change time then, because an inode number alone outlives its file: a deleted input's number is
+// soon reused by a new file, which a long-lived process (the viewer, a script, a test runner)
+// may then write.
+struct InputSeen {
+    fs::path path;
+    timespec ctime;
+};
+std::map<std::pair<dev_t, ino_t>, std::vector<InputSeen>>& inputs() {
+    static std::map<std::pair<dev_t, ino_t>, std::vector<InputSeen>> s;
     return s;
+}
+
+// Whether the file `st` describes is still one of the inputs: the same inode, and either unchanged
+// since it was read or still reachable through the path it was read by.
+bool isInput(const struct stat& st) {
+    auto it = inputs().find({st.st_dev, st.st_ino});
+    if (it == inputs().end()) return false;
+    for (const InputSeen& seen : it->second) {
+        struct stat now;
+        bool samePath = ::stat(seen.path.c_str(), &now) == 0 && now.st_dev == st.st_dev && now.st_ino == st.st_ino;
+        bool unchanged = seen.ctime.tv_sec == st.st_ctim.tv_sec && seen.ctime.tv_nsec == st.st_ctim.tv_nsec;
+        if (samePath || unchanged) return true;
+    }
+    inputs().erase(it);  // a new file under a reused number
+    return false;
 }
 
 // What is wrong with a path that does not name an existing file: a symlink loop, a dangling
@@ -54,7 +77,8 @@ std::ifstream openForRead(const fs::path& path) {
     std::ifstream in(path, std::ios::binary);
     if (!in) throw Error(path.string(), "cannot open for reading");
     struct stat st;
-    if (::stat(path.c_str(), &st) == 0) inputs().insert({st.st_dev, st.st_ino});
+    std::error_code aec;
+    if (::stat(path.c_str(), &st) == 0) inputs()[{st.st_dev, st.st_ino}].push_back({fs::absolute(path, aec), st.st_ctim});
     return in;
 }
 
@@ -90,11 +114,9 @@ fs::path checkOutputPath(const fs::path& path) {
     if (!S_ISREG(st.st_mode))
         throw Error(path.string(), S_ISDIR(st.st_mode) ? "is a folder: not replacing it with an output file"
                                                        : "exists and is not a regular file (a device or pipe): not replacing it");
-    if (inputs().count({st.st_dev, st.st_ino})) throw Error(path.string(), "is an input of this run: not writing an output over it");
+    if (isInput(st)) throw Error(path.string(), "is an input of this run: not writing an output over it");
     return target;
 }
-
-void forgetInputsOfTheRun() { inputs().clear(); }
 
 // Creates the folder an output goes into, saying so: a typo in -o should not pass unnoticed.
 static void createOutputFolder(const fs::path& target) {

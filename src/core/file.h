@@ -22,13 +22,10 @@ std::filesystem::path resolvePath(const std::filesystem::path& base, const std::
 // The file an output named `path` is written to, after the rules every output follows
 // (docs/robustness.md, "Writing outputs"): a symlink is followed and its target written (the link
 // stays); an existing target that is not a regular file (a device, folder, pipe) is refused, and
-// so is any input of this run (the same file by device and inode, whatever the path says).
+// so is any input of this run (the same file by device and inode, whatever the path says, while
+// that inode is still the file that was read: unchanged, or still under the path it was read by).
 // Throws Error(path, ...); creates nothing.
 std::filesystem::path checkOutputPath(const std::filesystem::path& path);
-// Starts a new run in the same process (a test runner's next test): the inputs read so far stop
-// being inputs. Their inodes may since have been freed and reused by new files, which an output
-// of the next run may then replace.
-void forgetInputsOfTheRun();
 
 // Writes to a temporary name beside checkOutputPath(path) and renames it into place when
 // complete, so a failed run never leaves a half-written output. A missing folder is created,

@@ -3,6 +3,7 @@
 // missing folders; and inputs whose names are symlink loops say so.
 #include "core/file.h"
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <sys/stat.h>
 
@@ -72,6 +73,36 @@ TEST(Outputs, NeverWriteOverAnInputOfTheRun) {
     fs::create_directory(dir.path / "sub");
     EXPECT_NE(errorOf([&] { writePng(viaDots, tiny()); }).find("is an input of this run"), std::string::npos);
     EXPECT_EQ(contents(scene), "{ }");
+}
+
+// A long-lived process (the viewer, a script, the sanitizer set's shards) reads an input, the
+// input is deleted, and a new file gets the freed inode number: that file is an output like any
+// other. (ext4 and tmpfs hand a freed number out again at once; where no new file reuses it in
+// 64 tries the test has nothing to check and says so.)
+TEST(Outputs, AFreedInputsInodeNumberDoesNotMakeANewFileAnInput) {
+    ino_t number = 0;
+    {
+        test::TempDir first;
+        fs::path input = first.path / "scene.json";
+        std::ofstream(input) << "{}";
+        (void)readTextFile(input);
+        struct stat st;
+        ASSERT_EQ(::stat(input.c_str(), &st), 0);
+        number = st.st_ino;
+    }  // the input and its folder are gone
+    // As the next test of a shard would: a new temporary folder and a file in it, until one
+    // reuses the number (ext4 gives it back within a few tries here).
+    for (int i = 0; i < 64; ++i) {
+        test::TempDir next;
+        fs::path out = next.path / "scene.json";
+        std::ofstream(out) << "old";
+        struct stat st;
+        if (::stat(out.c_str(), &st) != 0 || st.st_ino != number) continue;
+        EXPECT_EQ(errorOf([&] { writeFileAtomic(out, std::string("new")); }), "");
+        EXPECT_EQ(contents(out), "new");
+        return;
+    }
+    GTEST_SKIP() << "no new file reused the freed inode number in 64 tries";
 }
 
 TEST(Outputs, WriteThroughSymlinksToTheirTarget) {
