@@ -1,9 +1,13 @@
 #include <fmt/format.h>
 
+#include <cctype>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
+#include <initializer_list>
+#include <map>
 #include <optional>
 
 #include "analysis/metrics.h"
@@ -132,14 +136,52 @@ void printTimings(const RenderOptions& o, const gpu::Context& ctx, const StillRe
     if (!o.exr.empty()) std::printf("wrote %s\n", o.exr.c_str());
 }
 
-// Checks what can be checked before the GPU starts: something to write, and safe places for it.
+// An output's kind by the extension of its name: the writer's format, not the name, decides
+// what the bytes are, so a name that says otherwise is refused before any work.
+void requireExtension(const std::string& path, const char* flag, std::initializer_list<const char*> allowed) {
+    std::string ext = std::filesystem::path(path).extension().string();
+    for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
+    for (const char* a : allowed)
+        if (ext == a) return;
+    throw Error(path, fmt::format("{} writes {} files: the name must end in {}", flag, *allowed.begin(), fmt::join(allowed, " or ")));
+}
+
+// Checks what can be checked before the GPU starts, and is run again once the scene and its
+// assets are read (only then are they inputs of the run): something to write, each output's
+// kind by its extension, a place each may be written (not an input, not a device, in a folder
+// that takes a new file) and no two outputs naming one file, through links or not. Everything a
+// failed check would have written is then never started.
 void checkOutputs(const RenderOptions& o) {
     if (o.png.empty() && o.exr.empty() && o.timings.empty() && !o.printTimings && o.graphDot.empty())
         throw Error("render", "nothing to write: give -o PNG, --exr EXR, --timings JSON or --print-timings");
-    if (!o.png.empty()) checkImageExtension(o.png);
-    // Refuse unsafe outputs (an input, a device) before spending the GPU time; the writers check again.
-    for (const std::string& out : {o.png, o.exr, o.timings, o.graphDot})
-        if (!out.empty()) (void)checkOutputPath(out);
+    struct Output {
+        const std::string& path;
+        const char* flag;
+        std::initializer_list<const char*> extensions;  // empty: an image (asset/image.h decides)
+    };
+    const Output outputs[] = {
+        {o.png, "-o", {}}, {o.exr, "--exr", {".exr"}}, {o.timings, "--timings", {".json"}}, {o.graphDot, "--graph", {".dot", ".gv"}}};
+    std::map<std::filesystem::path, const char*> targets;
+    for (const Output& out : outputs) {
+        const std::string& path = out.path;
+        if (path.empty()) continue;
+        std::filesystem::path target = checkOutputWritable(path);
+        if (out.extensions.size() == 0) checkImageExtension(path);
+        else requireExtension(path, out.flag, out.extensions);
+        std::error_code ec;
+        auto [it, fresh] = targets.emplace(std::filesystem::weakly_canonical(target, ec), out.flag);
+        if (!fresh) throw Error(path, fmt::format("is also the output of {}: two outputs cannot share one file", it->second));
+    }
+}
+
+// The same for a sequence: the first frame's file in --frames-dir (the folder may not exist yet)
+// and the video, with the encoder it needs.
+void checkSequenceOutputs(const RenderOptions& o) {
+    (void)checkOutputWritable(std::filesystem::path(o.framesDir) / "frame_00000.png");
+    if (o.video.empty()) return;
+    requireExtension(o.video, "--video", {".mp4"});
+    (void)checkOutputWritable(o.video);
+    if (std::system("command -v ffmpeg >/dev/null 2>&1") != 0) throw Error(o.video, "ffmpeg not found (Debian: apt-get install ffmpeg)");
 }
 
 StillRender renderFrames(const RenderOptions& o, Scene& scene, render::Renderer& renderer, const gpu::Context& ctx) {
@@ -213,7 +255,9 @@ int runRender(const RenderOptions& o) {
     if (!o.cameraPath.empty() || !o.framesDir.empty()) {
         if (o.framesDir.empty()) throw Error("--camera-path", "needs --frames-dir");
         if (!o.cameraPath.empty()) (void)loadCameraPath(o.cameraPath);  // validate before the GPU starts
+        checkSequenceOutputs(o);
         Scene scene = loadScene(o.scene, o.overrides, o.camera);
+        checkSequenceOutputs(o);  // the scene and its assets are inputs now
         app::GpuSession gpu(contextOptions(o));
         return renderSequence(o, scene, *gpu.renderer(scene, o.effects), gpu);
     }
@@ -221,6 +265,7 @@ int runRender(const RenderOptions& o) {
     auto t0 = std::chrono::steady_clock::now();
     Scene scene = loadScene(o.scene, o.overrides, o.camera);
     double sceneLoadMs = Ms(std::chrono::steady_clock::now() - t0).count();
+    checkOutputs(o);  // the scene, its models and textures are inputs now
     app::GpuSession gpu(contextOptions(o));
     std::unique_ptr<render::Renderer> renderer = gpu.renderer(scene, o.effects);
     StillRender r = renderFrames(o, scene, *renderer, gpu.ctx);

@@ -118,6 +118,20 @@ fs::path checkOutputPath(const fs::path& path) {
     return target;
 }
 
+fs::path checkOutputWritable(const fs::path& path) {
+    fs::path target = checkOutputPath(path);
+    std::error_code ec;
+    fs::path dir = fs::absolute(target, ec).parent_path();
+    while (!fs::exists(dir, ec) && dir != dir.parent_path()) dir = dir.parent_path();
+    if (!fs::is_directory(dir, ec)) throw Error(path.string(), fmt::format("{} is not a folder: cannot write in it", dir.string()));
+    fs::path probe = dir / fmt::format(".afterglow-probe-{}", ::getpid());
+    int fd = ::open(probe.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0600);
+    if (fd < 0) throw Error(path.string(), fmt::format("cannot write in {}: {}", dir.string(), std::strerror(errno)));
+    ::close(fd);
+    ::unlink(probe.c_str());
+    return target;
+}
+
 // Creates the folder an output goes into, saying so: a typo in -o should not pass unnoticed.
 static void createOutputFolder(const fs::path& target) {
     fs::path dir = target.parent_path();

@@ -26,6 +26,11 @@ std::filesystem::path resolvePath(const std::filesystem::path& base, const std::
 // that inode is still the file that was read: unchanged, or still under the path it was read by).
 // Throws Error(path, ...); creates nothing.
 std::filesystem::path checkOutputPath(const std::filesystem::path& path);
+// checkOutputPath, and that a file can be created there: a probe file is made and removed in the
+// nearest folder of the target that exists, so permissions, read-only and pseudo file systems
+// (/proc) answer as the real write would. For checking a run's outputs before its work; returns
+// the target.
+std::filesystem::path checkOutputWritable(const std::filesystem::path& path);
 
 // Writes to a temporary name beside checkOutputPath(path) and renames it into place when
 // complete, so a failed run never leaves a half-written output. A missing folder is created,

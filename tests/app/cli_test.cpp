@@ -192,11 +192,13 @@ TEST(Cli, OutputsNeverReplaceInputsOrDevices) {
         EXPECT_NE(res.code, 0) << opts;
         EXPECT_NE(res.err.find("not a regular file"), std::string::npos) << opts << ": " << res.err;
     }
-    for (const std::string& opts : {"--timings " + d + "scene.json", "--exr " + d + "scene.json", "-o " + d + "tex.png"}) {
+    for (const std::string& opts : {"--timings " + d + "scene.json", "-o " + d + "tex.png"}) {
         Result res = run(r + opts);
         std::string target = opts.substr(opts.find(' ') + 1);
         EXPECT_EQ(res.err, "error: " + target + ": is an input of this run: not writing an output over it\n") << opts;
     }
+    // An EXR over the scene file is refused before the scene is read, for its name.
+    EXPECT_EQ(run(r + "--exr " + d + "scene.json").err, "error: " + d + "scene.json: --exr writes .exr files: the name must end in .exr\n");
     EXPECT_EQ(fileText(scene), before);
     EXPECT_EQ(fileText(dir.path / "tex.png"), texBefore) << "the texture the scene reads stays";
     EXPECT_TRUE(fs::is_fifo(dir.path / "fifo"));
@@ -207,6 +209,34 @@ TEST(Cli, OutputsNeverReplaceInputsOrDevices) {
     Result made = run(r + "-o " + d + "new/dir/x.png");
     EXPECT_EQ(made.code, 0) << made.err;
     EXPECT_NE(made.err.find("created folder " + d + "new/dir"), std::string::npos) << made.err;
+}
+
+// Issue 37's D3 and D4: every output is checked before the frames are rendered, so a run that
+// fails for one output leaves none of the others; two outputs may not name one file (through a
+// link either), and a name must say what its writer writes.
+TEST(Cli, OutputsAreCheckedBeforeTheWorkAndAFailedRunLeavesNothing) {
+    afterglow::test::TempDir dir;
+    std::string d = dir.path.string() + "/";
+    std::ofstream(dir.path / "scene.json") << R"({"models": [{"shape": "box"}], "lights": [{"type": "directional"}]})";
+    std::string r = "render " + d + "scene.json --width 16 --height 9 -o " + d + "x.png ";
+    expectCleanFailure(run(r + "--frames 60 --timings " + d + "scene.json"), d + "scene.json: is an input of this run", dir.path / "x.png");
+    expectCleanFailure(run(r + "--exr /proc/x.exr"), "/proc/x.exr: cannot write in /proc: ", dir.path / "x.png");
+    expectCleanFailure(run(r + "--exr " + d + "x.png"), d + "x.png: --exr writes .exr files: the name must end in .exr",
+                       dir.path / "x.png");
+    expectCleanFailure(run(r + "--timings " + d + "t.txt"), d + "t.txt: --timings writes .json files", dir.path / "x.png");
+    expectCleanFailure(run(r + "--graph " + d + "g.png"), d + "g.png: --graph writes .dot files: the name must end in .dot or .gv",
+                       dir.path / "x.png");
+    std::string seq = "render " + d + "scene.json --width 16 --height 9 --frames 3 --frames-dir " + d + "frames ";
+    expectCleanFailure(run(seq + "--video " + d + "v.avi"), d + "v.avi: --video writes .mp4 files", dir.path / "frames");
+    expectCleanFailure(run(seq + "--video /proc/v.mp4"), "/proc/v.mp4: cannot write in /proc: ", dir.path / "frames");
+    fs::create_symlink(dir.path / "x.png", dir.path / "x.exr");  // dangling until x.png is written
+    expectCleanFailure(run(r + "--exr " + d + "x.exr"), d + "x.exr: is also the output of -o: two outputs cannot share one file",
+                       dir.path / "x.png");
+    Result fine = run(r + "--exr " + d + "y.exr --timings " + d + "t.json --graph " + d + "g.gv");
+    EXPECT_EQ(fine.code, 0) << fine.err;
+    for (const char* f : {"x.png", "y.exr", "t.json", "g.gv"}) EXPECT_TRUE(fs::exists(dir.path / f)) << f;
+    for (auto& e : fs::directory_iterator(dir.path))
+        EXPECT_EQ(e.path().filename().string().find(".afterglow-probe"), std::string::npos) << "probe left: " << e.path();
 }
 
 TEST(Cli, OneSideKeepsTheDefaultAspect) {
