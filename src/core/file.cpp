@@ -7,6 +7,7 @@
 
 #include <cerrno>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <map>
@@ -193,6 +194,19 @@ std::filesystem::path resolvePath(const std::filesystem::path& base, const std::
         if (c == '\\') c = '/';
     std::filesystem::path path(s);
     return path.is_absolute() || base.empty() ? path : base / path;
+}
+
+fs::path userCacheDir(const std::string& sub) {
+    const char* xdg = std::getenv("XDG_CACHE_HOME");
+    if (xdg && *xdg && fs::path(xdg).is_absolute()) return fs::path(xdg) / "afterglow" / sub;
+    if (const char* home = std::getenv("HOME"); home && *home) return fs::path(home) / ".cache/afterglow" / sub;
+    return {};
+}
+
+void writeCacheFile(const fs::path& path, std::span<const uint8_t> bytes) {
+    std::error_code ec;
+    fs::create_directories(path.parent_path(), ec);  // a failure shows as the write's own error
+    writeFileAtomic(path, bytes);
 }
 
 }  // namespace afterglow

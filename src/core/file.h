@@ -38,6 +38,14 @@ std::filesystem::path checkOutputWritable(const std::filesystem::path& path);
 void writeFileAtomic(const std::filesystem::path& path, std::span<const uint8_t> bytes);
 void writeFileAtomic(const std::filesystem::path& path, const std::string& text);
 
+// The folder of afterglow's cache `sub` ("shaders", "ibl"): $XDG_CACHE_HOME/afterglow/SUB, or
+// $HOME/.cache/afterglow/SUB where that variable is unset, empty or relative (the XDG Base
+// Directory specification ignores both); empty without HOME.
+std::filesystem::path userCacheDir(const std::string& sub);
+// writeFileAtomic for a cache entry: a missing folder is made without a word, since a cache is
+// not an output anyone named.
+void writeCacheFile(const std::filesystem::path& path, std::span<const uint8_t> bytes);
+
 // 64-bit FNV-1a: cache keys, not security.
 uint64_t hash64(std::string_view data, uint64_t seed = 0xcbf29ce484222325ull);
 

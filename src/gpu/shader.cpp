@@ -82,9 +82,7 @@ fs::path ShaderCompiler::defaultRoot() {
 
 fs::path ShaderCompiler::defaultCacheDir() {
     if (const char* env = std::getenv("AFTERGLOW_SHADER_CACHE")) return env;
-    if (const char* home = std::getenv("XDG_CACHE_HOME")) return fs::path(home) / "afterglow/shaders";
-    if (const char* home = std::getenv("HOME")) return fs::path(home) / ".cache/afterglow/shaders";
-    return {};
+    return userCacheDir("shaders");
 }
 
 std::vector<uint32_t> ShaderCompiler::compile(const ShaderSource& src) {
@@ -137,7 +135,7 @@ std::vector<uint32_t> ShaderCompiler::compile(const ShaderSource& src) {
     if (!glsl) patchStorageImageFormats(words);  // GLSL declares its formats (or none, writeonly) itself
     if (!cached.empty()) {
         try {
-            writeFileAtomic(cached, std::span(reinterpret_cast<const uint8_t*>(words.data()), words.size() * 4));
+            writeCacheFile(cached, std::span(reinterpret_cast<const uint8_t*>(words.data()), words.size() * 4));
         } catch (const Error& e) { log::warn("shader cache not written: {}", e.what()); }
     }
     return words;

@@ -82,9 +82,7 @@ namespace fs = std::filesystem;
 // Where prefiltered maps are kept: $AFTERGLOW_IBL_CACHE, else beside the shader cache.
 fs::path iblCacheDir() {
     if (const char* dir = std::getenv("AFTERGLOW_IBL_CACHE")) return dir;
-    if (const char* home = std::getenv("XDG_CACHE_HOME")) return fs::path(home) / "afterglow/ibl";
-    if (const char* home = std::getenv("HOME")) return fs::path(home) / ".cache/afterglow/ibl";
-    return {};
+    return userCacheDir("ibl");
 }
 
 // Bytes of every mip of an RGBA16F image, mip 0 first.
@@ -147,7 +145,7 @@ gpu::Image cachedPrefilter(gpu::Context& ctx, gpu::ShaderCompiler& sc, const Sce
         gpu::Buffer readback(ctx, bytes, VK_BUFFER_USAGE_TRANSFER_DST_BIT, true);
         copyChain(ctx, img, readback, false);
         try {
-            writeFileAtomic(file, std::span(static_cast<const uint8_t*>(readback.mapped()), bytes));
+            writeCacheFile(file, std::span(static_cast<const uint8_t*>(readback.mapped()), bytes));
         } catch (const Error& e) { log::warn("prefiltered environment not cached: {}", e.what()); }
     }
     return img;

@@ -12,6 +12,7 @@
 #include <fstream>
 
 #include "asset/image.h"
+#include "core/file.h"
 #include "core/settings.h"
 #include "support/gpu_fixture.h"  // TempDir
 
@@ -237,6 +238,29 @@ TEST(Cli, OutputsAreCheckedBeforeTheWorkAndAFailedRunLeavesNothing) {
     for (const char* f : {"x.png", "y.exr", "t.json", "g.gv"}) EXPECT_TRUE(fs::exists(dir.path / f)) << f;
     for (auto& e : fs::directory_iterator(dir.path))
         EXPECT_EQ(e.path().filename().string().find(".afterglow-probe"), std::string::npos) << "probe left: " << e.path();
+}
+
+// Issue 37's D8 and D10: XDG_CACHE_HOME set but empty counts as unset, so the caches go under
+// $HOME/.cache, not into the current folder (run from the binary's folder, "afterglow/shaders"
+// collided with the binary); a cache folder made on the first run is not an output anyone named,
+// so it gets no "created folder" warning. (A relative value: File.UserCacheDirFollowsTheXdgRules.)
+TEST(Cli, CachesFollowTheXdgRulesAndAreMadeWithoutAWord) {
+    afterglow::test::TempDir dir;
+    std::string d = dir.path.string() + "/";
+    fs::create_directory(dir.path / "cwd");
+    // The shader cache seeded from this user's, so the run compiles nothing (20 s cold); the
+    // prefiltered environment's folder is the one it makes.
+    fs::path shaders = afterglow::userCacheDir("shaders");
+    std::error_code ec;
+    fs::create_directories(dir.path / "home/.cache/afterglow");
+    if (fs::is_directory(shaders)) fs::copy(shaders, dir.path / "home/.cache/afterglow/shaders", fs::copy_options::recursive, ec);
+    Result r = run("render demo --width 16 --height 9 -o " + d + "a.png", fmt::format("cd {}cwd && HOME={}home XDG_CACHE_HOME= ", d, d));
+    EXPECT_EQ(r.code, 0) << r.err;
+    EXPECT_EQ(r.err.find("created folder"), std::string::npos) << r.err;
+    EXPECT_EQ(r.err.find("not written"), std::string::npos) << r.err;
+    EXPECT_TRUE(fs::is_empty(dir.path / "cwd")) << "nothing in the current folder";
+    EXPECT_FALSE(fs::is_empty(dir.path / "home/.cache/afterglow/shaders")) << "the shader cache under $HOME/.cache";
+    EXPECT_TRUE(fs::is_directory(dir.path / "home/.cache/afterglow/ibl")) << "made by this run, without a word";
 }
 
 TEST(Cli, OneSideKeepsTheDefaultAspect) {

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 #include <sys/stat.h>
 
+#include <cstdlib>
 #include <fstream>
 #include <sstream>
 
@@ -143,4 +144,23 @@ TEST(Outputs, ImageFormatFollowsTheExtension) {
     EXPECT_EQ(errorOf([&] { writeImage(dir.path / "d.bmp", tiny()); }),
               (dir.path / "d.bmp").string() + ": cannot write images as '.bmp': use .png or .jpg");
     EXPECT_FALSE(fs::exists(dir.path / "d.bmp"));
+}
+
+TEST(File, UserCacheDirFollowsTheXdgRules) {
+    const char* xdg = std::getenv("XDG_CACHE_HOME");
+    const char* home = std::getenv("HOME");
+    std::string keepXdg = xdg ? xdg : "", keepHome = home ? home : "";
+    ::setenv("HOME", "/home/u", 1);
+    ::setenv("XDG_CACHE_HOME", "/var/cache/u", 1);
+    EXPECT_EQ(userCacheDir("shaders"), fs::path("/var/cache/u/afterglow/shaders"));
+    for (const char* ignored : {"", "relative/cache"}) {  // the XDG spec ignores empty and relative values
+        ::setenv("XDG_CACHE_HOME", ignored, 1);
+        EXPECT_EQ(userCacheDir("ibl"), fs::path("/home/u/.cache/afterglow/ibl")) << "XDG_CACHE_HOME='" << ignored << "'";
+    }
+    ::unsetenv("XDG_CACHE_HOME");
+    EXPECT_EQ(userCacheDir("ibl"), fs::path("/home/u/.cache/afterglow/ibl"));
+    ::unsetenv("HOME");
+    EXPECT_EQ(userCacheDir("ibl"), fs::path());
+    if (xdg) ::setenv("XDG_CACHE_HOME", keepXdg.c_str(), 1);
+    if (home) ::setenv("HOME", keepHome.c_str(), 1);
 }
