@@ -54,6 +54,19 @@ bool isInput(const struct stat& st) {
     return false;
 }
 
+// Read again through the same path (a shader at each hot reload), an input keeps one entry.
+void remember(const fs::path& path, const struct stat& st) {
+    std::error_code ec;
+    fs::path abs = fs::absolute(path, ec);
+    std::vector<InputSeen>& seen = inputs()[{st.st_dev, st.st_ino}];
+    for (InputSeen& s : seen)
+        if (s.path == abs) {
+            s.ctime = st.st_ctim;
+            return;
+        }
+    seen.push_back({abs, st.st_ctim});
+}
+
 // What is wrong with a path that does not name an existing file: a symlink loop, a dangling
 // link, or nothing there at all.
 std::string whyMissing(const fs::path& path, const std::error_code& ec) {
@@ -78,8 +91,7 @@ std::ifstream openForRead(const fs::path& path) {
     std::ifstream in(path, std::ios::binary);
     if (!in) throw Error(path.string(), "cannot open for reading");
     struct stat st;
-    std::error_code aec;
-    if (::stat(path.c_str(), &st) == 0) inputs()[{st.st_dev, st.st_ino}].push_back({fs::absolute(path, aec), st.st_ctim});
+    if (::stat(path.c_str(), &st) == 0) remember(path, st);
     return in;
 }
 
