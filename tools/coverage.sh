@@ -8,7 +8,7 @@
 # Needs gcovr (Debian's, in ./run's package list). Takes about as long as the Release suite twice.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-source <(sed -n '/^skip_regex() {/,/^}/p' run)  # the same selection ./run test makes
+source <(sed -n '/^skip_names() /p; /^skip_regex() {/,/^}/p' run)  # the same selection ./run test makes
 
 cmake --preset coverage >/dev/null
 cmake --build --preset coverage

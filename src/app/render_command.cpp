@@ -33,9 +33,13 @@ static gpu::ContextOptions contextOptions(const RenderOptions& o) {
     return c;
 }
 
+static void requireFfmpeg(const std::string& video) {
+    if (std::system("command -v ffmpeg >/dev/null 2>&1") != 0) throw Error(video, "ffmpeg not found (Debian: apt-get install ffmpeg)");
+}
+
 static void encodeVideo(const RenderOptions& o, float fps) {
     namespace fs = std::filesystem;
-    if (std::system("command -v ffmpeg >/dev/null 2>&1") != 0) throw Error(o.video, "ffmpeg not found (Debian: apt-get install ffmpeg)");
+    requireFfmpeg(o.video);
     fs::path target = checkOutputPath(o.video);
     fs::path tmp = target;
     tmp += ".tmp.mp4";
@@ -175,13 +179,12 @@ void checkOutputs(const RenderOptions& o) {
 }
 
 // The same for a sequence: the first frame's file in --frames-dir (the folder may not exist yet)
-// and the video, with the encoder it needs.
+// and the video.
 void checkSequenceOutputs(const RenderOptions& o) {
     (void)checkOutputWritable(std::filesystem::path(o.framesDir) / "frame_00000.png");
     if (o.video.empty()) return;
     requireExtension(o.video, "--video", {".mp4"});
     (void)checkOutputWritable(o.video);
-    if (std::system("command -v ffmpeg >/dev/null 2>&1") != 0) throw Error(o.video, "ffmpeg not found (Debian: apt-get install ffmpeg)");
 }
 
 StillRender renderFrames(const RenderOptions& o, Scene& scene, render::Renderer& renderer, const gpu::Context& ctx) {
@@ -256,6 +259,7 @@ int runRender(const RenderOptions& o) {
         if (o.framesDir.empty()) throw Error("--camera-path", "needs --frames-dir");
         if (!o.cameraPath.empty()) (void)loadCameraPath(o.cameraPath);  // validate before the GPU starts
         checkSequenceOutputs(o);
+        if (!o.video.empty()) requireFfmpeg(o.video);  // the encoder, once, before any frame
         Scene scene = loadScene(o.scene, o.overrides, o.camera);
         checkSequenceOutputs(o);  // the scene and its assets are inputs now
         app::GpuSession gpu(contextOptions(o));
