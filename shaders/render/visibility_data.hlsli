@@ -20,11 +20,15 @@ struct DrawRecord {
     uint vertexOffset;
     uint material;
     uint flags;  // DRAW_* below
-    uint pad0, pad1;
+    // The material's texture set (render::textureSets): materials that bind the same textures
+    // and samplers are resolved by one dispatch.
+    uint textureSet;
+    uint pad;
 };
 // DRAW_TWO_SIDED: the material is double-sided (no back-face culling, the normal faces the
-// viewer); DRAW_MIRRORED: the transform mirrors (negative determinant), so its winding flips.
-static const uint DRAW_TWO_SIDED = 1, DRAW_MIRRORED = 2;
+// viewer); DRAW_MIRRORED: the transform mirrors (negative determinant), so its winding flips;
+// DRAW_ALPHA_MASK: the material cuts out by its base colour's alpha.
+static const uint DRAW_TWO_SIDED = 1, DRAW_MIRRORED = 2, DRAW_ALPHA_MASK = 4;
 
 // Push constants of render/visibility.hlsl (the raster path).
 struct VisibilityPush {
@@ -34,9 +38,9 @@ struct VisibilityPush {
     uint pad;
 };
 
-// Push constants of render/visibility_resolve.hlsl: one dispatch per material.
+// Push constants of render/visibility_resolve.glsl: one dispatch per texture set.
 struct VisibilityResolvePush {
-    uint material;
+    uint textureSet;
     uint instanceCount;
     uint writeEmpty;  // this dispatch also clears the pixels nothing covers
     uint pad;

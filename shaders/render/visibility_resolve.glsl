@@ -1,6 +1,9 @@
 #version 460
 // Visibility resolve (compute): the G-buffer from the visibility buffer's ids, one dispatch per
-// material (each binds that material's textures; pixels of other materials return at once).
+// texture set (render::textureSets: the materials that bind the same textures; each dispatch
+// binds its set's, reads each pixel's own material parameters, and skips the tiles that show no
+// material of its set). A dispatch per material cost a full-screen grid of workgroups for each,
+// nearly all of which only read their tile's class and returned.
 // Per pixel: the id's instance by binary search over the draw records, the triangle's three
 // vertices from the scene's buffers, perspective-correct barycentrics at the pixel centre and one
 // pixel to the right and below (exact, from clip coordinates: no clipping needed, a vertex
@@ -60,8 +63,8 @@ layout(set = 0, binding = 21) uniform writeonly OUT_IMAGE outMaterial;
 layout(set = 0, binding = 22) uniform writeonly OUT_IMAGE outEmissive;
 layout(set = 0, binding = 23) uniform writeonly OUT_IMAGE outVelocity;
 // Per 8×8 tile (a workgroup's pixels), from the CLASSIFY dispatch that runs first: x, y the
-// bits (m mod 64) of the materials its samples show, z nonzero when a sample shows nothing. A
-// material's dispatch skips the tiles without its bit, so each costs what its pixels cost.
+// bits (s mod 64) of the texture sets its samples show, z nonzero when a sample shows nothing. A
+// set's dispatch skips the tiles without its bit, so each costs what its pixels cost.
 #if CLASSIFY
 layout(set = 0, binding = 24, rgba32ui) uniform writeonly uimage2D tileClasses;
 #else
@@ -199,7 +202,7 @@ GBufferTexel surfaceAt(ivec2 p, uint drawn, uint instance) {
          p2 = (inst.modelView * vec4(v2.position, 1.0)).xyz;
     float facing = dot(cross(p1 - p0, p2 - p0), -p0);
     si.front = (d.flags & DRAW_MIRRORED) != 0u ? facing < 0.0 : facing > 0.0;
-    return evaluateSurface(materials[pc.material], si);
+    return evaluateSurface(materials[d.material], si);
 }
 
 void store(ivec2 p, int s, GBufferTexel o) {
@@ -224,18 +227,18 @@ void main() {
                 atomicOr(tileBits[2], 1u);
                 continue;
             }
-            uint m = draws[findInstance(id - 1u)].material;
+            uint m = draws[findInstance(id - 1u)].textureSet;
             atomicOr(tileBits[(m >> 5) & 1u], 1u << (m & 31u));
         }
     barrier();
     if (gl_LocalInvocationIndex == 0u) imageStore(tileClasses, ivec2(gl_WorkGroupID.xy), uvec4(tileBits[0], tileBits[1], tileBits[2], 0u));
 }
 #else
-// Whether this workgroup's tile holds a sample of this dispatch's material (or, for the dispatch
-// that clears, an empty one).
+// Whether this workgroup's tile holds a sample of this dispatch's texture set (or, for the
+// dispatch that clears, an empty one).
 bool tileNeeded() {
     uvec4 c = imageLoad(tileClasses, ivec2(gl_WorkGroupID.xy));
-    uint m = pc.material, bits = ((m >> 5) & 1u) == 0u ? c.x : c.y;
+    uint m = pc.textureSet, bits = ((m >> 5) & 1u) == 0u ? c.x : c.y;
     return ((bits >> (m & 31u)) & 1u) != 0u || (pc.writeEmpty != 0u && c.z != 0u);
 }
 
@@ -258,7 +261,7 @@ void main() {
             o = GBufferTexel(vec4(0.0), vec2(0.0), vec4(0.0), vec4(0.0), vec2(0.0));
         } else {
             uint drawn = ids[s] - 1u, instance = findInstance(drawn);
-            if (draws[instance].material != pc.material) continue;
+            if (draws[instance].textureSet != pc.textureSet) continue;
             o = surfaceAt(p, drawn, instance);
         }
         for (int t = s; t < MSAA_SAMPLES; ++t)

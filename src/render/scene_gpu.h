@@ -64,6 +64,11 @@ struct SceneGpu {
     std::vector<std::pair<glm::vec3, glm::vec3>> meshBounds;
 };
 
+// Per material, its texture set: materials binding the same six textures (and so the same
+// samplers) share one, numbered in order of first use; the visibility resolve runs one dispatch
+// per set, reading each pixel's own material parameters. A scene of untextured materials is one set.
+std::vector<uint32_t> textureSets(const Scene& scene);
+
 // Uploads `scene` into `g`: geometry, textures, materials, environment, per-frame buffers
 // (render/scene_upload.cpp).
 void uploadScene(gpu::Context& ctx, const Scene& scene, SceneGpu& g);

@@ -79,17 +79,20 @@ void uploadGeometry(gpu::Context& ctx, const Scene& scene, SceneGpu& g) {
                                   VK_BUFFER_USAGE_INDEX_BUFFER_BIT | VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
 }
 
-// Per instance, its first triangle among all drawn ones, its mesh's ranges, material and winding.
+// Per instance, its first triangle among all drawn ones, its mesh's ranges, material, texture
+// set, sidedness, mask and winding.
 void uploadDrawRecords(gpu::Context& ctx, const Scene& scene, SceneGpu& g) {
     std::vector<shader::DrawRecord> draws;
+    const std::vector<uint32_t> sets = textureSets(scene);
     uint64_t first = 0;
     for (const Instance& in : scene.instances) {
         const SceneGpu::MeshRange& r = g.meshes[size_t(in.mesh)];
-        const Material& m = scene.materials[size_t(scene.meshes[size_t(in.mesh)].material)];
-        uint32_t flags =
-            (m.doubleSided ? shader::DRAW_TWO_SIDED : 0) | (glm::determinant(glm::mat3(in.transform)) < 0.0f ? shader::DRAW_MIRRORED : 0);
-        draws.push_back({uint32_t(first), r.indexCount / 3, r.firstIndex, uint32_t(r.vertexOffset),
-                         uint32_t(scene.meshes[size_t(in.mesh)].material), flags, 0, 0});
+        const size_t material = size_t(scene.meshes[size_t(in.mesh)].material);
+        const Material& m = scene.materials[material];
+        uint32_t flags = (m.doubleSided ? shader::DRAW_TWO_SIDED : 0) | (m.alphaMask ? shader::DRAW_ALPHA_MASK : 0) |
+                         (glm::determinant(glm::mat3(in.transform)) < 0.0f ? shader::DRAW_MIRRORED : 0);
+        draws.push_back({uint32_t(first), r.indexCount / 3, r.firstIndex, uint32_t(r.vertexOffset), uint32_t(material), flags,
+                         sets[material], 0});
         first += r.indexCount / 3;
     }
     g.drawnTriangles = first;
@@ -196,6 +199,18 @@ void createFrameBuffers(gpu::Context& ctx, const Scene& scene, SceneGpu& g) {
 }
 
 }  // namespace
+
+std::vector<uint32_t> textureSets(const Scene& scene) {
+    std::vector<std::array<int, 6>> seen;
+    std::vector<uint32_t> out;
+    for (const Material& m : scene.materials) {
+        std::array<int, 6> key{m.baseColorTex, m.normalTex, m.metalRoughTex, m.occlusionTex, m.emissiveTex, m.specularTex};
+        auto it = std::find(seen.begin(), seen.end(), key);
+        out.push_back(uint32_t(it - seen.begin()));
+        if (it == seen.end()) seen.push_back(key);
+    }
+    return out;
+}
 
 // The material anisotropy: the scene's, or 16× on GPUs and off on CPU devices (where lavapipe's
 // anisotropic sampling costs ~15×), capped by the device.

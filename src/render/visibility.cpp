@@ -2,7 +2,7 @@
 
 #include <fmt/format.h>
 
-#include <set>
+#include <algorithm>
 
 #include "core/error.h"
 #include "render/compute_raster.h"
@@ -122,13 +122,17 @@ VisibilityImages addVisibilityPass(ScenePassContext& sp, const FrameShape& f) {
     return v;
 }
 
-// The materials the instances use, each once, in order.
-static std::vector<uint32_t> usedMaterials(const Scene& scene) {
-    std::set<uint32_t> seen;
-    std::vector<uint32_t> out;
+// The texture sets the instances use, each once, in order of first use, with the first material
+// of each (whose textures the set's dispatch binds).
+struct ResolveSet {
+    uint32_t set, material;
+};
+static std::vector<ResolveSet> usedTextureSets(const Scene& scene) {
+    const std::vector<uint32_t> sets = textureSets(scene);
+    std::vector<ResolveSet> out;
     for (const Instance& in : scene.instances) {
         uint32_t m = uint32_t(scene.meshes[size_t(in.mesh)].material);
-        if (seen.insert(m).second) out.push_back(m);
+        if (std::none_of(out.begin(), out.end(), [&](const ResolveSet& r) { return r.set == sets[m]; })) out.push_back({sets[m], m});
     }
     return out;
 }
@@ -137,15 +141,15 @@ static std::vector<uint32_t> usedMaterials(const Scene& scene) {
 // and the tile classes.
 using ResolveImages = std::array<VkImageView, 7>;
 
-// One dispatch of `pipe` (the classification, or `material`'s resolve) over the image, with that
-// material's textures bound.
-static void dispatchResolve(VkCommandBuffer cmd, gpu::Context& ctx, const gpu::Pipeline& pipe, const SceneGpu& sg, const Scene& scene,
-                            const ResolveImages& images, uint32_t material, bool writeEmpty, VkSampler fallbackSampler, uint32_t w,
-                            uint32_t h) {
+// One dispatch of `pipe` (the classification, or texture set `r`'s resolve) over the image, with
+// the set's textures bound, for view `v`.
+static void dispatchResolve(VkCommandBuffer cmd, gpu::Context& ctx, const gpu::Pipeline& pipe, const ViewBuffers& v, const SceneGpu& sg,
+                            const Scene& scene, const ResolveImages& images, ResolveSet r, bool writeEmpty, VkSampler fallbackSampler,
+                            uint32_t w, uint32_t h) {
     static const Material none{};  // a scene without materials draws nothing; its dispatch clears
-    const Material& m = material < scene.materials.size() ? scene.materials[material] : none;
+    const Material& m = r.material < scene.materials.size() ? scene.materials[r.material] : none;
     gpu::bindPipeline(cmd, pipe);
-    materialBindings(gpu::Descriptors(), sg.camera, sg, m, fallbackSampler)
+    materialBindings(gpu::Descriptors(), v, sg, m, fallbackSampler)
         .buffer(15, sg.draws.handle())
         .buffer(16, sg.vertices.handle())
         .buffer(17, sg.indices.handle())
@@ -157,7 +161,7 @@ static void dispatchResolve(VkCommandBuffer cmd, gpu::Context& ctx, const gpu::P
         .storage(23, images[5])
         .storage(24, images[6])
         .push(ctx, cmd, pipe);
-    gpu::pushConstants(cmd, pipe, shader::VisibilityResolvePush{material, uint32_t(scene.instances.size()), writeEmpty ? 1u : 0u, 0});
+    gpu::pushConstants(cmd, pipe, shader::VisibilityResolvePush{r.set, uint32_t(scene.instances.size()), writeEmpty ? 1u : 0u, 0});
     gpu::dispatch2D(cmd, w, h);
 }
 
@@ -170,9 +174,9 @@ static const gpu::Pipeline& resolvePipeline(gpu::PipelineCache& pipelines, VkSam
 }
 
 // The G-buffer targets at the render size (multisampled with MSAA) and the 8×8 tiles' classes.
-static ResourceId createResolveTargets(graph::PassBuilder& b, const FrameShape& f, GBuffer& g) {
-    createGBufferTargets(b, f, kAlbedoEncodedFormat, Usage::StorageWrite, g);
-    return b.create("visibility.tiles", (f.renderWidth + 7) / 8, (f.renderHeight + 7) / 8, VK_FORMAT_R32G32B32A32_UINT,
+static ResourceId createResolveTargets(graph::PassBuilder& b, const ScenePassContext& sp, const FrameShape& f, GBuffer& g) {
+    createGBufferTargets(b, f, kAlbedoEncodedFormat, Usage::StorageWrite, g, sp.prefix);
+    return b.create(sp.name("visibility.tiles"), (f.renderWidth + 7) / 8, (f.renderHeight + 7) / 8, VK_FORMAT_R32G32B32A32_UINT,
                     Usage::StorageWrite);
 }
 
@@ -182,9 +186,10 @@ GBuffer addVisibilityResolvePass(ScenePassContext& sp, const FrameShape& f, cons
     VkSampler matSampler = sp.samplers.linearRepeat.handle();
     gpu::Context* ctx = &sp.ctx;
     const SceneGpu* sg = &sp.gpu;
+    const ViewBuffers* view = &sp.buffers();
     const Scene* scene = &sp.scene;
-    std::vector<uint32_t> materials = usedMaterials(sp.scene);
-    if (materials.empty()) materials.push_back(0);  // still one dispatch: it clears
+    std::vector<ResolveSet> sets = usedTextureSets(sp.scene);
+    if (sets.empty()) sets.push_back({0, 0});  // still one dispatch: it clears
     const uint32_t rw = f.renderWidth, rh = f.renderHeight;
     GBuffer g;
     g.depth = vis.depth;
@@ -192,22 +197,22 @@ GBuffer addVisibilityResolvePass(ScenePassContext& sp, const FrameShape& f, cons
     const ResourceId id = vis.id;
     ResourceId tiles = -1;
     sp.graph
-        .addPass("visibility.resolve", PassKind::Compute,
+        .addPass(sp.name("visibility.resolve"), PassKind::Compute,
                  [&](graph::PassBuilder& b) {
                      b.read(id);
-                     tiles = createResolveTargets(b, f, g);
+                     tiles = createResolveTargets(b, sp, f, g);
                  })
         .execute([=, &classify, &resolve](graph::PassContext& p) {
             ResolveImages images{p.image(id).view(),         p.image(g.albedo).view(),   p.image(g.normal).view(),
                                  p.image(g.material).view(), p.image(g.emissive).view(), p.image(g.velocity).view(),
                                  p.image(tiles).view()};
-            dispatchResolve(p.cmd, *ctx, classify, *sg, *scene, images, materials[0], false, matSampler, rw, rh);
+            dispatchResolve(p.cmd, *ctx, classify, *view, *sg, *scene, images, sets[0], false, matSampler, rw, rh);
             gpu::memoryBarrier(p.cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
                                VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_READ_BIT);
-            // Each sample is written by one dispatch only (its material's, or the first for empty
-            // ones): no barrier between them.
-            for (size_t k = 0; k < materials.size(); ++k)
-                dispatchResolve(p.cmd, *ctx, resolve, *sg, *scene, images, materials[k], k == 0, matSampler, rw, rh);
+            // Each sample is written by one dispatch only (its texture set's, or the first for
+            // empty ones): no barrier between them.
+            for (size_t k = 0; k < sets.size(); ++k)
+                dispatchResolve(p.cmd, *ctx, resolve, *view, *sg, *scene, images, sets[k], k == 0, matSampler, rw, rh);
         });
     return g;
 }
