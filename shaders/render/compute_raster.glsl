@@ -17,9 +17,14 @@
 //   2 tile    one workgroup of 16×16 threads per pair, a pixel each: a screen-filling floor
 //             spreads over many workgroups instead of serialising on one thread
 //   3 unpack  the 64-bit words to the id (R32_UINT) and depth (R32F) images
-// DEPTH_ONLY (the shadow map): 32-bit words of depth bits only (positive floats order as
-// unsigned integers), the light's matrix, no face culling, no unpack (C++ copies the words
-// into a D32 image).
+// TARGET chooses what is drawn:
+//   0 ids     the view's (the camera's, or the planar reflection's mirrored one, whose clip
+//             plane is clipped against as a sixth plane), 64-bit words of depth and id
+//   1 shadow  the light's matrix, no face culling, depth only
+//   2 back    SSR's back-face depth: the camera's matrix, back faces only, double-sided and
+//             alpha-masked instances left out (as render/back_depth.hlsl's pass), depth only
+// Depth only (DEPTH_ONLY): 32-bit words of depth bits (positive floats order as unsigned
+// integers), no unpack (C++ copies the words into a D32 image).
 //
 // Rasterization follows Vulkan's rules so the result matches the hardware pass pixel for pixel
 // (Vulkan 1.3 spec, "Rasterization" > "Polygons"): vertices snapped to 8 sub-pixel bits, pixel
@@ -27,24 +32,23 @@
 // rasterization in practice", 2013), so an edge shared by two triangles gives each pixel to
 // exactly one of them. Depth is z/w interpolated linearly in screen space, as the hardware does.
 #extension GL_EXT_shader_explicit_arithmetic_types_int64 : require
-#if !DEPTH_ONLY
 #extension GL_EXT_shader_atomic_int64 : require
-#endif
+#extension GL_GOOGLE_include_directive : require
+#include "render/hlsl_types.glsl"
+#include "common/scene_data.hlsli"
 
 #ifndef STAGE
 #define STAGE 0
 #endif
-#ifndef DEPTH_ONLY
-#define DEPTH_ONLY 0
+#ifndef TARGET
+#define TARGET 0
 #endif
+#define DEPTH_ONLY (TARGET != 0)
 #ifndef SNAPPED_DEPTH
 #define SNAPPED_DEPTH 0
 #endif
 
-// The frame's uniform block (common/scene_data.hlsli's FrameConstants), as far as it is read here.
-layout(set = 0, binding = 0, std140) uniform Frame {
-    mat4 view, proj, viewProj, invView, invProj, shadowFromView;
-} frame;
+layout(set = 0, binding = 0, std140) uniform FrameBlock { FrameConstants frame; };
 // InstanceData (common/scene_data.hlsli) is five matrices: modelView, normalView, modelViewProj, …
 layout(set = 0, binding = 1, std430) readonly buffer Instances { mat4 instanceMatrices[]; };
 // DrawRecord (render/visibility_data.hlsli): (firstTriangle, triangleCount, firstIndex,
@@ -83,7 +87,7 @@ layout(push_constant) uniform Push {
     uint pad0, pad1;
 } pc;
 
-const uint DRAW_TWO_SIDED = 1u, DRAW_MIRRORED = 2u;  // render/visibility_data.hlsli
+const uint DRAW_TWO_SIDED = 1u, DRAW_MIRRORED = 2u, DRAW_ALPHA_MASK = 4u;  // render/visibility_data.hlsli
 const int ONE = 256, HALF = 128;                     // 8 sub-pixel bits
 const int TILE = 16;                                 // the bin stage's tiles, one workgroup's pixels
 const int SMALL = 16;                                // bounding boxes up to SMALL² pixels stay on their thread
@@ -101,7 +105,7 @@ struct Tri {
 };
 
 mat4 clipFromObject(uint instance) {
-#if DEPTH_ONLY
+#if TARGET == 1
     return frame.shadowFromView * instanceMatrices[instance * 5u];
 #else
     return instanceMatrices[instance * 5u + 2u];
@@ -192,18 +196,26 @@ bool boxVisible(mat4 m, vec3 lo, vec3 hi) {
     return shared_ == 0u;
 }
 
-// Signed distance to the clip planes that keep the projection finite and the fixed-point
-// coordinates in range: the near plane (z ≤ w) and the guard band (|x|, |y| ≤ guard·w).
+// The view's clip plane in clip space: dot(userPlane, c) is the G-buffer pass's clip distance,
+// dot(frame.clipPlane, view position), because c = proj · view position. The camera's (0, 0, 0, 1)
+// gives 1 everywhere and clips nothing; the shadow map has none (0: never negative).
+vec4 userPlane;
+
+// Signed distance to the clip planes: the near plane (z ≤ w) and the guard band (|x|, |y| ≤
+// guard·w), which keep the projection finite and the fixed-point coordinates in range, and the
+// view's clip plane.
+const int CLIP_PLANES = 6;
 float planeDistance(vec4 c, int plane) {
     float g = pc.guard * c.w;
-    return plane == 0 ? c.w - c.z : plane == 1 ? g - c.x : plane == 2 ? g + c.x : plane == 3 ? g - c.y : g + c.y;
+    return plane == 0 ? c.w - c.z : plane == 1 ? g - c.x : plane == 2 ? g + c.x : plane == 3 ? g - c.y : plane == 4 ? g + c.y
+                                                                                                                     : dot(userPlane, c);
 }
 uint outcode(vec4 c) {
     uint o = 0u;
-    for (int p = 0; p < 5; ++p) o |= planeDistance(c, p) < 0.0 ? 1u << p : 0u;
+    for (int p = 0; p < CLIP_PLANES; ++p) o |= planeDistance(c, p) < 0.0 ? 1u << p : 0u;
     // The viewport's own planes and the far plane, for rejection only.
-    return o | (c.x < -c.w ? 32u : 0u) | (c.x > c.w ? 64u : 0u) | (c.y < -c.w ? 128u : 0u) | (c.y > c.w ? 256u : 0u) |
-           (c.z < 0.0 ? 512u : 0u);
+    return o | (c.x < -c.w ? 64u : 0u) | (c.x > c.w ? 128u : 0u) | (c.y < -c.w ? 256u : 0u) | (c.y > c.w ? 512u : 0u) |
+           (c.z < 0.0 ? 1024u : 0u);
 }
 
 // Snaps, culls back faces, orders the vertices and finds the box and depth plane; false when
@@ -218,7 +230,11 @@ bool setupTri(vec4 c0, vec4 c1, vec4 c2, uint flags, uint id, out Tri t) {
     // Vulkan's facing: a = -area/2 in framebuffer coordinates, counter-clockwise (a > 0) is front;
     // a mirroring transform makes clockwise the front (VK_FRONT_FACE_CLOCKWISE in the raster path).
     bool front = (area < 0) != ((flags & DRAW_MIRRORED) != 0u);
+#if TARGET == 2
+    if (front) return false;  // the back faces' depth: front faces culled
+#else
     if (!front && (flags & DRAW_TWO_SIDED) == 0u) return false;
+#endif
     if (area < 0) {
         ivec2 f = f1; f1 = f2; f2 = f;
         vec2 s = s1; s1 = s2; s2 = s;
@@ -285,7 +301,7 @@ void emitClipped(vec4 c0, vec4 c1, vec4 c2, uint flags, uint id, uint planes) {
     vec4 poly[MAXV];
     poly[0] = c0, poly[1] = c1, poly[2] = c2;
     int n = 3;
-    for (int p = 0; p < 5 && n >= 3; ++p)
+    for (int p = 0; p < CLIP_PLANES && n >= 3; ++p)
         if ((planes & (1u << p)) != 0u) n = clipPolygon(poly, n, p);
     for (int i = 2; i < n; ++i) emitTri(poly[0], poly[i - 1], poly[i], flags, id);
 }
@@ -312,17 +328,23 @@ void main() {
     if (!clusterVisible || gl_LocalInvocationIndex >= head.z) return;
     uint tri = head.y + gl_LocalInvocationIndex;
     uvec4 draw = draws[instance * 2u];
-#if DEPTH_ONLY
+#if TARGET == 1
     uint flags = DRAW_TWO_SIDED;  // the shadow map culls no faces, as the raster shadow pass
+    userPlane = vec4(0.0);
 #else
     uint flags = draws[instance * 2u + 1u].y;
+    userPlane = frame.clipPlane * frame.invProj;  // transpose(invProj) · plane
+#endif
+#if TARGET == 2
+    // Open and cut-out surfaces bound no object (render/back_depth.hlsl's pass leaves them out).
+    if ((flags & (DRAW_TWO_SIDED | DRAW_ALPHA_MASK)) != 0u) return;
 #endif
     uint i = draw.z + tri * 3u;
     vec4 c0 = fetchClip(m, indices[i], draw.w), c1 = fetchClip(m, indices[i + 1u], draw.w), c2 = fetchClip(m, indices[i + 2u], draw.w);
     uint o0 = outcode(c0), o1 = outcode(c1), o2 = outcode(c2);
     if ((o0 & o1 & o2) != 0u) return;  // all three outside one plane
     uint id = 1u + draw.x + tri;
-    uint crossing = (o0 | o1 | o2) & 31u;
+    uint crossing = (o0 | o1 | o2) & ((1u << CLIP_PLANES) - 1u);
     if (crossing != 0u)
         emitClipped(c0, c1, c2, flags, id, crossing);
     else

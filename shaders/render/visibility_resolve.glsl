@@ -196,12 +196,13 @@ GBufferTexel surfaceAt(ivec2 p, uint drawn, uint instance) {
     mat4 now = inst.modelViewProjUnjittered, prev = inst.prevModelViewProjUnjittered;
     si.clipNow = interpolate(l, now * vec4(v0.position, 1.0), now * vec4(v1.position, 1.0), now * vec4(v2.position, 1.0));
     si.clipPrev = interpolate(l, prev * vec4(v0.position, 1.0), prev * vec4(v1.position, 1.0), prev * vec4(v2.position, 1.0));
-    // Which side the viewer sees, as the rasterizer's front face decides it: the triangle's
-    // winding in view space, flipped for a mirroring instance.
-    vec3 p0 = (inst.modelView * vec4(v0.position, 1.0)).xyz, p1 = (inst.modelView * vec4(v1.position, 1.0)).xyz,
-         p2 = (inst.modelView * vec4(v2.position, 1.0)).xyz;
-    float facing = dot(cross(p1 - p0, p2 - p0), -p0);
-    si.front = (d.flags & DRAW_MIRRORED) != 0u ? facing < 0.0 : facing > 0.0;
+    // Which side the viewer sees, as the rasterizer's front face decides it: the winding on
+    // screen, which is the sign of the clip positions' (x, y, w) determinant (w0·w1·w2 times the
+    // projected triangle's doubled area; Olano & Greer 1997), negative for counter-clockwise in
+    // Vulkan's framebuffer, flipped for a mirroring instance. Taken on screen, not in view space:
+    // the planar reflection's mirrored view flips y in its projection.
+    float winding = determinant(mat3(c0.xyw, c1.xyw, c2.xyw));
+    si.front = (d.flags & DRAW_MIRRORED) != 0u ? winding > 0.0 : winding < 0.0;
     return evaluateSurface(materials[d.material], si);
 }
 

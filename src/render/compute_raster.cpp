@@ -20,12 +20,13 @@ struct ComputeRasterTarget {
     uint32_t width = 0, height = 0, largeCapacity = 0, pairCapacity = 0;
 };
 
-// The scene's clusters (built from its meshes on first use) and a target each for the camera
-// and the shadow map, so the two passes never share a buffer within a frame.
+// The scene's clusters (built from its meshes on first use) and a target for each pass (the
+// camera's ids, the mirrored view's, the shadow map, the back faces), so no two passes share a
+// buffer within a frame.
 struct ComputeRasterState {
     gpu::Buffer clusters, instanceBounds;
     uint32_t clusterCount = 0;
-    ComputeRasterTarget camera, shadow;
+    ComputeRasterTarget camera, mirror, shadow, back;
 };
 
 namespace {
@@ -122,47 +123,54 @@ void ensureTarget(gpu::Context& ctx, ComputeRasterTarget& t, uint32_t w, uint32_
     t.width = w, t.height = h;
 }
 
+// What a pass rasterizes (compute_raster.glsl's TARGET): a view's ids and depth, the shadow map,
+// or the camera's back faces.
+enum class Target { ids = 0, shadow = 1, back = 2 };
+
 struct RasterPipelines {
     const gpu::Pipeline *setup, *bin, *tile, *unpack;
 };
 
-RasterPipelines rasterPipelines(gpu::PipelineCache& cache, const gpu::DeviceInfo& device, bool depthOnly) {
+RasterPipelines rasterPipelines(gpu::PipelineCache& cache, const gpu::DeviceInfo& device, Target target) {
     std::string snapped = depthFromSnappedVertices(device) ? "1" : "0";
     auto stage = [&](int s) {
         return &cache.compute({"render/compute_raster.glsl",
                                "main",
                                VK_SHADER_STAGE_COMPUTE_BIT,
-                               {{"STAGE", std::to_string(s)}, {"DEPTH_ONLY", depthOnly ? "1" : "0"}, {"SNAPPED_DEPTH", snapped}}},
+                               {{"STAGE", std::to_string(s)}, {"TARGET", std::to_string(int(target))}, {"SNAPPED_DEPTH", snapped}}},
                               sizeof(Push));
     };
-    return {stage(0), stage(1), stage(2), depthOnly ? nullptr : stage(3)};
+    return {stage(0), stage(1), stage(2), target == Target::ids ? stage(3) : nullptr};
 }
 
 // What one recording needs, captured by value in the pass's execute function.
 struct RasterJob {
     gpu::Context* ctx;
     const SceneGpu* sg;
+    const ViewBuffers* view;  // the frame constants and instance matrices it draws with
     const ComputeRasterState* st;
     const ComputeRasterTarget* target;
     RasterPipelines pipes;
     Push push;
 };
 
-RasterJob makeJob(ScenePassContext& sp, const ComputeRasterTarget& t, bool depthOnly) {
+RasterJob makeJob(ScenePassContext& sp, const ComputeRasterTarget& t, Target target) {
     ComputeRasterState& st = state(sp);
     // Clip x and y at ±guard·w: window coordinates then stay within ±2^21 pixels, fixed point
     // within ±2^29, and the 64-bit edge functions cannot overflow.
     float guard = float(1u << 21) / float(std::max(t.width, t.height));
     Push push{t.width, t.height, st.clusterCount, t.largeCapacity, t.pairCapacity, guard};
-    return {&sp.ctx, &sp.gpu, &st, &t, rasterPipelines(sp.pipelines, sp.ctx.info(), depthOnly), push};
+    // The shadow map and the back faces are the camera's frame's (its shadowFromView, its matrices).
+    const ViewBuffers* view = target == Target::ids ? &sp.buffers() : &sp.gpu.camera;
+    return {&sp.ctx, &sp.gpu, view, &st, &t, rasterPipelines(sp.pipelines, sp.ctx.info(), target), push};
 }
 
 void bindStage(const RasterJob& j, VkCommandBuffer cmd, const gpu::Pipeline& p, VkImageView id = VK_NULL_HANDLE,
                VkImageView depth = VK_NULL_HANDLE) {
     gpu::bindPipeline(cmd, p);
     gpu::Descriptors d;
-    d.uniform(0, j.sg->camera.frameUbo.handle())
-        .buffer(1, j.sg->camera.instances.handle())
+    d.uniform(0, j.view->frameUbo.handle())
+        .buffer(1, j.view->instances.handle())
         .buffer(2, j.sg->draws.handle())
         .buffer(3, j.sg->indices.handle())
         .buffer(4, j.sg->vertices.handle())
@@ -246,15 +254,16 @@ VisibilityImages addComputeRasterPass(ScenePassContext& sp, const FrameShape& f)
     requireSupport(sp.ctx);
     checkTriangleIdBudget(sp.gpu.drawnTriangles);
     const uint32_t w = f.renderWidth, h = f.renderHeight;
-    ComputeRasterTarget& target = state(sp).camera;
+    ComputeRasterState& st = state(sp);
+    ComputeRasterTarget& target = sp.view == &sp.gpu.mirror ? st.mirror : st.camera;
     ensureTarget(sp.ctx, target, w, h, 8);
-    const RasterJob job = makeJob(sp, target, false);
+    const RasterJob job = makeJob(sp, target, Target::ids);
     VisibilityImages vis;
     sp.graph
-        .addPass("compute_raster", PassKind::Compute,
+        .addPass(sp.name("compute_raster"), PassKind::Compute,
                  [&](graph::PassBuilder& b) {
-                     vis.id = b.create("visibility.id", w, h, kVisibilityIdFormat, Usage::StorageWrite);
-                     vis.depth = b.create("gbuffer.depth", w, h, VK_FORMAT_R32_SFLOAT, Usage::StorageWrite);
+                     vis.id = b.create(sp.name("visibility.id"), w, h, kVisibilityIdFormat, Usage::StorageWrite);
+                     vis.depth = b.create(sp.name("gbuffer.depth"), w, h, VK_FORMAT_R32_SFLOAT, Usage::StorageWrite);
                      b.viewAs(vis.depth, graph::ViewAs::Depth);
                  })
         .execute([=](graph::PassContext& p) {
@@ -265,29 +274,36 @@ VisibilityImages addComputeRasterPass(ScenePassContext& sp, const FrameShape& f)
     return vis;
 }
 
-ResourceId addComputeShadowPass(ScenePassContext& sp, uint32_t size) {
-    SceneGpu& g = sp.gpu;
-    if (!g.hasShadow) return sp.graph.import("shadow.none", g.noShadow, VK_IMAGE_LAYOUT_READ_ONLY_OPTIMAL);
+// A depth-only pass `name` into the w × h D32 image `image`: rasterize, then copy the words,
+// which are D32's bits already (comparison and depth sampling need a depth format).
+static ResourceId addDepthOnlyPass(ScenePassContext& sp, ComputeRasterTarget& target, Target what, const char* name, const char* image,
+                                   uint32_t w, uint32_t h) {
     requireSupport(sp.ctx);
-    ComputeRasterTarget& target = state(sp).shadow;
-    ensureTarget(sp.ctx, target, size, size, 4);
-    const RasterJob job = makeJob(sp, target, true);
-    ResourceId shadow = -1;
+    ensureTarget(sp.ctx, target, w, h, 4);
+    const RasterJob job = makeJob(sp, target, what);
+    ResourceId out = -1;
     sp.graph
-        .addPass("compute_shadow", PassKind::Compute,
-                 [&](graph::PassBuilder& b) { shadow = b.create("shadow.map", size, size, kDepthFormat, Usage::TransferDst); })
+        .addPass(name, PassKind::Compute, [&](graph::PassBuilder& b) { out = b.create(image, w, h, kDepthFormat, Usage::TransferDst); })
         .execute([=](graph::PassContext& p) {
             recordRaster(job, p.cmd);
-            // Comparison sampling needs a depth format: the words are D32's bits already.
             gpu::memoryBarrier(p.cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
                                VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT, VK_ACCESS_2_TRANSFER_READ_BIT);
             VkBufferImageCopy c{};
             c.imageSubresource = {VK_IMAGE_ASPECT_DEPTH_BIT, 0, 0, 1};
-            c.imageExtent = {size, size, 1};
-            vkCmdCopyBufferToImage(p.cmd, job.target->raster.handle(), p.image(shadow).handle(), VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1,
-                                   &c);
+            c.imageExtent = {w, h, 1};
+            vkCmdCopyBufferToImage(p.cmd, job.target->raster.handle(), p.image(out).handle(), VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &c);
         });
-    return shadow;
+    return out;
+}
+
+ResourceId addComputeShadowPass(ScenePassContext& sp, uint32_t size) {
+    SceneGpu& g = sp.gpu;
+    if (!g.hasShadow) return sp.graph.import("shadow.none", g.noShadow, VK_IMAGE_LAYOUT_READ_ONLY_OPTIMAL);
+    return addDepthOnlyPass(sp, state(sp).shadow, Target::shadow, "compute_shadow", "shadow.map", size, size);
+}
+
+ResourceId addComputeBackDepthPass(ScenePassContext& sp, const FrameShape& f) {
+    return addDepthOnlyPass(sp, state(sp).back, Target::back, "back_depth", "back_depth.depth", f.width, f.height);
 }
 
 ComputeRasterCounters readComputeRasterCounters(gpu::Context& ctx, const SceneGpu& g, bool shadow) {

@@ -24,12 +24,16 @@ bool depthFromSnappedVertices(const gpu::DeviceInfo& device);
 void checkTriangleIdBudget(uint64_t drawnTriangles);
 
 // Depth (R32F, reversed Z) and ids (R32_UINT) at the render size, as addVisibilityPass gives
-// them. Throws a one-line Error for render.aa = msaa (no multisampled compute raster), for a
+// them, of sp's view: the camera's, or the planar reflection's mirrored view (its clip plane
+// clipped against, as the G-buffer pass's clip distance does). Throws a one-line Error for render.aa = msaa (no multisampled compute raster), for a
 // device without 64-bit atomics and for a scene over the id budget. SSAA needs nothing special.
 VisibilityImages addComputeRasterPass(ScenePassContext& sp, const FrameShape& f);
 // The shadow map (D32, as addShadowPass's) through the same rasterizer; the 1×1 stand-in
 // without a shadow-casting light.
 graph::ResourceId addComputeShadowPass(ScenePassContext& sp, uint32_t mapSize);
+// SSR's back-face depth (D32 at the lit image's size, as addBackDepthPass's): the camera's back
+// faces, double-sided and alpha-masked materials left out.
+graph::ResourceId addComputeBackDepthPass(ScenePassContext& sp, const FrameShape& f);
 
 // What the last completed frame's pass queued (after a submit has finished): large triangles,
 // (tile, triangle) pairs, and those that found the queue or the list full and were rasterized

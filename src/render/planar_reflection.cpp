@@ -6,6 +6,7 @@
 #include "core/ggx.h"
 #include "post/pyramid.h"
 #include "render/planar_resolve_push.hlsli"
+#include "render/visibility.h"
 
 namespace afterglow::render {
 
@@ -104,7 +105,7 @@ ResourceId addResolvePass(ScenePassContext& sp, const LitFrame& camera, Resource
 }  // namespace
 
 ResourceId addPlanarReflection(ScenePassContext& sp, post::PostState& state, post::FrameInputs& planar, const LitFrame& camera,
-                               ResourceId shadow, glm::uvec2 size) {
+                               ResourceId shadow, glm::uvec2 size, Geometry path) {
     const glm::uvec2 ms = mirrorSize(size, sp.scene.render);
     FrameShape shape;
     shape.width = shape.renderWidth = ms.x;
@@ -112,7 +113,7 @@ ResourceId addPlanarReflection(ScenePassContext& sp, post::PostState& state, pos
     ScenePassContext mirror = sp;
     mirror.view = &sp.gpu.mirror;
     mirror.prefix = "planar.";
-    GBuffer g = addGBufferPass(mirror, shape);
+    GBuffer g = addMirrorSurfacePasses(mirror, shape, path);
     ResourceId noOcclusion = sp.graph.import("planar.ao.none", sp.gpu.white, VK_IMAGE_LAYOUT_READ_ONLY_OPTIMAL);
     LitFrame lit = addLightingPass(mirror, shape, g, shadow, noOcclusion);
     // Its mean pyramid to the level of one texel's width: the blur of the roughest lobe.

@@ -33,11 +33,12 @@ glm::vec4 reflectionPlane(const RenderSettings& rs);
 // The mirrored image's size: the scene's times render.planar_scale.
 glm::uvec2 mirrorSize(glm::uvec2 scene, const RenderSettings& rs);
 
-// The mirrored view's G-buffer and lighting (sp's view and prefix set to it, lit by `shadow`),
+// The mirrored view's G-buffer (by `path`, render/visibility.h) and lighting (sp's view and prefix
+// set to it, lit by `shadow`),
 // its colour pyramid and the resolve onto the camera's lit frame `camera` (single-sample, `size`):
 // RGBA16F "planar.reflection", rgb the reflected radiance, a its coverage, −1 off the plane.
 // `planar` receives what the pyramid pass reads (it must outlive the frame's recording).
 graph::ResourceId addPlanarReflection(ScenePassContext& sp, post::PostState& state, post::FrameInputs& planar, const LitFrame& camera,
-                                      graph::ResourceId shadow, glm::uvec2 size);
+                                      graph::ResourceId shadow, glm::uvec2 size, Geometry path);
 
 }  // namespace afterglow::render

@@ -286,9 +286,9 @@ void Renderer::buildGraph(const FrameRequest& req) {
     frameInputs_.material = lit.material;
     frameInputs_.velocity = lit.velocity;
     frameInputs_.specular = lit.specular;
-    frameInputs_.backDepth = addBackDepthPass(sp, shape);
+    frameInputs_.backDepth = addBackDepthPass(sp, shape, geometry);
     frameInputs_.planarReflection =
-        scene_.render.planarReflection ? addPlanarReflection(sp, *postState_, frameInputsPlanar_, lit, shadow, size) : -1;
+        scene_.render.planarReflection ? addPlanarReflection(sp, *postState_, frameInputsPlanar_, lit, shadow, size, geometry) : -1;
     frameInputs_.reflection = req.reflection ? graph_->import("ssr.given", *reflectionOverride_, VK_IMAGE_LAYOUT_READ_ONLY_OPTIMAL) : -1;
     frameInputsAtOutput_ = atOutputSize(frameInputs_, req);  // the ids just set, for the effects' building
     post::PostContext pc{ctx_, *postState_, pipelines_, samplers_, *graph_, frameInputs_, &frameInputsAtOutput_};

@@ -47,6 +47,15 @@ ResourceId addShadowPass(ScenePassContext& sp, uint32_t mapSize, Geometry path) 
     return path == Geometry::compute ? addComputeShadowPass(sp, mapSize) : addShadowPass(sp, mapSize);
 }
 
+ResourceId addBackDepthPass(ScenePassContext& sp, const FrameShape& f, Geometry path) {
+    return path == Geometry::compute ? addComputeBackDepthPass(sp, f) : addBackDepthPass(sp, f);
+}
+
+GBuffer addMirrorSurfacePasses(ScenePassContext& mirror, const FrameShape& f, Geometry path) {
+    // The hardware visibility pass has no clip distance: its mirrored view stays the G-buffer raster.
+    return path == Geometry::compute ? addSurfacePasses(mirror, f, path) : addGBufferPass(mirror, f);
+}
+
 // The raster pipelines: one-sided (back faces culled) or two-sided, opaque (position only) or
 // alpha-masked (the base colour's alpha decides).
 static const gpu::Pipeline& visibilityPipeline(gpu::PipelineCache& pipelines, VkSampleCountFlagBits samples, bool twoSided, bool masked) {

@@ -25,6 +25,11 @@ Geometry geometryPath(const gpu::Context& ctx, const RenderSettings& rs);
 GBuffer addSurfacePasses(ScenePassContext& sp, const FrameShape& f, Geometry path);
 // The shadow map by that path (the compute path rasterizes it in compute too).
 graph::ResourceId addShadowPass(ScenePassContext& sp, uint32_t mapSize, Geometry path);
+// SSR's back-face depth by that path.
+graph::ResourceId addBackDepthPass(ScenePassContext& sp, const FrameShape& f, Geometry path);
+// The planar reflection's mirrored G-buffer (`mirror`'s view): the compute path's rasterizer and
+// resolve for compute, the G-buffer raster otherwise.
+GBuffer addMirrorSurfacePasses(ScenePassContext& mirror, const FrameShape& f, Geometry path);
 
 // The hardware raster of depth and ids at the render size.
 VisibilityImages addVisibilityPass(ScenePassContext& sp, const FrameShape& f);

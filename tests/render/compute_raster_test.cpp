@@ -454,6 +454,43 @@ TEST_F(ComputeRaster, ShadowMapEqualsTheHardwareOne) {
     EXPECT_LE(differing, sw.size() / 1000);
 }
 
+// SSR's back-face depth through the rasterizer: the hardware pass's (front faces culled, double-
+// sided and alpha-masked materials left out). The demo plus a double-sided and an alpha-masked
+// box in front of the camera, which both must leave out (their back faces would hide what lies
+// behind). The bound is the grazing floor's (LargeTrianglesMatchTheHardware): the floor slab's
+// underside is seen at a grazing angle.
+TEST_F(ComputeRaster, BackFaceDepthEqualsTheHardwareOne) {
+    const uint32_t W = 160, H = 90;
+    Json doc = demoSceneDocument();
+    doc["models"].push_back({{"shape", "box"}, {"position", {-0.6, 0.6, -2.5}}, {"material", {{"double_sided", true}}}});
+    doc["models"].push_back({{"shape", "box"}, {"position", {0.6, 0.6, -2.5}}, {"material", {{"alpha_mask", true}}}});
+    Scene s = parseScene(doc, {});
+    glm::mat4 view = cameraView(s.camera), proj = cameraProj(s.camera, W, H);
+    auto backDepth = [&](bool compute) {
+        Raster r = run(s, view, proj, W, H, [&](render::ScenePassContext& sp, SceneGpu&) {
+            render::FrameShape f;
+            f.width = f.renderWidth = W;
+            f.height = f.renderHeight = H;
+            graph::ResourceId d = compute ? render::addComputeBackDepthPass(sp, f) : render::addBackDepthPass(sp, f);
+            return render::VisibilityImages{d, d};
+        });
+        return r.depth;
+    };
+    std::vector<float> sw = backDepth(true), hw = backDepth(false);
+    size_t coverageDiffers = 0, drawn = 0;
+    double worst = 0;
+    for (size_t i = 0; i < sw.size(); ++i) {
+        drawn += hw[i] > 0;
+        if ((sw[i] > 0) != (hw[i] > 0)) ++coverageDiffers;
+        else if (hw[i] > 0) worst = std::max(worst, std::abs(double(sw[i]) - hw[i]) / hw[i]);
+    }
+    RecordProperty("coverage_differs", std::to_string(coverageDiffers));
+    RecordProperty("max_depth_error", fmt::format("{:.3g}", worst));
+    EXPECT_GT(drawn, size_t(W * H / 20)) << "the demo's closed objects show back faces";
+    EXPECT_LE(coverageDiffers, size_t(W * H / 1000));
+    EXPECT_LT(worst, 1e-4);
+}
+
 TEST_F(ComputeRaster, RefusesWhatItCannotDo) {
     EXPECT_EQ(render::computeRasterMissing(false, true), "shaderInt64");
     EXPECT_EQ(render::computeRasterMissing(false, false), "shaderInt64");

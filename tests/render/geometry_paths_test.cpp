@@ -161,3 +161,23 @@ TEST_F(GeometryPaths, DebugViewShowsTheTriangleIds) {
         EXPECT_EQ(ldrAt(img, 2, 1), glm::vec3(0.0f)) << path << ": the sky has no triangle";
     }
 }
+
+// The compute path also draws SSR's back faces and the planar reflection's mirrored view (its
+// clip plane clipped against in the rasterizer, as the G-buffer pass's clip distance does): with
+// SSR on, the frame still equals the G-buffer path's. The demo plus a box sunk halfway through
+// the floor, whose lower half the mirrored view must leave out (drawn, it would stand in the
+// reflection above the floor).
+TEST_F(GeometryPaths, ComputeGivesTheGBufferPathsReflections) {
+    Json doc = demoSceneDocument();
+    doc["models"].push_back({{"shape", "box"}, {"position", {0.6, 0.0, -1.4}}, {"rotation", {25.0, 35.0, 10.0}}, {"scale", 0.6}});
+    double p = 0;
+    Image frames[2];
+    for (int k = 0; k < 2; ++k) {
+        Scene s = parseScene(withGeometry(doc, k == 0 ? "gbuffer" : "compute"), {});
+        ASSERT_TRUE(s.render.planarReflection) << "the demo draws its floor's planar reflection";
+        frames[k] = renderEffects(s, 128, 72, "ssr");
+    }
+    p = analysis::psnr(frames[0], frames[1]);
+    RecordProperty("psnr_db", std::to_string(p));
+    EXPECT_GT(p, 40.0);
+}
