@@ -76,13 +76,18 @@ for name, r in reports:
             f"- settings: aa = {r['settings']['render']['aa']}"
             + (f" ×{r['settings']['render']['msaa_samples']}" if r['settings']['render']['aa'] == 'msaa' else "")
             + ", post order " + " → ".join(e for e in r['settings']['post']['order'] if r['settings']['post'][e]['enabled']), ""]
-    out += ["| resolution | frame median (p10–p90) ms | FPS | post stack ms | post × floor | copy GB/s | device memory | transient (without aliasing) | host peak RSS |",
-            "|---|---|---|---|---|---|---|---|---|"]
+    out += ["| resolution | frame median (p10–p90) ms | FPS | readback ms | wall ms | post stack ms | post × floor | copy GB/s | device memory | transient (without aliasing) | host peak RSS |",
+            "|---|---|---|---|---|---|---|---|---|---|---|"]
     for res in r["resolutions"]:
         f = res["frame"]["gpu_ms"]
         m = res["memory"]
         fps = 1000.0 / f["median"] if f["median"] > 0 else 0
-        out.append(f"| {res['width']}×{res['height']} | {f['median']:.3f} ({f['p10']:.3f}–{f['p90']:.3f}) | {fps:.1f} | "
+        # Reports before the readback was timed apart include it in the frame (its own pass row).
+        rb = res["frame"].get("readback_ms")
+        readback = f"{rb['median']:.3f}" if rb else "in frame"
+        wall = res["frame"].get("wall_ms")
+        wall = f"{wall['median']:.3f}" if wall else "—"
+        out.append(f"| {res['width']}×{res['height']} | {f['median']:.3f} ({f['p10']:.3f}–{f['p90']:.3f}) | {fps:.1f} | {readback} | {wall} | "
                    f"{res['post_stack']['median_ms']:.3f} | {res['post_stack']['x_floor']:.2f} | "
                    f"{res['bandwidth']['bytes_per_s'] / 1e9:.1f} | {mib(m['device_total_bytes'])} | "
                    f"{mib(m['transient_bytes'])} ({mib(m['transient_bytes_without_aliasing'])}) | {mib(m['host_peak_rss_bytes'])} |")

@@ -119,7 +119,8 @@ Json timingsJson(const RenderOptions& o, const Scene& scene, render::Renderer& r
     for (auto& t : r.result.timings) passes.push_back({{"name", t.name}, {"ms", t.ms}});
     j["passes"] = passes;
     j["timing"] = r.result.serialTiming ? "serial wall time per pass" : "GPU timestamps";
-    j["gpu_ms"] = r.result.gpuMs;
+    j["gpu_ms"] = r.result.gpuMs;  // without the readback pass, timed apart
+    j["readback_ms"] = r.result.readbackMs;
     j["wall_ms_per_frame"] = r.wallMsPerFrame;
     j["memory"] = {{"transient_bytes", r.result.transientBytes},
                    {"transient_bytes_without_aliasing", r.result.transientBytesWithoutAliasing},
@@ -132,7 +133,7 @@ void printTimings(const RenderOptions& o, const gpu::Context& ctx, const StillRe
     std::printf("%s on %s, %dx%d (scene load %.0f ms, %d frame(s))\n", o.scene.c_str(), ctx.info().name.c_str(), o.width, o.height,
                 r.sceneLoadMs, o.frames);
     for (auto& t : f.timings) std::printf("  %-24s %8.3f ms\n", t.name.c_str(), t.ms);
-    std::printf("  %-24s %8.3f ms  (%s)\n", "total", f.gpuMs,
+    std::printf("  %-24s %8.3f ms  (%s; readback apart)\n", "total", f.gpuMs,
                 f.serialTiming ? "each pass submitted alone and timed on the host" : "GPU timestamps");
     std::printf("  transient memory %.1f MiB (%.1f MiB without aliasing), persistent %.1f MiB\n", f.transientBytes / 1048576.0,
                 f.transientBytesWithoutAliasing / 1048576.0, f.persistentBytes / 1048576.0);

@@ -333,19 +333,22 @@ void Context::release() {
     device_ = VK_NULL_HANDLE, surface_ = VK_NULL_HANDLE, messenger_ = VK_NULL_HANDLE, instance_ = VK_NULL_HANDLE;
 }
 
-uint32_t Context::findMemoryType(uint32_t typeBits, VkMemoryPropertyFlags props) const {
+uint32_t Context::findMemoryType(uint32_t typeBits, VkMemoryPropertyFlags props, VkMemoryPropertyFlags preferred) const {
+    if (preferred)
+        for (uint32_t i = 0; i < memProps_.memoryTypeCount; ++i)
+            if ((typeBits & (1u << i)) && (memProps_.memoryTypes[i].propertyFlags & (props | preferred)) == (props | preferred)) return i;
     for (uint32_t i = 0; i < memProps_.memoryTypeCount; ++i)
         if ((typeBits & (1u << i)) && (memProps_.memoryTypes[i].propertyFlags & props) == props) return i;
     throw Error("vulkan", "no suitable memory type");
 }
 
-VkDeviceMemory Context::allocate(VkMemoryRequirements req, VkMemoryPropertyFlags props) {
+VkDeviceMemory Context::allocate(VkMemoryRequirements req, VkMemoryPropertyFlags props, VkMemoryPropertyFlags preferred) {
     if (budget_ && allocated_ + req.size > budget_)
         throw Error("vulkan", fmt::format("out of GPU memory: {} MiB requested beyond the budget of {} MiB",
                                           (req.size + (1 << 20) - 1) >> 20, budget_ >> 20));
     VkMemoryAllocateInfo ai{VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO};
     ai.allocationSize = req.size;
-    ai.memoryTypeIndex = findMemoryType(req.memoryTypeBits, props);
+    ai.memoryTypeIndex = findMemoryType(req.memoryTypeBits, props, preferred);
     VkDeviceMemory mem = VK_NULL_HANDLE;
     check(vkAllocateMemory(device_, &ai, nullptr, &mem), "vkAllocateMemory");
     allocated_ += req.size;

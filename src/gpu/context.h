@@ -58,9 +58,10 @@ public:
     uint32_t validationMessages() const { return validationMessages_.load(); }
     bool validationEnabled() const { return validate_; }
 
-    uint32_t findMemoryType(uint32_t typeBits, VkMemoryPropertyFlags props) const;
+    // A memory type with `props`, one that also has `preferred` where the device offers one.
+    uint32_t findMemoryType(uint32_t typeBits, VkMemoryPropertyFlags props, VkMemoryPropertyFlags preferred = 0) const;
     // All device memory goes through here, so it is counted and can be budgeted.
-    VkDeviceMemory allocate(VkMemoryRequirements req, VkMemoryPropertyFlags props);
+    VkDeviceMemory allocate(VkMemoryRequirements req, VkMemoryPropertyFlags props, VkMemoryPropertyFlags preferred = 0);
     void free(VkDeviceMemory mem, VkDeviceSize size);
     uint64_t allocatedBytes() const { return allocated_; }
     uint64_t peakAllocatedBytes() const { return peak_; }

@@ -9,7 +9,14 @@
 namespace afterglow::gpu {
 
 // ---------------------------------------------------------------------------------------- Buffer
-Buffer::Buffer(Context& ctx, VkDeviceSize size, VkBufferUsageFlags usage, bool hostVisible) : ctx_(&ctx), size_(size) {
+Buffer::Buffer(Context& ctx, VkDeviceSize size, VkBufferUsageFlags usage, bool hostVisible) : Buffer(ctx, size, usage, hostVisible, 0) {}
+
+Buffer Buffer::hostRead(Context& ctx, VkDeviceSize size, VkBufferUsageFlags usage) {
+    return Buffer(ctx, size, usage, true, VK_MEMORY_PROPERTY_HOST_CACHED_BIT);
+}
+
+Buffer::Buffer(Context& ctx, VkDeviceSize size, VkBufferUsageFlags usage, bool hostVisible, VkMemoryPropertyFlags preferred)
+    : ctx_(&ctx), size_(size) {
     VkBufferCreateInfo ci{VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO};
     ci.size = std::max<VkDeviceSize>(size, 16);
     ci.usage = usage;
@@ -18,8 +25,10 @@ Buffer::Buffer(Context& ctx, VkDeviceSize size, VkBufferUsageFlags usage, bool h
     VkMemoryRequirements req;
     vkGetBufferMemoryRequirements(ctx.device(), buffer_, &req);
     try {
-        memory_ = ctx.allocate(req, hostVisible ? VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT
-                                                : VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT);
+        memory_ = ctx.allocate(req,
+                               hostVisible ? VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT
+                                           : VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT,
+                               preferred);
     } catch (...) {
         vkDestroyBuffer(ctx.device(), buffer_, nullptr);
         ctx.countObjects(-1);

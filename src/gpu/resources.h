@@ -13,6 +13,10 @@ public:
     Buffer() = default;
     // hostVisible buffers are persistently mapped (staging, readback, per-frame constants).
     Buffer(Context& ctx, VkDeviceSize size, VkBufferUsageFlags usage, bool hostVisible);
+    // A mapped buffer the host reads (a frame's readback): host-cached memory where the device has
+    // coherent cached memory. The first host-visible type is often write-combined, which the CPU
+    // reads at a fraction of its memory bandwidth.
+    static Buffer hostRead(Context& ctx, VkDeviceSize size, VkBufferUsageFlags usage);
     ~Buffer();
     Buffer(Buffer&& o) noexcept { *this = std::move(o); }
     Buffer& operator=(Buffer&& o) noexcept;
@@ -23,6 +27,7 @@ public:
     void write(const void* data, size_t bytes, size_t offset = 0);
 
 private:
+    Buffer(Context& ctx, VkDeviceSize size, VkBufferUsageFlags usage, bool hostVisible, VkMemoryPropertyFlags preferred);
     void release();
     Context* ctx_ = nullptr;
     VkBuffer buffer_ = VK_NULL_HANDLE;

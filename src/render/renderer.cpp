@@ -402,8 +402,11 @@ void Renderer::addReadback(const FrameRequest& req, const post::ChainOutputs& ou
     const uint32_t w = req.width, h = req.height;
     ldrOut_ = req.readLdr ? out.ldr : -1;
     hdrOut_ = req.readHdr ? out.hdr : -1;
-    if (req.readLdr) ldrReadback_ = std::make_unique<gpu::Buffer>(ctx_, size_t(w) * h * 4, VK_BUFFER_USAGE_TRANSFER_DST_BIT, true);
-    if (req.readHdr) hdrReadback_ = std::make_unique<gpu::Buffer>(ctx_, size_t(w) * h * 8, VK_BUFFER_USAGE_TRANSFER_DST_BIT, true);
+    auto hostRead = [&](size_t bytes) {
+        return std::make_unique<gpu::Buffer>(gpu::Buffer::hostRead(ctx_, bytes, VK_BUFFER_USAGE_TRANSFER_DST_BIT));
+    };
+    if (req.readLdr) ldrReadback_ = hostRead(size_t(w) * h * 4);
+    if (req.readHdr) hdrReadback_ = hostRead(size_t(w) * h * 8);
     resourceOut_ = -1;
     if (!req.readResource.empty()) {
         // Loud: a name that is not in this frame, or not readable as RGBA16F at the output size,
@@ -420,14 +423,13 @@ void Renderer::addReadback(const FrameRequest& req, const post::ChainOutputs& ou
                                                      req.readResource, w, h));
         resourceOut_ = id;
         resourceChannels_ = channels;
-        resourceReadback_ =
-            std::make_unique<gpu::Buffer>(ctx_, size_t(w) * h * 2 * resourceChannels_, VK_BUFFER_USAGE_TRANSFER_DST_BIT, true);
+        resourceReadback_ = hostRead(size_t(w) * h * 2 * resourceChannels_);
     }
     ResourceId ldrId = ldrOut_, hdrId = hdrOut_, resId = resourceOut_;
     gpu::Buffer* ldrBuf = ldrReadback_.get();
     gpu::Buffer* hdrBuf = hdrReadback_.get();
     gpu::Buffer* resBuf = resourceReadback_.get();
-    gr.addPass("readback", PassKind::Transfer, [&](graph::PassBuilder& b) {
+    gr.addPass(kReadbackPass, PassKind::Transfer, [&](graph::PassBuilder& b) {
           if (ldrId >= 0) b.read(ldrId, Usage::TransferSrc);
           if (hdrId >= 0) b.read(hdrId, Usage::TransferSrc);
           if (resId >= 0 && resId != hdrId) b.read(resId, Usage::TransferSrc);
@@ -516,7 +518,8 @@ FrameResult Renderer::render(const FrameRequest& req) {
         ctx_.submitAndWait([&](VkCommandBuffer cmd) { graph_->execute(cmd); });
         r.timings = graph_->timings();
     }
-    for (auto& t : r.timings) r.gpuMs += t.ms;
+    // The copy to the host is not part of drawing the frame (a window presents instead): apart.
+    for (auto& t : r.timings) (t.name == kReadbackPass ? r.readbackMs : r.gpuMs) += t.ms;
     r.transientBytes = graph_->transientBytesAllocated();
     r.transientBytesWithoutAliasing = graph_->transientBytesWithoutAliasing();
     r.persistentBytes = ctx_.allocatedBytes() - r.transientBytes;

@@ -55,12 +55,16 @@ struct FrameRequest {
     const Image* reflection = nullptr;
 };
 
+// The pass that copies the requested images to the host; FrameResult times it apart from the frame.
+inline constexpr const char* kReadbackPass = "readback";
+
 struct FrameResult {
     Image ldr, hdr;
     Image resource;                          // FrameRequest::readResource, as RGBA floats (empty if it did not run)
     std::vector<graph::PassTiming> timings;  // ms per pass (GPU timestamps, or serial wall time)
     bool serialTiming = false;
-    double gpuMs = 0.0;  // first pass start to last pass end
+    double gpuMs = 0.0;       // the passes' times summed, the readback's apart
+    double readbackMs = 0.0;  // the copy of the requested images to the host (kReadbackPass)
     uint64_t transientBytes = 0, transientBytesWithoutAliasing = 0, persistentBytes = 0;
 };
 

@@ -125,3 +125,24 @@ TEST_F(Frame, AutoExposureAdaptsByTheRealFrameTime) {
     EXPECT_GT(meanAbsDiff(first, after30), 3.0) << "30 frames adapt visibly";
     EXPECT_LT(meanAbsDiff(halfSecond, after30), 0.6) << "one 0.5 s frame adapts as far as 30 of 1/60 s";
 }
+
+// The frame's time is its passes' without the copy to the host, which is timed apart (the viewer
+// presents instead of reading back, and bench reports both).
+TEST_F(Frame, TheReadbackIsTimedApartFromTheFrame) {
+    Scene scene = loadScene("demo", {"render.aa=none"});
+    render::Renderer r(test::context(), test::compiler(), scene);
+    render::FrameRequest req;
+    req.width = 64;
+    req.height = 36;
+    req.readLdr = true;
+    render::FrameResult f = r.render(req);
+    double others = 0, readback = -1;
+    for (const graph::PassTiming& t : f.timings) {
+        if (t.name == render::kReadbackPass) readback = t.ms;
+        else others += t.ms;
+    }
+    ASSERT_GE(readback, 0.0) << "the frame read its image back";
+    EXPECT_DOUBLE_EQ(f.readbackMs, readback);
+    EXPECT_NEAR(f.gpuMs, others, 1e-9 * std::max(1.0, others));
+    EXPECT_EQ(f.ldr.u8.size(), size_t(64 * 36 * 4));
+}
