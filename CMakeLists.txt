@@ -117,6 +117,8 @@ target_compile_definitions(afterglow_tests PRIVATE
   AFTERGLOW_EXE="$<TARGET_FILE:afterglow>")
 target_include_directories(afterglow_tests PRIVATE tests)
 target_link_libraries(afterglow_tests PRIVATE afterglow_lib GTest::gtest GTest::gtest_main)
+# Exported symbols: a hung test's stack (tests/support/watchdog.cpp) names the functions.
+set_target_properties(afterglow_tests PROPERTIES ENABLE_EXPORTS ON)
 add_dependencies(afterglow_tests afterglow)
 include(GoogleTest)
 gtest_discover_tests(afterglow_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
