@@ -25,6 +25,10 @@
 //             alpha-masked instances left out (as render/back_depth.hlsl's pass), depth only
 // Depth only (DEPTH_ONLY): 32-bit words of depth bits (positive floats order as unsigned
 // integers), no unpack (C++ copies the words into a D32 image).
+// SAMPLES > 1 (MSAA, ids only): a word per sample at Vulkan's standard sample locations (spec,
+// "Multisampling"), a pixel's samples side by side; each sample is covered by the top-left rule
+// at its own position and takes the depth plane's value there, as the hardware's per-sample
+// coverage and depth are, and unpack writes multisampled id and depth images.
 //
 // Rasterization follows Vulkan's rules so the result matches the hardware pass pixel for pixel
 // (Vulkan 1.3 spec, "Rasterization" > "Polygons"): vertices snapped to 8 sub-pixel bits, pixel
@@ -42,6 +46,9 @@
 #endif
 #ifndef TARGET
 #define TARGET 0
+#endif
+#ifndef SAMPLES
+#define SAMPLES 1
 #endif
 #define DEPTH_ONLY (TARGET != 0)
 #ifndef SNAPPED_DEPTH
@@ -73,7 +80,10 @@ layout(set = 0, binding = 9, std430) buffer Pairs { uvec2 pairs[]; };
 // Overflows: triangles that found the queue or the pair list full and were rasterized by their
 // own thread instead (slower, never lost).
 layout(set = 0, binding = 10, std430) buffer Counters { uint largeCount, pairCount, largeOverflow, pairOverflow; };
-#if !DEPTH_ONLY && STAGE == 3
+#if !DEPTH_ONLY && STAGE == 3 && SAMPLES > 1
+layout(set = 0, binding = 11, r32ui) uniform writeonly uimage2DMS outId;
+layout(set = 0, binding = 12, r32f) uniform writeonly image2DMS outDepth;
+#elif !DEPTH_ONLY && STAGE == 3
 layout(set = 0, binding = 11, r32ui) uniform writeonly uimage2D outId;
 layout(set = 0, binding = 12, r32f) uniform writeonly image2D outDepth;
 #endif
@@ -92,6 +102,22 @@ const int ONE = 256, HALF = 128;                     // 8 sub-pixel bits
 const int TILE = 16;                                 // the bin stage's tiles, one workgroup's pixels
 const int SMALL = 16;                                // bounding boxes up to SMALL² pixels stay on their thread
 const uint NO_PAIR = 0xffffffffu;
+
+// The sample positions within a pixel in 1/16 pixel (Vulkan's standard locations), and their
+// offsets from the pixel centre in fixed point (1/ONE pixel).
+#if SAMPLES == 2
+const ivec2 SAMPLE_AT[2] = ivec2[2](ivec2(12, 12), ivec2(4, 4));
+#elif SAMPLES == 4
+const ivec2 SAMPLE_AT[4] = ivec2[4](ivec2(6, 2), ivec2(14, 6), ivec2(2, 10), ivec2(10, 14));
+#elif SAMPLES == 8
+const ivec2 SAMPLE_AT[8] = ivec2[8](ivec2(9, 5), ivec2(7, 11), ivec2(13, 9), ivec2(5, 3), ivec2(3, 13), ivec2(1, 7), ivec2(11, 15),
+                                    ivec2(15, 1));
+#else
+const ivec2 SAMPLE_AT[1] = ivec2[1](ivec2(8, 8));
+#endif
+ivec2 sampleOffset(int s) { return SAMPLE_AT[s] * (ONE / 16) - HALF; }
+// Where in a pixel its samples may lie (fixed point): the centre alone, or 1/16 to 15/16.
+const int SAMPLE_LO = SAMPLES == 1 ? HALF : ONE / 16, SAMPLE_HI = SAMPLES == 1 ? HALF : ONE - ONE / 16;
 
 // A triangle ready to rasterize: fixed-point vertices ordered so that its doubled area is
 // positive (every edge function is then positive inside), the pixels its box may cover, its
@@ -125,13 +151,15 @@ int64_t edgeBias(ivec2 a, ivec2 b) {
     return (dy < 0 || (dy == 0 && dx > 0)) ? int64_t(0) : int64_t(-1);
 }
 
-void writePixel(Tri t, int x, int y) {
-    float z = t.z0 + t.dzdx * (float(x) + 0.5 - t.p0.x) + t.dzdy * (float(y) + 0.5 - t.p0.y);
+// Sample s of pixel (x, y), at (x, y) + its position in the pixel.
+void writeSample(Tri t, int x, int y, int s) {
+    vec2 at = vec2(SAMPLE_AT[s]) / 16.0;
+    float z = t.z0 + t.dzdx * (float(x) + at.x - t.p0.x) + t.dzdy * (float(y) + at.y - t.p0.y);
     // Beyond the far plane (the hardware clips there) or not nearer than the cleared 0 (the
     // hardware's GREATER test fails): nothing. The near side is clipped geometrically.
     if (!(z > 0.0)) return;
     z = min(z, 1.0);
-    uint i = uint(y) * pc.width + uint(x);
+    uint i = (uint(y) * pc.width + uint(x)) * uint(SAMPLES) + uint(s);
 #if DEPTH_ONLY
     atomicMax(raster[i], floatBitsToUint(z));
 #else
@@ -142,7 +170,8 @@ void writePixel(Tri t, int x, int y) {
 #endif
 }
 
-// Every pixel centre of lo..hi (inclusive) inside t, stepping the edge functions incrementally.
+// Every pixel centre (every sample, with MSAA) of lo..hi (inclusive) inside t, stepping the edge
+// functions incrementally.
 void rasterRect(Tri t, ivec2 lo, ivec2 hi) {
     ivec2 c = lo * ONE + HALF;
     int64_t e0 = edgeAt(t.v1, t.v2, c) + edgeBias(t.v1, t.v2);
@@ -151,10 +180,23 @@ void rasterRect(Tri t, ivec2 lo, ivec2 hi) {
     // One pixel right changes a→b's function by -(b.y - a.y)·ONE, one down by (b.x - a.x)·ONE.
     int64_t x0 = -int64_t(t.v2.y - t.v1.y) * ONE, x1 = -int64_t(t.v0.y - t.v2.y) * ONE, x2 = -int64_t(t.v1.y - t.v0.y) * ONE;
     int64_t y0 = int64_t(t.v2.x - t.v1.x) * ONE, y1 = int64_t(t.v0.x - t.v2.x) * ONE, y2 = int64_t(t.v1.x - t.v0.x) * ONE;
+#if SAMPLES > 1
+    // Each sample's edge functions: the centre's plus its offset along each edge's gradient.
+    int64_t o0[SAMPLES], o1[SAMPLES], o2[SAMPLES];
+    for (int s = 0; s < SAMPLES; ++s) {
+        ivec2 d = sampleOffset(s);
+        o0[s] = edgeAt(t.v1, t.v2, t.v1 + d), o1[s] = edgeAt(t.v2, t.v0, t.v2 + d), o2[s] = edgeAt(t.v0, t.v1, t.v0 + d);
+    }
+#endif
     for (int y = lo.y; y <= hi.y; ++y) {
         int64_t r0 = e0, r1 = e1, r2 = e2;
         for (int x = lo.x; x <= hi.x; ++x) {
-            if ((r0 | r1 | r2) >= 0) writePixel(t, x, y);
+#if SAMPLES == 1
+            if ((r0 | r1 | r2) >= 0) writeSample(t, x, y, 0);
+#else
+            for (int s = 0; s < SAMPLES; ++s)
+                if ((r0 + o0[s] | r1 + o1[s] | r2 + o2[s]) >= 0) writeSample(t, x, y, s);
+#endif
             r0 += x0, r1 += x1, r2 += x2;
         }
         e0 += y0, e1 += y1, e2 += y2;
@@ -240,8 +282,8 @@ bool setupTri(vec4 c0, vec4 c1, vec4 c2, uint flags, uint id, out Tri t) {
         vec2 s = s1; s1 = s2; s2 = s;
         z = z.xzy;
     }
-    ivec2 lo = max((min(f0, min(f1, f2)) - HALF + ONE - 1) >> 8, ivec2(0));
-    ivec2 hi = min((max(f0, max(f1, f2)) - HALF) >> 8, ivec2(pc.width, pc.height) - 1);
+    ivec2 lo = max((min(f0, min(f1, f2)) - SAMPLE_HI + ONE - 1) >> 8, ivec2(0));
+    ivec2 hi = min((max(f0, max(f1, f2)) - SAMPLE_LO) >> 8, ivec2(pc.width, pc.height) - 1);
     if (any(greaterThan(lo, hi))) return false;
     // The depth plane's window coordinates: the hardware's convention differs by device
     // (render/compute_raster.cpp depthFromSnappedVertices). Lavapipe interpolates depth through
@@ -354,13 +396,13 @@ void main() {
 #elif STAGE == 1
 // ---- bin -----------------------------------------------------------------------------------
 
-// Whether any pixel centre of lo..hi may lie inside t: each edge function's largest value over
-// the rectangle (at the corner its gradient points to) must pass. Conservative, cheap.
+// Whether any pixel centre (sample) of lo..hi may lie inside t: each edge function's largest
+// value over the rectangle (at the corner its gradient points to) must pass. Conservative, cheap.
 bool rectTouched(Tri t, ivec2 lo, ivec2 hi) {
     ivec2 a[3] = ivec2[3](t.v1, t.v2, t.v0), b[3] = ivec2[3](t.v2, t.v0, t.v1);
     for (int e = 0; e < 3; ++e) {
         ivec2 d = b[e] - a[e];
-        ivec2 c = ivec2(d.y <= 0 ? hi.x : lo.x, d.x >= 0 ? hi.y : lo.y) * ONE + HALF;
+        ivec2 c = ivec2(d.y <= 0 ? hi.x * ONE + SAMPLE_HI : lo.x * ONE + SAMPLE_LO, d.x >= 0 ? hi.y * ONE + SAMPLE_HI : lo.y * ONE + SAMPLE_LO);
         if (edgeAt(a[e], b[e], c) + edgeBias(a[e], b[e]) < 0) return false;
     }
     return true;
@@ -440,8 +482,17 @@ layout(local_size_x = 8, local_size_y = 8) in;
 void main() {
     uvec2 p = gl_GlobalInvocationID.xy;
     if (p.x >= pc.width || p.y >= pc.height) return;
-    uint64_t v = raster[p.y * pc.width + p.x];
-    imageStore(outId, ivec2(p), uvec4(v == 0ul ? 0u : ~uint(v), 0u, 0u, 0u));
-    imageStore(outDepth, ivec2(p), vec4(uintBitsToFloat(uint(v >> 32)), 0.0, 0.0, 0.0));
+    for (int s = 0; s < SAMPLES; ++s) {
+        uint64_t v = raster[(p.y * pc.width + p.x) * uint(SAMPLES) + uint(s)];
+        uvec4 id = uvec4(v == 0ul ? 0u : ~uint(v), 0u, 0u, 0u);
+        vec4 depth = vec4(uintBitsToFloat(uint(v >> 32)), 0.0, 0.0, 0.0);
+#if SAMPLES > 1
+        imageStore(outId, ivec2(p), s, id);
+        imageStore(outDepth, ivec2(p), s, depth);
+#else
+        imageStore(outId, ivec2(p), id);
+        imageStore(outDepth, ivec2(p), depth);
+#endif
+    }
 }
 #endif

@@ -17,7 +17,7 @@ using graph::Usage;
 // large-triangle queue, the (tile, triangle) pairs and the counters. Re-made when the size changes.
 struct ComputeRasterTarget {
     gpu::Buffer raster, large, pairs, counters;
-    uint32_t width = 0, height = 0, largeCapacity = 0, pairCapacity = 0;
+    uint32_t width = 0, height = 0, wordBytes = 0, largeCapacity = 0, pairCapacity = 0;
 };
 
 // The scene's clusters (built from its meshes on first use) and a target for each pass (the
@@ -107,10 +107,11 @@ ComputeRasterState& state(ScenePassContext& sp) {
     return *sp.gpu.computeRaster;
 }
 
-// Sizes the target for w×h words of `wordBytes`. The queue and pair list are sized for the
-// usual overdraw; what does not fit is rasterized by its own thread (slower, never lost).
+// Sizes the target for w×h words of `wordBytes` (a pixel's: all its samples'). The queue and
+// pair list are sized for the usual overdraw; what does not fit is rasterized by its own thread
+// (slower, never lost).
 void ensureTarget(gpu::Context& ctx, ComputeRasterTarget& t, uint32_t w, uint32_t h, uint32_t wordBytes) {
-    if (t.width == w && t.height == h) return;
+    if (t.width == w && t.height == h && t.wordBytes == wordBytes) return;
     const VkBufferUsageFlags usage =
         VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT | VK_BUFFER_USAGE_TRANSFER_SRC_BIT;
     const uint64_t pixels = uint64_t(w) * h;
@@ -120,7 +121,7 @@ void ensureTarget(gpu::Context& ctx, ComputeRasterTarget& t, uint32_t w, uint32_
     t.large = gpu::Buffer(ctx, uint64_t(t.largeCapacity) * 64, usage, false);
     t.pairs = gpu::Buffer(ctx, uint64_t(t.pairCapacity) * 8, usage, false);
     t.counters = gpu::Buffer(ctx, 16, usage, false);
-    t.width = w, t.height = h;
+    t.width = w, t.height = h, t.wordBytes = wordBytes;
 }
 
 // What a pass rasterizes (compute_raster.glsl's TARGET): a view's ids and depth, the shadow map,
@@ -131,13 +132,16 @@ struct RasterPipelines {
     const gpu::Pipeline *setup, *bin, *tile, *unpack;
 };
 
-RasterPipelines rasterPipelines(gpu::PipelineCache& cache, const gpu::DeviceInfo& device, Target target) {
+RasterPipelines rasterPipelines(gpu::PipelineCache& cache, const gpu::DeviceInfo& device, Target target, uint32_t samples) {
     std::string snapped = depthFromSnappedVertices(device) ? "1" : "0";
     auto stage = [&](int s) {
         return &cache.compute({"render/compute_raster.glsl",
                                "main",
                                VK_SHADER_STAGE_COMPUTE_BIT,
-                               {{"STAGE", std::to_string(s)}, {"TARGET", std::to_string(int(target))}, {"SNAPPED_DEPTH", snapped}}},
+                               {{"STAGE", std::to_string(s)},
+                                {"TARGET", std::to_string(int(target))},
+                                {"SAMPLES", std::to_string(samples)},
+                                {"SNAPPED_DEPTH", snapped}}},
                               sizeof(Push));
     };
     return {stage(0), stage(1), stage(2), target == Target::ids ? stage(3) : nullptr};
@@ -154,7 +158,7 @@ struct RasterJob {
     Push push;
 };
 
-RasterJob makeJob(ScenePassContext& sp, const ComputeRasterTarget& t, Target target) {
+RasterJob makeJob(ScenePassContext& sp, const ComputeRasterTarget& t, Target target, uint32_t samples = 1) {
     ComputeRasterState& st = state(sp);
     // Clip x and y at ±guard·w: window coordinates then stay within ±2^21 pixels, fixed point
     // within ±2^29, and the 64-bit edge functions cannot overflow.
@@ -162,7 +166,7 @@ RasterJob makeJob(ScenePassContext& sp, const ComputeRasterTarget& t, Target tar
     Push push{t.width, t.height, st.clusterCount, t.largeCapacity, t.pairCapacity, guard};
     // The shadow map and the back faces are the camera's frame's (its shadowFromView, its matrices).
     const ViewBuffers* view = target == Target::ids ? &sp.buffers() : &sp.gpu.camera;
-    return {&sp.ctx, &sp.gpu, view, &st, &t, rasterPipelines(sp.pipelines, sp.ctx.info(), target), push};
+    return {&sp.ctx, &sp.gpu, view, &st, &t, rasterPipelines(sp.pipelines, sp.ctx.info(), target, samples), push};
 }
 
 void bindStage(const RasterJob& j, VkCommandBuffer cmd, const gpu::Pipeline& p, VkImageView id = VK_NULL_HANDLE,
@@ -250,20 +254,27 @@ void checkTriangleIdBudget(uint64_t drawnTriangles) {
 }
 
 VisibilityImages addComputeRasterPass(ScenePassContext& sp, const FrameShape& f) {
-    if (f.msaa()) throw Error("render.aa", "msaa does not combine with render.geometry = compute (use ssaa or none)");
     requireSupport(sp.ctx);
     checkTriangleIdBudget(sp.gpu.drawnTriangles);
-    const uint32_t w = f.renderWidth, h = f.renderHeight;
+    const uint32_t w = f.renderWidth, h = f.renderHeight, samples = uint32_t(f.samples);
+    if (samples != 1 && samples != 2 && samples != 4 && samples != 8)
+        throw Error("render.msaa_samples", fmt::format("{} samples: render.geometry = compute takes 2, 4 or 8", samples));
+    VkPhysicalDeviceProperties props;
+    vkGetPhysicalDeviceProperties(sp.ctx.physicalDevice(), &props);
+    if (samples > 1 && !(props.limits.storageImageSampleCounts & samples))
+        throw Error("render.msaa_samples", fmt::format("{}× MSAA with render.geometry = compute needs {}-sample storage images, which {} lacks",
+                                                       samples, samples, sp.ctx.info().name));
     ComputeRasterState& st = state(sp);
     ComputeRasterTarget& target = sp.view == &sp.gpu.mirror ? st.mirror : st.camera;
-    ensureTarget(sp.ctx, target, w, h, 8);
-    const RasterJob job = makeJob(sp, target, Target::ids);
+    ensureTarget(sp.ctx, target, w, h, 8 * samples);
+    const RasterJob job = makeJob(sp, target, Target::ids, samples);
+    const VkSampleCountFlagBits count = f.samples;
     VisibilityImages vis;
     sp.graph
         .addPass(sp.name("compute_raster"), PassKind::Compute,
                  [&](graph::PassBuilder& b) {
-                     vis.id = b.create(sp.name("visibility.id"), w, h, kVisibilityIdFormat, Usage::StorageWrite);
-                     vis.depth = b.create(sp.name("gbuffer.depth"), w, h, VK_FORMAT_R32_SFLOAT, Usage::StorageWrite);
+                     vis.id = b.create(sp.name("visibility.id"), w, h, kVisibilityIdFormat, Usage::StorageWrite, 1, count);
+                     vis.depth = b.create(sp.name("gbuffer.depth"), w, h, VK_FORMAT_R32_SFLOAT, Usage::StorageWrite, 1, count);
                      b.viewAs(vis.depth, graph::ViewAs::Depth);
                  })
         .execute([=](graph::PassContext& p) {
@@ -318,6 +329,19 @@ ComputeRasterCounters readComputeRasterCounters(gpu::Context& ctx, const SceneGp
     });
     const uint32_t* v = static_cast<const uint32_t*>(staging.mapped());
     return {v[0], v[1], v[2], v[3]};
+}
+
+std::vector<uint64_t> readComputeRasterWords(gpu::Context& ctx, const SceneGpu& g) {
+    if (!g.computeRaster || !g.computeRaster->camera.raster.handle()) return {};
+    const ComputeRasterTarget& t = g.computeRaster->camera;
+    const VkDeviceSize bytes = uint64_t(t.width) * t.height * t.wordBytes;
+    gpu::Buffer staging = gpu::Buffer::hostRead(ctx, bytes, VK_BUFFER_USAGE_TRANSFER_DST_BIT);
+    ctx.submitAndWait([&](VkCommandBuffer cmd) {
+        VkBufferCopy c{0, 0, bytes};
+        vkCmdCopyBuffer(cmd, t.raster.handle(), staging.handle(), 1, &c);
+    });
+    const uint64_t* v = static_cast<const uint64_t*>(staging.mapped());
+    return std::vector<uint64_t>(v, v + bytes / 8);
 }
 
 }  // namespace afterglow::render

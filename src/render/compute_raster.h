@@ -4,6 +4,7 @@
 // and the shadow map through the same kernels. shaders/render/compute_raster.glsl says how it
 // rasterizes; this file owns its buffers and records its dispatches as one graph pass each.
 #include <string>
+#include <vector>
 
 #include "render/visibility.h"
 
@@ -42,5 +43,9 @@ struct ComputeRasterCounters {
     uint32_t large = 0, pairs = 0, largeOverflow = 0, pairOverflow = 0;
 };
 ComputeRasterCounters readComputeRasterCounters(gpu::Context& ctx, const SceneGpu& g, bool shadow);
+// The camera's words as its last completed frame left them: per pixel, each of its samples'
+// (depth bits << 32 | ~id), 0 where nothing was drawn. For tests of per-sample coverage; waits
+// for the device.
+std::vector<uint64_t> readComputeRasterWords(gpu::Context& ctx, const SceneGpu& g);
 
 }  // namespace afterglow::render

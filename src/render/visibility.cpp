@@ -20,17 +20,14 @@ Geometry geometryPath(const gpu::Context& ctx, const RenderSettings& rs) {
     // G-buffer raster wins by far (the resolve's per-pixel triangle fetch is what a CPU is slow
     // at); no NVIDIA measurement has shown otherwise yet, so GPUs keep the reference too.
     if (g == Geometry::automatic) g = Geometry::gbuffer;
-    if (g == Geometry::compute && rs.msaa())
-        throw Error("render.geometry",
-                    "compute does not take MSAA (its rasterizer is single-sample): use gbuffer or visibility with render.aa=msaa");
     std::string missing;
     if (g == Geometry::compute && !computeRasterSupported(ctx, &missing))
         throw Error("render.geometry", fmt::format("compute needs {}, which {} lacks", missing, ctx.info().name));
     VkPhysicalDeviceFeatures has{};
     vkGetPhysicalDeviceFeatures(ctx.physicalDevice(), &has);
-    if (g == Geometry::visibility && rs.msaa() && !has.shaderStorageImageMultisample)
-        throw Error("render.geometry",
-                    fmt::format("visibility with MSAA needs shaderStorageImageMultisample, which {} lacks", ctx.info().name));
+    if (g != Geometry::gbuffer && rs.msaa() && !has.shaderStorageImageMultisample)
+        throw Error("render.geometry", fmt::format("{} with MSAA needs shaderStorageImageMultisample, which {} lacks", nameOf(g),
+                                                   ctx.info().name));
     if (g == Geometry::visibility && !ctx.geometryShader())
         throw Error("render.geometry",
                     fmt::format("visibility needs geometryShader (a fragment shader's primitive id), which {} lacks", ctx.info().name));

@@ -100,8 +100,10 @@ std::vector<T> mappedAs(const gpu::Buffer& b, size_t n) {
 
 // Runs `add` (which adds the passes making an id and a depth image) in a graph over `s`.
 using AddPasses = std::function<render::VisibilityImages(render::ScenePassContext&, SceneGpu&)>;
+// With `words`, also the compute rasterizer's per-sample words (render::readComputeRasterWords);
+// multisampled images are not read back (a copy to a buffer takes single-sample images only).
 Raster run(const Scene& s, const glm::mat4& view, const glm::mat4& proj, uint32_t w, uint32_t h, const AddPasses& add,
-           render::ComputeRasterCounters* counters = nullptr) {
+           render::ComputeRasterCounters* counters = nullptr, std::vector<uint64_t>* words = nullptr) {
     gpu::Context& ctx = context();
     gpu::Samplers samplers(ctx);
     SceneGpu g;
@@ -111,12 +113,20 @@ Raster run(const Scene& s, const glm::mat4& view, const glm::mat4& proj, uint32_
     render::VisibilityImages vis = add(sp, g);
     gpu::Buffer ids(ctx, size_t(w) * h * 4, VK_BUFFER_USAGE_TRANSFER_DST_BIT, true);
     gpu::Buffer depth(ctx, size_t(w) * h * 4, VK_BUFFER_USAGE_TRANSFER_DST_BIT, true);
-    if (vis.id != vis.depth) addReadback(graph, vis.id, ids, VK_IMAGE_ASPECT_COLOR_BIT);  // a shadow map is depth only
-    addReadback(graph, vis.depth, depth,
-                gpu::isDepthFormat(graph.resource(vis.depth).format) ? VK_IMAGE_ASPECT_DEPTH_BIT : VK_IMAGE_ASPECT_COLOR_BIT);
+    const bool multisampled = graph.resource(vis.depth).samples != VK_SAMPLE_COUNT_1_BIT;
+    if (vis.id != vis.depth && !multisampled) addReadback(graph, vis.id, ids, VK_IMAGE_ASPECT_COLOR_BIT);  // a shadow map is depth only
+    if (!multisampled)
+        addReadback(graph, vis.depth, depth,
+                    gpu::isDepthFormat(graph.resource(vis.depth).format) ? VK_IMAGE_ASPECT_DEPTH_BIT : VK_IMAGE_ASPECT_COLOR_BIT);
+    else
+        graph.addPass("keep", graph::PassKind::Compute, [&](graph::PassBuilder& b) {
+                 b.read(vis.depth);
+                 b.sideEffect();
+             }).execute([](graph::PassContext&) {});
     graph.compile();
     ctx.submitAndWait([&](VkCommandBuffer cmd) { graph.execute(cmd); });
     if (counters) *counters = render::readComputeRasterCounters(ctx, g, false);
+    if (words) *words = render::readComputeRasterWords(ctx, g);
     return {w, h, mappedAs<uint32_t>(ids, size_t(w) * h), mappedAs<float>(depth, size_t(w) * h)};
 }
 
@@ -221,11 +231,12 @@ Agreement compare(const Raster& a, const Raster& b) {
 // Window coordinates snapped to 8 sub-pixel bits.
 glm::i64vec2 snap(glm::vec2 p) { return {std::llround(double(p.x) * 256), std::llround(double(p.y) * 256)}; }
 
-// Whether pixel (x, y)'s centre is inside the triangle of window-space vertices (a, b, c), of
-// either winding: inside every edge, or on a top or left one (Vulkan spec, "Polygon Rasterization").
-bool covers(glm::vec2 a, glm::vec2 b, glm::vec2 c, int x, int y) {
+// Whether pixel (x, y)'s centre (or the point `at` within it, in 1/256 pixel) is inside the
+// triangle of window-space vertices (a, b, c), of either winding: inside every edge, or on a top
+// or left one (Vulkan spec, "Polygon Rasterization").
+bool covers(glm::vec2 a, glm::vec2 b, glm::vec2 c, int x, int y, glm::ivec2 at = {128, 128}) {
     glm::i64vec2 v[3] = {snap(a), snap(b), snap(c)};
-    glm::i64vec2 p{int64_t(x) * 256 + 128, int64_t(y) * 256 + 128};
+    glm::i64vec2 p{int64_t(x) * 256 + at.x, int64_t(y) * 256 + at.y};
     auto cross = [](glm::i64vec2 o, glm::i64vec2 q, glm::i64vec2 r) { return (q.x - o.x) * (r.y - o.y) - (q.y - o.y) * (r.x - o.x); };
     int64_t area = cross(v[0], v[1], v[2]);
     if (area == 0) return false;
@@ -286,6 +297,59 @@ TEST_F(ComputeRaster, TriangleCoversThePixelsTheTopLeftRulePredicts) {
                 EXPECT_EQ(wrong, 0u) << "offset " << o << " winding " << winding << " vertex " << a.x << "," << a.y;
                 if (o == offsets[2] && winding == 0) { EXPECT_EQ(compare(r, hardwareRaster(s, kIdentity, kIdentity, W, H)).differing, 0u); }
             }
+}
+
+// With MSAA every sample is covered by the rule at its own standard location (Vulkan spec,
+// "Multisampling": 4× at (6, 2), (14, 6), (2, 10), (10, 14) sixteenths of a pixel), including the
+// samples of pixels whose centre the triangle misses.
+TEST_F(ComputeRaster, EverySampleIsCoveredAsTheTopLeftRulePredictsAtItsLocation) {
+    const uint32_t W = 32, H = 32;
+    const std::vector<std::array<glm::vec2, 3>> shapes = {
+        {{{2.5f, 2.5f}, {20.5f, 2.5f}, {2.5f, 18.5f}}},
+        {{{3.25f, 29.0f}, {15.75f, 1.5f}, {30.0f, 20.125f}}},
+        {{{5.0f + 6.0f / 16, 5.125f}, {27.0f, 11.0f + 10.0f / 16}, {11.0f + 2.0f / 16, 27.0f}}},  // edges through samples
+    };
+    const std::map<int, std::vector<glm::ivec2>> locations = {
+        {2, {{12, 12}, {4, 4}}},
+        {4, {{6, 2}, {14, 6}, {2, 10}, {10, 14}}},
+        {8, {{9, 5}, {7, 11}, {13, 9}, {5, 3}, {3, 13}, {1, 7}, {11, 15}, {15, 1}}}};
+    VkPhysicalDeviceProperties props;
+    vkGetPhysicalDeviceProperties(context().physicalDevice(), &props);
+    int tested = 0;
+    for (const auto& [n, at] : locations) {
+        if (!(props.limits.storageImageSampleCounts & uint32_t(n))) continue;  // lavapipe: 4 only
+        ++tested;
+        for (const auto& t : shapes)
+            for (int winding = 0; winding < 2; ++winding) {
+                glm::vec2 a = t[0], b = t[winding ? 2 : 1], c = t[winding ? 1 : 2];
+                Scene s = triangleScene({clipTriangle(a, b, c, W, H)});
+                std::vector<uint64_t> words;
+                run(
+                    s, kIdentity, kIdentity, W, H,
+                    [&](render::ScenePassContext& sp, SceneGpu&) {
+                        render::FrameShape f;
+                        f.width = f.renderWidth = W;
+                        f.height = f.renderHeight = H;
+                        f.samples = VkSampleCountFlagBits(n);
+                        return render::addComputeRasterPass(sp, f);
+                    },
+                    nullptr, &words);
+                ASSERT_EQ(words.size(), size_t(W) * H * size_t(n));
+                size_t wrong = 0, covered = 0, edgeOnly = 0;
+                for (uint32_t y = 0; y < H; ++y)
+                    for (uint32_t x = 0; x < W; ++x)
+                        for (int k = 0; k < n; ++k) {
+                            bool expect = covers(a, b, c, int(x), int(y), at[size_t(k)] * 16);
+                            covered += expect;
+                            edgeOnly += expect && !covers(a, b, c, int(x), int(y));
+                            wrong += (words[(y * W + x) * size_t(n) + size_t(k)] != 0) != expect;
+                        }
+                EXPECT_GT(edgeOnly, 0u) << "some covered samples lie in pixels whose centre is not";
+                EXPECT_EQ(wrong, 0u) << n << " samples, winding " << winding << ", vertex " << a.x << "," << a.y << " (" << covered
+                                     << " covered)";
+            }
+    }
+    EXPECT_GT(tested, 0) << "the device has multisampled storage images of 2, 4 or 8 samples";
 }
 
 TEST_F(ComputeRaster, SharedEdgeCoversEveryPixelExactlyOnce) {
@@ -503,7 +567,7 @@ TEST_F(ComputeRaster, RefusesWhatItCannotDo) {
     std::string e = errorOf([] { render::checkTriangleIdBudget(0xffffffffull); });
     EXPECT_NE(e.find("render.geometry"), std::string::npos) << e;
     EXPECT_EQ(e.find('\n'), std::string::npos) << e;
-    // MSAA: refused, naming the setting.
+    // A sample count it has no locations for: refused, naming the setting.
     Scene s = triangleScene({clipTriangle({1, 1}, {8, 1}, {1, 8}, 16, 16)});
     gpu::Samplers samplers(context());
     SceneGpu g;
@@ -512,7 +576,7 @@ TEST_F(ComputeRaster, RefusesWhatItCannotDo) {
     render::ScenePassContext sp{context(), pipelineCache(), samplers, graph, g, s};
     render::FrameShape f;
     f.width = f.renderWidth = f.height = f.renderHeight = 16;
-    f.samples = VK_SAMPLE_COUNT_4_BIT;
+    f.samples = VK_SAMPLE_COUNT_16_BIT;
     e = errorOf([&] { render::addComputeRasterPass(sp, f); });
-    EXPECT_NE(e.find("render.aa"), std::string::npos) << e;
+    EXPECT_NE(e.find("render.msaa_samples"), std::string::npos) << e;
 }

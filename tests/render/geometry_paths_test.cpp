@@ -117,10 +117,15 @@ TEST_F(GeometryPaths, TextureMipsFromAnalyticDerivativesMatchTheHardware) {
     EXPECT_LT(worst, 0.05) << "the resolve reads other mips than the hardware on some row";
 }
 
-TEST_F(GeometryPaths, ComputeWithMsaaIsRefusedNamingTheSetting) {
-    std::string e = errorOf([&] { renderDoc(withGeometry(demoSceneDocument(), "compute", "msaa"), 32, 18); });
-    EXPECT_NE(e.find("render.geometry"), std::string::npos) << e;
-    EXPECT_NE(e.find("MSAA"), std::string::npos) << e;
+// The compute rasterizer's per-sample coverage and depth (4×, lavapipe's one multisampled storage
+// count) through the resolve's per-sample surfaces: the G-buffer path's MSAA image.
+TEST_F(GeometryPaths, ComputeWithMsaaGivesTheGBufferPathsImage) {
+    for (const char* doc : {"demo", "gltf"}) {
+        double p =
+            psnrBetween(std::string(doc) == "demo" ? demoSceneDocument() : clearCoatScene(), "gbuffer", "compute", 96, 54, "msaa");
+        RecordProperty(std::string("psnr_db_") + doc, std::to_string(p));
+        EXPECT_GT(p, 45.0) << doc;
+    }
 }
 
 // The raster paths skip instances whose box lies outside the view (the compute path culls its
