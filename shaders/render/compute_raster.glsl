@@ -38,6 +38,7 @@
 #extension GL_EXT_shader_explicit_arithmetic_types_int64 : require
 #extension GL_EXT_shader_atomic_int64 : require
 #extension GL_GOOGLE_include_directive : require
+#extension GL_EXT_control_flow_attributes : require
 #include "render/hlsl_types.glsl"
 #include "common/scene_data.hlsli"
 
@@ -183,7 +184,7 @@ void rasterRect(Tri t, ivec2 lo, ivec2 hi) {
 #if SAMPLES > 1
     // Each sample's edge functions: the centre's plus its offset along each edge's gradient.
     int64_t o0[SAMPLES], o1[SAMPLES], o2[SAMPLES];
-    for (int s = 0; s < SAMPLES; ++s) {
+    [[unroll]] for (int s = 0; s < SAMPLES; ++s) {
         ivec2 d = sampleOffset(s);
         o0[s] = edgeAt(t.v1, t.v2, t.v1 + d), o1[s] = edgeAt(t.v2, t.v0, t.v2 + d), o2[s] = edgeAt(t.v0, t.v1, t.v0 + d);
     }
@@ -194,7 +195,7 @@ void rasterRect(Tri t, ivec2 lo, ivec2 hi) {
 #if SAMPLES == 1
             if ((r0 | r1 | r2) >= 0) writeSample(t, x, y, 0);
 #else
-            for (int s = 0; s < SAMPLES; ++s)
+            [[unroll]] for (int s = 0; s < SAMPLES; ++s)
                 if ((r0 + o0[s] | r1 + o1[s] | r2 + o2[s]) >= 0) writeSample(t, x, y, s);
 #endif
             r0 += x0, r1 += x1, r2 += x2;

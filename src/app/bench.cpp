@@ -427,7 +427,8 @@ struct BenchRun {
     }
 
     // The bench scene's render settings (its --set overrides applied) once per geometry path that
-    // this device and those settings take (compute needs 64-bit buffer atomics and no MSAA).
+    // this device and those settings take (compute needs 64-bit buffer atomics, and multisampled
+    // storage images with MSAA).
     std::vector<RenderSettings> geometryPaths() const {
         std::vector<RenderSettings> out;
         const RenderSettings base = sceneWith(o, {}).render;  // one load of the scene
@@ -475,6 +476,7 @@ int run(const Options& o) {
         std::unique_ptr<render::Renderer> renderer = gpu.renderer(scene, o.effects);
         report["settings"] = {{"render", writeSettings(scene.render)}, {"post", post::writeChainSettings(renderer->postSettings())}};
         for (auto [w, h] : sizes) resolutions.push_back(b.resolution(*renderer, w, h));
+        report["geometry"] = nameOf(renderer->geometry());  // render.geometry's path, `auto` resolved
     }
     report["resolutions"] = resolutions;
     auto [w0, h0] = sizes.front();

@@ -115,6 +115,7 @@ Json timingsJson(const RenderOptions& o, const Scene& scene, render::Renderer& r
     j["height"] = o.height;
     j["frames"] = o.frames;
     j["settings"] = {{"render", writeSettings(scene.render)}, {"post", post::writeChainSettings(renderer.postSettings())}};
+    j["geometry"] = nameOf(renderer.geometry());  // render.geometry's path, `auto` resolved
     Json passes = Json::array();
     for (auto& t : r.result.timings) passes.push_back({{"name", t.name}, {"ms", t.ms}});
     j["passes"] = passes;

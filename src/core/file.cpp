@@ -79,7 +79,9 @@ std::string whyMissing(const fs::path& path, const std::error_code& ec) {
 
 }  // namespace
 
-std::ifstream openForRead(const fs::path& path) {
+namespace {
+// openForRead's checks; `input`: remember the file as an input of the run.
+std::ifstream openChecked(const fs::path& path, bool input) {
     std::error_code ec;
     if (!fs::exists(path, ec)) throw Error(path.string(), whyMissing(path, ec));
     if (fs::is_directory(path, ec)) throw Error(path.string(), "is a directory, not a file");
@@ -91,16 +93,22 @@ std::ifstream openForRead(const fs::path& path) {
     std::ifstream in(path, std::ios::binary);
     if (!in) throw Error(path.string(), "cannot open for reading");
     struct stat st;
-    if (::stat(path.c_str(), &st) == 0) remember(path, st);
+    if (input && ::stat(path.c_str(), &st) == 0) remember(path, st);
     return in;
 }
 
-std::string readTextFile(const fs::path& path) {
-    std::ifstream in = openForRead(path);
+std::string readAll(std::ifstream in) {
     std::ostringstream ss;
     ss << in.rdbuf();
     return ss.str();
 }
+}  // namespace
+
+std::ifstream openForRead(const fs::path& path) { return openChecked(path, true); }
+
+std::string readTextFile(const fs::path& path) { return readAll(openForRead(path)); }
+
+std::string readCacheText(const fs::path& path) { return readAll(openChecked(path, false)); }
 
 std::vector<uint8_t> readBinaryFile(const fs::path& path) {
     std::string s = readTextFile(path);

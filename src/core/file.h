@@ -13,6 +13,9 @@ namespace afterglow {
 // Every file opened here is remembered as an input of the run, which no output may replace.
 std::ifstream openForRead(const std::filesystem::path& path);
 std::string readTextFile(const std::filesystem::path& path);
+// A cache entry of afterglow's own (userCacheDir), read with the same checks but not remembered as
+// an input: a cache is rewritten in place when it is extended or found stale.
+std::string readCacheText(const std::filesystem::path& path);
 std::vector<uint8_t> readBinaryFile(const std::filesystem::path& path);
 
 // A path as a scene file writes it: backslashes (Windows exporters) read as '/', a relative one

@@ -14,6 +14,7 @@
 #include "post/tonemap.h"
 #include "render/debug_view_push.hlsli"
 #include "render/ibl.h"
+#include "render/geometry_choice.h"
 #include "render/planar_reflection.h"
 #include "render/scene_gpu.h"
 #include "render/scene_passes.h"
@@ -51,7 +52,7 @@ static graph::ResourceId debugViewSource(const graph::RenderGraph& gr, const std
 }
 
 Renderer::Renderer(gpu::Context& ctx, gpu::ShaderCompiler& sc, const Scene& scene)
-    : ctx_(ctx), scene_(scene), pipelines_(ctx, sc), samplers_(ctx, materialAnisotropy(ctx, scene)), gpu_(std::make_unique<SceneGpu>()) {
+    : ctx_(ctx), sc_(sc), scene_(scene), pipelines_(ctx, sc), samplers_(ctx, materialAnisotropy(ctx, scene)), gpu_(std::make_unique<SceneGpu>()) {
     post_ = post::readChainSettings(scene.post, scene.file.empty() ? "(built-in scene)" : scene.file.string());
     postState_ = std::make_unique<post::PostState>(ctx);
     uploadScene(ctx, scene, *gpu_);
@@ -260,12 +261,22 @@ void Renderer::updateFrameData(const FrameRequest& req) {
     placeFlare(frameInputs_, scene_, f, cam);
 }
 
+Geometry Renderer::resolveGeometry(const RenderSettings& rs) {
+    Geometry automatic = Geometry::gbuffer;
+    if (rs.geometry == Geometry::automatic) {
+        std::optional<Geometry>& known = automatic_[rs.msaa() ? 1 : 0];
+        if (!known) known = automaticGeometry(ctx_, sc_, rs.msaa());
+        automatic = *known;
+    }
+    return geometryPath(ctx_, rs, automatic);
+}
+
 void Renderer::buildGraph(const FrameRequest& req) {
     const glm::uvec2 size = sceneSize(req, scene_.render);
     FrameShape shape = frameShape(ctx_, scene_.render, size.x, size.y);
     graph_ = std::make_unique<graph::RenderGraph>(ctx_);
     ScenePassContext sp{ctx_, pipelines_, samplers_, *graph_, *gpu_, scene_};
-    const Geometry geometry = geometryPath(ctx_, scene_.render);
+    const Geometry geometry = geometry_;
     ResourceId shadow = addShadowPass(sp, uint32_t(scene_.render.shadowMapSize), geometry);
     GBuffer gbuffer = addSurfacePasses(sp, shape, geometry);
     post::FrameInputs surface;
@@ -489,7 +500,7 @@ FrameResult Renderer::render(const FrameRequest& req) {
     std::string key =
         fmt::format("{}x{}|{}x{}|{}|{}|{}|{}|{}|{}|{}|{}|{}|{}|{}|{}", req.width, req.height, size.x, size.y, nameOf(rs.aa), rs.msaaSamples,
                     rs.ssaaFactor, rs.shadowMapSize, req.readLdr, req.readHdr, post::chainShapeKey(post_), req.readResource, req.debugView,
-                    req.ambientOcclusion != nullptr, req.reflection != nullptr, nameOf(rs.geometry));
+                    req.ambientOcclusion != nullptr, req.reflection != nullptr, nameOf(geometry_ = resolveGeometry(rs)));
     if (rs.planarReflection) key += fmt::format("|planar {} {}", rs.planarScale, rs.planarSamples);
     // An effect that wants the projection jittered (TAA) adds its offset to the request's.
     FrameRequest jittered = req;

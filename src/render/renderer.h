@@ -90,6 +90,8 @@ public:
     // How many times the render graph was built: its shape (effects on or off, variants, sizes)
     // changed; numbers moving never build it.
     uint32_t graphBuilds() const { return graphBuilds_; }
+    // The geometry path the last frame took (render.geometry, `auto` resolved).
+    Geometry geometry() const { return geometry_; }
     // The last frame's inputs to the post chain, its per-frame parameters among them.
     const post::FrameInputs& frameInputs() const { return frameInputs_; }
     // Single-sample images of the last frame's graph that debugView can show.
@@ -104,7 +106,11 @@ private:
     void addReadback(const FrameRequest& req, const post::ChainOutputs& out);
     void updateFrameData(const FrameRequest& req);
 
+    // render.geometry's path for these settings: auto measured once per MSAA state (render/geometry_choice.h).
+    Geometry resolveGeometry(const RenderSettings& rs);
+
     gpu::Context& ctx_;
+    gpu::ShaderCompiler& sc_;
     const Scene& scene_;
     gpu::PipelineCache pipelines_;
     gpu::Samplers samplers_;
@@ -128,6 +134,8 @@ private:
     glm::mat4 prevViewProj_{1.0f};
     std::vector<glm::mat4> prevModels_;
     uint32_t graphBuilds_ = 0;
+    Geometry geometry_ = Geometry::gbuffer;
+    std::optional<Geometry> automatic_[2];  // auto's measured choice without and with MSAA
     float debugExposure_ = 0.0f;  // this frame's FrameRequest::debugExposure, read when passes run
 };
 

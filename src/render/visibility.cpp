@@ -14,12 +14,20 @@ using graph::PassKind;
 using graph::ResourceId;
 using graph::Usage;
 
-Geometry geometryPath(const gpu::Context& ctx, const RenderSettings& rs) {
+Geometry geometryPath(const gpu::Context& ctx, const RenderSettings& rs, Geometry automatic) {
     Geometry g = rs.geometry;
-    // auto: the path measured fastest on this kind of device (docs/geometry.md). On lavapipe the
-    // G-buffer raster wins by far (the resolve's per-pixel triangle fetch is what a CPU is slow
-    // at); no NVIDIA measurement has shown otherwise yet, so GPUs keep the reference too.
-    if (g == Geometry::automatic) g = Geometry::gbuffer;
+    if (g == Geometry::automatic) {
+        // auto: the measured choice (render/geometry_choice.h), or the reference where these
+        // settings need something that path lacks.
+        if (automatic == Geometry::automatic || automatic == Geometry::gbuffer) return Geometry::gbuffer;
+        RenderSettings chosen = rs;
+        chosen.geometry = automatic;
+        try {
+            return geometryPath(ctx, chosen);
+        } catch (const Error&) {
+            return Geometry::gbuffer;
+        }
+    }
     std::string missing;
     if (g == Geometry::compute && !computeRasterSupported(ctx, &missing))
         throw Error("render.geometry", fmt::format("compute needs {}, which {} lacks", missing, ctx.info().name));

@@ -18,9 +18,10 @@ inline constexpr VkFormat kVisibilityIdFormat = VK_FORMAT_R32_UINT;
 // The resolve's albedo: display-encoded values in UNORM (sRGB formats cannot be storage images).
 inline constexpr VkFormat kAlbedoEncodedFormat = VK_FORMAT_R8G8B8A8_UNORM;
 
-// The path render.geometry names, `auto` chosen for this device; throws (one line naming the
-// setting and what is missing) when the device or the other settings cannot take it.
-Geometry geometryPath(const gpu::Context& ctx, const RenderSettings& rs);
+// The path render.geometry names; throws (one line naming the setting and what is missing) when
+// the device or the other settings cannot take it. `auto` becomes `automatic` (the measured
+// choice, render/geometry_choice.h), or gbuffer where these settings need what that path lacks.
+Geometry geometryPath(const gpu::Context& ctx, const RenderSettings& rs, Geometry automatic = Geometry::gbuffer);
 // The passes that make the G-buffer by that path.
 GBuffer addSurfacePasses(ScenePassContext& sp, const FrameShape& f, Geometry path);
 // The shadow map by that path (the compute path rasterizes it in compute too).

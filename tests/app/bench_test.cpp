@@ -78,8 +78,8 @@ TEST(Bench, ShortRunReportsEveryPass) {
     size_t compared = 2;  // the geometry passes by MSAA and by path, then each effect with methods to compare
     for (const post::Effect& e : post::effects()) compared += e.comparison.bench && e.variants().size() >= 2;
     EXPECT_EQ(comparisons.size(), compared);
-    // 1, 8 and 64 teapots by gbuffer and visibility (compute takes no MSAA, which the demo has).
-    ASSERT_EQ(j["scaling"].size(), 6u);
+    // 1, 8 and 64 teapots by gbuffer, visibility and compute (with the demo's 4× MSAA).
+    ASSERT_EQ(j["scaling"].size(), 9u);
     for (const Json& row : j["scaling"]) {
         EXPECT_GT(row["geometry_ms"].get<double>(), 0.0) << row.dump();
         EXPECT_GT(row["triangles_per_second"].get<double>(), 0.0) << row.dump();
