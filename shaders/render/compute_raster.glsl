@@ -266,7 +266,10 @@ uint outcode(vec4 c) {
 bool setupTri(vec4 c0, vec4 c1, vec4 c2, uint flags, uint id, out Tri t) {
     vec2 scale = vec2(pc.width, pc.height) * 0.5;
     vec3 z = vec3(c0.z / c0.w, c1.z / c1.w, c2.z / c2.w);
-    vec2 s0 = (c0.xy / c0.w + 1.0) * scale, s1 = (c1.xy / c1.w + 1.0) * scale, s2 = (c2.xy / c2.w + 1.0) * scale;
+    // The viewport transform as the spec writes it, (w/2)·x_ndc + (x + w/2), in one rounding (fma):
+    // on NVIDIA it halved the demo's worst depth difference against the hardware's and removed
+    // the near-plane case's (measured on an H200, docs/geometry.md).
+    vec2 s0 = fma(c0.xy / c0.w, scale, scale), s1 = fma(c1.xy / c1.w, scale, scale), s2 = fma(c2.xy / c2.w, scale, scale);
     ivec2 f0 = ivec2(roundEven(s0 * ONE)), f1 = ivec2(roundEven(s1 * ONE)), f2 = ivec2(roundEven(s2 * ONE));
     int64_t area = edgeAt(f0, f1, f2);
     if (area == 0) return false;  // degenerate: the hardware draws nothing
