@@ -124,6 +124,7 @@ std::pair<double, double> measureBandwidth(gpu::Context& ctx, gpu::PipelineCache
 struct FrameSeries {
     std::vector<PassSamples> passes;
     std::vector<double> gpuMs, wallMs, readbackMs;
+    std::vector<double> prepareMs, recordMs, waitMs, copyMs;  // FrameResult::host
     render::FrameResult last;
     // After warm-up, half-way and after the last frame: growth in the second half means a leak;
     // the first half may still see drivers' lazy one-time allocations.
@@ -161,7 +162,7 @@ FrameSeries measure(render::Renderer& r, uint32_t w, uint32_t h, int warmup, int
     // Everything the loop stores is reserved first, so the heap samples see the renderer alone.
     s.wallMs.reserve(size_t(frames));
     s.gpuMs.reserve(size_t(frames));
-    s.readbackMs.reserve(size_t(frames));
+    for (auto* v : {&s.readbackMs, &s.prepareMs, &s.recordMs, &s.waitMs, &s.copyMs}) v->reserve(size_t(frames));
     for (auto& t : s.last.timings) s.passes.push_back({t.name, t.bytes, {}});
     for (auto& p : s.passes) p.ms.reserve(size_t(frames));
     s.heapEvery = std::max(1, frames / 50);
@@ -181,6 +182,10 @@ FrameSeries measure(render::Renderer& r, uint32_t w, uint32_t h, int warmup, int
         s.wallMs.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
         s.gpuMs.push_back(f.gpuMs);
         s.readbackMs.push_back(f.readbackMs);
+        s.prepareMs.push_back(f.host.prepareMs);
+        s.recordMs.push_back(f.host.recordMs);
+        s.waitMs.push_back(f.host.waitMs);
+        s.copyMs.push_back(f.host.copyMs);
         if (s.passes.empty())
             for (auto& t : f.timings) s.passes.push_back({t.name, t.bytes, {}});
         for (size_t k = 0; k < f.timings.size() && k < s.passes.size(); ++k) s.passes[k].ms.push_back(f.timings[k].ms);
@@ -274,6 +279,11 @@ struct BenchRun {
         // gpu_ms: the frame's passes without the copy to the host, which readback_ms times (a
         // window presents instead); wall_ms: render() on the host, that copy's reading included.
         rj["frame"] = {{"gpu_ms", toJson(stats(s.gpuMs))}, {"wall_ms", toJson(stats(s.wallMs))}, {"readback_ms", toJson(stats(s.readbackMs))}};
+        // Where the wall time beyond the GPU's goes (render::FrameResult::HostTimes).
+        rj["host"] = {{"prepare_ms", toJson(stats(s.prepareMs))},
+                      {"record_ms", toJson(stats(s.recordMs))},
+                      {"submit_to_done_ms", toJson(stats(s.waitMs))},
+                      {"copy_out_ms", toJson(stats(s.copyMs))}};
         rj["passes"] = pj;
         rj["soak"] = {{"frames", o.frames},
                       {"host_rss_start_bytes", s.rssStart},
@@ -305,6 +315,8 @@ struct BenchRun {
         Stats fs = stats(s.gpuMs), ws = stats(s.wallMs), rs = stats(s.readbackMs);
         std::printf("\n%ux%u  frame GPU %.3f ms (p10 %.3f, p90 %.3f) + readback %.3f ms, wall %.3f ms; copy floor %.1f GB/s\n", w, h,
                     fs.median, fs.p10, fs.p90, rs.median, ws.median, bps / 1e9);
+        std::printf("  host: prepare %.3f ms, record %.3f ms, submit to done %.3f ms, copy out %.3f ms (medians)\n", stats(s.prepareMs).median,
+                    stats(s.recordMs).median, stats(s.waitMs).median, stats(s.copyMs).median);
         std::printf("  %-22s %10s %10s %10s %10s %8s\n", "pass", "median ms", "p10", "p90", "floor ms", "x floor");
         for (const PassReport& p : passes)
             std::printf("  %-22s %10.3f %10.3f %10.3f %10.4f %8.1f\n", p.name.c_str(), p.ms.median, p.ms.p10, p.ms.p90, p.floorMs,

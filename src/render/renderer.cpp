@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <chrono>
 #include <cstring>
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/packing.hpp>
@@ -487,6 +488,37 @@ std::vector<std::string> Renderer::viewableResources() const {
 }
 
 FrameResult Renderer::render(const FrameRequest& req) {
+    using Clock = std::chrono::steady_clock;
+    auto since = [](Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); };
+    const Clock::time_point start = Clock::now();
+    prepareFrame(req);
+    FrameResult r;
+    r.host.prepareMs = since(start);
+    r.serialTiming = req.serialTiming;
+    const Clock::time_point submitted = Clock::now();
+    if (req.serialTiming) {
+        r.timings = graph_->executeSerial();
+    } else {
+        ctx_.submitAndWait([&](VkCommandBuffer cmd) {
+            const Clock::time_point t = Clock::now();
+            graph_->execute(cmd);
+            r.host.recordMs = since(t);
+        });
+        r.timings = graph_->timings();
+    }
+    r.host.waitMs = since(submitted) - r.host.recordMs;
+    // The copy to the host is not part of drawing the frame (a window presents instead): apart.
+    for (auto& t : r.timings) (t.name == kReadbackPass ? r.readbackMs : r.gpuMs) += t.ms;
+    r.transientBytes = graph_->transientBytesAllocated();
+    r.transientBytesWithoutAliasing = graph_->transientBytesWithoutAliasing();
+    r.persistentBytes = ctx_.allocatedBytes() - r.transientBytes;
+    const Clock::time_point copied = Clock::now();
+    copyOutputs(req, r);
+    r.host.copyMs = since(copied);
+    return r;
+}
+
+void Renderer::prepareFrame(const FrameRequest& req) {
     if (req.width == 0 || req.height == 0 || req.width > uint32_t(limits().maxOutputSize) || req.height > uint32_t(limits().maxOutputSize))
         throw Error("render", fmt::format("output size {}x{} is out of range (1..{})", req.width, req.height, limits().maxOutputSize));
     const RenderSettings& rs = scene_.render;
@@ -497,11 +529,7 @@ FrameResult Renderer::render(const FrameRequest& req) {
     // and their variants); per-frame data (camera, lights, the flare's light) and every numeric
     // setting are read when the passes are recorded, each frame, from the latest values.
     const glm::uvec2 size = sceneSize(req, rs);
-    std::string key =
-        fmt::format("{}x{}|{}x{}|{}|{}|{}|{}|{}|{}|{}|{}|{}|{}|{}|{}", req.width, req.height, size.x, size.y, nameOf(rs.aa), rs.msaaSamples,
-                    rs.ssaaFactor, rs.shadowMapSize, req.readLdr, req.readHdr, post::chainShapeKey(post_), req.readResource, req.debugView,
-                    req.ambientOcclusion != nullptr, req.reflection != nullptr, nameOf(geometry_ = resolveGeometry(rs)));
-    if (rs.planarReflection) key += fmt::format("|planar {} {}", rs.planarScale, rs.planarSamples);
+    std::string key = graphKey(req, size);
     // An effect that wants the projection jittered (TAA) adds its offset to the request's.
     FrameRequest jittered = req;
     jittered.jitter += post::chainJitter(post_, frameIndex_, rs.resolutionScale);
@@ -521,19 +549,21 @@ FrameResult Renderer::render(const FrameRequest& req) {
     frameInputsAtOutput_ = atOutputSize(frameInputs_, req);  // this frame's values, for recording
     frameInputsScene_ = beforeLighting(frameInputs_, frameInputsScene_);
     if (spdlog::should_log(spdlog::level::debug)) log::debug("{}", graph_->text());
-    FrameResult r;
-    r.serialTiming = req.serialTiming;
-    if (req.serialTiming) {
-        r.timings = graph_->executeSerial();
-    } else {
-        ctx_.submitAndWait([&](VkCommandBuffer cmd) { graph_->execute(cmd); });
-        r.timings = graph_->timings();
-    }
-    // The copy to the host is not part of drawing the frame (a window presents instead): apart.
-    for (auto& t : r.timings) (t.name == kReadbackPass ? r.readbackMs : r.gpuMs) += t.ms;
-    r.transientBytes = graph_->transientBytesAllocated();
-    r.transientBytesWithoutAliasing = graph_->transientBytesWithoutAliasing();
-    r.persistentBytes = ctx_.allocatedBytes() - r.transientBytes;
+}
+
+// What shapes the graph: a frame with another key builds a new one. Resolves render.geometry.
+std::string Renderer::graphKey(const FrameRequest& req, glm::uvec2 size) {
+    const RenderSettings& rs = scene_.render;
+    std::string key =
+        fmt::format("{}x{}|{}x{}|{}|{}|{}|{}|{}|{}|{}|{}|{}|{}|{}|{}", req.width, req.height, size.x, size.y, nameOf(rs.aa), rs.msaaSamples,
+                    rs.ssaaFactor, rs.shadowMapSize, req.readLdr, req.readHdr, post::chainShapeKey(post_), req.readResource, req.debugView,
+                    req.ambientOcclusion != nullptr, req.reflection != nullptr, nameOf(geometry_ = resolveGeometry(rs)));
+    if (rs.planarReflection) key += fmt::format("|planar {} {}", rs.planarScale, rs.planarSamples);
+    return key;
+}
+
+// The requested images, from the readback buffers into the result.
+void Renderer::copyOutputs(const FrameRequest& req, FrameResult& r) const {
     if (ldrOut_ >= 0) {
         r.ldr.width = int(req.width);
         r.ldr.height = int(req.height);
@@ -554,7 +584,6 @@ FrameResult Renderer::render(const FrameRequest& req) {
     };
     if (hdrOut_ >= 0) r.hdr = halfImage(*hdrReadback_, 4);
     if (resourceOut_ >= 0) r.resource = halfImage(*resourceReadback_, resourceChannels_);
-    return r;
 }
 
 }  // namespace afterglow::render

@@ -65,6 +65,12 @@ struct FrameResult {
     bool serialTiming = false;
     double gpuMs = 0.0;       // the passes' times summed, the readback's apart
     double readbackMs = 0.0;  // the copy of the requested images to the host (kReadbackPass)
+    // The host's side of render(), wall-clock ms: settings, uploads and any graph build before the
+    // submit; recording the command buffer; from the submit to the GPU's completion (less the
+    // recording); copying the read-back images into this result.
+    struct HostTimes {
+        double prepareMs = 0, recordMs = 0, waitMs = 0, copyMs = 0;
+    } host;
     uint64_t transientBytes = 0, transientBytesWithoutAliasing = 0, persistentBytes = 0;
 };
 
@@ -105,6 +111,9 @@ private:
     graph::ResourceId addDebugView(const std::string& name, uint32_t width, uint32_t height);
     void addReadback(const FrameRequest& req, const post::ChainOutputs& out);
     void updateFrameData(const FrameRequest& req);
+    void prepareFrame(const FrameRequest& req);
+    std::string graphKey(const FrameRequest& req, glm::uvec2 size);
+    void copyOutputs(const FrameRequest& req, FrameResult& r) const;
 
     // render.geometry's path for these settings: auto measured once per MSAA state (render/geometry_choice.h).
     Geometry resolveGeometry(const RenderSettings& rs);

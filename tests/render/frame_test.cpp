@@ -3,6 +3,7 @@
 // pixels, and auto exposure adapts by the real frame time.
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cmath>
 
 #include "post/bloom.h"
@@ -145,4 +146,24 @@ TEST_F(Frame, TheReadbackIsTimedApartFromTheFrame) {
     EXPECT_DOUBLE_EQ(f.readbackMs, readback);
     EXPECT_NEAR(f.gpuMs, others, 1e-9 * std::max(1.0, others));
     EXPECT_EQ(f.ldr.u8.size(), size_t(64 * 36 * 4));
+}
+
+// render()'s host side, in its four steps: each measured, none negative, and together no more
+// than the call's own wall time (bench reports them beside the GPU's time).
+TEST_F(Frame, HostTimesAreTheStepsOfTheCall) {
+    Scene scene = loadScene("demo", {"render.aa=none"});
+    render::Renderer r(test::context(), test::compiler(), scene);
+    render::FrameRequest req;
+    req.width = 64;
+    req.height = 36;
+    req.readLdr = true;
+    r.render(req);  // builds the graph
+    auto t0 = std::chrono::steady_clock::now();
+    render::FrameResult f = r.render(req);
+    double wall = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    const auto& h = f.host;
+    for (double v : {h.prepareMs, h.recordMs, h.waitMs, h.copyMs}) EXPECT_GE(v, 0.0);
+    EXPECT_GT(h.recordMs, 0.0) << "a frame's commands take time to record";
+    EXPECT_GT(h.waitMs, 0.0);
+    EXPECT_LE(h.prepareMs + h.recordMs + h.waitMs + h.copyMs, wall + 1e-6);
 }
