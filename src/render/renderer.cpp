@@ -262,12 +262,29 @@ void Renderer::updateFrameData(const FrameRequest& req) {
     placeFlare(frameInputs_, scene_, f, cam);
 }
 
+// The first alpha-masked material an instance draws with, or -1.
+static int firstMaskedMaterial(const Scene& scene) {
+    for (const Instance& in : scene.instances) {
+        int m = scene.meshes[size_t(in.mesh)].material;
+        if (scene.materials[size_t(m)].alphaMask) return m;
+    }
+    return -1;
+}
+
 Geometry Renderer::resolveGeometry(const RenderSettings& rs) {
+    // The compute rasterizer has no alpha test (it binds no material textures): cut-outs would be
+    // drawn solid. An explicit choice is refused; auto takes the reference instead.
+    const int masked = firstMaskedMaterial(scene_);
+    if (rs.geometry == Geometry::compute && masked >= 0)
+        throw Error("render.geometry", fmt::format("compute has no alpha test, and material {}{} is alpha-masked: use visibility or gbuffer",
+                                                   masked, scene_.materials[size_t(masked)].name.empty()
+                                                               ? std::string()
+                                                               : fmt::format(" ('{}')", scene_.materials[size_t(masked)].name)));
     Geometry automatic = Geometry::gbuffer;
     if (rs.geometry == Geometry::automatic) {
         std::optional<Geometry>& known = automatic_[rs.msaa() ? 1 : 0];
         if (!known) known = automaticGeometry(ctx_, sc_, rs.msaa());
-        automatic = *known;
+        automatic = *known == Geometry::compute && masked >= 0 ? Geometry::gbuffer : *known;
     }
     return geometryPath(ctx_, rs, automatic);
 }

@@ -186,3 +186,15 @@ TEST_F(GeometryPaths, ComputeGivesTheGBufferPathsReflections) {
     RecordProperty("psnr_db", std::to_string(p));
     EXPECT_GT(p, 40.0);
 }
+
+// The compute rasterizer has no alpha test: an alpha-masked material would be drawn solid, so
+// render.geometry = compute is refused naming the setting and the material.
+TEST_F(GeometryPaths, ComputeRefusesAlphaMaskedMaterialsNamingThem) {
+    Json doc = {{"models", {{{"shape", "box"}}, {{"shape", "sphere"}, {"material", {{"alpha_mask", true}}}}}},
+                {"camera", {{"position", {0, 0, -4}}, {"target", {0, 0, 0}}}}};
+    std::string e = errorOf([&] { renderDoc(withGeometry(doc, "compute"), 32, 18); });
+    EXPECT_NE(e.find("render.geometry"), std::string::npos) << e;
+    EXPECT_NE(e.find("models[1]#sphere"), std::string::npos) << e;
+    EXPECT_EQ(e.find('\n'), std::string::npos) << e;
+    EXPECT_NO_THROW(renderDoc(withGeometry(doc, "visibility"), 32, 18));
+}
