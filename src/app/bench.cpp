@@ -170,6 +170,7 @@ FrameSeries measure(render::Renderer& r, uint32_t w, uint32_t h, int warmup, int
     s.objectsStart = ctx.liveObjects();
     s.rssStart = currentRssBytes();
     s.deviceStart = ctx.allocatedBytes();
+    render::FrameResult f = s.last;  // its image storage, reused by every frame
     for (int i = 0; i < frames; ++i) {
         if (i % s.heapEvery == 0) s.sample();
         if (i == frames / 2) {
@@ -178,7 +179,7 @@ FrameSeries measure(render::Renderer& r, uint32_t w, uint32_t h, int warmup, int
         }
         render::FrameRequest& thisFrame = next();
         auto t0 = Clock::now();
-        render::FrameResult f = r.render(thisFrame);
+        r.render(thisFrame, f);
         s.wallMs.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
         s.gpuMs.push_back(f.gpuMs);
         s.readbackMs.push_back(f.readbackMs);
@@ -189,8 +190,8 @@ FrameSeries measure(render::Renderer& r, uint32_t w, uint32_t h, int warmup, int
         if (s.passes.empty())
             for (auto& t : f.timings) s.passes.push_back({t.name, t.bytes, {}});
         for (size_t k = 0; k < f.timings.size() && k < s.passes.size(); ++k) s.passes[k].ms.push_back(f.timings[k].ms);
-        s.last = std::move(f);
     }
+    if (frames > 0) s.last = std::move(f);
     s.rssEnd = currentRssBytes();
     s.heapEnd = heapInUseBytes();
     s.sample();

@@ -3,6 +3,8 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <array>
+#include <memory>
 
 #include "core/error.h"
 #include "core/file.h"
@@ -22,31 +24,24 @@ Geometry fastestGeometry(const GeometryTimings& t) {
 
 namespace {
 
-// The median GPU frame time of the demo drawn by `path`, or -1 when the device cannot run it.
-double medianFrameMs(gpu::Context& ctx, gpu::ShaderCompiler& sc, Geometry path, bool msaa, const GeometryMeasure& m) {
-    Scene scene = parseScene(demoSceneDocument(), {});
+// The demo with `path`, or nullptr when the device cannot run it with these settings.
+std::unique_ptr<Renderer> demoRenderer(gpu::Context& ctx, gpu::ShaderCompiler& sc, Scene& scene, Geometry path, bool msaa) {
+    scene = parseScene(demoSceneDocument(), {});
     scene.render.geometry = path;
     if (!msaa) scene.render.aa = AntiAliasing::none;
     try {
         geometryPath(ctx, scene.render);
     } catch (const Error&) {
-        return -1;  // a feature the path needs is missing
+        return nullptr;  // a feature the path needs is missing
     }
-    Renderer r(ctx, sc, scene);
-    FrameRequest req;
-    req.width = m.width;
-    req.height = m.height;
-    req.readLdr = true;  // as bench: something must read the image, or the graph culls every pass
-    req.serialTiming = ctx.info().type == "cpu";
-    std::vector<double> ms;
-    for (int i = 0; i < m.warmup + m.frames; ++i) {
-        FrameResult f = r.render(req);
-        if (i >= m.warmup) ms.push_back(f.gpuMs);
-    }
-    std::sort(ms.begin(), ms.end());
-    return ms.empty() ? -1 : ms[ms.size() / 2];
+    return std::make_unique<Renderer>(ctx, sc, scene);
 }
 
+double median(std::vector<double> v) {
+    if (v.empty()) return -1;
+    std::sort(v.begin(), v.end());
+    return v[v.size() / 2];
+}
 Json toJson(const GeometryTimings& t) { return {{"gbuffer", t.gbuffer}, {"visibility", t.visibility}, {"compute", t.compute}}; }
 
 // The cached timings for this MSAA state, when the file holds them.
@@ -80,12 +75,27 @@ void writeCached(const std::filesystem::path& file, const gpu::DeviceInfo& d, co
 
 }  // namespace
 
+// The paths' frames are taken in turns, one of each per round, after every path has warmed up:
+// a GPU's clocks still ramping after start (an idle H100 runs at a fraction of its boost clock)
+// then slow every path alike instead of the first one measured.
 GeometryTimings measureGeometryPaths(gpu::Context& ctx, gpu::ShaderCompiler& sc, bool msaa, const GeometryMeasure& m) {
-    GeometryTimings t;
-    t.gbuffer = medianFrameMs(ctx, sc, Geometry::gbuffer, msaa, m);
-    t.visibility = medianFrameMs(ctx, sc, Geometry::visibility, msaa, m);
-    t.compute = medianFrameMs(ctx, sc, Geometry::compute, msaa, m);
-    return t;
+    const std::array<Geometry, 3> paths{Geometry::gbuffer, Geometry::visibility, Geometry::compute};
+    std::array<Scene, 3> scenes;
+    std::array<std::unique_ptr<Renderer>, 3> renderers;
+    std::array<std::vector<double>, 3> ms;
+    FrameRequest req;
+    req.width = m.width;
+    req.height = m.height;
+    req.readLdr = true;  // as bench: something must read the image, or the graph culls every pass
+    req.serialTiming = ctx.info().type == "cpu";
+    for (size_t k = 0; k < paths.size(); ++k) {
+        renderers[k] = demoRenderer(ctx, sc, scenes[k], paths[k], msaa);
+        for (int i = 0; renderers[k] && i < m.warmup; ++i) renderers[k]->render(req);
+    }
+    for (int i = 0; i < m.frames; ++i)
+        for (size_t k = 0; k < paths.size(); ++k)
+            if (renderers[k]) ms[k].push_back(renderers[k]->render(req).gpuMs);
+    return {median(ms[0]), median(ms[1]), median(ms[2])};
 }
 
 std::filesystem::path geometryCacheFile(const gpu::DeviceInfo& device) {

@@ -20,9 +20,11 @@ struct GeometryTimings {
 // The fastest measured path; gbuffer (the reference) when nothing else was measured or on a tie.
 Geometry fastestGeometry(const GeometryTimings& t);
 
+// The measurement: the demo at the size the frame goals are set at, each path warmed up, then
+// `frames` rounds of one frame per path (on an H100 about a second in all, once per device).
 struct GeometryMeasure {
-    uint32_t width = 1280, height = 720;
-    int warmup = 3, frames = 9;
+    uint32_t width = 1920, height = 1080;
+    int warmup = 10, frames = 15;
 };
 // The demo's frame by each path the device supports, with MSAA (the demo's 4×) or without.
 GeometryTimings measureGeometryPaths(gpu::Context& ctx, gpu::ShaderCompiler& sc, bool msaa, const GeometryMeasure& m = {});

@@ -505,11 +505,19 @@ std::vector<std::string> Renderer::viewableResources() const {
 }
 
 FrameResult Renderer::render(const FrameRequest& req) {
+    FrameResult r;
+    render(req, r);
+    return r;
+}
+
+void Renderer::render(const FrameRequest& req, FrameResult& r) {
     using Clock = std::chrono::steady_clock;
     auto since = [](Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); };
     const Clock::time_point start = Clock::now();
     prepareFrame(req);
-    FrameResult r;
+    r.timings.clear();
+    r.gpuMs = r.readbackMs = 0.0;
+    r.host = {};
     r.host.prepareMs = since(start);
     r.serialTiming = req.serialTiming;
     const Clock::time_point submitted = Clock::now();
@@ -532,7 +540,6 @@ FrameResult Renderer::render(const FrameRequest& req) {
     const Clock::time_point copied = Clock::now();
     copyOutputs(req, r);
     r.host.copyMs = since(copied);
-    return r;
 }
 
 void Renderer::prepareFrame(const FrameRequest& req) {
@@ -587,9 +594,8 @@ void Renderer::copyOutputs(const FrameRequest& req, FrameResult& r) const {
         r.ldr.u8.resize(size_t(req.width) * req.height * 4);
         std::memcpy(r.ldr.u8.data(), ldrReadback_->mapped(), r.ldr.u8.size());
     }
-    // Half floats, `channels` per pixel, to RGBA floats (absent channels 0).
-    auto halfImage = [&](const gpu::Buffer& b, size_t channels) {
-        Image img;
+    // Half floats, `channels` per pixel, to RGBA floats (absent channels 0), into `img`'s storage.
+    auto halfImage = [&](const gpu::Buffer& b, size_t channels, Image& img) {
         img.width = int(req.width);
         img.height = int(req.height);
         img.type = Image::Type::F32;
@@ -597,10 +603,12 @@ void Renderer::copyOutputs(const FrameRequest& req, FrameResult& r) const {
         const uint16_t* h = static_cast<const uint16_t*>(b.mapped());
         for (size_t px = 0; px < size_t(req.width) * req.height; ++px)
             for (size_t c = 0; c < channels; ++c) img.f32[px * 4 + c] = glm::unpackHalf1x16(h[px * channels + c]);
-        return img;
     };
-    if (hdrOut_ >= 0) r.hdr = halfImage(*hdrReadback_, 4);
-    if (resourceOut_ >= 0) r.resource = halfImage(*resourceReadback_, resourceChannels_);
+    if (ldrOut_ < 0) r.ldr = Image{};
+    if (hdrOut_ >= 0) halfImage(*hdrReadback_, 4, r.hdr);
+    else r.hdr = Image{};
+    if (resourceOut_ >= 0) halfImage(*resourceReadback_, resourceChannels_, r.resource);
+    else r.resource = Image{};
 }
 
 }  // namespace afterglow::render

@@ -80,6 +80,9 @@ public:
     ~Renderer();
     // Validates and applies the scene's render and post settings; throws Error on bad settings.
     FrameResult render(const FrameRequest& req);
+    // The same into `out`, whose image storage is reused when the sizes allow: a loop of frames
+    // (bench, a sequence) then allocates and page-faults no new multi-megabyte buffer each frame.
+    void render(const FrameRequest& req, FrameResult& out);
 
     const Scene& scene() const { return scene_; }
     // The last frame's display image (RGBA8, in TRANSFER_SRC_OPTIMAL when it was read back).

@@ -56,7 +56,7 @@ void runBench(const std::string& args, Json& report) {
 TEST(Bench, ShortRunReportsEveryPass) {
     Json j;
     ASSERT_NO_FATAL_FAILURE(runBench(std::string("--resolutions 64x36,96x54 --frames 2 --warmup 1") + test::validateFlag(), j));
-    for (const char* k : {"date", "device", "driver", "timing", "settings", "resolutions", "variants", "scaling", "host_peak_rss_bytes"})
+    for (const char* k : {"date", "device", "driver", "timing", "settings", "geometry", "resolutions", "variants", "scaling", "host_peak_rss_bytes"})
         EXPECT_TRUE(j.contains(k)) << k;
     ASSERT_EQ(j["resolutions"].size(), 2u);
     for (const Json& r : j["resolutions"]) {
@@ -67,7 +67,9 @@ TEST(Bench, ShortRunReportsEveryPass) {
             for (const char* k : {"ms", "bytes", "floor_ms", "x_floor"}) EXPECT_TRUE(p.contains(k)) << k;
             EXPECT_GE(p["ms"]["p90"].get<double>(), p["ms"]["p10"].get<double>());
         }
-        for (const char* pass : {"shadow", "gbuffer", "lighting", "ssr.trace", "bloom.composite", "lens_flare.sprites", "tonemap", "fxaa"})
+        auto [shadow, surface] = test::geometryPassNames(j.value("geometry", ""));
+        for (const std::string& pass : {shadow, surface, std::string("lighting"), std::string("ssr.trace"), std::string("bloom.composite"),
+                                        std::string("lens_flare.sprites"), std::string("tonemap"), std::string("fxaa")})
             EXPECT_NE(std::find(names.begin(), names.end(), pass), names.end()) << pass;
         for (const char* k : {"transient_bytes", "transient_bytes_without_aliasing", "persistent_bytes", "host_peak_rss_bytes"})
             EXPECT_GT(r["memory"][k].get<double>(), 0.0) << k;

@@ -152,8 +152,9 @@ TEST(Cli, RendersPngExrTimingsAndGraph) {
     for (const char* f : {"a.png", "a.exr", "t.json", "g.dot"}) EXPECT_TRUE(fs::exists(dir.path / f)) << f;
     std::ifstream t(dir.path / "t.json");
     std::string json((std::istreambuf_iterator<char>(t)), {});
-    for (const char* pass : {"\"shadow\"", "\"gbuffer\"", "\"lighting\"", "\"tonemap\"", "\"device\""})
-        EXPECT_NE(json.find(pass), std::string::npos) << pass;
+    auto [shadow, surface] = test::geometryPassNames(Json::parse(json).value("geometry", ""));
+    for (const std::string& pass : {shadow, surface, std::string("lighting"), std::string("tonemap"), std::string("device")})
+        EXPECT_NE(json.find("\"" + pass + "\""), std::string::npos) << pass;
 }
 
 namespace {

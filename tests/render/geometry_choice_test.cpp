@@ -34,11 +34,11 @@ TEST_F(GeometryChoiceGpu, MeasuresThePathsOnceAndReadsTheCacheAfter) {
     j["single_sample"]["ms"] = {{"gbuffer", 3.0}, {"visibility", 1.0}, {"compute", 2.0}};
     writeFileAtomic(file, j.dump());
     EXPECT_EQ(render::cachedGeometry(test::context(), test::compiler(), false, file, tiny), Geometry::visibility);
-    // The MSAA state has its own entry, measured beside the first, which stays.
-    render::cachedGeometry(test::context(), test::compiler(), true, file, tiny);
-    j = Json::parse(readCacheText(file));
-    EXPECT_TRUE(j.contains("msaa"));
-    EXPECT_EQ(j["single_sample"]["ms"]["visibility"], 1.0);
+    // The MSAA state has its own entry: read as it says, without touching the first.
+    j["msaa"] = {{"ms", {{"gbuffer", 3.0}, {"visibility", 2.5}, {"compute", 1.5}}}};
+    writeFileAtomic(file, j.dump());
+    EXPECT_EQ(render::cachedGeometry(test::context(), test::compiler(), true, file, tiny), Geometry::compute);
+    EXPECT_EQ(render::cachedGeometry(test::context(), test::compiler(), false, file, tiny), Geometry::visibility);
     // An unreadable entry is measured again.
     writeFileAtomic(file, std::string("{ not json"));
     EXPECT_NO_THROW(render::cachedGeometry(test::context(), test::compiler(), false, file, tiny));

@@ -1,4 +1,5 @@
 #pragma once
+#include <utility>
 // Shared GPU test set-up: one Vulkan context (validation layer always on) for the whole test
 // binary, a shader compiler with a cache in the build tree, and helpers to render scenes given
 // as JSON. Every test checks that no validation message appeared while it ran.
@@ -22,6 +23,12 @@ namespace afterglow::test {
 // test), off in the sanitizer builds: their set checks afterglow's own memory, which the layer
 // (not instrumented by ASan) does not touch; it took about 10 s of the set's 345 s (docs/robustness.md).
 inline constexpr bool kValidate = !AFTERGLOW_ASAN;
+// The shadow map's and the G-buffer's pass names of a render.geometry path as a report names it
+// ("geometry": auto resolved, which on a GPU is measured and may be any of the three).
+inline std::pair<std::string, std::string> geometryPassNames(const std::string& geometry) {
+    if (geometry == "compute") return {"compute_shadow", "compute_raster"};
+    return {"shadow", geometry == "visibility" ? "visibility" : "gbuffer"};
+}
 // " --validate" for an afterglow command line, as kValidate says.
 inline const char* validateFlag() { return kValidate ? " --validate" : ""; }
 
