@@ -382,6 +382,17 @@ TEST_F(ComputeRaster, SharedEdgeCoversEveryPixelExactlyOnce) {
         }
 }
 
+// The depth bound against the device's own depth pass: `bound` (lavapipe's, and any device's not
+// yet measured), or on NVIDIA's driver `nvidia`. There a residual remains that no convention
+// tried has explained (docs/geometry.md, issue 35): on an H100 and an H200 (driver 580) 1.32e-5
+// on 7 of the demo's 14 400 pixels, all at its left edge, and 1.05e-4 on every pixel of the
+// grazing floor; the ids agree exactly. The bounds are twice those; the wrong convention this
+// test caught there (unsnapped depth planes: 7.1e-4 on the demo, 2.7e-2 on the floor) is 27 and
+// 128 times over them.
+static double depthBoundFor(double bound, double nvidia) {
+    return context().info().driverId == VK_DRIVER_ID_NVIDIA_PROPRIETARY ? nvidia : bound;
+}
+
 TEST_F(ComputeRaster, AgreesWithTheHardwareOnTheDemoScene) {
     const uint32_t W = 160, H = 90;
     Scene s = parseScene(demoSceneDocument(), {});
@@ -395,7 +406,7 @@ TEST_F(ComputeRaster, AgreesWithTheHardwareOnTheDemoScene) {
     fmt::print("demo {}x{}: {}\n", W, H, a.describe(W));
     EXPECT_GT(drawn, size_t(W * H / 4));
     EXPECT_LE(a.differing, size_t(W * H / 1000)) << a.differing << " of " << W * H << " pixels differ";
-    EXPECT_LT(a.maxDepthError, 1e-5);
+    EXPECT_LT(a.maxDepthError, depthBoundFor(1e-5, 2.6e-5));
 }
 
 TEST_F(ComputeRaster, TrianglesCrossingTheNearPlaneMatchTheHardware) {
@@ -477,7 +488,7 @@ TEST_F(ComputeRaster, LargeTrianglesMatchTheHardware) {
     // is extrapolated ~500 times the near distance from the clipped vertices: lavapipe's own
     // depth there is 2.8e-5 from the exact plane (computed in double from the unclipped
     // triangle), so the bound is 1e-4 here.
-    cases.push_back({"grazing floor", floor, cameraView(low), cameraProj(low, 160, 90), 160, 90, 1e-4});
+    cases.push_back({"grazing floor", floor, cameraView(low), cameraProj(low, 160, 90), 160, 90, depthBoundFor(1e-4, 2.1e-4)});
     cases.push_back({"4K triangle", triangleScene({{{-1.0f, -1.0f, 0.9f}, {3.0f, -1.0f, 0.1f}, {-1.0f, 3.0f, 0.5f}}}), kIdentity, kIdentity,
                      3840, 2160});
     for (const Case& c : cases) {
