@@ -279,7 +279,8 @@ struct BenchRun {
         rj["bandwidth"] = {{"copy_ms", copyMs}, {"bytes_per_s", bps}};
         // gpu_ms: the frame's passes without the copy to the host, which readback_ms times (a
         // window presents instead); wall_ms: render() on the host, that copy's reading included.
-        rj["frame"] = {{"gpu_ms", toJson(stats(s.gpuMs))}, {"wall_ms", toJson(stats(s.wallMs))}, {"readback_ms", toJson(stats(s.readbackMs))}};
+        rj["frame"] = {
+            {"gpu_ms", toJson(stats(s.gpuMs))}, {"wall_ms", toJson(stats(s.wallMs))}, {"readback_ms", toJson(stats(s.readbackMs))}};
         // Where the wall time beyond the GPU's goes (render::FrameResult::HostTimes).
         rj["host"] = {{"prepare_ms", toJson(stats(s.prepareMs))},
                       {"record_ms", toJson(stats(s.recordMs))},
@@ -316,8 +317,8 @@ struct BenchRun {
         Stats fs = stats(s.gpuMs), ws = stats(s.wallMs), rs = stats(s.readbackMs);
         std::printf("\n%ux%u  frame GPU %.3f ms (p10 %.3f, p90 %.3f) + readback %.3f ms, wall %.3f ms; copy floor %.1f GB/s\n", w, h,
                     fs.median, fs.p10, fs.p90, rs.median, ws.median, bps / 1e9);
-        std::printf("  host: prepare %.3f ms, record %.3f ms, submit to done %.3f ms, copy out %.3f ms (medians)\n", stats(s.prepareMs).median,
-                    stats(s.recordMs).median, stats(s.waitMs).median, stats(s.copyMs).median);
+        std::printf("  host: prepare %.3f ms, record %.3f ms, submit to done %.3f ms, copy out %.3f ms (medians)\n",
+                    stats(s.prepareMs).median, stats(s.recordMs).median, stats(s.waitMs).median, stats(s.copyMs).median);
         std::printf("  %-22s %10s %10s %10s %10s %8s\n", "pass", "median ms", "p10", "p90", "floor ms", "x floor");
         for (const PassReport& p : passes)
             std::printf("  %-22s %10.3f %10.3f %10.3f %10.4f %8.1f\n", p.name.c_str(), p.ms.median, p.ms.p10, p.ms.p90, p.floorMs,

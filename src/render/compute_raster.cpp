@@ -262,8 +262,9 @@ VisibilityImages addComputeRasterPass(ScenePassContext& sp, const FrameShape& f)
     VkPhysicalDeviceProperties props;
     vkGetPhysicalDeviceProperties(sp.ctx.physicalDevice(), &props);
     if (samples > 1 && !(props.limits.storageImageSampleCounts & samples))
-        throw Error("render.msaa_samples", fmt::format("{}× MSAA with render.geometry = compute needs {}-sample storage images, which {} lacks",
-                                                       samples, samples, sp.ctx.info().name));
+        throw Error("render.msaa_samples",
+                    fmt::format("{}× MSAA with render.geometry = compute needs {}-sample storage images, which {} lacks", samples, samples,
+                                sp.ctx.info().name));
     ComputeRasterState& st = state(sp);
     ComputeRasterTarget& target = sp.view == &sp.gpu.mirror ? st.mirror : st.camera;
     ensureTarget(sp.ctx, target, w, h, 8 * samples);
@@ -293,8 +294,7 @@ static ResourceId addDepthOnlyPass(ScenePassContext& sp, ComputeRasterTarget& ta
     ensureTarget(sp.ctx, target, w, h, 4);
     const RasterJob job = makeJob(sp, target, what);
     ResourceId out = -1;
-    sp.graph
-        .addPass(name, PassKind::Compute, [&](graph::PassBuilder& b) { out = b.create(image, w, h, kDepthFormat, Usage::TransferDst); })
+    sp.graph.addPass(name, PassKind::Compute, [&](graph::PassBuilder& b) { out = b.create(image, w, h, kDepthFormat, Usage::TransferDst); })
         .execute([=](graph::PassContext& p) {
             recordRaster(job, p.cmd);
             gpu::memoryBarrier(p.cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,

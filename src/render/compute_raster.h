@@ -26,8 +26,8 @@ void checkTriangleIdBudget(uint64_t drawnTriangles);
 
 // Depth (R32F, reversed Z) and ids (R32_UINT) at the render size, as addVisibilityPass gives
 // them, of sp's view: the camera's, or the planar reflection's mirrored view (its clip plane
-// clipped against, as the G-buffer pass's clip distance does). Throws a one-line Error for render.aa = msaa (no multisampled compute raster), for a
-// device without 64-bit atomics and for a scene over the id budget. SSAA needs nothing special.
+// clipped against, as the G-buffer pass's clip distance does). Throws a one-line Error for render.aa = msaa (no multisampled compute
+// raster), for a device without 64-bit atomics and for a scene over the id budget. SSAA needs nothing special.
 VisibilityImages addComputeRasterPass(ScenePassContext& sp, const FrameShape& f);
 // The shadow map (D32, as addShadowPass's) through the same rasterizer; the 1×1 stand-in
 // without a shadow-casting light.

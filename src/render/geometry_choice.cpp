@@ -63,9 +63,7 @@ void writeCached(const std::filesystem::path& file, const gpu::DeviceInfo& d, co
     Json j = Json::object();
     try {
         if (std::filesystem::is_regular_file(file)) j = Json::parse(readCacheText(file));
-    } catch (const std::exception&) {
-        j = Json::object();
-    }
+    } catch (const std::exception&) { j = Json::object(); }
     j["device"] = d.name;
     j["driver"] = d.driver;
     j[key] = {{"choice", nameOf(fastestGeometry(t))}, {"ms", toJson(t)}, {"size", fmt::format("{}x{}", m.width, m.height)}};
@@ -104,7 +102,8 @@ std::filesystem::path geometryCacheFile(const gpu::DeviceInfo& device) {
     return dir / fmt::format("{:016x}.json", hash64(fmt::format("{}|{}|{}", device.name, device.driver, device.apiVersion)));
 }
 
-Geometry cachedGeometry(gpu::Context& ctx, gpu::ShaderCompiler& sc, bool msaa, const std::filesystem::path& file, const GeometryMeasure& m) {
+Geometry cachedGeometry(gpu::Context& ctx, gpu::ShaderCompiler& sc, bool msaa, const std::filesystem::path& file,
+                        const GeometryMeasure& m) {
     const char* key = msaa ? "msaa" : "single_sample";
     GeometryTimings t;
     if (readCached(file, key, t)) return fastestGeometry(t);
@@ -112,8 +111,8 @@ Geometry cachedGeometry(gpu::Context& ctx, gpu::ShaderCompiler& sc, bool msaa, c
     writeCached(file, ctx.info(), key, t, m);
     auto ms = [](double v) { return v < 0 ? std::string("not run") : fmt::format("{:.3f} ms", v); };
     log::info("render.geometry = auto{}: {} on {} (the demo at {}x{}: gbuffer {}, visibility {}, compute {}; kept in {})",
-              msaa ? " with MSAA" : "", nameOf(fastestGeometry(t)), ctx.info().name, m.width, m.height, ms(t.gbuffer),
-              ms(t.visibility), ms(t.compute), file.empty() ? "no cache" : file.string());
+              msaa ? " with MSAA" : "", nameOf(fastestGeometry(t)), ctx.info().name, m.width, m.height, ms(t.gbuffer), ms(t.visibility),
+              ms(t.compute), file.empty() ? "no cache" : file.string());
     return fastestGeometry(t);
 }
 

@@ -2,8 +2,8 @@
 
 #include <fmt/format.h>
 
-#include <cmath>
 #include <chrono>
+#include <cmath>
 #include <cstring>
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/packing.hpp>
@@ -14,8 +14,8 @@
 #include "core/math.h"
 #include "post/tonemap.h"
 #include "render/debug_view_push.hlsli"
-#include "render/ibl.h"
 #include "render/geometry_choice.h"
+#include "render/ibl.h"
 #include "render/planar_reflection.h"
 #include "render/scene_gpu.h"
 #include "render/scene_passes.h"
@@ -53,7 +53,12 @@ static graph::ResourceId debugViewSource(const graph::RenderGraph& gr, const std
 }
 
 Renderer::Renderer(gpu::Context& ctx, gpu::ShaderCompiler& sc, const Scene& scene)
-    : ctx_(ctx), sc_(sc), scene_(scene), pipelines_(ctx, sc), samplers_(ctx, materialAnisotropy(ctx, scene)), gpu_(std::make_unique<SceneGpu>()) {
+    : ctx_(ctx),
+      sc_(sc),
+      scene_(scene),
+      pipelines_(ctx, sc),
+      samplers_(ctx, materialAnisotropy(ctx, scene)),
+      gpu_(std::make_unique<SceneGpu>()) {
     post_ = post::readChainSettings(scene.post, scene.file.empty() ? "(built-in scene)" : scene.file.string());
     postState_ = std::make_unique<post::PostState>(ctx);
     uploadScene(ctx, scene, *gpu_);
@@ -276,10 +281,11 @@ Geometry Renderer::resolveGeometry(const RenderSettings& rs) {
     // drawn solid. An explicit choice is refused; auto takes the reference instead.
     const int masked = firstMaskedMaterial(scene_);
     if (rs.geometry == Geometry::compute && masked >= 0)
-        throw Error("render.geometry", fmt::format("compute has no alpha test, and material {}{} is alpha-masked: use visibility or gbuffer",
-                                                   masked, scene_.materials[size_t(masked)].name.empty()
-                                                               ? std::string()
-                                                               : fmt::format(" ('{}')", scene_.materials[size_t(masked)].name)));
+        throw Error(
+            "render.geometry",
+            fmt::format("compute has no alpha test, and material {}{} is alpha-masked: use visibility or gbuffer", masked,
+                        scene_.materials[size_t(masked)].name.empty() ? std::string()
+                                                                      : fmt::format(" ('{}')", scene_.materials[size_t(masked)].name)));
     Geometry automatic = Geometry::gbuffer;
     if (rs.geometry == Geometry::automatic) {
         std::optional<Geometry>& known = automatic_[rs.msaa() ? 1 : 0];

@@ -148,7 +148,7 @@ private:
     uint32_t graphBuilds_ = 0;
     Geometry geometry_ = Geometry::gbuffer;
     std::optional<Geometry> automatic_[2];  // auto's measured choice without and with MSAA
-    float debugExposure_ = 0.0f;  // this frame's FrameRequest::debugExposure, read when passes run
+    float debugExposure_ = 0.0f;            // this frame's FrameRequest::debugExposure, read when passes run
 };
 
 }  // namespace afterglow::render

@@ -91,8 +91,8 @@ void uploadDrawRecords(gpu::Context& ctx, const Scene& scene, SceneGpu& g) {
         const Material& m = scene.materials[material];
         uint32_t flags = (m.doubleSided ? shader::DRAW_TWO_SIDED : 0) | (m.alphaMask ? shader::DRAW_ALPHA_MASK : 0) |
                          (glm::determinant(glm::mat3(in.transform)) < 0.0f ? shader::DRAW_MIRRORED : 0);
-        draws.push_back({uint32_t(first), r.indexCount / 3, r.firstIndex, uint32_t(r.vertexOffset), uint32_t(material), flags,
-                         sets[material], 0});
+        draws.push_back(
+            {uint32_t(first), r.indexCount / 3, r.firstIndex, uint32_t(r.vertexOffset), uint32_t(material), flags, sets[material], 0});
         first += r.indexCount / 3;
     }
     g.drawnTriangles = first;

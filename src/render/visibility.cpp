@@ -24,9 +24,7 @@ Geometry geometryPath(const gpu::Context& ctx, const RenderSettings& rs, Geometr
         chosen.geometry = automatic;
         try {
             return geometryPath(ctx, chosen);
-        } catch (const Error&) {
-            return Geometry::gbuffer;
-        }
+        } catch (const Error&) { return Geometry::gbuffer; }
     }
     std::string missing;
     if (g == Geometry::compute && !computeRasterSupported(ctx, &missing))
@@ -34,8 +32,8 @@ Geometry geometryPath(const gpu::Context& ctx, const RenderSettings& rs, Geometr
     VkPhysicalDeviceFeatures has{};
     vkGetPhysicalDeviceFeatures(ctx.physicalDevice(), &has);
     if (g != Geometry::gbuffer && rs.msaa() && !has.shaderStorageImageMultisample)
-        throw Error("render.geometry", fmt::format("{} with MSAA needs shaderStorageImageMultisample, which {} lacks", nameOf(g),
-                                                   ctx.info().name));
+        throw Error("render.geometry",
+                    fmt::format("{} with MSAA needs shaderStorageImageMultisample, which {} lacks", nameOf(g), ctx.info().name));
     if (g == Geometry::visibility && !ctx.geometryShader())
         throw Error("render.geometry",
                     fmt::format("visibility needs geometryShader (a fragment shader's primitive id), which {} lacks", ctx.info().name));

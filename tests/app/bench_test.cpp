@@ -56,7 +56,8 @@ void runBench(const std::string& args, Json& report) {
 TEST(Bench, ShortRunReportsEveryPass) {
     Json j;
     ASSERT_NO_FATAL_FAILURE(runBench(std::string("--resolutions 64x36,96x54 --frames 2 --warmup 1") + test::validateFlag(), j));
-    for (const char* k : {"date", "device", "driver", "timing", "settings", "geometry", "resolutions", "variants", "scaling", "host_peak_rss_bytes"})
+    for (const char* k :
+         {"date", "device", "driver", "timing", "settings", "geometry", "resolutions", "variants", "scaling", "host_peak_rss_bytes"})
         EXPECT_TRUE(j.contains(k)) << k;
     ASSERT_EQ(j["resolutions"].size(), 2u);
     for (const Json& r : j["resolutions"]) {

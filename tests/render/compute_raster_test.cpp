@@ -119,10 +119,13 @@ Raster run(const Scene& s, const glm::mat4& view, const glm::mat4& proj, uint32_
         addReadback(graph, vis.depth, depth,
                     gpu::isDepthFormat(graph.resource(vis.depth).format) ? VK_IMAGE_ASPECT_DEPTH_BIT : VK_IMAGE_ASPECT_COLOR_BIT);
     else
-        graph.addPass("keep", graph::PassKind::Compute, [&](graph::PassBuilder& b) {
-                 b.read(vis.depth);
-                 b.sideEffect();
-             }).execute([](graph::PassContext&) {});
+        graph
+            .addPass("keep", graph::PassKind::Compute,
+                     [&](graph::PassBuilder& b) {
+                         b.read(vis.depth);
+                         b.sideEffect();
+                     })
+            .execute([](graph::PassContext&) {});
     graph.compile();
     ctx.submitAndWait([&](VkCommandBuffer cmd) { graph.execute(cmd); });
     if (counters) *counters = render::readComputeRasterCounters(ctx, g, false);
@@ -309,10 +312,9 @@ TEST_F(ComputeRaster, EverySampleIsCoveredAsTheTopLeftRulePredictsAtItsLocation)
         {{{3.25f, 29.0f}, {15.75f, 1.5f}, {30.0f, 20.125f}}},
         {{{5.0f + 6.0f / 16, 5.125f}, {27.0f, 11.0f + 10.0f / 16}, {11.0f + 2.0f / 16, 27.0f}}},  // edges through samples
     };
-    const std::map<int, std::vector<glm::ivec2>> locations = {
-        {2, {{12, 12}, {4, 4}}},
-        {4, {{6, 2}, {14, 6}, {2, 10}, {10, 14}}},
-        {8, {{9, 5}, {7, 11}, {13, 9}, {5, 3}, {3, 13}, {1, 7}, {11, 15}, {15, 1}}}};
+    const std::map<int, std::vector<glm::ivec2>> locations = {{2, {{12, 12}, {4, 4}}},
+                                                              {4, {{6, 2}, {14, 6}, {2, 10}, {10, 14}}},
+                                                              {8, {{9, 5}, {7, 11}, {13, 9}, {5, 3}, {3, 13}, {1, 7}, {11, 15}, {15, 1}}}};
     VkPhysicalDeviceProperties props;
     vkGetPhysicalDeviceProperties(context().physicalDevice(), &props);
     int tested = 0;

@@ -121,8 +121,7 @@ TEST_F(GeometryPaths, TextureMipsFromAnalyticDerivativesMatchTheHardware) {
 // count) through the resolve's per-sample surfaces: the G-buffer path's MSAA image.
 TEST_F(GeometryPaths, ComputeWithMsaaGivesTheGBufferPathsImage) {
     for (const char* doc : {"demo", "gltf"}) {
-        double p =
-            psnrBetween(std::string(doc) == "demo" ? demoSceneDocument() : clearCoatScene(), "gbuffer", "compute", 96, 54, "msaa");
+        double p = psnrBetween(std::string(doc) == "demo" ? demoSceneDocument() : clearCoatScene(), "gbuffer", "compute", 96, 54, "msaa");
         RecordProperty(std::string("psnr_db_") + doc, std::to_string(p));
         EXPECT_GT(p, 45.0) << doc;
     }
