@@ -23,6 +23,15 @@ double meanAbsDiff(const Image& a, const Image& b) {
     return sum / double(a.u8.size());
 }
 
+// A 64×36 frame whose display image comes back to the host.
+render::FrameRequest smallFrameReadBack() {
+    render::FrameRequest req;
+    req.width = 64;
+    req.height = 36;
+    req.readLdr = true;
+    return req;
+}
+
 }  // namespace
 
 TEST_F(Frame, NumericSettingsApplyWithoutRebuildingTheGraph) {
@@ -132,10 +141,7 @@ TEST_F(Frame, AutoExposureAdaptsByTheRealFrameTime) {
 TEST_F(Frame, TheReadbackIsTimedApartFromTheFrame) {
     Scene scene = loadScene("demo", {"render.aa=none"});
     render::Renderer r(test::context(), test::compiler(), scene);
-    render::FrameRequest req;
-    req.width = 64;
-    req.height = 36;
-    req.readLdr = true;
+    const render::FrameRequest req = smallFrameReadBack();
     render::FrameResult f = r.render(req);
     double others = 0, readback = -1;
     for (const graph::PassTiming& t : f.timings) {
@@ -153,10 +159,7 @@ TEST_F(Frame, TheReadbackIsTimedApartFromTheFrame) {
 TEST_F(Frame, HostTimesAreTheStepsOfTheCall) {
     Scene scene = loadScene("demo", {"render.aa=none"});
     render::Renderer r(test::context(), test::compiler(), scene);
-    render::FrameRequest req;
-    req.width = 64;
-    req.height = 36;
-    req.readLdr = true;
+    const render::FrameRequest req = smallFrameReadBack();
     r.render(req);  // builds the graph
     auto t0 = std::chrono::steady_clock::now();
     render::FrameResult f = r.render(req);
