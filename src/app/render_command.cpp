@@ -145,8 +145,7 @@ void printTimings(const RenderOptions& o, const gpu::Context& ctx, const StillRe
 // An output's kind by the extension of its name: the writer's format, not the name, decides
 // what the bytes are, so a name that says otherwise is refused before any work.
 void requireExtension(const std::string& path, const char* flag, std::initializer_list<const char*> allowed) {
-    std::string ext = std::filesystem::path(path).extension().string();
-    for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
+    const std::string ext = lowerExtension(path);
     for (const char* a : allowed)
         if (ext == a) return;
     throw Error(path, fmt::format("{} writes {} files: the name must end in {}", flag, *allowed.begin(), fmt::join(allowed, " or ")));

@@ -268,12 +268,6 @@ void writeExr(const fs::path& path, const Image& img) {
     writeFileAtomic(path, stream.bytes);
 }
 
-static std::string lowerExtension(const fs::path& path) {
-    std::string ext = path.extension().string();
-    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
-    return ext;
-}
-
 void checkImageExtension(const fs::path& path) {
     std::string ext = lowerExtension(path);
     if (ext != ".png" && ext != ".jpg" && ext != ".jpeg")

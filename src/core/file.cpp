@@ -5,6 +5,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <cctype>
 #include <cerrno>
 #include <cstdio>
 #include <cstdlib>
@@ -105,6 +106,12 @@ std::string readAll(std::ifstream in) {
 }  // namespace
 
 std::ifstream openForRead(const fs::path& path) { return openChecked(path, true); }
+
+std::string lowerExtension(const fs::path& path) {
+    std::string ext = path.extension().string();
+    for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
+    return ext;
+}
 
 std::string readTextFile(const fs::path& path) { return readAll(openForRead(path)); }
 

@@ -18,6 +18,10 @@ std::string readTextFile(const std::filesystem::path& path);
 std::string readCacheText(const std::filesystem::path& path);
 std::vector<uint8_t> readBinaryFile(const std::filesystem::path& path);
 
+// A path's extension in lower case, with its dot (".png"; "" without one): what names an
+// output's or input's kind.
+std::string lowerExtension(const std::filesystem::path& path);
+
 // A path as a scene file writes it: backslashes (Windows exporters) read as '/', a relative one
 // taken relative to `base` (a folder; empty: as written).
 std::filesystem::path resolvePath(const std::filesystem::path& base, const std::string& written);
