@@ -78,9 +78,6 @@ std::string whyMissing(const fs::path& path, const std::error_code& ec) {
     return "file not found";
 }
 
-}  // namespace
-
-namespace {
 // openForRead's checks; `input`: remember the file as an input of the run.
 std::ifstream openChecked(const fs::path& path, bool input) {
     std::error_code ec;

@@ -90,9 +90,13 @@ GeometryTimings measureGeometryPaths(gpu::Context& ctx, gpu::ShaderCompiler& sc,
         renderers[k] = demoRenderer(ctx, sc, scenes[k], paths[k], msaa);
         for (int i = 0; renderers[k] && i < m.warmup; ++i) renderers[k]->render(req);
     }
+    FrameResult frame;  // one result's image storage for every frame
     for (int i = 0; i < m.frames; ++i)
         for (size_t k = 0; k < paths.size(); ++k)
-            if (renderers[k]) ms[k].push_back(renderers[k]->render(req).gpuMs);
+            if (renderers[k]) {
+                renderers[k]->render(req, frame);
+                ms[k].push_back(frame.gpuMs);
+            }
     return {median(ms[0]), median(ms[1]), median(ms[2])};
 }
 

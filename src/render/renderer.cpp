@@ -300,6 +300,7 @@ void Renderer::buildGraph(const FrameRequest& req) {
     FrameShape shape = frameShape(ctx_, scene_.render, size.x, size.y);
     graph_ = std::make_unique<graph::RenderGraph>(ctx_);
     ScenePassContext sp{ctx_, pipelines_, samplers_, *graph_, *gpu_, scene_};
+    geometry_ = resolveGeometry(scene_.render);
     const Geometry geometry = geometry_;
     ResourceId shadow = addShadowPass(sp, uint32_t(scene_.render.shadowMapSize), geometry);
     GBuffer gbuffer = addSurfacePasses(sp, shape, geometry);
@@ -581,13 +582,13 @@ void Renderer::prepareFrame(const FrameRequest& req) {
     if (spdlog::should_log(spdlog::level::debug)) log::debug("{}", graph_->text());
 }
 
-// What shapes the graph: a frame with another key builds a new one. Resolves render.geometry.
-std::string Renderer::graphKey(const FrameRequest& req, glm::uvec2 size) {
+// What shapes the graph: a frame with another key builds a new one.
+std::string Renderer::graphKey(const FrameRequest& req, glm::uvec2 size) const {
     const RenderSettings& rs = scene_.render;
     std::string key =
         fmt::format("{}x{}|{}x{}|{}|{}|{}|{}|{}|{}|{}|{}|{}|{}|{}|{}", req.width, req.height, size.x, size.y, nameOf(rs.aa), rs.msaaSamples,
                     rs.ssaaFactor, rs.shadowMapSize, req.readLdr, req.readHdr, post::chainShapeKey(post_), req.readResource, req.debugView,
-                    req.ambientOcclusion != nullptr, req.reflection != nullptr, nameOf(geometry_ = resolveGeometry(rs)));
+                    req.ambientOcclusion != nullptr, req.reflection != nullptr, nameOf(rs.geometry));
     if (rs.planarReflection) key += fmt::format("|planar {} {}", rs.planarScale, rs.planarSamples);
     return key;
 }

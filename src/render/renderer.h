@@ -115,7 +115,7 @@ private:
     void addReadback(const FrameRequest& req, const post::ChainOutputs& out);
     void updateFrameData(const FrameRequest& req);
     void prepareFrame(const FrameRequest& req);
-    std::string graphKey(const FrameRequest& req, glm::uvec2 size);
+    std::string graphKey(const FrameRequest& req, glm::uvec2 size) const;
     void copyOutputs(const FrameRequest& req, FrameResult& r) const;
 
     // render.geometry's path for these settings: auto measured once per MSAA state (render/geometry_choice.h).
